@@ -1,0 +1,20 @@
+name: table-2.2-scotch-yoke
+description: >
+  Conventional (springless) Table 2.1 scotch-yoke at 25 rad/s in four orientations to gravity:
+  vertical = gravity along -x (slider axis), horizontal = along -y (in the plane, across the
+  slider axis), inclined = 45 deg between -x and -z (the tilted-plane case of Section 2.4,
+  which reproduces the published inclined values).
+reproduces: Table 2.2, Fig. 2.14
+mechanism:
+  type: scotch-yoke
+  crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
+  rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
+  slider: {mass: 1 kg}
+  gravity: [0, 0, 0]
+drive: {type: constant-speed, speed: 25 rad/s}
+simulation: {cycles: 2, samples_per_cycle: 3600}
+variants:
+  no-gravity: {}
+  vertical: {mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
+  horizontal: {mechanism: {gravity: [0, -9.81 m/s^2, 0]}}
+  inclined: {mechanism: {gravity: [-6.9367 m/s^2, 0, -6.9367 m/s^2]}}

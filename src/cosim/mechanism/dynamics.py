@@ -1,0 +1,256 @@
+"""Newton-Euler inverse and forward dynamics of the slider-crank and Scotch-yoke, vectorised.
+
+Inverse dynamics: for a prescribed crank motion (angle, speed, acceleration) and a force on
+the slider, solve the planar Newton-Euler equations of crank, rod (or yoke) and slider for
+the input torque and every joint reaction force. This is the same system as the Lagrange
+formulation of Eqs. 2.39-2.59 (its multipliers are the joint forces, Eq. 3.14) written body
+by body, which gives the joint forces directly and accepts friction in every joint.
+
+Forward dynamics: the input torque is affine in the crank acceleration,
+tau = tau0(alpha, omega) + J(alpha) * alpha_dd, with J the configuration-dependent inertia; the
+torque-driven mode solves it for alpha_dd (Section 3.9). With joint friction the relation is
+only nearly affine and a few secant steps converge.
+
+Units: SI throughout (rad, rad/s, m, N, N m, J, W).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .friction import friction_coefficient
+from .kinematics import Kinematics, generalized_inertia, kinematics
+from .parameters import MechanismParameters
+
+_FRICTION_TOL = 1e-12
+_FRICTION_MAX_ITER = 60
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """z component of the cross product of plane vectors, row by row."""
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _norm(v: np.ndarray) -> np.ndarray:
+    return np.hypot(v[..., 0], v[..., 1])
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """Result of an inverse-dynamics evaluation, one entry per crank position."""
+
+    kin: Kinematics
+    #: input torque on the crank [N m]
+    torque: np.ndarray
+    #: joint name -> force vector (n, 2) [N]; conventions in parameters.JOINT_DESCRIPTIONS
+    joints: dict[str, np.ndarray]
+    #: forces on the slider along x [N]
+    spring_force: np.ndarray
+    damping_force: np.ndarray
+    external_force: np.ndarray
+    #: power dissipated by joint friction and slider damping (>= 0) [W]
+    power_loss: np.ndarray
+    #: kinetic, gravitational and spring potential energy [J]
+    kinetic_energy: np.ndarray
+    gravity_energy: np.ndarray
+    spring_energy: np.ndarray
+    #: rate of change of total mechanical energy, from the kinematics [W]
+    energy_rate: np.ndarray
+    #: shaking moment of Section 3.3: slider-guide normal force times slider-joint distance [N m]
+    shaking_moment: np.ndarray
+
+    @property
+    def power(self) -> np.ndarray:
+        """Mechanical input power tau * omega (Eq. 3.10) [W]."""
+        return self.torque * self.kin.speed
+
+    @property
+    def external_power(self) -> np.ndarray:
+        """Power of the external slider force on the mechanism [W]."""
+        return self.external_force * self.kin.slider_velocity
+
+    @property
+    def shaking_force(self) -> np.ndarray:
+        """Shaking force: the reaction at the crank-ground joint A (Section 3.3) [N]."""
+        return self.joints["A"]
+
+
+class Mechanism:
+    """Rigid-body model of a slider-crank or Scotch-yoke (Fig. 2.8) with spring, friction, gravity."""
+
+    def __init__(self, params: MechanismParameters):
+        self.params = params
+        self._g = params.gravity_xy
+
+    # ------------------------------------------------------------------ kinematics
+    def kinematics(self, angle, speed, acceleration) -> Kinematics:
+        return kinematics(self.params, angle, speed, acceleration)
+
+    def generalized_inertia(self, angle) -> np.ndarray:
+        return generalized_inertia(self.params, angle)
+
+    # ------------------------------------------------------------------ forces
+    def spring_force(self, slider_position: np.ndarray) -> np.ndarray:
+        """Spring force on the slider along +x [N]: -k (x - x_mid - offset) + F_p."""
+        sp = self.params.spring
+        if sp is None:
+            return np.zeros_like(slider_position)
+        return -sp.stiffness * (slider_position - self.params.mid_stroke - sp.free_offset) + sp.preload
+
+    def _rotary_friction(self, joint: str, relative_speed: np.ndarray, force_magnitude: np.ndarray) -> np.ndarray:
+        """Friction torque of a pin joint, -mu(w r) r |F|, on the body turning at +relative_speed."""
+        jf = self.params.friction.get(joint)
+        if jf is None or jf.radius == 0.0:
+            return np.zeros_like(relative_speed)
+        mu = friction_coefficient(relative_speed * jf.radius, jf)
+        return -mu * jf.radius * force_magnitude
+
+    def _sliding_friction(self, joint: str, velocity: np.ndarray, normal_magnitude: np.ndarray) -> np.ndarray:
+        """Friction force of a sliding joint, -mu(v) |N|, on the body moving at +velocity."""
+        jf = self.params.friction.get(joint)
+        if jf is None:
+            return np.zeros_like(velocity)
+        return -friction_coefficient(velocity, jf) * normal_magnitude
+
+    # ------------------------------------------------------------------ inverse dynamics
+    def inverse_dynamics(self, angle, speed, acceleration, external_force=0.0) -> Dynamics:
+        """Input torque and joint forces for a prescribed crank motion.
+
+        angle [rad], speed [rad/s], acceleration [rad/s^2]: arrays (or scalars) of equal shape.
+        external_force: force on the slider along +x [N], array or scalar.
+        """
+        k = self.kinematics(angle, speed, acceleration)
+        p = self.params
+        f_ext = np.broadcast_to(np.asarray(external_force, dtype=float), k.angle.shape).astype(float)
+        f_spring = self.spring_force(k.slider_position)
+        f_damp = -p.slider_damping * k.slider_velocity
+        applied = f_spring + f_damp + f_ext + p.slider_mass * self._g[0]
+
+        solve = self._solve_slider_crank if p.kind == "slider-crank" else self._solve_scotch_yoke
+        magnitudes = {name: np.zeros_like(k.angle) for name in p.joints}
+        torque, joints, friction_loss = solve(k, applied, magnitudes)
+        if p.friction:
+            for _ in range(_FRICTION_MAX_ITER):
+                new = {name: _norm(f) for name, f in joints.items()}
+                change = max(float(np.max(np.abs(new[n] - magnitudes[n]), initial=0.0)) for n in new)
+                scale = max(float(np.max(v, initial=0.0)) for v in new.values()) or 1.0
+                magnitudes = new
+                torque, joints, friction_loss = solve(k, applied, magnitudes)
+                if change <= _FRICTION_TOL * scale:
+                    break
+
+        kinetic = 0.5 * (p.crank.mass * np.einsum("ij,ij->i", k.crank_com_velocity, k.crank_com_velocity)
+                         + p.crank.inertia * k.speed ** 2
+                         + p.rod.mass * np.einsum("ij,ij->i", k.rod_com_velocity, k.rod_com_velocity)
+                         + p.rod.inertia * k.rod_speed ** 2
+                         + p.slider_mass * k.slider_velocity ** 2)
+        g = self._g
+        gravity = -(p.crank.mass * k.crank_com @ g + p.rod.mass * k.rod_com @ g
+                    + p.slider_mass * k.slider_position * g[0])
+        spring_energy = np.zeros_like(k.angle)
+        if p.spring is not None:
+            dx = k.slider_position - p.mid_stroke
+            spring_energy = 0.5 * p.spring.stiffness * (dx - p.spring.free_offset) ** 2 - p.spring.preload * dx
+        energy_rate = (p.crank.mass * np.einsum("ij,ij->i", k.crank_com_velocity, k.crank_com_acceleration)
+                       + p.crank.inertia * k.speed * k.acceleration
+                       + p.rod.mass * np.einsum("ij,ij->i", k.rod_com_velocity, k.rod_com_acceleration)
+                       + p.rod.inertia * k.rod_speed * k.rod_acceleration
+                       + p.slider_mass * k.slider_velocity * k.slider_acceleration
+                       - (p.crank.mass * k.crank_com_velocity @ g + p.rod.mass * k.rod_com_velocity @ g
+                          + p.slider_mass * k.slider_velocity * g[0])
+                       - f_spring * k.slider_velocity)
+        guide = joints["D"] if p.kind == "slider-crank" else joints["E"]
+        return Dynamics(
+            kin=k, torque=torque, joints=joints, spring_force=f_spring, damping_force=f_damp,
+            external_force=f_ext, power_loss=friction_loss + p.slider_damping * k.slider_velocity ** 2,
+            kinetic_energy=kinetic, gravity_energy=gravity, spring_energy=spring_energy,
+            energy_rate=energy_rate, shaking_moment=k.slider_position * guide[:, 1],
+        )
+
+    def _solve_slider_crank(self, k: Kinematics, applied: np.ndarray, mag: dict[str, np.ndarray]):
+        """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
+        p, g = self.params, self._g
+        l2 = p.rod.length
+        sin_phi, cos_phi = np.sin(k.rod_angle), np.cos(k.rod_angle)
+        # friction at each joint, from the relative motion of the two bodies it connects
+        t_a = self._rotary_friction("A", k.speed, mag["A"])  # on the crank, relative to ground
+        t_b = self._rotary_friction("B", k.rod_speed - k.speed, mag["B"])  # on the rod, relative to crank
+        t_c = self._rotary_friction("C", k.rod_speed, mag["C"])  # on the rod, relative to slider
+        f_d = self._sliding_friction("D", k.slider_velocity, np.abs(mag["D"]))  # on the slider along x
+        # slider: m3 a = F_C + applied + friction (x); 0 = F_Cy + N_D + m3 g_y (y)
+        f_cx = p.slider_mass * k.slider_acceleration - applied - f_d
+        # rod: F_B = m2 (a_G2 - g) + F_C, moment about G2 gives F_Cy
+        rod_inertial = p.rod.mass * (k.rod_com_acceleration - g)
+        b_minus_g2 = k.pin - k.rod_com
+        f_cy = (_cross(b_minus_g2, rod_inertial) + l2 * sin_phi * f_cx + t_b + t_c
+                - p.rod.inertia * k.rod_acceleration) / (l2 * cos_phi)
+        f_c = np.stack([f_cx, f_cy], axis=-1)
+        n_d = -f_cy - p.slider_mass * g[1]
+        f_b = rod_inertial + f_c
+        # crank: F_A = m1 (a_G1 - g) + F_B; moment about G1 gives the input torque
+        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
+        torque = (p.crank.inertia * k.acceleration + _cross(k.crank_com, f_a)
+                  + _cross(k.pin - k.crank_com, f_b) - t_a + t_b)
+        joints = {"A": f_a, "B": f_b, "C": f_c, "D": np.stack([f_d, n_d], axis=-1)}
+        loss = -(t_a * k.speed + t_b * (k.rod_speed - k.speed) + t_c * k.rod_speed + f_d * k.slider_velocity)
+        return torque, joints, loss
+
+    def _solve_scotch_yoke(self, k: Kinematics, applied: np.ndarray, mag: dict[str, np.ndarray]):
+        """Newton-Euler of slider, yoke and crank.
+
+        The crank pin slides in the yoke's slot (normal force along x, sliding friction along y,
+        pin friction torque if joint B has a radius); the yoke is guided by the in-line joint C
+        at its centre of mass and carries the slider at D, so the yoke's moment balance gives
+        the guide forces of C and E (Table 3.2).
+        """
+        p, g = self.params, self._g
+        l1, l2, r2 = p.crank.length, p.rod.length, p.rod.com
+        x_d, x_dd = k.slider_velocity, k.slider_acceleration
+        slot_velocity = k.pin_velocity[:, 1]  # pin velocity along the slot (y) relative to the yoke
+        t_a = self._rotary_friction("A", k.speed, mag["A"])
+        t_b = self._rotary_friction("B", k.speed, mag["B"])  # on the crank, relative to the yoke
+        f_cx = self._sliding_friction("C", x_d, np.abs(mag["C"]))  # on the yoke along x
+        f_ex = self._sliding_friction("E", x_d, np.abs(mag["E"]))  # on the slider along x
+        # slider (x): m3 a = F_Dx + applied + friction
+        f_dx = p.slider_mass * x_dd - applied - f_ex
+        # yoke (x): m2 a = F_Bx + F_Cx - F_Dx + m2 g_x
+        f_bx = p.rod.mass * (x_dd - g[0]) - f_cx + f_dx
+        f_by = self._sliding_friction("B", -slot_velocity, np.abs(f_bx))  # on the yoke, moving at -v_slot
+        # yoke moment about D (it does not rotate): pin force at B, guide C and weight at x_s + r2
+        f_cy = (l2 * f_by + l1 * np.sin(k.angle) * f_bx + t_b) / (r2 - l2) - p.rod.mass * g[1]
+        f_dy = f_by + f_cy + p.rod.mass * g[1]
+        n_e = -f_dy - p.slider_mass * g[1]
+        f_b = np.stack([f_bx, f_by], axis=-1)
+        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
+        torque = (p.crank.inertia * k.acceleration + _cross(k.crank_com, f_a)
+                  + _cross(k.pin - k.crank_com, f_b) - t_a - t_b)
+        joints = {"A": f_a, "B": f_b, "C": np.stack([f_cx, f_cy], axis=-1),
+                  "D": np.stack([f_dx, f_dy], axis=-1), "E": np.stack([f_ex, n_e], axis=-1)}
+        loss = -(t_a * k.speed + t_b * k.speed - f_by * slot_velocity + (f_cx + f_ex) * x_d)
+        return torque, joints, loss
+
+    # ------------------------------------------------------------------ forward dynamics
+    def crank_acceleration(self, angle, speed, torque, external_force=0.0) -> np.ndarray:
+        """Crank acceleration [rad/s^2] under an input torque [N m] (torque-driven mode).
+
+        Solves tau_id(alpha, omega, alpha_dd) = torque, where tau_id is affine in alpha_dd with
+        slope J(alpha) when frictionless; with friction, secant steps from that first guess.
+        """
+        torque = np.asarray(torque, dtype=float)
+        tau0 = self.inverse_dynamics(angle, speed, 0.0, external_force).torque
+        inertia = self.generalized_inertia(angle)
+        acc = (torque - tau0) / inertia
+        if not self.params.friction:
+            return acc
+        prev_acc, prev_res = np.zeros_like(acc), tau0 - torque
+        for _ in range(20):
+            res = self.inverse_dynamics(angle, speed, acc, external_force).torque - torque
+            if np.max(np.abs(res)) <= 1e-10 * max(1.0, float(np.max(np.abs(torque)))):
+                break
+            slope = np.where(np.abs(acc - prev_acc) > 0, (res - prev_res) / np.where(acc != prev_acc, acc - prev_acc, 1.0), inertia)
+            slope = np.where(np.abs(slope) < 1e-3 * inertia, inertia, slope)
+            prev_acc, prev_res = acc, res
+            acc = acc - res / slope
+        return acc

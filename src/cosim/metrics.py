@@ -1,0 +1,99 @@
+"""Steady-state summary metrics over the last full crank cycle (Eqs. 2.60, 3.10-3.13, 3.18).
+
+Integrals use trapezoid weights in time, so they hold for uniform and non-uniform sampling; at
+constant speed with samples uniform in angle they equal the dissertation's discrete RMS
+(Eq. 2.60) and work sum (Eq. 3.18).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Window:
+    """Sample index range [start, stop] (inclusive) of one full crank cycle, and its bounds."""
+
+    start: int
+    stop: int
+    start_time: float
+    end_time: float
+    start_angle: float
+    end_angle: float
+    complete: bool
+
+    def as_dict(self) -> dict:
+        return {"start_time": self.start_time, "end_time": self.end_time, "start_angle": self.start_angle,
+                "end_angle": self.end_angle, "full_cycle": self.complete,
+                "description": "last full crank revolution" if self.complete else
+                "whole run (less than one full revolution)"}
+
+
+def last_cycle(time: np.ndarray, angle: np.ndarray) -> Window:
+    """The last full revolution: between the last two samples that reach successive multiples of 2 pi
+    counted from the initial angle. Falls back to the whole run if it covers less than a revolution."""
+    turns = np.floor((angle - angle[0]) / (2 * np.pi) + 1e-9)
+    boundaries = np.flatnonzero(np.diff(turns) > 0) + 1
+    boundaries = np.concatenate([[0], boundaries]) if turns[0] == 0 else boundaries
+    if len(boundaries) < 2:
+        return Window(0, len(time) - 1, float(time[0]), float(time[-1]), float(angle[0]), float(angle[-1]), False)
+    i0, i1 = int(boundaries[-2]), int(boundaries[-1])
+    return Window(i0, i1, float(time[i0]), float(time[i1]), float(angle[i0]), float(angle[i1]), True)
+
+
+def _weights(t: np.ndarray) -> np.ndarray:
+    dt = np.diff(t)
+    w = np.zeros_like(t)
+    w[:-1] += dt / 2
+    w[1:] += dt / 2
+    return w
+
+
+def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window: Window) -> dict[str, float]:
+    """Metrics of Section 2.4/3.1-3.3 over `window`, all in SI units."""
+    sl = slice(window.start, window.stop + 1)
+    t = series["time"][sl]
+    w = _weights(t)
+    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+
+    def mean(x):
+        return float(np.sum(w * x) / period) if period > 0 else float(np.mean(x))
+
+    def rms(x):
+        return float(np.sqrt(mean(x * x)))
+
+    def peak(x):
+        return float(np.max(np.abs(x)))
+
+    torque = series["torque"][sl]
+    speed = series["crank_speed"][sl]
+    power = torque * speed
+    work = float(np.sum(w * power))
+    m = {
+        "torque_peak": peak(torque),
+        "torque_rms": rms(torque),
+        "torque_min": float(np.min(torque)),
+        "torque_max": float(np.max(torque)),
+        "work_per_cycle": work,
+        "power_mean": work / period if period > 0 else 0.0,
+        "power_positive_mean": mean(np.maximum(power, 0.0)),
+        "power_rms": rms(power),
+        "power_loss_mean": mean(series["power_loss"][sl]),
+        "speed_min": float(np.min(speed)),
+        "speed_max": float(np.max(speed)),
+        "speed_mean": mean(speed),
+        "cycle_period": period,
+    }
+    for j in joints:
+        fx, fy = series[f"joint_{j}_x"][sl], series[f"joint_{j}_y"][sl]
+        mag = np.hypot(fx, fy)
+        m |= {f"joint_{j}_peak": peak(mag), f"joint_{j}_rms": rms(mag),
+              f"joint_{j}_x_peak": peak(fx), f"joint_{j}_x_rms": rms(fx),
+              f"joint_{j}_y_peak": peak(fy), f"joint_{j}_y_rms": rms(fy)}
+    m["shaking_force_peak"] = m["joint_A_peak"]
+    m["shaking_force_rms"] = m["joint_A_rms"]
+    m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
+    m["shaking_moment_rms"] = rms(series["shaking_moment"][sl])
+    return m

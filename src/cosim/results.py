@@ -1,0 +1,94 @@
+"""Write run results atomically: DIR/timeseries.csv, then DIR/summary.json.
+
+Each file is written to a temporary file in DIR and moved into place with os.replace, so a
+reader never sees a half-written file; summary.json is written last and says "complete", so
+a run that fails leaves no summary that looks finished.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import platform
+import tempfile
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+
+from . import __version__
+from .mechanism.parameters import JOINT_DESCRIPTIONS
+from .simulate import VariantResult
+
+#: SI unit of every time-series column (documented in docs/scenarios.md).
+COLUMN_UNITS = {
+    "time": "s", "crank_angle": "rad", "crank_speed": "rad/s", "crank_acceleration": "rad/s^2",
+    "slider_position": "m", "slider_velocity": "m/s", "slider_acceleration": "m/s^2", "rod_angle": "rad",
+    "torque": "N*m", "power": "W", "spring_force": "N", "damping_force": "N", "external_force": "N",
+    "power_loss": "W", "kinetic_energy": "J", "potential_energy": "J", "shaking_moment": "N*m",
+}
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write `text` to `path` so that `path` is either the old file or the complete new one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def timeseries_csv(results: Iterable[VariantResult]) -> str:
+    """All variants in one long-format CSV: a `variant` column, then SI-unit columns."""
+    results = list(results)
+    columns = list(results[0].series)
+    for r in results[1:]:
+        columns += [c for c in r.series if c not in columns]
+    out = io.StringIO()
+    out.write("variant," + ",".join(columns) + "\n")
+    for r in results:
+        n = len(r.series["time"])
+        data = np.column_stack([r.series.get(c, np.full(n, np.nan)) for c in columns])
+        body = io.StringIO()
+        np.savetxt(body, data, fmt="%.10g", delimiter=",")
+        out.write("".join(f"{r.name},{line}\n" for line in body.getvalue().splitlines()))
+    return out.getvalue()
+
+
+def summary_dict(scenario_name: str, scenario_path: Path, sha256: str, kind: str,
+                 results: Iterable[VariantResult], wall_time: float) -> dict:
+    results = list(results)
+    return {
+        "scenario": scenario_name,
+        "status": "complete",
+        "scenario_file": str(scenario_path),
+        "scenario_sha256": sha256,
+        "mechanism": kind,
+        "units": "SI (N, N*m, J, W, rad/s, m)",
+        "joints": JOINT_DESCRIPTIONS[kind],
+        "variants": {
+            r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **r.info} for r in results
+        },
+        "provenance": {
+            "cosim_version": __version__, "python": platform.python_version(),
+            "numpy": np.__version__, "run_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "wall_time_s": round(wall_time, 3),
+        },
+    }
+
+
+def write_results(out_dir: Path, summary: dict, results: list[VariantResult]) -> None:
+    """Write timeseries.csv then summary.json (the completion marker) into `out_dir`."""
+    out_dir = Path(out_dir)
+    # an old summary must not vouch for the new time series while it is being replaced
+    (out_dir / "summary.json").unlink(missing_ok=True)
+    atomic_write_text(out_dir / "timeseries.csv", timeseries_csv(results))
+    atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")

@@ -1,0 +1,183 @@
+"""Pydantic schema of a scenario file (documented key by key in docs/scenarios.md).
+
+Quantities are read with units ("50 mm", "1787 rpm") and stored as SI floats; a bare number is
+taken as SI. Every model forbids unknown keys, so a misspelt key is an error, not a silent default.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+
+from ..units import to_si
+
+
+def _quantity(dimension: str, minimum: float | None = None, strict: bool = False):
+    """An SI float read from a number or a string with units, optionally bounded below."""
+
+    def convert(value: Any) -> float:
+        si = to_si(value, dimension)
+        if minimum is not None and (si <= minimum if strict else si < minimum):
+            bound = "greater than" if strict else "at least"
+            raise ValueError(f"expected a {dimension.replace('_', ' ')} {bound} {minimum:g} (SI), got {value!r}")
+        return si
+
+    return Annotated[float, BeforeValidator(convert)]
+
+
+Length = _quantity("length")
+PositiveLength = _quantity("length", 0.0, strict=True)
+NonNegativeLength = _quantity("length", 0.0)
+Mass = _quantity("mass", 0.0)
+Inertia = _quantity("inertia", 0.0)
+Acceleration = _quantity("acceleration")
+Force = _quantity("force")
+Stiffness = _quantity("stiffness", 0.0, strict=True)
+Damping = _quantity("damping", 0.0)
+Velocity = _quantity("velocity", 0.0, strict=True)
+AngularVelocity = _quantity("angular_velocity")
+PositiveAngularVelocity = _quantity("angular_velocity", 0.0, strict=True)
+AngularAcceleration = _quantity("angular_acceleration")
+Angle = _quantity("angle")
+Torque = _quantity("torque")
+PositiveTime = _quantity("time", 0.0, strict=True)
+Coefficient = _quantity("dimensionless", 0.0)
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class LinkSpec(Strict):
+    length: PositiveLength
+    mass: Mass
+    inertia: Inertia = 0.0
+    com: NonNegativeLength | None = Field(None, description="centre of mass from the link's first joint; default mid-length")
+
+
+class SliderSpec(Strict):
+    mass: Mass
+    damping: Damping = Field(0.0, description="viscous damping on the slider (Table 3.4)")
+
+
+class MechanismSpec(Strict):
+    type: Literal["slider-crank", "scotch-yoke"]
+    crank: LinkSpec
+    rod: LinkSpec
+    slider: SliderSpec
+    gravity: tuple[Acceleration, Acceleration, Acceleration] = (0.0, 0.0, 0.0)
+
+    @model_validator(mode="after")
+    def _geometry(self) -> "MechanismSpec":
+        if self.type == "slider-crank" and self.rod.length <= self.crank.length:
+            raise ValueError(f"rod.length ({self.rod.length:g} m) must be longer than crank.length "
+                             f"({self.crank.length:g} m) for a slider-crank to turn fully")
+        rod_com = self.rod.length / 2 if self.rod.com is None else self.rod.com
+        if self.type == "scotch-yoke" and rod_com >= self.rod.length:
+            raise ValueError("rod.com (the yoke's guide C) must lie between the slot and the slider joint D, "
+                             "i.e. be shorter than rod.length")
+        return self
+
+
+class SpringSpec(Strict):
+    stiffness: Stiffness
+    preload: Literal["auto"] | Force | None = Field(0.0, description="'auto' = Eq. 2.61; a force pushes the slider along +x")
+    free_offset: Length = Field(0.0, description="force-free position relative to mid-stroke (Fig. 2.13)")
+
+
+class JointFrictionSpec(Strict):
+    radius: NonNegativeLength | None = None
+    static: Coefficient | None = None
+    dynamic: Coefficient | None = None
+
+
+class FrictionSpec(Strict):
+    static: Coefficient
+    dynamic: Coefficient
+    pin_radius: NonNegativeLength = Field(0.0, description="friction arm of the revolute joints unless overridden")
+    stiction_velocity: Velocity = 1e-4
+    transition_velocity: Velocity | None = None
+    joints: dict[Literal["A", "B", "C", "D", "E"], JointFrictionSpec] = Field(default_factory=dict)
+
+
+class SplineLoadSpec(Strict):
+    type: Literal["spline"]
+    file: str
+    scale: float = 1.0
+
+
+class ProfileLoadSpec(Strict):
+    type: Literal["profile"]
+    shape: Literal["constant", "linear", "exponential", "logarithmic"]
+    amplitude: _quantity("force", 0.0)
+    sharpness: float = Field(3.0, gt=0)
+
+
+class ConstantLoadSpec(Strict):
+    type: Literal["constant"]
+    force: Force
+
+
+LoadSpec = Annotated[Union[SplineLoadSpec, ProfileLoadSpec, ConstantLoadSpec], Field(discriminator="type")]
+
+
+class ConstantSpeedDrive(Strict):
+    type: Literal["constant-speed"]
+    speed: PositiveAngularVelocity
+    initial_angle: Angle = 0.0
+
+
+class RampDrive(Strict):
+    type: Literal["ramp"]
+    acceleration: _quantity("angular_acceleration", 0.0, strict=True)
+    initial_speed: _quantity("angular_velocity", 0.0) = 0.0
+    final_speed: PositiveAngularVelocity
+    initial_angle: Angle = 0.0
+
+    @model_validator(mode="after")
+    def _speeds(self) -> "RampDrive":
+        if self.final_speed <= self.initial_speed:
+            raise ValueError("final_speed must be greater than initial_speed")
+        return self
+
+
+class TorqueDrive(Strict):
+    """Crank speed is a state: tau = stall_torque * (1 - speed / no_load_speed), or constant torque."""
+
+    type: Literal["torque"]
+    stall_torque: Torque = 0.0
+    no_load_speed: PositiveAngularVelocity | None = None
+    initial_speed: AngularVelocity = 0.0
+    initial_angle: Angle = 0.0
+
+
+DriveSpec = Annotated[Union[ConstantSpeedDrive, RampDrive, TorqueDrive], Field(discriminator="type")]
+
+
+class SimulationSpec(Strict):
+    cycles: int = Field(2, ge=1, description="crank revolutions of a constant-speed run")
+    samples_per_cycle: int = Field(1440, ge=16)
+    duration: PositiveTime | None = None
+    output_step: PositiveTime | None = None
+    rtol: float = Field(1e-8, gt=0, lt=1)
+    method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
+
+
+class ScenarioSpec(Strict):
+    name: str
+    description: str = ""
+    reproduces: str = Field("", description="figure or table of the dissertation this scenario reproduces")
+    mechanism: MechanismSpec
+    spring: SpringSpec | None = None
+    friction: FrictionSpec | None = None
+    load: LoadSpec | None = None
+    drive: DriveSpec
+    simulation: SimulationSpec = SimulationSpec()
+    variants: dict[str, dict[str, Any] | None] | None = None
+
+    @model_validator(mode="after")
+    def _duration(self) -> "ScenarioSpec":
+        if self.drive.type == "torque" and self.simulation.duration is None:
+            raise ValueError("simulation.duration is required with a torque drive")
+        return self

@@ -1,0 +1,79 @@
+"""Unit conversion at the edges: scenario strings such as ``"50 mm"`` or ``"1787 rpm"`` to SI floats.
+
+Inside cosim every quantity is a plain float in SI units (m, kg, s, N, rad, Pa, K).
+This module is the only place that knows about pint.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import pint
+
+#: Dimension name -> (pint dimensionality string, SI unit, example shown in error messages).
+DIMENSIONS: dict[str, tuple[str, str, str]] = {
+    "length": ("[length]", "m", "50 mm"),
+    "mass": ("[mass]", "kg", "1 kg"),
+    "inertia": ("[mass] * [length] ** 2", "kg*m**2", "1 kg*mm^2"),
+    "time": ("[time]", "s", "2 s"),
+    "angle": ("", "rad", "90 deg"),
+    "angular_velocity": ("1 / [time]", "rad/s", "25 rad/s"),
+    "angular_acceleration": ("1 / [time] ** 2", "rad/s**2", "1 rad/s^2"),
+    "acceleration": ("[length] / [time] ** 2", "m/s**2", "-9.81 m/s^2"),
+    "velocity": ("[length] / [time]", "m/s", "0.1 mm/s"),
+    "force": ("[mass] * [length] / [time] ** 2", "N", "20 N"),
+    "torque": ("[mass] * [length] ** 2 / [time] ** 2", "N*m", "2 N*m"),
+    "stiffness": ("[mass] / [time] ** 2", "N/m", "1250 N/m"),
+    "damping": ("[mass] / [time]", "N*s/m", "5 N*s/m"),
+    "pressure": ("[mass] / [length] / [time] ** 2", "Pa", "8.7 bar"),
+    "temperature": ("[temperature]", "K", "293.15 K"),
+    "volume": ("[length] ** 3", "m**3", "62 cm^3"),
+    "power": ("[mass] * [length] ** 2 / [time] ** 3", "W", "300 W"),
+    "dimensionless": ("", "", "0.25"),
+}
+
+
+@lru_cache(maxsize=1)
+def registry() -> pint.UnitRegistry:
+    """The shared pint registry (created once; pint registries are expensive)."""
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    return ureg
+
+
+class UnitError(ValueError):
+    """A value does not have the expected physical dimension or cannot be parsed."""
+
+
+def to_si(value: object, dimension: str) -> float:
+    """Convert ``value`` to a float in the SI unit of ``dimension``.
+
+    ``value`` may be a number (taken as already in SI units) or a string with a unit
+    (``"50 mm"``, ``"1 kg*mm^2"``, ``"1787 rpm"``). Raises :class:`UnitError` with a
+    message that names the expected dimension and gives an example.
+    """
+    dim_string, si_unit, example = DIMENSIONS[dimension]
+    noun = "dimensionless number" if dimension == "dimensionless" else dimension.replace("_", " ")
+    expected = f"a {noun} such as '{example}'"
+    if isinstance(value, bool):
+        raise UnitError(f"expected {expected}, got {value!r}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if not isinstance(value, str):
+        raise UnitError(f"expected {expected}, got {value!r}")
+    ureg = registry()
+    try:
+        quantity = ureg.Quantity(value.strip().replace("^", "**"))
+    except Exception as exc:  # pint raises several unrelated exception types
+        raise UnitError(f"expected {expected}, could not read {value!r} ({exc.__class__.__name__})") from None
+    if not isinstance(quantity, pint.Quantity):
+        return float(quantity)
+    wanted = ureg.get_dimensionality(dim_string) if dim_string else ureg.dimensionless.dimensionality
+    if quantity.dimensionality != wanted:
+        raise UnitError(f"expected {expected}, got {value!r} ({quantity.units:~} is not a {noun})")
+    if dimension == "angular_velocity" and "hertz" in str(quantity.units):
+        # pint treats the radian as dimensionless, so 1 Hz would silently become 1 rad/s.
+        return float(quantity.to("Hz").magnitude) * 2.0 * math.pi
+    if si_unit:
+        return float(quantity.to(si_unit).magnitude)
+    return float(quantity.to("dimensionless").magnitude)
