@@ -150,6 +150,22 @@ def _check_joint_names(spec: ScenarioSpec, prefix: str) -> list[str]:
             for j in spec.friction.joints if j not in allowed]
 
 
+def _build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[VariantConfig | None, list[str]]:
+    """Validate one merged variant; returns its configuration (or None) and its problems (unprefixed keys)."""
+    try:
+        spec = ScenarioSpec.model_validate(merged)
+    except ValidationError as exc:
+        return None, _messages(exc, merged, "")
+    problems = _check_joint_names(spec, "")
+    try:
+        load = _load(spec, base_dir)
+    except LoadFileError as exc:
+        return None, problems + [f"load.file: {exc}"]
+    if problems:
+        return None, problems
+    return VariantConfig(name, _mechanism(spec), spec.drive, spec.simulation, load, spec), []
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Parse and validate a scenario file into its variants; raises ScenarioError listing all problems."""
     path = Path(path)
@@ -167,34 +183,25 @@ def load_scenario(path: str | Path) -> Scenario:
     if not isinstance(raw, dict):
         raise ScenarioError([f"{where}(top level): expected a mapping of scenario keys"])
 
-    problems: list[str] = []
     try:
         base = ScenarioSpec.model_validate(raw)
     except ValidationError as exc:
         raise ScenarioError([where + m for m in _messages(exc, raw, "")]) from None
-    problems += [where + m for m in _check_joint_names(base, "")]
-
-    variant_overrides = raw.get("variants") or {"base": {}}
     base_raw = {k: v for k, v in raw.items() if k != "variants"}
+    _, base_problems = _build_variant("base", base_raw, path.parent)
+    problems = [where + m for m in base_problems]
+
     variants: list[VariantConfig] = []
-    for name, overrides in variant_overrides.items():
+    for name, overrides in (raw.get("variants") or {"base": {}}).items():
         prefix = f"variants.{name}." if raw.get("variants") else ""
         if overrides is not None and not isinstance(overrides, dict):
             problems.append(f"{where}variants.{name}: expected a mapping of overrides, got {overrides!r}")
             continue
-        merged = deep_merge(base_raw, overrides or {})
-        try:
-            spec = ScenarioSpec.model_validate(merged)
-        except ValidationError as exc:
-            problems += [where + m for m in _messages(exc, merged, prefix)]
-            continue
-        problems += [where + m for m in _check_joint_names(spec, prefix)]
-        try:
-            load = _load(spec, path.parent)
-        except LoadFileError as exc:
-            problems.append(f"{where}{prefix}load.file: {exc}")
-            continue
-        variants.append(VariantConfig(str(name), _mechanism(spec), spec.drive, spec.simulation, load, spec))
+        config, found = _build_variant(str(name), deep_merge(base_raw, overrides or {}), path.parent)
+        # a problem the base file already has is reported once, under its own key
+        problems += [where + prefix + m for m in found if m not in base_problems]
+        if config is not None:
+            variants.append(config)
     if problems:
         raise ScenarioError(list(dict.fromkeys(problems)))
     return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants)
