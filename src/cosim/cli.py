@@ -60,6 +60,91 @@ def cmd_run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], list[str] | None]:
+    """Grid from --param options, or else from the scenario's sweep: section."""
+    from .sweep import canonical, parse_values
+    section = setup.raw.get("sweep") or {}
+    specs = args.param or [f"{k}={v if isinstance(v, str) else ','.join(map(str, v))}"
+                           for k, v in (section.get("parameters") or {}).items()]
+    if not specs:
+        raise ValueError("no parameters to sweep: give --param KEY=start:stop:step[unit] or a sweep: section")
+    grid: dict[str, list] = {}
+    for spec in specs:
+        key, sep, values = spec.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"--param {spec!r}: expected KEY=start:stop:step[unit], e.g. drive.speed=10:120:2rad/s")
+        grid[canonical(key.strip())] = parse_values(values)
+    metrics = args.metric or section.get("metrics") or ["torque_rms", "torque_peak", "power_positive_mean"]
+    return grid, metrics, args.variant or section.get("variants")
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep import SweepSetup, run_points
+    from .sweep_output import write_sweep
+    try:
+        setup = SweepSetup(args.scenario)
+        load_scenario(args.scenario)  # the scenario itself must be valid
+        grid, metrics, variants = _grid(args, setup)
+        points = setup.points(grid, variants)
+        setup.check_any_valid(points)
+    except ScenarioError as exc:
+        for problem in exc.problems:
+            _error(problem)
+        return EXIT_BAD_INPUT
+    except ValueError as exc:
+        _error(f"{args.scenario}: {exc}")
+        return EXIT_BAD_INPUT
+    started = time.perf_counter()
+    results = run_points(setup, points, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
+    failed = [r for r in results if r.error is not None]
+    for r in failed:
+        _error(f"{setup.path}: point {r.point.variant} " + ", ".join(f"{k}={v}" for k, v in r.point.overrides)
+               + f" failed: {r.error}")
+    out_dir = Path(args.out) if args.out else Path("out") / f"{setup.path.stem}-sweep"
+    files = write_sweep(out_dir, results, metrics)
+    if not args.quiet:
+        print(f"{len(results) - len(failed)} of {len(results)} points in {time.perf_counter() - started:.2f} s; "
+              f"wrote {', '.join(str(f) for f in files)}")
+    return EXIT_OK if len(failed) < len(results) else EXIT_FAILED
+
+
+def cmd_tune(args: argparse.Namespace) -> int:
+    from .sweep import SweepSetup
+    from .sweep_output import write_tune
+    from .tune import tune
+    try:
+        setup = SweepSetup(args.scenario)
+        load_scenario(args.scenario)
+        section = setup.raw.get("tune") or {}
+        vary = args.vary or section.get("vary")
+        bounds = args.bounds or section.get("bounds")
+        if not vary or not bounds:
+            raise ValueError("give --vary KEY and --bounds LOW HIGH, or a tune: section")
+        objective = args.minimise or section.get("minimise", "torque_rms")
+        variants = args.variant or section.get("variants") or list(setup.variants)
+        unknown = [v for v in variants if v not in setup.variants]
+        if unknown:
+            raise ValueError(f"no variant named {unknown[0]!r}; have {list(setup.variants)}")
+        results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
+    except ScenarioError as exc:
+        for problem in exc.problems:
+            _error(problem)
+        return EXIT_BAD_INPUT
+    except ValueError as exc:
+        _error(f"{args.scenario}: {exc}")
+        return EXIT_BAD_INPUT
+    except RuntimeError as exc:
+        _error(f"{args.scenario}: {exc}")
+        return EXIT_FAILED
+    if args.out:
+        write_tune(Path(args.out), setup.raw.get("name", setup.path.stem), results)
+    for v, r in results.items():
+        est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
+        print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
+              f"Eq. 2.3 estimate {est}")
+    return EXIT_OK
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line and exit code 2, as for bad scenarios
         _error(message)
@@ -74,6 +159,27 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="output directory (default: out/<scenario name>)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
     run.set_defaults(func=cmd_run)
+
+    sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")
+    sweep.add_argument("scenario")
+    sweep.add_argument("--param", action="append", metavar="KEY=GRID",
+                       help="e.g. drive.speed=10:120:2rad/s or spring.stiffness=625,1250,2500N/m (repeatable)")
+    sweep.add_argument("--metric", action="append", help="metric to plot (repeatable; default torque_rms, ...)")
+    sweep.add_argument("--variant", action="append", help="only these variants (repeatable)")
+    sweep.add_argument("--out", help="output directory (default: out/<scenario>-sweep)")
+    sweep.add_argument("--workers", type=int, help="local worker processes (default: available cores)")
+    sweep.add_argument("--scheduler", help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
+    sweep.add_argument("-q", "--quiet", action="store_true")
+    sweep.set_defaults(func=cmd_sweep)
+
+    tune = sub.add_parser("tune", help="find the parameter value that minimises a metric (Tables 2.3-2.5)")
+    tune.add_argument("scenario")
+    tune.add_argument("--vary", help="drive.speed, slider.mass or spring.stiffness (or any numeric key)")
+    tune.add_argument("--bounds", nargs=2, metavar=("LOW", "HIGH"), help="e.g. 1rad/s 80rad/s")
+    tune.add_argument("--minimise", "--minimize", dest="minimise", help="metric to minimise (default torque_rms)")
+    tune.add_argument("--variant", action="append", help="only these variants (repeatable)")
+    tune.add_argument("--out", help="write DIR/tune.json")
+    tune.set_defaults(func=cmd_tune)
     return parser
 
 

@@ -61,6 +61,10 @@ def to_si(value: object, dimension: str) -> float:
         return float(value)
     if not isinstance(value, str):
         raise UnitError(f"expected {expected}, got {value!r}")
+    try:
+        return float(value)  # a number written as a string is SI too
+    except ValueError:
+        pass
     ureg = registry()
     try:
         quantity = ureg.Quantity(value.strip().replace("^", "**"))

@@ -164,6 +164,23 @@ class SimulationSpec(Strict):
     method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
 
 
+class SweepSection(Strict):
+    """Default grid of `cosim sweep`: parameter key -> "start:stop:step unit" or a list of values."""
+
+    parameters: dict[str, str | list[str | float]]
+    metrics: list[str] = Field(default_factory=lambda: ["torque_rms", "torque_peak", "power_positive_mean"])
+    variants: list[str] | None = None
+
+
+class TuneSection(Strict):
+    """Default problem of `cosim tune`: minimise `minimise` over `vary` within `bounds`."""
+
+    vary: str
+    bounds: tuple[str | float, str | float]
+    minimise: str = "torque_rms"
+    variants: list[str] | None = None
+
+
 class ScenarioSpec(Strict):
     name: str
     description: str = ""
@@ -175,6 +192,8 @@ class ScenarioSpec(Strict):
     drive: DriveSpec
     simulation: SimulationSpec = SimulationSpec()
     variants: dict[str, dict[str, Any] | None] | None = None
+    sweep: SweepSection | None = None
+    tune: TuneSection | None = None
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":

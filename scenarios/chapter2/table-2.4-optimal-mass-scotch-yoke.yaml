@@ -1,0 +1,14 @@
+name: table-2.4-optimal-mass-scotch-yoke
+description: >
+  Slider mass that minimises the RMS input torque of the scotch-yoke at 50.4 rad/s with a 8750 N/m
+  spring (Table 2.4 model). Run with: cosim tune FILE.
+reproduces: Table 2.4
+mechanism:
+  type: scotch-yoke
+  crank:  {length: 50 mm, mass: 0.25 kg, inertia: 323.92 kg*mm^2, com: 25 mm}
+  rod:    {length: 168 mm, mass: 0.5 kg, inertia: 362.17 kg*mm^2, com: 84 mm}
+  slider: {mass: 3 kg}
+spring: {stiffness: 8750 N/m, preload: auto}
+drive: {type: constant-speed, speed: 50.4 rad/s}
+simulation: {cycles: 1, samples_per_cycle: 720}
+tune: {vary: slider.mass, bounds: [0.25 kg, 5 kg], minimise: torque_rms}

@@ -1,0 +1,215 @@
+"""Parameter sweeps: one constant-speed steady-state run per grid point and variant, run in parallel.
+
+A point is a set of overrides of scenario keys (``drive.speed``, ``spring.stiffness``,
+``mechanism.slider.mass`` ...) applied to a variant, validated by the scenario schema like any
+scenario file, and simulated with :func:`cosim.simulate.run_variant`. Points are independent, so
+they run on local worker processes (default) or on an existing Dask cluster
+(``scheduler="tcp://host:port"``); the results are the same whichever executor ran them.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+import yaml
+from tqdm import tqdm
+
+from .scenario.loader import ScenarioError, _build_variant, deep_merge
+
+#: Short names accepted for the most swept keys.
+ALIASES = {
+    "slider.mass": "mechanism.slider.mass", "slider.damping": "mechanism.slider.damping",
+    "crank.mass": "mechanism.crank.mass", "crank.length": "mechanism.crank.length",
+    "rod.mass": "mechanism.rod.mass", "rod.length": "mechanism.rod.length",
+    "speed": "drive.speed", "stiffness": "spring.stiffness",
+}
+
+
+def canonical(path: str) -> str:
+    """The full dotted scenario key of a parameter name (aliases resolved)."""
+    return ALIASES.get(path, path)
+
+
+_RANGE = re.compile(r"^\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*(.*)$")
+
+
+def parse_values(text: str) -> list[str]:
+    """Grid values of a ``--param`` as quantity strings the schema converts.
+
+    ``"10:120:2 rad/s"`` = 10 to 120 inclusive in steps of 2; ``"10, 25, 40 rad/s"`` = a list.
+    A trailing unit applies to every value.
+    """
+    m = _RANGE.match(text)
+    if m:
+        start, stop, step, unit = float(m[1]), float(m[2]), float(m[3]), m[4].strip()
+        if step <= 0 or stop < start:
+            raise ValueError(f"range {text!r}: expected start:stop:step with step > 0 and stop >= start")
+        n = int(np.floor((stop - start) / step + 1e-9)) + 1
+        values = start + step * np.arange(n)
+        return [f"{v:.12g} {unit}".strip() for v in values]
+    parts = [p.strip() for p in text.split(",") if p.strip()]
+    if not parts:
+        raise ValueError(f"{text!r}: expected start:stop:step[unit] or a comma-separated list")
+    number, unit = re.match(r"^([-+0-9.eE]*)\s*(.*)$", parts[-1]).groups()
+    if unit and number:
+        parts[-1] = number
+    return [f"{p} {unit}".strip() if unit and re.fullmatch(r"[-+0-9.eE]+", p) else p for p in parts]
+
+
+def set_path(tree: dict[str, Any], path: str, value: Any) -> dict[str, Any]:
+    """A copy of `tree` with the dotted key `path` set to `value` (missing mappings are created)."""
+    keys = path.split(".")
+    override: dict[str, Any] = {keys[-1]: value}
+    for key in reversed(keys[:-1]):
+        override = {key: override}
+    return deep_merge(tree, override)
+
+
+def get_path(tree: dict[str, Any], path: str) -> Any:
+    for key in path.split("."):
+        tree = tree[key]
+    return tree
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One run: a variant of the scenario with parameter overrides (quantity strings or SI numbers)."""
+
+    variant: str
+    overrides: tuple[tuple[str, Any], ...]
+
+
+@dataclass
+class PointResult:
+    point: SweepPoint
+    parameters: dict[str, float] = field(default_factory=dict)  # SI values as validated
+    metrics: dict[str, float] = field(default_factory=dict)
+    error: str | None = None
+
+
+class SweepSetup:
+    """The raw scenario (YAML) and its variants, from which points are built and validated."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        try:
+            raw = yaml.safe_load(self.path.read_text())
+        except (OSError, yaml.YAMLError) as exc:
+            raise ScenarioError([f"{self.path}: cannot read the scenario file ({exc})"]) from None
+        if not isinstance(raw, dict):
+            raise ScenarioError([f"{self.path}: (top level): expected a mapping of scenario keys"])
+        self.raw = raw
+        self.base = {k: v for k, v in raw.items() if k not in ("variants", "sweep", "tune")}
+        self.variants = {str(k): (v or {}) for k, v in (raw.get("variants") or {"base": {}}).items()}
+
+    def variant_raw(self, point: SweepPoint) -> dict[str, Any]:
+        tree = deep_merge(self.base, self.variants[point.variant])
+        overrides = dict(point.overrides)
+        if "drive.speed" in overrides and tree.get("drive", {}).get("type") != "constant-speed":
+            # a sweep point is a constant-speed steady-state run
+            tree = {**tree, "drive": {"type": "constant-speed", "speed": overrides["drive.speed"]}}
+        for key, value in overrides.items():
+            tree = set_path(tree, key, value)
+        if tree.get("drive", {}).get("type") == "constant-speed":
+            sim = dict(tree.get("simulation") or {})
+            sim.pop("duration", None)
+            sim.pop("output_step", None)
+            tree["simulation"] = sim
+        return tree
+
+    def check_any_valid(self, points: Iterable[SweepPoint]) -> None:
+        """Raise ScenarioError when no point is valid (a misspelt key, a wrong unit); points that are
+        invalid among valid ones are reported as failed points when the sweep runs."""
+        problems = []
+        for point in points:
+            _, found = _build_variant(point.variant, self.variant_raw(point), self.path.parent)
+            if not found:
+                return
+            label = ", ".join(f"{k}={v}" for k, v in point.overrides)
+            problems += [f"{self.path}: variants.{point.variant} with {label}: {m}" for m in found]
+        raise ScenarioError(list(dict.fromkeys(problems))[:10] or [f"{self.path}: no points to run"])
+
+    def points(self, grid: dict[str, list[Any]], variants: Iterable[str] | None = None) -> list[SweepPoint]:
+        names = list(variants) if variants else list(self.variants)
+        unknown = [v for v in names if v not in self.variants]
+        if unknown:
+            raise ScenarioError([f"{self.path}: variants: no variant named {u!r}; have {list(self.variants)}" for u in unknown])
+        keys = [canonical(k) for k in grid]
+        return [SweepPoint(v, tuple(zip(keys, combo))) for v in names for combo in itertools.product(*grid.values())]
+
+
+def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> PointResult:
+    """Run one point (in a worker). Never raises: a failure is returned as the result's error."""
+    from .simulate import run_variant  # imported in the worker
+
+    result = PointResult(point)
+    try:
+        cfg, problems = _build_variant(point.variant, raw, Path(setup_path).parent)
+        if cfg is None:
+            result.error = "; ".join(problems)
+            return result
+        dumped = cfg.spec.model_dump()
+        result.parameters = {k: float(get_path(dumped, k)) for k, _ in point.overrides}
+        result.metrics = run_variant(cfg, progress=False).metrics
+    except Exception as exc:  # a failed point is reported and kept out of the table
+        result.error = f"{type(exc).__name__}: {exc}"
+    return result
+
+
+def _evaluate_batch(setup_path: str, jobs: list[tuple[int, dict[str, Any], SweepPoint]]) -> list[tuple[int, PointResult]]:
+    return [(index, evaluate_point(setup_path, raw, point)) for index, raw, point in jobs]
+
+
+def default_workers() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+
+
+def run_points(setup: SweepSetup, points: list[SweepPoint], workers: int | None = None,
+               scheduler: str | None = None, progress: bool = True,
+               on_result: Callable[[PointResult], None] | None = None) -> list[PointResult]:
+    """Evaluate `points` in parallel; results come back in the order of `points`.
+
+    workers   -- local worker processes (default: the cores available); 1 runs in this process.
+    scheduler -- address of an existing Dask scheduler ("tcp://host:port") to run on instead.
+    Points are sent in batches (a few per worker) so that short runs are not dominated by overhead.
+    """
+    jobs = [(i, setup.variant_raw(p), p) for i, p in enumerate(points)]
+    workers = workers or default_workers()
+    n_batches = 1 if workers == 1 and scheduler is None else max(1, min(len(jobs), 4 * workers))
+    batches = [b for b in (jobs[i::n_batches] for i in range(n_batches)) if b]
+    results: list[PointResult | None] = [None] * len(jobs)
+    bar = tqdm(total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point", disable=not progress or None)
+
+    def collect(batch_results: list[tuple[int, PointResult]]) -> None:
+        for index, r in batch_results:
+            r.point = points[index]
+            results[index] = r
+            if on_result:
+                on_result(r)
+        bar.update(len(batch_results))
+
+    try:
+        if scheduler is not None:
+            from dask.distributed import Client
+            from dask.distributed import as_completed as dask_completed
+            with Client(scheduler, timeout="30s") as client:
+                futures = [client.submit(_evaluate_batch, str(setup.path), b, pure=False) for b in batches]
+                for fut in dask_completed(futures):
+                    collect(fut.result())
+        elif workers == 1:
+            for b in batches:
+                collect(_evaluate_batch(str(setup.path), b))
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
+                    collect(fut.result())
+    finally:
+        bar.close()
+    return [r for r in results if r is not None]

@@ -1,0 +1,103 @@
+"""Sweep and tune outputs: DIR/sweep.csv (and sweep.parquet with pyarrow), DIR/sweep.png, DIR/tune.json."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+
+from .results import atomic_write_text
+from .sweep import PointResult
+
+#: colours used for the conventional and resonance setups in every plot
+VARIANT_COLOURS = {"conventional": "tab:red", "resonance": "tab:blue"}
+
+
+def sweep_rows(results: list[PointResult]) -> tuple[list[str], list[dict]]:
+    ok = [r for r in results if r.error is None]
+    params = list(dict.fromkeys(k for r in ok for k in r.parameters))
+    metrics = list(dict.fromkeys(k for r in ok for k in r.metrics))
+    rows = [{"variant": r.point.variant, **r.parameters, **r.metrics} for r in ok]
+    return ["variant", *params, *metrics], rows
+
+
+def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[str]) -> list[Path]:
+    """Write the table of every metric per successful point and variant, and the plot; returns the files."""
+    out_dir = Path(out_dir)
+    columns, rows = sweep_rows(results)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
+    atomic_write_text(out_dir / "sweep.csv", buf.getvalue())
+    written = [out_dir / "sweep.csv"]
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        pass
+    else:
+        tmp = out_dir / ".sweep.parquet.tmp"
+        pq.write_table(pa.Table.from_pylist(rows), tmp)
+        tmp.replace(out_dir / "sweep.parquet")
+        written.append(out_dir / "sweep.parquet")
+    if rows:
+        written.append(plot_sweep(out_dir / "sweep.png", columns, rows, plot_metrics))
+    return written
+
+
+def plot_sweep(path: Path, columns: list[str], rows: list[dict], metrics: list[str]) -> Path:
+    """Metric vs the first swept parameter, one line per variant (and per value of a second parameter)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    params = [c for c in columns[1:] if c in rows[0] and c not in metrics and not c.startswith(("torque", "joint", "power", "speed", "work", "shaking", "cycle"))]
+    x_key, group_key = params[0], (params[1] if len(params) > 1 else None)
+    metrics = [m for m in metrics if m in rows[0]] or ["torque_rms"]
+    fig, axes = plt.subplots(len(metrics), 1, figsize=(7, 2.8 * len(metrics)), sharex=True, squeeze=False)
+    groups: dict[tuple, list[dict]] = {}
+    for row in rows:
+        groups.setdefault((row["variant"], row.get(group_key) if group_key else None), []).append(row)
+    for ax, metric in zip(axes[:, 0], metrics):
+        for (variant, g), grp in groups.items():
+            grp = sorted(grp, key=lambda r: r[x_key])
+            label = variant if g is None else f"{variant}, {group_key} = {g:.4g}"
+            ax.plot([r[x_key] for r in grp], [r[metric] for r in grp], marker=".", label=label,
+                    color=VARIANT_COLOURS.get(variant) if g is None else None)
+        ax.set_ylabel(f"{metric} [{unit_of(metric)}]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel(f"{x_key} [{PARAMETER_UNITS.get(x_key.rsplit('.', 1)[-1], 'SI')}]")
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+PARAMETER_UNITS = {"speed": "rad/s", "stiffness": "N/m", "mass": "kg", "length": "m", "damping": "N*s/m",
+                   "inertia": "kg*m^2", "com": "m", "preload": "N", "acceleration": "rad/s^2"}
+
+
+def unit_of(metric: str) -> str:
+    if metric.startswith(("torque", "shaking_moment")):
+        return "N*m"
+    if metric.startswith(("joint", "shaking_force")):
+        return "N"
+    if metric.startswith("power"):
+        return "W"
+    if metric.startswith("work"):
+        return "J"
+    if metric.startswith("speed"):
+        return "rad/s"
+    return "SI"
+
+
+def write_tune(out_dir: Path, scenario: str, results: dict[str, dict]) -> Path:
+    path = Path(out_dir) / "tune.json"
+    atomic_write_text(path, json.dumps({"scenario": scenario, "variants": results}, indent=2) + "\n")
+    return path

@@ -1,0 +1,69 @@
+"""Design tuning: minimise a summary metric over one parameter (Tables 2.3-2.5).
+
+The dissertation used MSC ADS (modified method of feasible directions); cosim uses scipy's
+bounded Brent minimiser on the same objective (RMS input torque by default) and reports the
+natural-frequency estimate of Eq. 2.3 / 3.7 beside the optimum.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from scipy.optimize import minimize_scalar
+
+from .scenario.loader import ScenarioError, _build_variant
+from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
+
+TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
+
+
+def si_value(setup: SweepSetup, variant: str, path: str, value: Any) -> float:
+    """The SI value the schema gives `value` at `path` (for bounds written with units)."""
+    cfg, problems = _build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, value),))), setup.path.parent)
+    if cfg is None:
+        raise ScenarioError([f"{setup.path}: {path} = {value!r}: {p}" for p in problems])
+    return float(get_path(cfg.spec.model_dump(), path))
+
+
+def estimate(setup: SweepSetup, variant: str, path: str, optimum: float) -> float | None:
+    """Eq. 2.3 / 3.7 estimate of the optimum: w = sqrt(k / (m2 + m3)) solved for the varied parameter."""
+    cfg, _ = _build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, optimum),))), setup.path.parent)
+    if cfg is None or cfg.mechanism.spring is None:
+        return None
+    k, m2, m = cfg.mechanism.spring.stiffness, cfg.mechanism.rod.mass, cfg.mechanism.reciprocating_mass
+    speed = getattr(cfg.drive, "speed", None)
+    if path == "drive.speed":
+        return math.sqrt(k / m)
+    if speed is None:
+        return None
+    if path == "mechanism.slider.mass":
+        return k / speed ** 2 - m2
+    if path == "spring.stiffness":
+        return m * speed ** 2
+    return None
+
+
+def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any],
+         objective: str = "torque_rms", xatol: float = 1e-6) -> dict:
+    """Minimise `objective` over `parameter` within `bounds` for one variant; xatol is relative to the span."""
+    path = canonical(parameter)
+    lo, hi = (si_value(setup, variant, path, b) for b in bounds)
+    if not lo < hi:
+        raise ScenarioError([f"{setup.path}: tune bounds: expected lower < upper, got {bounds}"])
+    evaluations: list[tuple[float, float]] = []
+
+    def f(x: float) -> float:
+        point = SweepPoint(variant, ((path, float(x)),))
+        r = evaluate_point(str(setup.path), setup.variant_raw(point), point)
+        if r.error is not None:
+            raise RuntimeError(f"variant {variant!r} at {path} = {x:.6g}: {r.error}")
+        if objective not in r.metrics:
+            raise ScenarioError([f"{setup.path}: objective {objective!r} is not a metric; have {sorted(r.metrics)}"])
+        evaluations.append((float(x), r.metrics[objective]))
+        return r.metrics[objective]
+
+    res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": xatol * (hi - lo), "maxiter": 200})
+    return {"parameter": path, "optimum": float(res.x), "objective": objective, "value": float(res.fun),
+            "estimate": estimate(setup, variant, path, float(res.x)), "bounds": [lo, hi],
+            "evaluations": len(evaluations), "converged": bool(res.success)}

@@ -1,0 +1,146 @@
+"""Sweeps, the resonance finder and tuning (Section 2.5), local processes and a real Dask cluster."""
+
+import csv
+import json
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import SCENARIOS, run_cli
+from cosim.sweep import SweepSetup, parse_values, run_points
+from cosim.tune import tune
+
+SY = SCENARIOS / "chapter3/table-3.1-scotch-yoke.yaml"
+SC = SCENARIOS / "chapter3/table-3.1-slider-crank.yaml"
+
+
+def test_parse_values():
+    assert parse_values("10:20:5rad/s") == ["10 rad/s", "15 rad/s", "20 rad/s"]
+    assert parse_values("625, 1250 N/m") == ["625 N/m", "1250 N/m"]
+    assert parse_values("1 kg, 2 kg") == ["1 kg", "2 kg"]
+    with pytest.raises(ValueError, match="step > 0"):
+        parse_values("10:5:1 rad/s")
+
+
+def read_csv(path: Path) -> list[dict]:
+    with path.open() as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_sweep_cli_table_and_failed_points(tmp_path):
+    out = tmp_path / "sweep"
+    proc = run_cli("sweep", str(SC), "--param", "drive.speed=20:30:5rad/s", "--param",
+                   "mechanism.rod.length=40,150mm", "--out", str(out), "--workers", "2", "-q")
+    # rod 40 mm is shorter than the crank: those points fail, are reported, and stay out of the table
+    assert proc.returncode == 0, proc.stderr
+    assert "must be longer than crank.length" in proc.stderr and "Traceback" not in proc.stderr
+    rows = read_csv(out / "sweep.csv")
+    assert len(rows) == 3 * 3  # 3 variants x 3 speeds x the valid rod length
+    assert {r["variant"] for r in rows} == {"conventional", "resonance", "resonance-case2"}
+    assert all(float(r["mechanism.rod.length"]) == pytest.approx(0.15) for r in rows)
+    at25 = [r for r in rows if float(r["drive.speed"]) == 25 and r["variant"] == "conventional"][0]
+    assert float(at25["torque_rms"]) == pytest.approx(1.070, abs=1e-3)  # Table 3.1 through the sweep
+    assert (out / "sweep.png").stat().st_size > 1000
+
+
+def test_sweep_with_only_bad_points_is_an_input_error(tmp_path):
+    proc = run_cli("sweep", str(SC), "--param", "drive.sped=20:30:5rad/s", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2 and "unknown key" in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_parallel_results_equal_serial():
+    setup = SweepSetup(SC)
+    points = setup.points({"drive.speed": parse_values("10:40:3rad/s")})
+    serial = run_points(setup, points, workers=1, progress=False)
+    parallel = run_points(setup, points, workers=2, progress=False)
+    assert [r.metrics for r in serial] == [r.metrics for r in parallel]
+
+
+def test_resonance_finder_scotch_yoke_recovers_sqrt_k_over_m():
+    r = tune(SweepSetup(SY), "resonance", "drive.speed", ("10 rad/s", "40 rad/s"))
+    assert r["optimum"] == pytest.approx(np.sqrt(1250 / 2.0), rel=1e-3)
+    assert r["estimate"] == pytest.approx(25.0, rel=1e-12)
+
+
+def test_resonance_finder_slider_crank_shift_comes_from_the_model():
+    """Section 2.2 / Fig. 2.10: the slider-crank optimum differs from sqrt(k/m); it is the speed of minimum
+    RMS torque of the model itself, checked against a dense constant-speed scan."""
+    path = SCENARIOS / "chapter2/table-2.3-optimal-speed-slider-crank.yaml"
+    setup = SweepSetup(path)
+    r = tune(setup, "base", "drive.speed", ("30 rad/s", "70 rad/s"))
+    points = setup.points({"drive.speed": list(np.linspace(44, 52, 81))})
+    scan = run_points(setup, points, workers=1, progress=False)
+    best = min(scan, key=lambda s: s.metrics["torque_rms"]).parameters["drive.speed"]
+    assert r["optimum"] == pytest.approx(best, abs=0.1)
+    assert abs(r["optimum"] - r["estimate"]) > 1.0  # shifted from Eq. 2.3's 50 rad/s
+    assert r["optimum"] == pytest.approx(47.67, rel=0.015)  # Table 2.3 (MSC ADS optimum 47.67 rad/s)
+
+
+@pytest.mark.parametrize("mech, published", [("slider-crank", 2.768), ("scotch-yoke", 2.978)])
+def test_table_2_4_optimal_slider_mass(tmp_path, mech, published):
+    """Table 2.4 within 3 %: the Scotch-yoke optimum is exactly k / w^2 - m2 = 2.945 kg here (ADAMS: 2.978)."""
+    out = tmp_path / "t"
+    proc = run_cli("tune", str(SCENARIOS / f"chapter2/table-2.4-optimal-mass-{mech}.yaml"), "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    r = json.loads((out / "tune.json").read_text())["variants"]["base"]
+    assert set(r) >= {"parameter", "optimum", "objective", "value", "estimate"}
+    assert r["parameter"] == "mechanism.slider.mass" and r["objective"] == "torque_rms"
+    assert r["optimum"] == pytest.approx(published, rel=0.03)
+    if mech == "scotch-yoke":
+        assert r["optimum"] == pytest.approx(r["estimate"], rel=1e-4)
+
+
+def test_sweep_matches_the_ramp_map(scenario_output):
+    """Fig. 2.11: the constant-speed sweep and the slow ramp give the same torque-vs-speed map away from
+    the narrow resonance (the ramp adds only J * 1 rad/s^2)."""
+    from conftest import read_timeseries
+    s = read_timeseries(scenario_output("chapter3/fig-2.11-ramp-slider-crank.yaml"))["conventional"]
+    setup = SweepSetup(SCENARIOS / "chapter3/fig-2.11-ramp-slider-crank.yaml")
+    speeds = [15.0, 30.0, 45.0]
+    sweep = run_points(setup, setup.points({"drive.speed": speeds}, ["conventional"]), workers=1, progress=False)
+    for speed, r in zip(speeds, sweep):
+        near = np.abs(s["crank_speed"] - speed) < np.pi / speed  # one revolution centred on `speed`
+        assert np.max(np.abs(s["torque"][near])) == pytest.approx(r.metrics["torque_peak"], rel=0.03)
+
+
+def _free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def test_sweep_on_a_real_dask_cluster_equals_embedded(tmp_path):
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    bin_dir = Path(sys.executable).parent
+    scheduler = subprocess.Popen([str(bin_dir / "dask"), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                  "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    workers = []
+    try:
+        time.sleep(2)
+        workers = [subprocess.Popen([str(bin_dir / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                     "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                   for _ in range(2)]
+        from dask.distributed import Client
+        with Client(address, timeout="30s") as client:
+            client.wait_for_workers(2, timeout=60)
+        args = ["sweep", str(SY), "--param", "drive.speed=20:30:2.5rad/s", "-q"]
+        remote = run_cli(*args, "--scheduler", address, "--out", str(tmp_path / "remote"))
+        local = run_cli(*args, "--out", str(tmp_path / "local"))
+        assert remote.returncode == 0, remote.stderr
+        assert local.returncode == 0, local.stderr
+        assert (tmp_path / "remote/sweep.csv").read_text() == (tmp_path / "local/sweep.csv").read_text()
+    finally:
+        for p in workers + [scheduler]:
+            p.terminate()
+        for p in workers + [scheduler]:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
