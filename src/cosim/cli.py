@@ -145,6 +145,51 @@ def cmd_tune(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_build_fmus(args: argparse.Namespace) -> int:
+    """Rebuild fmus/ from Modelica/ (or, with --check, fail if fmus/ is stale)."""
+    import tempfile
+    import zipfile
+
+    from .fmu_build import MODELS, ModelicaExportError, build_all, stale_fmus
+    from .fmu_build.export import FMUBuildError
+    modelica, fmus = Path(args.modelica), Path(args.fmus)
+    if not (modelica / "Cosim" / "package.mo").is_file():
+        _error(f"{modelica}: no Modelica package Cosim/package.mo here")
+        return EXIT_BAD_INPUT
+    models = tuple(args.model) if args.model else MODELS
+    unknown = [m for m in models if m not in MODELS]
+    if unknown:
+        _error(f"--model {unknown[0]}: not an exported model; expected one of {list(MODELS)}")
+        return EXIT_BAD_INPUT
+    started = time.perf_counter()
+    try:
+        if args.check:
+            stale = stale_fmus(modelica, fmus, models)
+            with tempfile.TemporaryDirectory() as tmp:
+                for report in build_all(modelica, Path(tmp), models):
+                    committed = fmus / report.path.name
+                    if report.model in stale:
+                        continue
+                    with zipfile.ZipFile(report.path) as new, zipfile.ZipFile(committed) as old:
+                        if any(e not in old.namelist() or new.read(e) != old.read(e)
+                               for e in new.namelist() if not e.startswith("binaries/")):
+                            stale.append(report.model)
+            if stale:
+                _error(f"{fmus}: stale or missing FMUs {sorted(set(stale))}; run `cosim build-fmus` and commit fmus/")
+                return EXIT_FAILED
+            print(f"fmus/ is up to date with {modelica}/ ({len(models)} FMUs, {time.perf_counter() - started:.1f} s)")
+            return EXIT_OK
+        for r in build_all(modelica, fmus, models, progress=None if args.quiet else lambda r: print(
+                f"{r.path}: {r.states} states, {r.inputs} inputs, {r.outputs} outputs, {r.parameters} parameters")):
+            pass
+    except (ModelicaExportError, FMUBuildError) as exc:
+        _error(str(exc).splitlines()[0])
+        return EXIT_FAILED
+    if not args.quiet:
+        print(f"built {len(models)} FMUs in {time.perf_counter() - started:.1f} s")
+    return EXIT_OK
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line and exit code 2, as for bad scenarios
         _error(message)
@@ -180,6 +225,14 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument("--variant", action="append", help="only these variants (repeatable)")
     tune.add_argument("--out", help="write DIR/tune.json")
     tune.set_defaults(func=cmd_tune)
+
+    build = sub.add_parser("build-fmus", help="rebuild the FMUs in fmus/ from the Modelica sources")
+    build.add_argument("--modelica", default="Modelica", help="folder holding the Cosim package (default Modelica)")
+    build.add_argument("--fmus", default="fmus", help="output folder (default fmus)")
+    build.add_argument("--model", action="append", help="only this model (repeatable)")
+    build.add_argument("--check", action="store_true", help="rebuild into a temporary folder and fail if fmus/ differs")
+    build.add_argument("-q", "--quiet", action="store_true")
+    build.set_defaults(func=cmd_build_fmus)
     return parser
 
 

@@ -1,0 +1,31 @@
+within Cosim;
+model ClosedChamber "Test bench: closed chamber (no valves) driven by a prescribed piston motion"
+  parameter Real d_piston(unit="m") = 0.06 "piston diameter";
+  parameter Real x_top(unit="m") = 0.218 "position of zero swept length";
+  parameter Real V_dead(unit="m3") = 62e-6 "dead volume";
+  parameter Real h_wall(unit="W/(m2.K)") = 0 "wall heat exchange coefficient";
+  parameter Real R(unit="J/(kg.K)") = 287 "specific gas constant";
+  parameter Real gamma(unit="1") = 1.4 "ratio of specific heats";
+  input Real x(unit="m") "piston position";
+  input Real v(unit="m/s") "piston velocity";
+  output Real p(unit="Pa") "pressure";
+  output Real T(unit="K") "temperature";
+  output Real V(unit="m3") "volume";
+  output Real m(unit="kg") "gas mass";
+  output Real F_piston(unit="N") "force on the piston";
+  output Real W_piston(unit="J", start=0) "work done by the piston on the gas";
+  Cosim.Chamber cyl(d_piston=d_piston, x_top=x_top, V_dead=V_dead, h_wall=h_wall, R=R, gamma=gamma);
+equation
+  cyl.x = x;
+  cyl.v = v;
+  cyl.mdot_in = 0;
+  cyl.H_in = 0;
+  cyl.mdot_out = 0;
+  p = cyl.p;
+  T = cyl.T;
+  V = cyl.V;
+  m = cyl.m;
+  F_piston = cyl.F_piston;
+  der(W_piston) = -cyl.p*(-3.141592653589793/4*d_piston^2*v);
+  annotation(Documentation(info="<html><p>For the adiabatic compression and energy tests.</p></html>"));
+end ClosedChamber;
