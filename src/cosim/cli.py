@@ -51,6 +51,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     except OSError as exc:
         _error(f"{out_dir}: cannot write results ({exc.strerror or exc})")
         return EXIT_FAILED
+    failed = [r for r in results if not r.complete]
+    for r in failed:
+        _error(f"{scenario.path}: variant {r.name!r} stopped at t = {r.series['time'][-1]:.6g} s: {r.error}; "
+               f"the partial time series is in {out_dir}/ (summary.json says incomplete)")
+    if failed:
+        return EXIT_FAILED
     if not args.quiet:
         for r in results:
             m = r.metrics
@@ -237,12 +243,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import os
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except KeyboardInterrupt:
         _error("interrupted")
         return 130
+    except Exception as exc:  # a bug in cosim, not bad input: one line, traceback on request
+        if os.environ.get("COSIM_DEBUG"):
+            raise
+        _error(f"internal error: {type(exc).__name__}: {exc} (set COSIM_DEBUG=1 for the traceback)")
+        return EXIT_FAILED
 
 
 if __name__ == "__main__":

@@ -66,16 +66,20 @@ def timeseries_csv(results: Iterable[VariantResult]) -> str:
 def summary_dict(scenario_name: str, scenario_path: Path, sha256: str, kind: str,
                  results: Iterable[VariantResult], wall_time: float) -> dict:
     results = list(results)
+    complete = all(r.complete for r in results)
     return {
         "scenario": scenario_name,
-        "status": "complete",
+        "status": "complete" if complete else "incomplete",
         "scenario_file": str(scenario_path),
         "scenario_sha256": sha256,
         "mechanism": kind,
         "units": "SI (N, N*m, J, W, rad/s, m)",
         "joints": JOINT_DESCRIPTIONS[kind],
         "variants": {
-            r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **r.info} for r in results
+            r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **r.info,
+                     **({} if r.complete else {"status": "incomplete", "error": r.error,
+                                               "reached_time": float(r.series["time"][-1])})}
+            for r in results
         },
         "provenance": {
             "cosim_version": __version__, "python": platform.python_version(),

@@ -29,6 +29,8 @@ class VariantResult:
     metrics: dict[str, float]
     window: Window
     info: dict = field(default_factory=dict)
+    complete: bool = True
+    error: str | None = None
 
 
 def _external_force(cfg: VariantConfig, mech: Mechanism, angle, position, velocity) -> np.ndarray | float:
@@ -124,8 +126,79 @@ def series_from(time: np.ndarray, dyn: Dynamics, joints: tuple[str, ...]) -> dic
     return s
 
 
+def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, float]:
+    """Metrics of FMU outputs over the window: electrical power (sum of every FMU's P_el), cylinder
+    pressure maximum (p_cyl) and piston force peak (F_piston)."""
+    sl = slice(window.start, window.stop + 1)
+    t = series["time"][sl]
+    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    out: dict[str, float] = {}
+
+    def integral_mean(x):
+        return float(np.trapezoid(x, t) / period) if period > 0 else float(np.mean(x))
+
+    power = [v for k, v in series.items() if k.endswith(".P_el")]
+    if power:
+        p = np.sum(power, axis=0)[sl]
+        out["electrical_power_mean"] = integral_mean(p)
+        out["electrical_power_rms"] = float(np.sqrt(integral_mean(p * p)))
+    for suffix, key, fn in ((".p_cyl", "cylinder_pressure_max", np.max), (".F_piston", "piston_force_peak",
+                                                                           lambda x: np.max(np.abs(x)))):
+        cols = [v for k, v in series.items() if k.endswith(suffix)]
+        if cols:
+            out[key] = float(fn(cols[0][sl]))
+    return out
+
+
+def run_coupled(cfg: VariantConfig, progress: bool = True) -> VariantResult:
+    """Run a variant whose scenario declares FMUs, through the co-simulation master."""
+    from .gas import air_properties
+    from .master import CoupledSystem, CouplingError, integrate
+    gas = None
+    if any(f.gas == "coolprop" for f in cfg.coupling.fmus):
+        g = cfg.spec.gas
+        gas = air_properties(g.temperature, g.pressure).fmu_parameters()
+    try:
+        with CoupledSystem(cfg, gas) as system:
+            run = integrate(system, progress)
+    except CouplingError as exc:
+        raise SimulationError(f"variant {cfg.name!r}: {exc}") from None
+    except Exception as exc:
+        from .fmu import FMUError
+        if isinstance(exc, FMUError):
+            raise SimulationError(f"variant {cfg.name!r}: {exc}") from None
+        raise
+    mech = Mechanism(cfg.mechanism)
+    sig = run.signals
+    angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
+    acc = run.accel if cfg.drive.type == "torque" else prescribed_acceleration(cfg, run.time)
+    kin = mech.kinematics(angle, speed, acc)
+    f_ext = sig["mechanism.slider_force"] + np.broadcast_to(
+        _external_force(cfg, mech, kin.angle, kin.slider_position, kin.slider_velocity), angle.shape)
+    dyn = mech.inverse_dynamics(angle, speed, acc, f_ext)
+    series = series_from(run.time, dyn, cfg.mechanism.joints)
+    series["drive_torque"] = sig["mechanism.crank_torque"]
+    series.update(run.recorded)
+    window = last_cycle(run.time, angle)
+    metrics = cycle_metrics(series, cfg.mechanism.joints, window) | fmu_metrics(series, window)
+    info = {"natural_frequency_estimate": cfg.mechanism.natural_frequency_estimate(),
+            "spring_preload": cfg.mechanism.spring.preload if cfg.mechanism.spring else None,
+            "solver": {"method": cfg.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls},
+            "fmus": {f.name: {"path": str(f.path), "interface": f.interface} for f in cfg.coupling.fmus}}
+    if gas:
+        info["gas"] = gas
+    return VariantResult(cfg.name, series, metrics, window, info, run.complete, run.error)
+
+
+def prescribed_acceleration(cfg: VariantConfig, t: np.ndarray) -> np.ndarray:
+    d = cfg.drive
+    return np.full_like(t, d.acceleration if d.type == "ramp" else 0.0)
+
+
 def run_variant(cfg: VariantConfig, progress: bool = True) -> VariantResult:
     """Simulate one variant and compute its summary metrics over the last full crank cycle."""
+    if cfg.coupling is not None:
+        return run_coupled(cfg, progress)
     mech = Mechanism(cfg.mechanism)
     if cfg.drive.type == "torque":
         t, angle, speed, acc = torque_driven_motion(cfg, mech, progress)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .friction import friction_coefficient
-from .kinematics import Kinematics, generalized_inertia, kinematics
+from .kinematics import Kinematics, generalized_inertia, kinematics, unit_kinematics
 from .parameters import MechanismParameters
 
 _FRICTION_TOL = 1e-12
@@ -115,31 +115,19 @@ class Mechanism:
         return -friction_coefficient(velocity, jf) * normal_magnitude
 
     # ------------------------------------------------------------------ inverse dynamics
-    def inverse_dynamics(self, angle, speed, acceleration, external_force=0.0) -> Dynamics:
+    def inverse_dynamics(self, angle, speed, acceleration, external_force=0.0, kin: Kinematics | None = None) -> Dynamics:
         """Input torque and joint forces for a prescribed crank motion.
 
         angle [rad], speed [rad/s], acceleration [rad/s^2]: arrays (or scalars) of equal shape.
         external_force: force on the slider along +x [N], array or scalar.
+        kin: the kinematics of that motion, if already computed.
         """
-        k = self.kinematics(angle, speed, acceleration)
+        k = kin if kin is not None else self.kinematics(angle, speed, acceleration)
         p = self.params
         f_ext = np.broadcast_to(np.asarray(external_force, dtype=float), k.angle.shape).astype(float)
         f_spring = self.spring_force(k.slider_position)
         f_damp = -p.slider_damping * k.slider_velocity
-        applied = f_spring + f_damp + f_ext + p.slider_mass * self._g[0]
-
-        solve = self._solve_slider_crank if p.kind == "slider-crank" else self._solve_scotch_yoke
-        magnitudes = {name: np.zeros_like(k.angle) for name in p.joints}
-        torque, joints, friction_loss = solve(k, applied, magnitudes)
-        if p.friction:
-            for _ in range(_FRICTION_MAX_ITER):
-                new = {name: _norm(f) for name, f in joints.items()}
-                change = max(float(np.max(np.abs(new[n] - magnitudes[n]), initial=0.0)) for n in new)
-                scale = max(float(np.max(v, initial=0.0)) for v in new.values()) or 1.0
-                magnitudes = new
-                torque, joints, friction_loss = solve(k, applied, magnitudes)
-                if change <= _FRICTION_TOL * scale:
-                    break
+        torque, joints, friction_loss = self._solve(k, f_spring + f_damp + f_ext)
 
         kinetic = 0.5 * (p.crank.mass * np.einsum("ij,ij->i", k.crank_com_velocity, k.crank_com_velocity)
                          + p.crank.inertia * k.speed ** 2
@@ -168,6 +156,32 @@ class Mechanism:
             kinetic_energy=kinetic, gravity_energy=gravity, spring_energy=spring_energy,
             energy_rate=energy_rate, shaking_moment=k.slider_position * guide[:, 1],
         )
+
+    def _solve(self, k: Kinematics, slider_force: np.ndarray):
+        """Torque, joint forces and friction loss for kinematics `k` and a force on the slider along x
+        (spring, damping, external; gravity is added here). Friction depends on the joint forces, so
+        it is iterated to a fixed point (it converges fast: mu r / l is small)."""
+        p = self.params
+        applied = slider_force + p.slider_mass * self._g[0]
+        solve = self._solve_slider_crank if p.kind == "slider-crank" else self._solve_scotch_yoke
+        magnitudes = {name: np.zeros_like(k.angle) for name in p.joints}
+        torque, joints, friction_loss = solve(k, applied, magnitudes)
+        if p.friction:
+            for _ in range(_FRICTION_MAX_ITER):
+                new = {name: _norm(f) for name, f in joints.items()}
+                change = max(float(np.max(np.abs(new[n] - magnitudes[n]), initial=0.0)) for n in new)
+                scale = max(float(np.max(v, initial=0.0)) for v in new.values()) or 1.0
+                magnitudes = new
+                torque, joints, friction_loss = solve(k, applied, magnitudes)
+                if change <= _FRICTION_TOL * scale:
+                    break
+        return torque, joints, friction_loss
+
+    def torque(self, k: Kinematics, external_force=0.0) -> np.ndarray:
+        """Input torque only [N m] for kinematics `k` (the hot path of torque-driven runs)."""
+        f = (self.spring_force(k.slider_position) - self.params.slider_damping * k.slider_velocity
+             + np.asarray(external_force, dtype=float))
+        return self._solve(k, f)[0]
 
     def _solve_slider_crank(self, k: Kinematics, applied: np.ndarray, mag: dict[str, np.ndarray]):
         """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
@@ -232,21 +246,23 @@ class Mechanism:
         return torque, joints, loss
 
     # ------------------------------------------------------------------ forward dynamics
-    def crank_acceleration(self, angle, speed, torque, external_force=0.0) -> np.ndarray:
+    def crank_acceleration(self, angle, speed, torque, external_force=0.0, unit=None) -> np.ndarray:
         """Crank acceleration [rad/s^2] under an input torque [N m] (torque-driven mode).
 
         Solves tau_id(alpha, omega, alpha_dd) = torque, where tau_id is affine in alpha_dd with
         slope J(alpha) when frictionless; with friction, secant steps from that first guess.
+        `unit` may pass the angle's unit kinematics when the caller has them.
         """
         torque = np.asarray(torque, dtype=float)
-        tau0 = self.inverse_dynamics(angle, speed, 0.0, external_force).torque
-        inertia = self.generalized_inertia(angle)
+        unit = unit if unit is not None else unit_kinematics(self.params, angle)
+        tau0 = self.torque(unit.at(speed, 0.0), external_force)
+        inertia = unit.generalized_inertia(self.params)
         acc = (torque - tau0) / inertia
         if not self.params.friction:
             return acc
         prev_acc, prev_res = np.zeros_like(acc), tau0 - torque
         for _ in range(20):
-            res = self.inverse_dynamics(angle, speed, acc, external_force).torque - torque
+            res = self.torque(unit.at(speed, acc), external_force) - torque
             if np.max(np.abs(res)) <= 1e-10 * max(1.0, float(np.max(np.abs(torque)))):
                 break
             slope = np.where(np.abs(acc - prev_acc) > 0, (res - prev_res) / np.where(acc != prev_acc, acc - prev_acc, 1.0), inertia)

@@ -43,6 +43,7 @@ class VariantConfig:
     simulation: SimulationSpec
     load: SliderLoad | None
     spec: ScenarioSpec
+    coupling: Any = None  # cosim.coupling.CouplingPlan when the scenario declares FMUs
 
 
 @dataclass(frozen=True)
@@ -161,9 +162,14 @@ def _build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[V
         load = _load(spec, base_dir)
     except LoadFileError as exc:
         return None, problems + [f"load.file: {exc}"]
+    coupling = None
+    if spec.fmus or spec.connections:
+        from ..coupling import build_plan
+        coupling, found = build_plan(spec, base_dir)
+        problems += found
     if problems:
         return None, problems
-    return VariantConfig(name, _mechanism(spec), spec.drive, spec.simulation, load, spec), []
+    return VariantConfig(name, _mechanism(spec), spec.drive, spec.simulation, load, spec, coupling), []
 
 
 def load_scenario(path: str | Path) -> Scenario:

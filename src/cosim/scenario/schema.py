@@ -143,7 +143,8 @@ class RampDrive(Strict):
 
 
 class TorqueDrive(Strict):
-    """Crank speed is a state: tau = stall_torque * (1 - speed / no_load_speed), or constant torque."""
+    """Crank speed is a state, driven by the torque connected to mechanism.crank_torque (an FMU) plus
+    stall_torque * (1 - speed / no_load_speed), or plus a constant stall_torque without no_load_speed."""
 
     type: Literal["torque"]
     stall_torque: Torque = 0.0
@@ -155,12 +156,32 @@ class TorqueDrive(Strict):
 DriveSpec = Annotated[Union[ConstantSpeedDrive, RampDrive, TorqueDrive], Field(discriminator="type")]
 
 
+class FMUSpec(Strict):
+    """An FMU coupled to the mechanism. Parameters and start values take units, checked against the FMU's."""
+
+    path: str
+    parameters: dict[str, Any] = Field(default_factory=dict)
+    start: dict[str, Any] = Field(default_factory=dict, description="initial values of states or inputs")
+    interface: Literal["auto", "model-exchange", "co-simulation"] = "auto"
+    step: PositiveTime | None = Field(None, description="communication step of a co-simulation FMU")
+    gas: Literal["coolprop", "fmu"] = Field("fmu", description="coolprop: set R and gamma from CoolProp air")
+
+
+class GasSpec(Strict):
+    """Ambient state at which CoolProp air properties are evaluated for FMUs with gas: coolprop."""
+
+    temperature: _quantity("temperature", 0.0, strict=True) = 293.15
+    pressure: _quantity("pressure", 0.0, strict=True) = 101300.0
+
+
 class SimulationSpec(Strict):
     cycles: int = Field(2, ge=1, description="crank revolutions of a constant-speed run")
     samples_per_cycle: int = Field(1440, ge=16)
     duration: PositiveTime | None = None
     output_step: PositiveTime | None = None
     rtol: float = Field(1e-8, gt=0, lt=1)
+    atol: float = Field(1e-10, gt=0)
+    max_step: PositiveTime | None = None
     method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
 
 
@@ -192,11 +213,15 @@ class ScenarioSpec(Strict):
     drive: DriveSpec
     simulation: SimulationSpec = SimulationSpec()
     variants: dict[str, dict[str, Any] | None] | None = None
+    fmus: dict[str, FMUSpec] = Field(default_factory=dict)
+    connections: list[tuple[str, str]] = Field(default_factory=list)
+    gas: GasSpec = GasSpec()
+    record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
     sweep: SweepSection | None = None
     tune: TuneSection | None = None
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":
-        if self.drive.type == "torque" and self.simulation.duration is None:
-            raise ValueError("simulation.duration is required with a torque drive")
+        if (self.drive.type == "torque" or self.fmus) and self.simulation.duration is None:
+            raise ValueError("simulation.duration is required with a torque drive or FMUs")
         return self

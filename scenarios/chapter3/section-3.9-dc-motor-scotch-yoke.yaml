@@ -1,0 +1,23 @@
+name: section-3.9-dc-motor-scotch-yoke
+description: >
+  Table 2.1 scotch-yoke driven by the DC shunt motor FMU of Table 3.5 (fmus/DCShuntMotor.fmu, Eqs.
+  3.19-3.22), from standstill; conventional vs resonance spring 1817.98 N/m with gravity
+  compensation (no gravity here), no friction or external force. The motor settles at about
+  30.15 rad/s, the natural frequency sqrt(k / (m2 + m3)) of the resonance setup.
+reproduces: Fig. 3.23-3.25 (angular velocity range, RMS motor torque)
+mechanism:
+  type: scotch-yoke
+  crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
+  rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
+  slider: {mass: 1 kg}
+spring: {stiffness: 1817.98 N/m, preload: auto}
+fmus:
+  motor: {path: fmus/DCShuntMotor.fmu}
+connections:
+  - [mechanism.crank_speed, motor.w]
+  - [motor.tau, mechanism.crank_torque]
+drive: {type: torque, initial_speed: 0 rad/s}
+simulation: {duration: 3 s, output_step: 0.5 ms, rtol: 1e-9}
+variants:
+  conventional: {spring: null}
+  resonance: {}

@@ -1,0 +1,257 @@
+"""The coupling plan of a scenario: its FMUs and connections, checked against the model descriptions.
+
+Nothing is instantiated here: every FMU's modelDescription.xml is read, every connection's ends,
+causalities and units are checked, and parameter values are converted to the FMU's units. All
+problems are returned together, each naming its YAML key.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .fmu import FMU, FMUError
+from .units import registry
+
+#: mechanism quantities that can feed FMU inputs (functions of the mechanism's states only) [SI unit]
+MECHANISM_OUTPUTS = {"time": "s", "crank_angle": "rad", "crank_speed": "rad/s",
+                     "slider_position": "m", "slider_velocity": "m/s"}
+#: mechanism inputs that FMU outputs can drive [SI unit]
+MECHANISM_INPUTS = {"slider_force": "N", "crank_torque": "N*m"}
+
+
+def pint_unit(fmu_unit: str) -> str:
+    """Modelica/FMI unit string ('m3', 'J/(kg.K)', 'N.m', 'Ohm') as a pint expression."""
+    if fmu_unit in ("", "1"):
+        return "dimensionless"
+    u = fmu_unit.replace(".", "*").replace("Ohm", "ohm")
+    return re.sub(r"([A-Za-z])(-?\d+)", r"\1**\2", u)
+
+
+def convert(value, fmu_unit: str) -> float:
+    """A scenario value (number = SI, or a quantity string) in the FMU's unit; ValueError if incompatible."""
+    if isinstance(value, bool):
+        raise ValueError(f"expected a number or a quantity, got {value!r}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if not isinstance(value, str):
+        raise ValueError(f"expected a number or a quantity, got {value!r}")
+    ureg = registry()
+    try:
+        q = ureg.Quantity(value.strip().replace("^", "**"))
+    except Exception:
+        raise ValueError(f"cannot read {value!r} as a quantity") from None
+    target = ureg.Quantity(1.0, pint_unit(fmu_unit)) if fmu_unit else None
+    if target is None:
+        if getattr(q, "dimensionless", True):
+            return float(q.to("dimensionless").magnitude) if hasattr(q, "to") else float(q)
+        raise ValueError(f"the FMU variable has no unit; give a plain number, not {value!r}")
+    if not hasattr(q, "dimensionality") or q.dimensionality != target.dimensionality:
+        unit = getattr(q, "units", "")
+        raise ValueError(f"unit mismatch: {value!r} ({unit}) cannot be converted to the FMU's unit {fmu_unit!r}")
+    return float(q.to(pint_unit(fmu_unit)).magnitude)
+
+
+def compatible(unit_a: str, unit_b: str) -> bool:
+    """Whether two unit strings have the same dimension (an empty unit is compatible with anything)."""
+    if not unit_a or not unit_b:
+        return True
+    ureg = registry()
+    try:
+        return ureg.Quantity(1, pint_unit(unit_a)).dimensionality == ureg.Quantity(1, pint_unit(unit_b)).dimensionality
+    except Exception:
+        return True
+
+
+@dataclass
+class FMUPlan:
+    name: str
+    path: Path
+    interface: str  # "model-exchange" or "co-simulation"
+    parameters: dict[str, float]
+    start: dict[str, float]
+    step: float | None
+    gas: str
+    outputs: list[str]
+    inputs: list[str]
+    fmi_version: str
+
+
+@dataclass(frozen=True)
+class Endpoint:
+    owner: str  # "mechanism" or an FMU name
+    variable: str
+
+    def __str__(self) -> str:
+        return f"{self.owner}.{self.variable}"
+
+
+@dataclass(frozen=True)
+class Connection:
+    source: Endpoint
+    destination: Endpoint
+
+
+@dataclass
+class CouplingPlan:
+    fmus: list[FMUPlan] = field(default_factory=list)  # in evaluation order (upstream first)
+    connections: list[Connection] = field(default_factory=list)
+    record: dict[str, list[str]] = field(default_factory=dict)
+
+    def inputs_of(self, owner: str) -> list[Connection]:
+        return [c for c in self.connections if c.destination.owner == owner]
+
+    def by_name(self, name: str) -> FMUPlan:
+        return next(f for f in self.fmus if f.name == name)
+
+
+def resolve_path(path: str, scenario_dir: Path) -> Path | None:
+    """A relative FMU path is looked up beside the scenario file, then in its parent folders, then
+    in the working directory (so committed scenarios can name fmus/X.fmu from the repository root)."""
+    p = Path(path)
+    if p.is_absolute():
+        return p if p.is_file() else None
+    for base in [scenario_dir, *scenario_dir.resolve().parents, Path.cwd()]:
+        if (base / p).is_file():
+            return base / p
+    return None
+
+
+def _split(endpoint: str) -> tuple[str, str] | None:
+    owner, sep, var = endpoint.partition(".")
+    return (owner, var) if sep and owner and var else None
+
+
+def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]]:
+    """Check a scenario's fmus/connections/record keys; returns the plan (or None) and the problems."""
+    problems: list[str] = []
+    plan = CouplingPlan()
+    loaded: dict[str, FMU] = {}
+    for name, fs in spec.fmus.items():
+        key = f"fmus.{name}"
+        if "." in name or name == "mechanism":
+            problems.append(f"{key}: an FMU name may not contain '.' or be 'mechanism'")
+            continue
+        path = resolve_path(fs.path, scenario_dir)
+        if path is None:
+            problems.append(f"{key}.path: FMU file not found: {fs.path}")
+            continue
+        try:
+            fmu = FMU(path, name)
+        except FMUError as exc:
+            problems.append(f"{key}.path: {exc}")
+            continue
+        loaded[name] = fmu
+        if fs.interface == "auto":
+            interface = "model-exchange" if fmu.supports_model_exchange else "co-simulation"
+        else:
+            interface = fs.interface
+        if interface == "model-exchange" and not fmu.supports_model_exchange:
+            problems.append(f"{key}.interface: {fs.path} has no Model Exchange interface")
+        if interface == "co-simulation" and not fmu.supports_co_simulation:
+            problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
+        params, starts = {}, {}
+        for group, values, wanted, target in (("parameters", fs.parameters, ("parameter",), params),
+                                              ("start", fs.start, ("local", "input", "output"), starts)):
+            for var, value in values.items():
+                info = fmu.variables.get(var)
+                if info is None:
+                    problems.append(f"{key}.{group}.{var}: {fs.path} has no variable {var!r}")
+                    continue
+                if info.causality not in wanted:
+                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                                    f"{info.causality} of the FMU, expected {' or '.join(wanted)}")
+                    continue
+                try:
+                    target[var] = convert(value, info.unit)
+                except ValueError as exc:
+                    problems.append(f"{key}.{group}.{var}: {exc}")
+        if fs.gas == "coolprop":
+            missing = [v for v in ("R", "gamma") if fmu.variables.get(v) is None]
+            if missing:
+                problems.append(f"{key}.gas: coolprop needs parameters R and gamma; {fs.path} lacks {missing}")
+        plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
+                                 fmu.names("output"), fmu.names("input"), fmu.fmi_version))
+        fmu.close()
+
+    destinations: dict[str, int] = {}
+    for index, (src, dst) in enumerate(spec.connections):
+        key = f"connections[{index}]"
+        ends = []
+        for role, text, table, causality in (("source", src, MECHANISM_OUTPUTS, "output"),
+                                             ("destination", dst, MECHANISM_INPUTS, "input")):
+            parts = _split(text)
+            if parts is None:
+                problems.append(f"{key}: {role} {text!r}: expected OWNER.VARIABLE (mechanism or an FMU name)")
+                ends.append(None)
+                continue
+            owner, var = parts
+            if owner == "mechanism":
+                if var not in table:
+                    problems.append(f"{key}: {text!r}: the mechanism has no {role} signal {var!r}; "
+                                    f"expected one of {sorted(table)}")
+                    ends.append(None)
+                    continue
+                ends.append((Endpoint(owner, var), table[var]))
+                continue
+            if owner not in spec.fmus:
+                problems.append(f"{key}: {text!r}: no FMU named {owner!r} in fmus")
+                ends.append(None)
+                continue
+            if owner not in loaded:
+                ends.append(None)  # the FMU's own problem is reported already
+                continue
+            info = loaded[owner].variables.get(var)
+            if info is None:
+                problems.append(f"{key}: {text!r}: FMU {owner!r} has no variable {var!r}")
+                ends.append(None)
+                continue
+            if info.causality != causality:
+                problems.append(f"{key}: {text!r}: causality mismatch, {var!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                                f"{info.causality} of FMU {owner!r}, a {role} must be an {causality}")
+                ends.append(None)
+                continue
+            ends.append((Endpoint(owner, var), info.unit))
+        if None in ends:
+            continue
+        (s_end, s_unit), (d_end, d_unit) = ends
+        if not compatible(s_unit, d_unit):
+            problems.append(f"{key}: unit mismatch, {s_end} is in {s_unit!r} but {d_end} expects {d_unit!r}")
+            continue
+        if str(d_end) in destinations and d_end.owner != "mechanism":
+            problems.append(f"{key}: {d_end} is already driven by connections[{destinations[str(d_end)]}]")
+            continue
+        destinations[str(d_end)] = index
+        plan.connections.append(Connection(s_end, d_end))
+
+    if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
+        problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
+                        f"{spec.drive.type!r}; use drive: {{type: torque}}")
+    # FMU evaluation order: an FMU whose inputs come from another FMU's outputs comes after it
+    order, pending = [], {f.name for f in plan.fmus}
+    while pending:
+        ready = [n for n in pending if all(c.source.owner not in pending or c.source.owner == n
+                                           for c in plan.inputs_of(n))]
+        if not ready:
+            problems.append(f"connections: algebraic loop between FMUs {sorted(pending)}")
+            break
+        order += sorted(ready)
+        pending -= set(ready)
+    plan.fmus = [plan.by_name(n) for n in order] + [f for f in plan.fmus if f.name in pending]
+
+    record = spec.record
+    for f in plan.fmus:
+        plan.record[f.name] = list(f.outputs)
+    if record is not None:
+        plan.record = {f.name: [] for f in plan.fmus}
+        for i, item in enumerate(record):
+            parts = _split(item)
+            if parts is None or parts[0] not in plan.record:
+                problems.append(f"record[{i}]: {item!r}: expected FMU.VARIABLE of a declared FMU")
+                continue
+            fmu_name, var = parts
+            plan.record[fmu_name].append(var)
+    if problems:
+        return None, problems
+    return plan, []

@@ -1,0 +1,365 @@
+"""Co-simulation master: the Python mechanism coupled to FMUs, driven by a scenario's coupling plan.
+
+Model-Exchange FMUs are integrated together with the mechanism's states in one error-controlled
+ODE solve (a scipy `OdeSolver`, stepped here so that a failure keeps the samples so far); their
+inputs are set inside the right-hand side, so there is no hold-and-step lag. Co-Simulation FMUs
+are stepped at a communication step h: their inputs are the coupled signals at the start of the
+step, their outputs are extrapolated linearly from the last two communication points while the
+continuous part is integrated over the step, and, where the FMU can get and set its state, the
+step size is controlled by step doubling (one step of h against two of h/2).
+
+Data flow per evaluation: mechanism states -> mechanism signals (time, crank angle and speed,
+slider position and velocity) -> FMUs in dependency order -> mechanism inputs (slider force,
+crank torque) -> crank acceleration (torque drive) and FMU state derivatives.
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import ExitStack
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
+from tqdm import tqdm
+
+from .coupling import CouplingPlan
+from .fmu import FMU, CoSimulationInstance, FMUError, ModelExchangeInstance
+from .mechanism.dynamics import Mechanism
+from .mechanism.kinematics import unit_kinematics
+
+SOLVERS = {"LSODA": LSODA, "Radau": Radau, "BDF": BDF, "RK45": RK45, "DOP853": DOP853}
+
+
+class CouplingError(RuntimeError):
+    """The coupled run failed; `partial` holds what was recorded up to the failure."""
+
+    def __init__(self, message: str, partial: dict[str, np.ndarray] | None = None, reached: float = 0.0):
+        super().__init__(message)
+        self.partial = partial or {}
+        self.reached = reached
+
+
+@dataclass
+class _Coupled:
+    """An instantiated FMU with its accessors for the connected inputs and the needed outputs."""
+
+    name: str
+    kind: str  # "me" or "cs"
+    instance: ModelExchangeInstance | CoSimulationInstance
+    input_names: list[str]
+    input_sources: list[str]  # signal keys feeding the inputs
+    output_names: list[str]  # outputs other blocks need during integration
+    record_names: list[str]
+    state_slice: slice = field(default_factory=lambda: slice(0, 0))
+    state_names: list[str] = field(default_factory=list)
+    step: float | None = None
+    # co-simulation: outputs at the last two communication points, for linear extrapolation
+    cs_times: list[float] = field(default_factory=list)
+    cs_values: list[np.ndarray] = field(default_factory=list)
+
+    def setup_accessors(self) -> None:
+        self.inputs = self.instance.reals(self.input_names)
+        self.outputs = self.instance.reals(self.output_names)
+        self.recorded = self.instance.reals(self.record_names)
+
+    def extrapolated(self, t: float) -> np.ndarray:
+        if len(self.cs_times) == 1:
+            return self.cs_values[-1]
+        (t0, t1), (y0, y1) = self.cs_times[-2:], self.cs_values[-2:]
+        return y1 + (y1 - y0) * (t - t1) / (t1 - t0)
+
+
+class CoupledSystem:
+    """Mechanism plus FMUs; use as a context manager (FMUs are released on exit)."""
+
+    def __init__(self, cfg, gas_parameters: dict[str, float] | None = None):
+        self.cfg = cfg
+        self.plan: CouplingPlan = cfg.coupling
+        self.mech = Mechanism(cfg.mechanism)
+        self.torque_driven = cfg.drive.type == "torque"
+        self.gas_parameters = gas_parameters or {}
+        self._stack = ExitStack()
+        self.blocks: list[_Coupled] = []
+
+    # ------------------------------------------------------------------ set-up
+    def __enter__(self) -> "CoupledSystem":
+        try:
+            self._open()
+        except BaseException:
+            self._stack.close()
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stack.close()
+
+    def _open(self) -> None:
+        plan, sim = self.plan, self.cfg.simulation
+        needed = {str(c.source) for c in plan.connections}
+        offset = 2 if self.torque_driven else 0
+        for fp in plan.fmus:
+            fmu = self._stack.enter_context(FMU(fp.path, fp.name))
+            kind = "me" if fp.interface == "model-exchange" else "cs"
+            instance = fmu.model_exchange() if kind == "me" else fmu.co_simulation()
+            self._stack.callback(instance.close)
+            parameters = dict(fp.parameters)
+            if fp.gas == "coolprop":
+                parameters = {**self.gas_parameters, **parameters}
+            inputs = [c for c in plan.inputs_of(fp.name)]
+            starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality == "input"}
+            instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
+            block = _Coupled(fp.name, kind, instance, [c.destination.variable for c in inputs],
+                             [str(c.source) for c in inputs],
+                             [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
+                             plan.record.get(fp.name, []), step=fp.step)
+            block.setup_accessors()
+            if kind == "me":
+                n = instance.nx
+                block.state_slice = slice(offset, offset + n)
+                block.state_names = fmu.state_names
+                offset += n
+                state_starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality != "input"}
+                if state_starts:
+                    x = instance.states()
+                    for name, value in state_starts.items():
+                        if name in block.state_names:
+                            x[block.state_names.index(name)] = value
+                        else:
+                            raise FMUError(fp.name, f"start value for {name!r}, which is not a continuous state")
+                    instance.set_states(x)
+            self.blocks.append(block)
+        self.size = offset
+        self.mech_inputs = {
+            target: [str(c.source) for c in plan.connections if c.destination == _mech(target)]
+            for target in ("slider_force", "crank_torque")}
+
+    def initial_state(self) -> np.ndarray:
+        y = np.zeros(self.size)
+        if self.torque_driven:
+            y[0], y[1] = self.cfg.drive.initial_angle, self.cfg.drive.initial_speed
+        for b in self.blocks:
+            if b.kind == "me" and b.instance.nx:
+                y[b.state_slice] = b.instance.states()
+        return y
+
+    # ------------------------------------------------------------------ evaluation
+    def crank_motion(self, t: float, y: np.ndarray) -> tuple[float, float, float | None]:
+        """Angle, speed and (prescribed drives) acceleration of the crank at time t."""
+        d = self.cfg.drive
+        if self.torque_driven:
+            return float(y[0]), float(y[1]), None
+        if d.type == "constant-speed":
+            return d.initial_angle + d.speed * t, d.speed, 0.0
+        return (d.initial_angle + d.initial_speed * t + 0.5 * d.acceleration * t * t,
+                d.initial_speed + d.acceleration * t, d.acceleration)
+
+    def evaluate(self, t: float, y: np.ndarray, record: bool = False):
+        """All coupled signals at (t, y): returns (signals, crank accel, state derivative, recorded)."""
+        angle, speed, acceleration = self.crank_motion(t, y)
+        unit = unit_kinematics(self.mech.params, np.array([angle]))
+        kin = unit.at(speed, 0.0)
+        signals = {"mechanism.time": t, "mechanism.crank_angle": angle, "mechanism.crank_speed": speed,
+                   "mechanism.slider_position": float(kin.slider_position[0]),
+                   "mechanism.slider_velocity": float(kin.slider_velocity[0])}
+        dy = np.zeros(self.size)
+        recorded: dict[str, float] = {}
+        for b in self.blocks:
+            if b.kind == "me":
+                inst = b.instance
+                inst.set_time(t)
+                if inst.nx:
+                    inst.set_states(y[b.state_slice])
+                b.inputs.set([signals[s] for s in b.input_sources])
+                values = b.outputs.get()
+                if inst.nx:
+                    dy[b.state_slice] = inst.derivatives()
+                if record:
+                    recorded.update({f"{b.name}.{n}": v for n, v in zip(b.record_names, b.recorded.get())})
+            else:
+                values = b.extrapolated(t)[: len(b.output_names)]
+                if record:
+                    rec = b.extrapolated(t)[len(b.output_names):]
+                    recorded.update({f"{b.name}.{n}": v for n, v in zip(b.record_names, rec)})
+            for n, v in zip(b.output_names, values):
+                signals[f"{b.name}.{n}"] = float(v)
+            if not np.all(np.isfinite(values)):
+                bad = [n for n, v in zip(b.output_names, values) if not math.isfinite(v)]
+                raise FMUError(b.name, f"output {bad[0]!r} is not finite at t = {t:.6g} s")
+        force = sum((signals[s] for s in self.mech_inputs["slider_force"]), 0.0)
+        torque = sum((signals[s] for s in self.mech_inputs["crank_torque"]), 0.0)
+        signals["mechanism.slider_force"], signals["mechanism.crank_torque"] = force, torque
+        load = self._scenario_load(angle, kin)
+        if self.torque_driven:
+            from .simulate import drive_torque
+            drive = torque + float(drive_torque(self.cfg, np.array([speed]))[0])
+            acceleration = float(self.mech.crank_acceleration(np.array([angle]), np.array([speed]),
+                                                              np.array([drive]), force + load, unit=unit)[0])
+            dy[0], dy[1] = speed, acceleration
+        return signals, acceleration, dy, recorded
+
+    def _scenario_load(self, angle: float, kin) -> float:
+        if self.cfg.load is None:
+            return 0.0
+        p = self.cfg.mechanism
+        return float(np.asarray(self.cfg.load(np.array([angle]), kin.slider_position, kin.slider_velocity,
+                                              p.mid_stroke, p.crank.length)).ravel()[0])
+
+    # ------------------------------------------------------------------ co-simulation FMUs
+    def cs_blocks(self) -> list[_Coupled]:
+        return [b for b in self.blocks if b.kind == "cs"]
+
+    def cs_sample(self, b: _Coupled) -> np.ndarray:
+        return np.concatenate([b.outputs.get(), b.recorded.get()])
+
+    def cs_macro_step(self, t: float, h: float, signals: dict[str, float], tol: float) -> tuple[float, float]:
+        """Step every CS FMU from t, inputs held at their values at t. When all of them can get and
+        set their state, h is halved until one step of h and two of h/2 agree to `tol` (relative);
+        returns the step taken and the step suggested next."""
+        blocks = self.cs_blocks()
+        for b in blocks:
+            b.inputs.set([signals[s] for s in b.input_sources])
+        if not all(b.instance.can_get_and_set_state for b in blocks):
+            for b in blocks:
+                b.instance.do_step(t, h)
+            return h, h
+        while True:
+            saved = [b.instance.get_state() for b in blocks]
+            full = []
+            for b in blocks:
+                b.instance.do_step(t, h)
+                full.append(self.cs_sample(b))
+            error = 0.0
+            for b, state, y_full in zip(blocks, saved, full):
+                b.instance.set_state(state)
+                b.instance.do_step(t, h / 2)
+                b.instance.do_step(t + h / 2, h / 2)
+                y_half = self.cs_sample(b)
+                if len(y_half):
+                    error = max(error, float(np.max(np.abs(y_full - y_half) / np.maximum(np.abs(y_half), 1.0))))
+            if error <= tol or h <= 1e-9:
+                for b, state in zip(blocks, saved):
+                    b.instance.free_state(state)
+                return h, (2.0 * h if error < tol / 16 else h)
+            for b, state in zip(blocks, saved):
+                b.instance.set_state(state)
+                b.instance.free_state(state)
+            h /= 2
+
+
+def _mech(variable: str):
+    from .coupling import Endpoint
+    return Endpoint("mechanism", variable)
+
+
+@dataclass
+class CoupledRun:
+    time: np.ndarray
+    state: np.ndarray  # (n, size)
+    accel: np.ndarray
+    recorded: dict[str, np.ndarray]
+    signals: dict[str, np.ndarray]
+    complete: bool
+    error: str | None
+    steps: int
+    rhs_calls: int
+
+
+def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
+    """Run the coupled system over the scenario's duration, sampling at the output step."""
+    cfg, sim = system.cfg, system.cfg.simulation
+    duration = sim.duration
+    step = sim.output_step or 1e-3
+    t_out = np.linspace(0.0, duration, int(round(duration / step)) + 1)
+    rows: list[tuple[float, np.ndarray, float, dict, dict]] = []
+    calls = [0]
+
+    def fun(t, y):
+        calls[0] += 1
+        return system.evaluate(t, y)[2]
+
+    def sample(t, y):
+        signals, acc, _, recorded = system.evaluate(t, y, record=True)
+        rows.append((t, np.array(y, copy=True), acc, recorded, signals))
+
+    bar = tqdm(total=duration, desc=f"{cfg.name}: co-simulation", unit="s", leave=False,
+               disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
+    y = system.initial_state()
+    t, next_out, steps, error = 0.0, 0, 0, None
+    cs = system.cs_blocks()
+    try:
+        if cs:
+            signals = system.evaluate(0.0, y)[0]
+            for b in cs:
+                b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+            h = min((b.step or step) for b in cs)
+            h_max = h
+            cs_tolerance = max(sim.rtol, 1e-6) ** 0.5
+        while next_out < len(t_out):
+            if cs:
+                # one macro step: step the CS FMUs first, then integrate the continuous part over it
+                h_taken, h_next = system.cs_macro_step(t, min(h, duration - t), signals, cs_tolerance)
+                t_end = t + h_taken
+                for b in cs:
+                    b.cs_times.append(t_end)
+                    b.cs_values.append(system.cs_sample(b))
+                    b.cs_times, b.cs_values = b.cs_times[-2:], b.cs_values[-2:]
+                h = min(h_next, h_max)
+            else:
+                t_end = duration
+            # output samples at the start of this interval
+            while next_out < len(t_out) and t_out[next_out] <= t + 1e-12 and t_out[next_out] <= t_end:
+                sample(float(t_out[next_out]), y)
+                next_out += 1
+            if system.size == 0:
+                # nothing continuous to integrate: sample directly
+                while next_out < len(t_out) and t_out[next_out] <= t_end + 1e-12:
+                    sample(float(t_out[next_out]), y)
+                    next_out += 1
+                t = t_end
+            else:
+                solver = SOLVERS[sim.method](fun, t, y, t_end, rtol=sim.rtol, atol=sim.atol,
+                                             max_step=sim.max_step or np.inf)
+                while solver.status == "running":
+                    message = solver.step()
+                    steps += 1
+                    if solver.status == "failed":
+                        raise CouplingError(f"the ODE solver failed at t = {solver.t:.6g} s: {message}")
+                    if not np.all(np.isfinite(solver.y)):
+                        raise CouplingError(_diverged(system, solver.y, solver.t))
+                    dense = solver.dense_output()
+                    while next_out < len(t_out) and t_out[next_out] <= solver.t + 1e-12:
+                        sample(float(t_out[next_out]), dense(t_out[next_out]))
+                        next_out += 1
+                    bar.update(solver.t - bar.n)
+                t, y = solver.t, solver.y
+            if cs:
+                signals = system.evaluate(t, y)[0]
+            bar.update(t - bar.n)
+            if t >= duration - 1e-12:
+                while next_out < len(t_out):
+                    sample(float(t_out[next_out]), y)
+                    next_out += 1
+    except (FMUError, CouplingError) as exc:
+        error = str(exc)
+    finally:
+        bar.close()
+    if not rows:
+        raise CouplingError(error or "nothing was simulated", {}, 0.0)
+    time = np.array([r[0] for r in rows])
+    recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
+    signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
+    return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
+                      recorded, signals, error is None, error, steps, calls[0])
+
+
+def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:
+    bad = np.flatnonzero(~np.isfinite(y))
+    i = int(bad[0])
+    if system.torque_driven and i < 2:
+        return f"the solver diverged at t = {t:.6g} s: the crank {'angle' if i == 0 else 'speed'} is not finite"
+    for b in system.blocks:
+        if b.kind == "me" and b.state_slice.start <= i < b.state_slice.stop:
+            name = b.state_names[i - b.state_slice.start]
+            return f"the solver diverged at t = {t:.6g} s: state {name!r} of FMU {b.name!r} is not finite"
+    return f"the solver diverged at t = {t:.6g} s"
