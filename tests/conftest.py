@@ -75,3 +75,28 @@ def read_timeseries(out: Path) -> dict[str, dict[str, np.ndarray]]:
         for row in reader:
             rows.setdefault(row[0], []).append([float(x) for x in row[1:]])
     return {v: dict(zip(header[1:], np.asarray(r).T)) for v, r in rows.items()}
+
+
+def build_cs_fmu(destination: Path) -> Path:
+    """Compile the hand-written FMI 2.0 Co-Simulation DC motor (tests/data/dc_motor_cs) into an FMU."""
+    import shutil
+    import zipfile
+
+    import fmpy
+    src = ROOT / "tests" / "data" / "dc_motor_cs"
+    build = destination.parent / "dc_motor_cs_build"
+    build.mkdir(parents=True, exist_ok=True)
+    library = build / "dc_motor_cs.so"
+    headers = Path(fmpy.__file__).parent / "c-code"
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", str(src / "dc_motor_cs.c"), "-o", str(library),
+                    "-lm"], check=True, capture_output=True)
+    with zipfile.ZipFile(destination, "w") as zf:
+        zf.write(src / "modelDescription.xml", "modelDescription.xml")
+        zf.write(library, "binaries/linux64/dc_motor_cs.so")
+    shutil.rmtree(build, ignore_errors=True)
+    return destination
+
+
+@pytest.fixture(scope="session")
+def cs_motor_fmu(tmp_path_factory) -> Path:
+    return build_cs_fmu(tmp_path_factory.mktemp("cs") / "DCShuntMotorCS.fmu")

@@ -265,8 +265,41 @@ class CoupledRun:
     rhs_calls: int
 
 
+class _CoSimulationClock:
+    """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals."""
+
+    def __init__(self, system: CoupledSystem, y0: np.ndarray, default_step: float):
+        self.system = system
+        self.blocks = system.cs_blocks()
+        sim = system.cfg.simulation
+        self.duration = sim.duration
+        self.tolerance = max(sim.rtol, 1e-6) ** 0.5
+        self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
+        self.h = self.h_max
+        self.t = 0.0
+        for b in self.blocks:
+            b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+
+    def advance(self, until: float, state_at) -> None:
+        """Step the CS FMUs until their time exceeds `until` (or the end); state_at(t) gives y(t)."""
+        while self.blocks and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
+            signals = self.system.evaluate(self.t, state_at(self.t))[0]
+            taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), signals,
+                                                         self.tolerance)
+            self.t += taken
+            for b in self.blocks:
+                b.cs_times = [b.cs_times[-1], self.t]
+                b.cs_values = [b.cs_values[-1], self.system.cs_sample(b)]
+            self.h = min(suggested, self.h_max)
+
+
 def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
-    """Run the coupled system over the scenario's duration, sampling at the output step."""
+    """Run the coupled system over the scenario's duration, sampling at the output step.
+
+    The continuous part (mechanism and ME FMUs) is one error-controlled solve; CS FMUs are stepped
+    whenever the continuous solution reaches their communication time, with inputs from it, so the
+    continuous part sees their outputs interpolated between, or extrapolated beyond, the last two
+    communication points (its steps are limited to the communication step)."""
     cfg, sim = system.cfg, system.cfg.simulation
     duration = sim.duration
     step = sim.output_step or 1e-3
@@ -284,62 +317,41 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
 
     bar = tqdm(total=duration, desc=f"{cfg.name}: co-simulation", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
-    y = system.initial_state()
-    t, next_out, steps, error = 0.0, 0, 0, None
-    cs = system.cs_blocks()
+    y0 = system.initial_state()
+    next_out, steps, error = 0, 0, None
     try:
-        if cs:
-            signals = system.evaluate(0.0, y)[0]
-            for b in cs:
-                b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
-            h = min((b.step or step) for b in cs)
-            h_max = h
-            cs_tolerance = max(sim.rtol, 1e-6) ** 0.5
-        while next_out < len(t_out):
-            if cs:
-                # one macro step: step the CS FMUs first, then integrate the continuous part over it
-                h_taken, h_next = system.cs_macro_step(t, min(h, duration - t), signals, cs_tolerance)
-                t_end = t + h_taken
-                for b in cs:
-                    b.cs_times.append(t_end)
-                    b.cs_values.append(system.cs_sample(b))
-                    b.cs_times, b.cs_values = b.cs_times[-2:], b.cs_values[-2:]
-                h = min(h_next, h_max)
-            else:
-                t_end = duration
-            # output samples at the start of this interval
-            while next_out < len(t_out) and t_out[next_out] <= t + 1e-12 and t_out[next_out] <= t_end:
-                sample(float(t_out[next_out]), y)
+        clock = _CoSimulationClock(system, y0, step)
+        if system.size == 0:
+            # no continuous states: the CS FMUs step, algebraic ME FMUs are evaluated at the samples
+            for t in t_out:
+                clock.advance(float(t), lambda _t: y0)
+                sample(float(t), y0)
                 next_out += 1
-            if system.size == 0:
-                # nothing continuous to integrate: sample directly
-                while next_out < len(t_out) and t_out[next_out] <= t_end + 1e-12:
-                    sample(float(t_out[next_out]), y)
+                bar.update(float(t) - bar.n)
+        else:
+            clock.advance(0.0, lambda _t: y0)
+            max_step = min(sim.max_step or np.inf, clock.h_max)
+            solver = SOLVERS[sim.method](fun, 0.0, y0, duration, rtol=sim.rtol, atol=sim.atol, max_step=max_step)
+            sample(0.0, y0)
+            next_out = 1
+            while solver.status == "running":
+                message = solver.step()
+                steps += 1
+                if solver.status == "failed":
+                    raise CouplingError(f"the ODE solver failed at t = {solver.t:.6g} s: {message}")
+                if not np.all(np.isfinite(solver.y)):
+                    raise CouplingError(_diverged(system, solver.y, solver.t))
+                if system.torque_driven and abs(solver.y[1]) > sim.max_speed:
+                    raise CouplingError(f"the solver diverged at t = {solver.t:.6g} s: the crank speed "
+                                        f"{solver.y[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
+                if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(solver.t)):
+                    raise CouplingError(f"the solver stalled at t = {solver.t:.6g} s: step size {solver.step_size:.3g} s")
+                dense = solver.dense_output()
+                while next_out < len(t_out) and t_out[next_out] <= solver.t + 1e-12:
+                    sample(float(t_out[next_out]), dense(t_out[next_out]))
                     next_out += 1
-                t = t_end
-            else:
-                solver = SOLVERS[sim.method](fun, t, y, t_end, rtol=sim.rtol, atol=sim.atol,
-                                             max_step=sim.max_step or np.inf)
-                while solver.status == "running":
-                    message = solver.step()
-                    steps += 1
-                    if solver.status == "failed":
-                        raise CouplingError(f"the ODE solver failed at t = {solver.t:.6g} s: {message}")
-                    if not np.all(np.isfinite(solver.y)):
-                        raise CouplingError(_diverged(system, solver.y, solver.t))
-                    dense = solver.dense_output()
-                    while next_out < len(t_out) and t_out[next_out] <= solver.t + 1e-12:
-                        sample(float(t_out[next_out]), dense(t_out[next_out]))
-                        next_out += 1
-                    bar.update(solver.t - bar.n)
-                t, y = solver.t, solver.y
-            if cs:
-                signals = system.evaluate(t, y)[0]
-            bar.update(t - bar.n)
-            if t >= duration - 1e-12:
-                while next_out < len(t_out):
-                    sample(float(t_out[next_out]), y)
-                    next_out += 1
+                clock.advance(solver.t, dense)
+                bar.update(solver.t - bar.n)
     except (FMUError, CouplingError) as exc:
         error = str(exc)
     finally:

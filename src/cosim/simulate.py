@@ -85,6 +85,9 @@ def torque_driven_motion(cfg: VariantConfig, mech: Mechanism, progress: bool = T
                leave=False, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
 
     def rhs(t, y):
+        if not abs(y[1]) <= sim.max_speed:
+            raise SimulationError(f"variant {cfg.name!r}: the solver diverged at t = {t:.6g} s: the crank speed "
+                                  f"{y[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
         angle, speed = np.array([y[0]]), np.array([y[1]])
         kin = mech.kinematics(angle, speed, 0.0)
         f_ext = _external_force(cfg, mech, angle, kin.slider_position, kin.slider_velocity)

@@ -182,6 +182,7 @@ class SimulationSpec(Strict):
     rtol: float = Field(1e-8, gt=0, lt=1)
     atol: float = Field(1e-10, gt=0)
     max_step: PositiveTime | None = None
+    max_speed: PositiveAngularVelocity = Field(1e4, description="a crank speed beyond this is treated as divergence")
     method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
 
 

@@ -1,0 +1,135 @@
+"""Co-simulation master: Section 3.9 with the DC-motor FMU, ME vs CS, the monolithic reference, faults."""
+
+import json
+import shutil
+import textwrap
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, read_timeseries, run_cli
+
+BASE = textwrap.dedent("""\
+    name: coupled-check
+    mechanism:
+      type: slider-crank
+      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
+      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
+      slider: {{mass: 1 kg}}
+    spring: {{stiffness: 1817.98 N/m, preload: auto}}
+    fmus:
+      motor: {{path: {fmu}{extra}}}
+    connections:
+    {connections}
+    drive: {{type: torque, initial_speed: 0 rad/s}}
+    simulation: {{duration: {duration}, output_step: 0.5 ms, rtol: 1e-9}}
+    """)
+CONNECT = "  - [mechanism.crank_speed, motor.w]\n  - [motor.tau, mechanism.crank_torque]"
+
+
+def scenario(tmp_path, fmu=None, extra="", connections=CONNECT, duration="0.6 s", name="s.yaml"):
+    path = tmp_path / name
+    path.write_text(BASE.format(fmu=fmu or ROOT / "fmus/DCShuntMotor.fmu", extra=extra, connections=connections,
+                                duration=duration))
+    return path
+
+
+def run(tmp_path, path, out="out"):
+    proc = run_cli("run", str(path), "--out", str(tmp_path / out), "-q")
+    summary = json.loads((tmp_path / out / "summary.json").read_text()) if (tmp_path / out / "summary.json").exists() else None
+    return proc, summary
+
+
+@pytest.mark.parametrize("mech, variant, low, high", [
+    ("slider-crank", "conventional", 29.96, 30.35), ("slider-crank", "resonance", 30.11, 30.19),
+    ("scotch-yoke", "conventional", 29.98, 30.33), ("scotch-yoke", "resonance", 30.15, 30.16),
+])
+def test_section_3_9_with_the_dc_motor_fmu(run_scenario, mech, variant, low, high):
+    """Fig. 3.24 speed extremes within 0.03 rad/s, and the same as the independent monolithic model
+    (the motor's torque line in Python, no FMU) to 1e-3 rad/s and 0.5 % in RMS torque."""
+    coupled = run_scenario(f"chapter3/section-3.9-dc-motor-{mech}.yaml")["variants"][variant]
+    mono = run_scenario(f"chapter3/section-3.9-linear-motor-{mech}.yaml")["variants"][variant]["metrics"]
+    m = coupled["metrics"]
+    assert m["speed_min"] == pytest.approx(low, abs=0.03)
+    assert m["speed_max"] == pytest.approx(high, abs=0.03)
+    assert m["speed_min"] == pytest.approx(mono["speed_min"], abs=1e-3)
+    assert m["speed_max"] == pytest.approx(mono["speed_max"], abs=1e-3)
+    assert m["torque_rms"] == pytest.approx(mono["torque_rms"], rel=5e-3, abs=1e-3)
+    assert m["electrical_power_mean"] > 0 and coupled["fmus"]["motor"]["interface"] == "model-exchange"
+
+
+def test_co_simulation_fmu_agrees_with_model_exchange(tmp_path, cs_motor_fmu):
+    me, me_summary = run(tmp_path, scenario(tmp_path), "me")
+    cs, cs_summary = run(tmp_path, scenario(tmp_path, cs_motor_fmu, ", step: 0.1 ms", name="cs.yaml"), "cs")
+    assert me.returncode == 0, me.stderr
+    assert cs.returncode == 0, cs.stderr
+    a, b = me_summary["variants"]["base"]["metrics"], cs_summary["variants"]["base"]["metrics"]
+    assert cs_summary["variants"]["base"]["fmus"]["motor"]["interface"] == "co-simulation"
+    assert b["speed_min"] == pytest.approx(a["speed_min"], abs=2e-3)
+    assert b["speed_max"] == pytest.approx(a["speed_max"], abs=2e-3)
+    assert b["torque_rms"] == pytest.approx(a["torque_rms"], rel=0.01)
+    s_me, s_cs = read_timeseries(tmp_path / "me")["base"], read_timeseries(tmp_path / "cs")["base"]
+    late = s_me["time"] > 0.3
+    np.testing.assert_allclose(s_cs["crank_speed"][late], s_me["crank_speed"][late], atol=5e-3)
+    np.testing.assert_allclose(s_cs["motor.tau"][late], s_me["motor.tau"][late], atol=0.05)
+
+
+def test_fmu_parameters_take_units(tmp_path):
+    """E_s = 24 V halves the no-load speed (Eq. 3.21/3.22); the converted value reaches the FMU."""
+    proc, summary = run(tmp_path, scenario(tmp_path, extra=", parameters: {E_s: 24 V}"))
+    assert proc.returncode == 0, proc.stderr
+    m = summary["variants"]["base"]["metrics"]
+    k_phi = 100 * 8 * 0.025 / (2 * np.pi * 2)
+    assert m["speed_mean"] == pytest.approx(24 / k_phi, rel=2e-3)
+
+
+BAD = [
+    ("unknown variable", {"connections": "  - [mechanism.crank_speed, motor.w]\n  - [motor.torque, mechanism.crank_torque]"},
+     "connections[1]: 'motor.torque': FMU 'motor' has no variable 'torque'"),
+    ("unit mismatch", {"connections": "  - [mechanism.slider_position, motor.w]\n  - [motor.tau, mechanism.crank_torque]"},
+     "connections[0]: unit mismatch, mechanism.slider_position is in 'm' but motor.w expects 'rad/s'"),
+    ("causality mismatch", {"connections": "  - [mechanism.crank_speed, motor.tau]\n  - [motor.tau, mechanism.crank_torque]"},
+     "causality mismatch, 'tau' is an output of FMU 'motor'"),
+    ("unknown mechanism signal", {"connections": "  - [mechanism.speed, motor.w]\n  - [motor.tau, mechanism.crank_torque]"},
+     "the mechanism has no source signal 'speed'"),
+    ("parameter unit", {"extra": ", parameters: {R_a: 0.2 m}"}, "fmus.motor.parameters.R_a: unit mismatch"),
+    ("unknown parameter", {"extra": ", parameters: {R_b: 0.2}"}, "fmus.motor.parameters.R_b: "),
+    ("missing FMU", {"fmu": "nowhere/None.fmu"}, "fmus.motor.path: FMU file not found"),
+]
+
+
+@pytest.mark.parametrize("label, change, message", BAD, ids=[b[0] for b in BAD])
+def test_bad_couplings_are_input_errors(tmp_path, label, change, message):
+    proc, _ = run(tmp_path, scenario(tmp_path, **change))
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_fmu_that_fails_to_load(tmp_path):
+    broken = tmp_path / "Broken.fmu"
+    broken.write_bytes(b"not a zip file")
+    proc, _ = run(tmp_path, scenario(tmp_path, fmu=broken))
+    assert proc.returncode == 2 and "fmus.motor.path: FMU 'motor': cannot read" in proc.stderr
+
+
+def test_fmu_that_fails_to_initialise_is_named(tmp_path, cs_motor_fmu):
+    proc, summary = run(tmp_path, scenario(tmp_path, cs_motor_fmu, ", parameters: {R_a: 0}"))
+    assert proc.returncode == 1
+    assert "FMU 'motor': initialisation failed" in proc.stderr and "Traceback" not in proc.stderr
+    assert summary is None
+
+
+def test_diverging_run_keeps_the_partial_time_series_marked_incomplete(tmp_path):
+    """A negative armature resistance makes the drive unstable: the solver diverges, the error names the
+    state, the samples up to the failure are written, and summary.json says incomplete."""
+    proc, summary = run(tmp_path, scenario(tmp_path, extra=", parameters: {R_a: -0.2}", duration="2 s"))
+    assert proc.returncode == 1
+    assert "stopped at t =" in proc.stderr and "Traceback" not in proc.stderr
+    assert summary["status"] == "incomplete"
+    variant = summary["variants"]["base"]
+    assert variant["status"] == "incomplete" and variant["error"]
+    series = read_timeseries(tmp_path / "out")["base"]
+    assert 0 < series["time"][-1] < 2.0
+    assert series["time"][-1] == pytest.approx(variant["reached_time"])
