@@ -26,7 +26,7 @@ from tqdm import tqdm
 from .coupling import CouplingPlan
 from .fmu import FMU, CoSimulationInstance, FMUError, ModelExchangeInstance
 from .mechanism.dynamics import Mechanism
-from .mechanism.kinematics import unit_kinematics
+from .mechanism.kinematics import slider_state, unit_kinematics
 
 SOLVERS = {"LSODA": LSODA, "Radau": Radau, "BDF": BDF, "RK45": RK45, "DOP853": DOP853}
 
@@ -157,11 +157,9 @@ class CoupledSystem:
     def evaluate(self, t: float, y: np.ndarray, record: bool = False):
         """All coupled signals at (t, y): returns (signals, crank accel, state derivative, recorded)."""
         angle, speed, acceleration = self.crank_motion(t, y)
-        unit = unit_kinematics(self.mech.params, np.array([angle]))
-        kin = unit.at(speed, 0.0)
+        position, velocity = slider_state(self.mech.params, angle, speed)
         signals = {"mechanism.time": t, "mechanism.crank_angle": angle, "mechanism.crank_speed": speed,
-                   "mechanism.slider_position": float(kin.slider_position[0]),
-                   "mechanism.slider_velocity": float(kin.slider_velocity[0])}
+                   "mechanism.slider_position": position, "mechanism.slider_velocity": velocity}
         dy = np.zeros(self.size)
         recorded: dict[str, float] = {}
         for b in self.blocks:
@@ -189,8 +187,9 @@ class CoupledSystem:
         force = sum((signals[s] for s in self.mech_inputs["slider_force"]), 0.0)
         torque = sum((signals[s] for s in self.mech_inputs["crank_torque"]), 0.0)
         signals["mechanism.slider_force"], signals["mechanism.crank_torque"] = force, torque
-        load = self._scenario_load(angle, kin)
+        load = self._scenario_load(angle, position, velocity)
         if self.torque_driven:
+            unit = unit_kinematics(self.mech.params, np.array([angle]))
             from .simulate import drive_torque
             drive = torque + float(drive_torque(self.cfg, np.array([speed]))[0])
             acceleration = float(self.mech.crank_acceleration(np.array([angle]), np.array([speed]),
@@ -198,11 +197,11 @@ class CoupledSystem:
             dy[0], dy[1] = speed, acceleration
         return signals, acceleration, dy, recorded
 
-    def _scenario_load(self, angle: float, kin) -> float:
+    def _scenario_load(self, angle: float, position: float, velocity: float) -> float:
         if self.cfg.load is None:
             return 0.0
         p = self.cfg.mechanism
-        return float(np.asarray(self.cfg.load(np.array([angle]), kin.slider_position, kin.slider_velocity,
+        return float(np.asarray(self.cfg.load(np.array([angle]), np.array([position]), np.array([velocity]),
                                               p.mid_stroke, p.crank.length)).ravel()[0])
 
     # ------------------------------------------------------------------ co-simulation FMUs

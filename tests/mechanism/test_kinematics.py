@@ -64,3 +64,14 @@ def test_generalized_inertia_matches_kinetic_energy(kind):
     from cosim.mechanism import Mechanism
     ke = Mechanism(p).inverse_dynamics(a, w, 0.0).kinetic_energy
     np.testing.assert_allclose(ke, 0.5 * generalized_inertia(p, a) * w ** 2, rtol=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["slider-crank", "scotch-yoke"])
+def test_scalar_slider_state_equals_vectorised_kinematics(kind):
+    from cosim.mechanism.kinematics import slider_state
+    p = random_mechanism(np.random.default_rng(8), kind)
+    for a in np.linspace(-7, 7, 29):
+        k = kinematics(p, a, 13.0, 0.0)
+        x, v = slider_state(p, float(a), 13.0)
+        assert x == pytest.approx(k.slider_position[0], rel=1e-14, abs=1e-15)
+        assert v == pytest.approx(k.slider_velocity[0], rel=1e-12, abs=1e-14)

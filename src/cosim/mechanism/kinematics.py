@@ -9,6 +9,7 @@ speed times a function of angle and every acceleration is acceleration * dq/da +
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -121,6 +122,20 @@ def unit_kinematics(p: MechanismParameters, angle) -> UnitKinematics:
     xs = (pin[0][:, 0], pin[1][:, 0], pin[2][:, 0])
     g2 = (_pair(xs[0] + r2, zeros), _pair(xs[1], zeros), _pair(xs[2], zeros))
     return UnitKinematics(a, pin, g1, g2, (zeros, zeros, zeros), (xs[0] + l2, xs[1], xs[2]))
+
+
+def slider_state(p: MechanismParameters, angle: float, speed: float) -> tuple[float, float]:
+    """Slider position [m] and velocity [m/s] at one crank angle and speed, in plain floats.
+
+    The same Eqs. 2.27-2.28 as `unit_kinematics`, for the co-simulation master's right-hand side,
+    where numpy's per-call overhead on one-element arrays would dominate.
+    """
+    l1, l2 = p.crank.length, p.rod.length
+    c, s = math.cos(angle), math.sin(angle)
+    if p.kind == "scotch-yoke":
+        return l1 * c + l2, -l1 * s * speed
+    root = math.sqrt(l2 * l2 - (l1 * s) ** 2)
+    return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
 
 
 def kinematics(p: MechanismParameters, angle, speed, acceleration) -> Kinematics:
