@@ -133,3 +133,37 @@ def test_diverging_run_keeps_the_partial_time_series_marked_incomplete(tmp_path)
     series = read_timeseries(tmp_path / "out")["base"]
     assert 0 < series["time"][-1] < 2.0
     assert series["time"][-1] == pytest.approx(variant["reached_time"])
+
+
+def test_compressor_stage_coupled_at_constant_speed_with_coolprop_air(tmp_path):
+    """The compressor-stage FMU on the slider-crank (prescribed speed): CoolProp sets R and gamma, the
+    piston force enters the inverse dynamics, and the cycle's work equals the gas work -integral F dx."""
+    text = textwrap.dedent(f"""\
+        name: compressor-smoke
+        mechanism:
+          type: slider-crank
+          crank:  {{length: 50 mm, mass: 0.85 kg, inertia: 772.66 kg*mm^2, com: 0 mm}}
+          rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}}
+          slider: {{mass: 1.5 kg}}
+        fmus:
+          cylinder: {{path: {ROOT / 'fmus/CompressorStage.fmu'}, parameters: {{V_dead: 62 cm^3, x_top: 218 mm}}, gas: coolprop}}
+        connections:
+          - [mechanism.slider_position, cylinder.x]
+          - [mechanism.slider_velocity, cylinder.v]
+          - [cylinder.F_piston, mechanism.slider_force]
+        drive: {{type: constant-speed, speed: 50 rad/s}}
+        simulation: {{duration: 0.5 s, output_step: 0.1 ms, rtol: 1e-8}}
+        """)
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    proc, summary = run(tmp_path, path)
+    assert proc.returncode == 0, proc.stderr
+    v = summary["variants"]["base"]
+    assert v["gas"]["R"] == pytest.approx(287.05, rel=1e-3) and v["gas"]["gamma"] == pytest.approx(1.402, rel=1e-3)
+    m = v["metrics"]
+    assert m["cylinder_pressure_max"] > 1.5e5 and m["piston_force_peak"] > 100  # the tank is still filling
+    s = read_timeseries(tmp_path / "out")["base"]
+    np.testing.assert_allclose(s["external_force"], s["cylinder.F_piston"], rtol=1e-12)
+    last = (s["time"] >= v["window"]["start_time"] - 1e-12) & (s["time"] <= v["window"]["end_time"] + 1e-12)
+    gas_work = -np.trapezoid(s["external_force"][last] * s["slider_velocity"][last], s["time"][last])
+    assert m["work_per_cycle"] == pytest.approx(gas_work, rel=1e-3)
