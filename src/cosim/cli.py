@@ -151,6 +151,41 @@ def cmd_tune(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_force_spline(args: argparse.Namespace) -> int:
+    """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
+    from .splines import cycle_force, write_force_spline
+    try:
+        scenario = load_scenario(args.scenario)
+    except ScenarioError as exc:
+        for problem in exc.problems:
+            _error(problem)
+        return EXIT_BAD_INPUT
+    variants = [v for v in scenario.variants if not args.variant or v.name in args.variant]
+    if args.variant and len(variants) != len(set(args.variant)):
+        _error(f"{scenario.path}: --variant: no such variant; have {[v.name for v in scenario.variants]}")
+        return EXIT_BAD_INPUT
+    out_dir = Path(args.out)
+    for cfg in variants:
+        try:
+            result = run_variant(cfg, progress=not args.quiet)
+        except SimulationError as exc:
+            _error(f"{scenario.path}: {exc}")
+            return EXIT_FAILED
+        if not result.complete:
+            _error(f"{scenario.path}: variant {cfg.name!r} stopped early: {result.error}")
+            return EXIT_FAILED
+        angles, forces = cycle_force(result, args.step)
+        path = out_dir / f"{cfg.name}.csv"
+        w = result.window
+        write_force_spline(path, angles, forces,
+                           f"slider force along +x [N] vs crank angle [deg, 0 = TDC], last full revolution "
+                           f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {cfg.name} "
+                           f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline")
+        if not args.quiet:
+            print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
+    return EXIT_OK
+
+
 def cmd_build_fmus(args: argparse.Namespace) -> int:
     """Rebuild fmus/ from Modelica/ (or, with --check, fail if fmus/ is stale)."""
     import tempfile
@@ -231,6 +266,14 @@ def build_parser() -> argparse.ArgumentParser:
     tune.add_argument("--variant", action="append", help="only these variants (repeatable)")
     tune.add_argument("--out", help="write DIR/tune.json")
     tune.set_defaults(func=cmd_tune)
+
+    spline = sub.add_parser("force-spline", help="export the steady slider force vs crank angle to CSV splines")
+    spline.add_argument("scenario")
+    spline.add_argument("--out", required=True, help="folder for <variant>.csv")
+    spline.add_argument("--variant", action="append", help="only these variants (repeatable)")
+    spline.add_argument("--step", type=float, default=1.0, help="angle step of the table [deg] (default 1)")
+    spline.add_argument("-q", "--quiet", action="store_true")
+    spline.set_defaults(func=cmd_force_spline)
 
     build = sub.add_parser("build-fmus", help="rebuild the FMUs in fmus/ from the Modelica sources")
     build.add_argument("--modelica", default="Modelica", help="folder holding the Cosim package (default Modelica)")

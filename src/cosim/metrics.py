@@ -80,6 +80,7 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
         "power_mean": work / period if period > 0 else 0.0,
         "power_positive_mean": mean(np.maximum(power, 0.0)),
         "power_rms": rms(power),
+        "power_peak": float(np.max(power)),
         "power_loss_mean": mean(series["power_loss"][sl]),
         "speed_min": float(np.min(speed)),
         "speed_max": float(np.max(speed)),

@@ -37,7 +37,7 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
                 angles.append(float(row[0]))
                 forces.append(float(row[1]))
             except (ValueError, IndexError):
-                if angles or lineno > 1:
+                if angles:  # a header row is allowed before the data
                     raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N', got {row!r}")
     if len(angles) < 4:
         raise LoadFileError(f"{path}: expected at least 4 rows of 'angle_deg,force_N', got {len(angles)}")

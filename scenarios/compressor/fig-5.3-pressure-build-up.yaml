@@ -1,0 +1,24 @@
+name: fig-5.3-pressure-build-up
+description: >
+  Compressor stage of Fig. 5.2 / Table 5.1 (fmus/CompressorStage.fmu) on the Table 5.2 slider-crank
+  (crank 50 mm, rod 168 mm; crankshaft with rotor as the crank, crosshead + push rod + piston as
+  the 1.5 kg slider) at a constant crank speed, from ambient pressure: the tank fills until the
+  relief valve (8.7 bar gauge) regulates. Dead volume 62 cm^3: the 0.62 L of Table 5.1 cannot
+  reach 8.84 bar (see docs/compressor.md). No friction, no springs.
+reproduces: Fig. 5.3a (pressure build-up, maximum cylinder pressure), Fig. 5.3b (piston force cycle)
+mechanism:
+  type: slider-crank
+  crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
+  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}
+  slider: {mass: 1.5 kg}
+fmus:
+  cylinder:
+    path: fmus/CompressorStage.fmu
+    parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 8.7 bar}
+    gas: coolprop
+connections:
+  - [mechanism.slider_position, cylinder.x]
+  - [mechanism.slider_velocity, cylinder.v]
+  - [cylinder.F_piston, mechanism.slider_force]
+drive: {type: constant-speed, speed: 84.69 rad/s}
+simulation: {duration: 4 s, output_step: 0.2 ms, rtol: 1e-7, atol: 1e-9}

@@ -1,0 +1,42 @@
+"""The Amesim-to-ADAMS hand-off as a feature: steady piston force vs crank angle to a CSV force spline.
+
+`cosim force-spline SCENARIO --out DIR` runs a (usually FMU-coupled) scenario and writes, per
+variant, the slider force over its last full crank revolution against the crank angle modulo
+360 deg, resampled every `step` degrees: DIR/<variant>.csv with columns angle_deg, force_N. A
+scenario then drives the mechanism from it with `load: {type: spline, file: ...}`, the periodic
+Akima spline of AKISPL(MOD(angle, 360)) (Section 5.1.2).
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from .results import atomic_write_text
+from .simulate import VariantResult
+
+
+def cycle_force(result: VariantResult, step_deg: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Crank angle [deg, 0 = TDC] and slider force [N along +x] over the last full revolution."""
+    w, s = result.window, result.series
+    if not w.complete:
+        raise ValueError(f"variant {result.name!r}: the run covers less than one full crank revolution")
+    sl = slice(w.start, w.stop + 1)
+    angle = np.degrees(s["crank_angle"][sl] - w.start_angle) + np.degrees(np.mod(w.start_angle, 2 * np.pi))
+    force = s["external_force"][sl]
+    grid = np.arange(0.0, 360.0, step_deg)
+    wrapped = np.mod(angle, 360.0)
+    order = np.argsort(wrapped)
+    return grid, np.interp(grid, wrapped[order], force[order], period=360.0)
+
+
+def write_force_spline(path: Path, angles: np.ndarray, forces: np.ndarray, comment: str) -> None:
+    out = io.StringIO()
+    for line in comment.splitlines():
+        out.write(f"# {line}\n")
+    out.write("angle_deg,force_N\n")
+    for a, f in zip(angles, forces):
+        out.write(f"{a:.6g},{f:.10g}\n")
+    atomic_write_text(Path(path), out.getvalue())

@@ -1,0 +1,93 @@
+"""Section 5.1 compressor study: committed scenarios against the published values and the hand-off."""
+
+import csv
+import textwrap
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, SCENARIOS, run_cli
+from cosim.sweep import SweepSetup, parse_values, run_points
+from cosim.tune import tune
+
+BAR = 1e5
+P_AMB = 1.013e5
+
+
+def test_fig_5_3_pressure_build_up_and_piston_force(run_scenario):
+    """Fig. 5.3a: the relief valve (8.7 bar) regulates with a maximum cylinder pressure of about 8.84 bar;
+    Fig. 5.3b: peak piston force about 2500 N (8.84 bar x the 60 mm bore). Gauge pressures, as Amesim's."""
+    m = run_scenario("compressor/fig-5.3-pressure-build-up.yaml")["variants"]["base"]["metrics"]
+    assert (m["cylinder_pressure_max"] - P_AMB) / BAR == pytest.approx(8.84, rel=0.01)
+    assert m["piston_force_peak"] == pytest.approx(2500.0, rel=0.02)
+
+
+def test_table_5_1_dead_volume_cannot_reach_the_published_pressure(tmp_path):
+    """With the 0.62 L dead volume of Table 5.1 the cylinder stays below 1.013 (0.903/0.62)^1.4 = 1.71 bar
+    absolute: the table value is inconsistent with Fig. 5.3, so the scenarios use 62 cm^3."""
+    text = (SCENARIOS / "compressor/fig-5.3-pressure-build-up.yaml").read_text()
+    text = text.replace("V_dead: 62 cm^3", "V_dead: 0.62 L").replace("duration: 4 s", "duration: 0.3 s")
+    path = tmp_path / "dead.yaml"
+    path.write_text(text.replace("path: fmus/", f"path: {ROOT}/fmus/"))
+    out = tmp_path / "out"
+    assert run_cli("run", str(path), "--out", str(out), "-q").returncode == 0
+    import json
+    m = json.loads((out / "summary.json").read_text())["variants"]["base"]["metrics"]
+    swept = np.pi / 4 * 0.06 ** 2 * 0.1
+    assert m["cylinder_pressure_max"] < P_AMB * ((0.62e-3 + swept) / 0.62e-3) ** 1.4 * 1.001
+    assert m["cylinder_pressure_max"] < 1.75 * BAR
+
+
+def read_spline(path):
+    rows = [r for r in csv.reader(line for line in path.read_text().splitlines() if not line.startswith("#"))][1:]
+    return np.array(rows, dtype=float).T
+
+
+def test_committed_force_splines_are_what_the_fmu_gives(tmp_path):
+    out = tmp_path / "splines"
+    proc = run_cli("force-spline", str(SCENARIOS / "compressor/force-splines.yaml"), "--out", str(out),
+                   "--variant", "relief-5bar", "-q")
+    assert proc.returncode == 0, proc.stderr
+    new = read_spline(out / "relief-5bar.csv")
+    old = read_spline(SCENARIOS / "compressor/splines/relief-5bar.csv")
+    np.testing.assert_allclose(new, old, rtol=1e-6, atol=1e-6)
+    # the peak grows with the relief setting (gauge pressure times piston area plus the valve drop)
+    peaks = {p: -read_spline(SCENARIOS / f"compressor/splines/relief-{p}bar.csv")[1].min() for p in ("2.5", "5", "7.5", "10")}
+    area = np.pi / 4 * 0.06 ** 2
+    for p, peak in peaks.items():
+        assert float(p) * BAR * area < peak < (float(p) + 1.0) * BAR * area
+
+
+def test_spline_driven_mechanism_equals_the_coupled_one(run_scenario):
+    v = run_scenario("compressor/spline-vs-coupled.yaml")["variants"]
+    for metric in ("torque_peak", "torque_rms", "work_per_cycle", "joint_A_peak", "joint_B_rms"):
+        assert v["spline"]["metrics"][metric] == pytest.approx(v["coupled"]["metrics"][metric], rel=5e-3), metric
+
+
+def test_fig_5_4_resonance_and_fig_5_6_power():
+    """Fig. 5.4: resonance about 84.69 rad/s (the model: 83.0, the slider-crank's shift below sqrt(k/m) = 87.0
+    with two 6.25 kN/m springs). Fig. 5.6: ~300 W with springs vs ~1400 W without, which match the peak
+    instantaneous input power (read off a plot; the mean positive power is 4-5x lower)."""
+    setup = SweepSetup(SCENARIOS / "compressor/fig-5.4-5.6-torque-speed.yaml")
+    r = tune(setup, "resonance", "drive.speed", ("40 rad/s", "120 rad/s"))
+    assert r["optimum"] == pytest.approx(84.69, rel=0.025)
+    assert r["estimate"] == pytest.approx(np.sqrt(12500 / 1.65), rel=1e-9)
+    points = setup.points({"drive.speed": ["84.69 rad/s"]})
+    res = {p.point.variant: p.metrics for p in run_points(setup, points, workers=1, progress=False)}
+    assert res["resonance"]["torque_rms"] < 0.25 * res["conventional"]["torque_rms"]
+    assert res["resonance"]["power_peak"] == pytest.approx(300, rel=0.25)
+    assert res["conventional"]["power_peak"] == pytest.approx(1400, rel=0.2)
+
+
+@pytest.mark.parametrize("pressure", ["2.5", "5", "7.5", "10"])
+def test_fig_5_7_air_acts_as_a_spring(pressure):
+    """Both setups have a torque minimum under load; the springless one through the air's stiffness. At its own
+    resonant speed each needs about the same RMS torque (Section 5.1.2: 'no significant difference')."""
+    setup = SweepSetup(SCENARIOS / "compressor/fig-5.7-loaded.yaml")
+    conv = tune(setup, f"{pressure}bar-conventional", "drive.speed", ("20 rad/s", "200 rad/s"))
+    res = tune(setup, f"{pressure}bar-resonance", "drive.speed", ("20 rad/s", "200 rad/s"))
+    assert 20 < conv["optimum"] < res["optimum"] < 200  # the springs shift the resonance up
+    assert conv["value"] == pytest.approx(res["value"], rel=0.1)
+    scan = run_points(setup, setup.points({"drive.speed": [conv["optimum"] * 0.6, conv["optimum"] * 1.4]},
+                                          [f"{pressure}bar-conventional"]), workers=1, progress=False)
+    assert all(p.metrics["torque_rms"] > conv["value"] for p in scan)  # a real minimum, not a bound
