@@ -91,3 +91,23 @@ def test_fig_5_7_air_acts_as_a_spring(pressure):
     scan = run_points(setup, setup.points({"drive.speed": [conv["optimum"] * 0.6, conv["optimum"] * 1.4]},
                                           [f"{pressure}bar-conventional"]), workers=1, progress=False)
     assert all(p.metrics["torque_rms"] > conv["value"] for p in scan)  # a real minimum, not a bound
+
+
+def test_vfd_ramp_shows_the_resonance_region_in_the_rod_force(scenario_output):
+    """Section 5.1.3 / Table 5.3 trends: on the induction-motor speed ramp the spring setup's peak-to-peak
+    connecting-rod force has a minimum near its natural frequency (sqrt(2500 / 4.05) = 24.8 rad/s, shifted
+    by the slider-crank), where it is clearly below the springless setup's (Table 5.3: 6-21 % lower)."""
+    from conftest import read_timeseries
+    series = read_timeseries(scenario_output("compressor/section-5.1.3-vfd-ramp.yaml"))
+    maps = {}
+    for variant, s in series.items():
+        turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
+        cycles = np.unique(turn)[1:-1]
+        maps[variant] = (np.array([s["crank_speed"][turn == i].mean() for i in cycles]),
+                         np.array([np.ptp(s["rod_force"][turn == i]) for i in cycles]))
+        assert maps[variant][0][-1] > 45  # the ramp swept through the resonance
+    speed, pp = maps["resonance"]
+    best = int(np.argmin(pp))
+    assert 0 < best < len(pp) - 1 and 22 < speed[best] < 30
+    conventional_there = np.interp(speed[best], *maps["conventional"])
+    assert pp[best] < 0.92 * conventional_there

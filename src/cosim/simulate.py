@@ -126,6 +126,12 @@ def series_from(time: np.ndarray, dyn: Dynamics, joints: tuple[str, ...]) -> dic
     for j in joints:
         s[f"joint_{j}_x"] = dyn.joints[j][:, 0]
         s[f"joint_{j}_y"] = dyn.joints[j][:, 1]
+    # axial force of the connecting rod (positive in compression, as the prototype's sensor, Fig. 4.4):
+    # the slider-crank rod pushes the slider along B -> C; the yoke is pushed along +x by the crank pin
+    if "E" in joints:
+        s["rod_force"] = dyn.joints["B"][:, 0]
+    else:
+        s["rod_force"] = dyn.joints["C"][:, 0] * np.cos(k.rod_angle) + dyn.joints["C"][:, 1] * np.sin(k.rod_angle)
     return s
 
 
