@@ -111,3 +111,19 @@ def test_vfd_ramp_shows_the_resonance_region_in_the_rod_force(scenario_output):
     assert 0 < best < len(pp) - 1 and 22 < speed[best] < 30
     conventional_there = np.interp(speed[best], *maps["conventional"])
     assert pp[best] < 0.92 * conventional_there
+
+
+def test_study_report_is_complete(tmp_path):
+    """`cosim study compressor` writes the Markdown report; every figure it names exists."""
+    import re
+    proc = run_cli("study", "compressor", "--out", str(tmp_path / "report"), "-q")
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "report" / "README.md").read_text()
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert len(images) == 4
+    for image in images:
+        assert (tmp_path / "report" / image).stat().st_size > 10_000
+    for reference in ("Fig. 5.3", "Fig. 5.4", "Fig. 5.6", "Fig. 5.7", "Table 5.3", "Published vs simulated"):
+        assert reference in text
+    rows = [line for line in text.splitlines() if line.startswith("| Fig.")]
+    assert len(rows) >= 6 and all(" yes |" in r or " no |" in r for r in rows)

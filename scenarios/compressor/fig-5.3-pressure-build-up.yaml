@@ -4,7 +4,7 @@ description: >
   (crank 50 mm, rod 168 mm; crankshaft with rotor as the crank, crosshead + push rod + piston as
   the 1.5 kg slider) at a constant crank speed, from ambient pressure: the tank fills until the
   relief valve (8.7 bar gauge) regulates. Dead volume 62 cm^3: the 0.62 L of Table 5.1 cannot
-  reach 8.84 bar (see docs/compressor.md). No friction, no springs.
+  reach 8.84 bar (see reports/compressor/README.md). No friction, no springs.
 reproduces: Fig. 5.3a (pressure build-up, maximum cylinder pressure), Fig. 5.3b (piston force cycle)
 mechanism:
   type: slider-crank

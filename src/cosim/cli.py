@@ -186,6 +186,24 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_study(args: argparse.Namespace) -> int:
+    """Run one application study and write its Markdown report with figures."""
+    from .studies import compressor
+    studies = {"compressor": compressor.build}
+    out = Path(args.out) if args.out else Path("reports") / args.study
+    try:
+        path = studies[args.study](out, progress=not args.quiet)
+    except ScenarioError as exc:
+        for problem in exc.problems:
+            _error(problem)
+        return EXIT_BAD_INPUT
+    except SimulationError as exc:
+        _error(str(exc))
+        return EXIT_FAILED
+    print(f"report: {path}")
+    return EXIT_OK
+
+
 def cmd_build_fmus(args: argparse.Namespace) -> int:
     """Rebuild fmus/ from Modelica/ (or, with --check, fail if fmus/ is stale)."""
     import tempfile
@@ -274,6 +292,12 @@ def build_parser() -> argparse.ArgumentParser:
     spline.add_argument("--step", type=float, default=1.0, help="angle step of the table [deg] (default 1)")
     spline.add_argument("-q", "--quiet", action="store_true")
     spline.set_defaults(func=cmd_force_spline)
+
+    study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
+    study.add_argument("study", choices=["compressor"])
+    study.add_argument("--out", help="report folder (default reports/<study>)")
+    study.add_argument("-q", "--quiet", action="store_true")
+    study.set_defaults(func=cmd_study)
 
     build = sub.add_parser("build-fmus", help="rebuild the FMUs in fmus/ from the Modelica sources")
     build.add_argument("--modelica", default="Modelica", help="folder holding the Cosim package (default Modelica)")
