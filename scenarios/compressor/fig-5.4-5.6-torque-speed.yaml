@@ -3,7 +3,7 @@ description: >
   Table 5.2 slider-crank of the compressor without load and without dissipation, M = 1.5 kg
   (crosshead, push rod and piston), conventional vs two springs of 6.25 kN/m between crosshead and
   frame (12.5 kN/m in parallel; the interpretation that reproduces the text's 84.69 rad/s, see
-  docs/compressor.md). Constant 84.69 rad/s; `cosim sweep` maps torque and positive power vs speed
+  reports/compressor/README.md). Constant 84.69 rad/s; `cosim sweep` maps torque and positive power vs speed
   (Figs. 5.4, 5.6), `cosim tune` finds the resonant speed.
 reproduces: Fig. 5.4 (torque vs speed), Fig. 5.5 (torque and power over a cycle at 84.69 rad/s), Fig. 5.6 (positive power demand)
 mechanism:
