@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from tqdm import tqdm
 
-from .coupling import CouplingPlan
+from .coupling import CouplingPlan, Endpoint
 from .fmu import FMU, CoSimulationInstance, FMUError, ModelExchangeInstance
 from .mechanism.dynamics import Mechanism
 from .mechanism.kinematics import slider_state, unit_kinematics
@@ -131,7 +131,7 @@ class CoupledSystem:
             self.blocks.append(block)
         self.size = offset
         self.mech_inputs = {
-            target: [str(c.source) for c in plan.connections if c.destination == _mech(target)]
+            target: [str(c.source) for c in plan.connections if c.destination == Endpoint("mechanism", target)]
             for target in ("slider_force", "crank_torque")}
 
     def initial_state(self) -> np.ndarray:
@@ -244,11 +244,6 @@ class CoupledSystem:
                 b.instance.set_state(state)
                 b.instance.free_state(state)
             h /= 2
-
-
-def _mech(variable: str):
-    from .coupling import Endpoint
-    return Endpoint("mechanism", variable)
 
 
 @dataclass

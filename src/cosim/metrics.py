@@ -51,21 +51,30 @@ def _weights(t: np.ndarray) -> np.ndarray:
     return w
 
 
+class _Averages:
+    """Time averages over a window with trapezoid weights."""
+
+    def __init__(self, t: np.ndarray):
+        self.w = _weights(t)
+        self.period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+
+    def mean(self, x: np.ndarray) -> float:
+        return float(np.sum(self.w * x) / self.period) if self.period > 0 else float(np.mean(x))
+
+    def rms(self, x: np.ndarray) -> float:
+        return float(np.sqrt(self.mean(x * x)))
+
+
+def peak(x: np.ndarray) -> float:
+    return float(np.max(np.abs(x)))
+
+
 def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window: Window) -> dict[str, float]:
     """Metrics of Section 2.4/3.1-3.3 over `window`, all in SI units."""
     sl = slice(window.start, window.stop + 1)
     t = series["time"][sl]
-    w = _weights(t)
-    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-
-    def mean(x):
-        return float(np.sum(w * x) / period) if period > 0 else float(np.mean(x))
-
-    def rms(x):
-        return float(np.sqrt(mean(x * x)))
-
-    def peak(x):
-        return float(np.max(np.abs(x)))
+    avg = _Averages(t)
+    w, period, mean, rms = avg.w, avg.period, avg.mean, avg.rms
 
     torque = series["torque"][sl]
     speed = series["crank_speed"][sl]
@@ -98,3 +107,23 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
     m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
     m["shaking_moment_rms"] = rms(series["shaking_moment"][sl])
     return m
+
+
+def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, float]:
+    """Metrics of FMU outputs over the window: electrical power (sum of every FMU's P_el), cylinder
+    pressure maximum (p_cyl, absolute Pa) and piston force peak (F_piston, N)."""
+    sl = slice(window.start, window.stop + 1)
+    avg = _Averages(series["time"][sl])
+    out: dict[str, float] = {}
+    power = [v for k, v in series.items() if k.endswith(".P_el")]
+    if power:
+        p = np.sum(power, axis=0)[sl]
+        out["electrical_power_mean"] = avg.mean(p)
+        out["electrical_power_rms"] = avg.rms(p)
+    pressures = [v for k, v in series.items() if k.endswith(".p_cyl")]
+    if pressures:
+        out["cylinder_pressure_max"] = float(np.max(pressures[0][sl]))
+    forces = [v for k, v in series.items() if k.endswith(".F_piston")]
+    if forces:
+        out["piston_force_peak"] = peak(forces[0][sl])
+    return out

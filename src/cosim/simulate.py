@@ -14,7 +14,7 @@ from scipy.integrate import solve_ivp
 from tqdm import tqdm
 
 from .mechanism.dynamics import Dynamics, Mechanism
-from .metrics import Window, cycle_metrics, last_cycle
+from .metrics import Window, cycle_metrics, fmu_metrics, last_cycle
 from .scenario.loader import VariantConfig
 
 
@@ -135,32 +135,9 @@ def series_from(time: np.ndarray, dyn: Dynamics, joints: tuple[str, ...]) -> dic
     return s
 
 
-def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, float]:
-    """Metrics of FMU outputs over the window: electrical power (sum of every FMU's P_el), cylinder
-    pressure maximum (p_cyl) and piston force peak (F_piston)."""
-    sl = slice(window.start, window.stop + 1)
-    t = series["time"][sl]
-    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
-    out: dict[str, float] = {}
-
-    def integral_mean(x):
-        return float(np.trapezoid(x, t) / period) if period > 0 else float(np.mean(x))
-
-    power = [v for k, v in series.items() if k.endswith(".P_el")]
-    if power:
-        p = np.sum(power, axis=0)[sl]
-        out["electrical_power_mean"] = integral_mean(p)
-        out["electrical_power_rms"] = float(np.sqrt(integral_mean(p * p)))
-    for suffix, key, fn in ((".p_cyl", "cylinder_pressure_max", np.max), (".F_piston", "piston_force_peak",
-                                                                           lambda x: np.max(np.abs(x)))):
-        cols = [v for k, v in series.items() if k.endswith(suffix)]
-        if cols:
-            out[key] = float(fn(cols[0][sl]))
-    return out
-
-
 def run_coupled(cfg: VariantConfig, progress: bool = True) -> VariantResult:
     """Run a variant whose scenario declares FMUs, through the co-simulation master."""
+    from .fmu import FMUError
     from .gas import air_properties
     from .master import CoupledSystem, CouplingError, integrate
     gas = None
@@ -170,13 +147,8 @@ def run_coupled(cfg: VariantConfig, progress: bool = True) -> VariantResult:
     try:
         with CoupledSystem(cfg, gas) as system:
             run = integrate(system, progress)
-    except CouplingError as exc:
+    except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {cfg.name!r}: {exc}") from None
-    except Exception as exc:
-        from .fmu import FMUError
-        if isinstance(exc, FMUError):
-            raise SimulationError(f"variant {cfg.name!r}: {exc}") from None
-        raise
     mech = Mechanism(cfg.mechanism)
     sig = run.signals
     angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
