@@ -88,6 +88,7 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
         "work_per_cycle": work,
         "power_mean": work / period if period > 0 else 0.0,
         "power_positive_mean": mean(np.maximum(power, 0.0)),
+        "work_positive_per_cycle": float(np.sum(w * np.maximum(power, 0.0))),
         "power_rms": rms(power),
         "power_peak": float(np.max(power)),
         "power_loss_mean": mean(series["power_loss"][sl]),

@@ -135,6 +135,9 @@ def _load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
     ld = spec.load
     if ld is None:
         return None
+    if ld.type == "blanking":
+        from ..mechanism.punching import blanking_force_spline
+        return blanking_force_spline(_mechanism(spec), ld.peak_force, ld.work)
     if ld.type == "spline":
         path = Path(ld.file)
         return ForceSpline.from_csv(path if path.is_absolute() else base_dir / path, ld.scale)

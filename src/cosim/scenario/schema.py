@@ -119,7 +119,16 @@ class ConstantLoadSpec(Strict):
     force: Force
 
 
-LoadSpec = Annotated[Union[SplineLoadSpec, ProfileLoadSpec, ConstantLoadSpec], Field(discriminator="type")]
+class BlankingLoadSpec(Strict):
+    """Punching near BDC (Fig. 5.17): a blanking curve of the given peak force and work per stroke."""
+
+    type: Literal["blanking"]
+    peak_force: _quantity("force", 0.0, strict=True)
+    work: _quantity("torque", 0.0, strict=True)  # J = N*m
+
+
+LoadSpec = Annotated[Union[SplineLoadSpec, ProfileLoadSpec, ConstantLoadSpec, BlankingLoadSpec],
+                     Field(discriminator="type")]
 
 
 class ConstantSpeedDrive(Strict):

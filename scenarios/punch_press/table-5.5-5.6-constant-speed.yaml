@@ -1,0 +1,23 @@
+name: table-5.5-5.6-constant-speed
+description: >
+  Punch press of Table 5.4 at a constant 17.1 rad/s, no dissipation. Assumptions that reproduce the
+  published conventional values: gravity along the slider axis towards the crank (the slider above
+  the crank axis, gravity along -Y of Fig. 5.10), crank centre of mass 4.5 mm from the axis (Table
+  5.4 gives none; joint A's normal force fixes it), rod inertia Ixx = 6926.56 kg*mm^2 (Izz of the
+  rod is about its long axis). resonance = k (m2 + m3) w^2 = 13015 N/m force-free at mid-stroke with
+  the Eq. 2.61 preload; resonance-published = the same spring with 70 % of that preload, which
+  reproduces the published resonance peaks (see reports/punch_press notes in README).
+reproduces: Table 5.5, Table 5.6, Fig. 5.14, Fig. 5.15
+mechanism:
+  type: slider-crank
+  crank:  {length: 50 mm, mass: 4.33 kg, inertia: 1532.18 kg*mm^2, com: 4.5 mm}
+  rod:    {length: 170.13 mm, mass: 1.8 kg, inertia: 6926.56 kg*mm^2, com: 85.065 mm}
+  slider: {mass: 42.71 kg}
+  gravity: [-9.81 m/s^2, 0, 0]
+spring: {stiffness: 13015 N/m, preload: auto}
+drive: {type: constant-speed, speed: 17.1 rad/s}
+simulation: {cycles: 2, samples_per_cycle: 3600}
+variants:
+  conventional: {spring: null}
+  resonance: {}
+  resonance-published: {spring: {preload: 305.65 N}}

@@ -1,0 +1,23 @@
+name: table-5.7-friction
+description: >
+  Punch press of Table 5.4 at 17.1 rad/s with gravity and Coulomb joint friction, cases a-c of Table
+  5.7 (mu_s / mu_d = 0.2/0.1, 0.4/0.2, 0.6/0.3), pin radius 20 mm of the revolute and cylindrical
+  joints (Table 5.4); the slider guide slides. Conventional vs resonance (Eq. 2.61 preload).
+reproduces: Table 5.7, Fig. 5.16 (work per cycle, Eq. 3.18)
+mechanism:
+  type: slider-crank
+  crank:  {length: 50 mm, mass: 4.33 kg, inertia: 1532.18 kg*mm^2, com: 4.5 mm}
+  rod:    {length: 170.13 mm, mass: 1.8 kg, inertia: 6926.56 kg*mm^2, com: 85.065 mm}
+  slider: {mass: 42.71 kg}
+  gravity: [-9.81 m/s^2, 0, 0]
+spring: {stiffness: 13015 N/m, preload: auto}
+friction: {static: 0.2, dynamic: 0.1, pin_radius: 20 mm}
+drive: {type: constant-speed, speed: 17.1 rad/s}
+simulation: {cycles: 2, samples_per_cycle: 3600}
+variants:
+  a-conventional: {spring: null}
+  a-resonance: {}
+  b-conventional: {spring: null, friction: {static: 0.4, dynamic: 0.2}}
+  b-resonance: {friction: {static: 0.4, dynamic: 0.2}}
+  c-conventional: {spring: null, friction: {static: 0.6, dynamic: 0.3}}
+  c-resonance: {friction: {static: 0.6, dynamic: 0.3}}

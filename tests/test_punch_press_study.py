@@ -1,0 +1,117 @@
+"""Section 5.2 punch press: committed scenarios against Tables 5.5-5.8 and Figs. 5.12-5.13."""
+
+import numpy as np
+import pytest
+
+from conftest import read_timeseries
+
+CONST = "punch_press/table-5.5-5.6-constant-speed.yaml"
+# Table 5.6 (published x = across the slider axis = cosim's y; published y = along it = cosim's x)
+TABLE_5_6_CONVENTIONAL = {"A": (243.91, 950.24, 143.61, 680.06), "B": (238.0, 902.11, 139.76, 647.81),
+                          "C": (224.71, 863.89, 131.22, 622.67)}
+TABLE_5_6_RESONANCE = {"A": (84.29, 270.18), "B": (78.06, 228.90), "C": (64.03, 213.89)}
+
+
+def test_table_5_5_conventional_torque(run_scenario):
+    m = run_scenario(CONST)["variants"]["conventional"]["metrics"]
+    assert m["torque_peak"] == pytest.approx(34.48, rel=0.01)
+    assert m["torque_rms"] == pytest.approx(20.14, rel=0.01)
+
+
+@pytest.mark.parametrize("joint", ["A", "B", "C"])
+def test_table_5_6_conventional_joint_forces(run_scenario, joint):
+    """Within 1 % (A's across-axis force, set by the assumed 4.5 mm crank centre of mass: 0.6 %)."""
+    m = run_scenario(CONST)["variants"]["conventional"]["metrics"]
+    across_peak, along_peak, across_rms, along_rms = TABLE_5_6_CONVENTIONAL[joint]
+    assert m[f"joint_{joint}_y_peak"] == pytest.approx(across_peak, rel=0.01)
+    assert m[f"joint_{joint}_x_peak"] == pytest.approx(along_peak, rel=0.01)
+    assert m[f"joint_{joint}_y_rms"] == pytest.approx(across_rms, rel=0.01)
+    assert m[f"joint_{joint}_x_rms"] == pytest.approx(along_rms, rel=0.01)
+    assert m["joint_D_y_peak"] == pytest.approx(224.78, rel=0.01)
+
+
+@pytest.mark.parametrize("variant", ["resonance", "resonance-published"])
+def test_resonance_lowers_torque_and_every_joint_force(run_scenario, variant):
+    v = run_scenario(CONST)["variants"]
+    conv, res = v["conventional"]["metrics"], v[variant]["metrics"]
+    assert res["torque_peak"] < 0.4 * conv["torque_peak"] and res["torque_rms"] < 0.4 * conv["torque_rms"]
+    for j in "ABCD":
+        assert res[f"joint_{j}_rms"] < conv[f"joint_{j}_rms"], j
+
+
+def test_published_resonance_values_need_70_percent_of_the_eq_2_61_preload(run_scenario):
+    """With the documented spring (k = (m2 + m3) w^2, full Eq. 2.61 preload) the resonance torque is 5.15 /
+    2.77 N m, far below Table 5.5's 12.21 / 6.59: the published resonance values do not follow from the
+    documented parameters. 70 % of the preload reproduces Table 5.5 and the Table 5.6 peaks within 5 %."""
+    v = run_scenario(CONST)["variants"]
+    full = v["resonance"]["metrics"]
+    assert full["torque_peak"] == pytest.approx(5.15, abs=0.01) and full["torque_rms"] == pytest.approx(2.77, abs=0.01)
+    m = v["resonance-published"]["metrics"]
+    assert m["torque_peak"] == pytest.approx(12.21, rel=0.05)
+    assert m["torque_rms"] == pytest.approx(6.59, rel=0.07)
+    for joint, (across, along) in TABLE_5_6_RESONANCE.items():
+        assert m[f"joint_{joint}_y_peak"] == pytest.approx(across, rel=0.05)
+        assert m[f"joint_{joint}_x_peak"] == pytest.approx(along, rel=0.05)
+
+
+def _envelopes(series):
+    out = {}
+    for variant, s in series.items():
+        turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
+        cycles = np.unique(turn)[1:-1]
+        out[variant] = (np.array([s["crank_speed"][turn == i].mean() for i in cycles]),
+                        np.array([np.ptp(s["torque"][turn == i]) for i in cycles]))
+    return out
+
+
+def test_fig_5_12_5_13_ramp(scenario_output):
+    env = _envelopes(read_timeseries(scenario_output("punch_press/fig-5.12-5.13-ramp.yaml")))
+    speed, res = env["resonance"]
+    best = speed[np.argmin(res)]
+    assert 15.5 < best < 18.0  # near 17.1 rad/s (sqrt(k / (m2 + m3)) = 17.1, shifted by the rod)
+    # on the 1 rad/s^2 ramp the speed changes by 0.37 rad/s within a revolution near 17 rad/s, and the
+    # heavy slider's J(alpha) * 1 rad/s^2 adds a few N m: the narrow region stays well above zero
+    assert np.min(res) < 0.3 * np.interp(best, *env["conventional"])
+    # Fig. 5.13: under gravity the preload keeps the narrow region; without it the fluctuation stays large
+    at = lambda v: np.interp(best, *env[v])  # noqa: E731
+    assert at("gravity-with-preload") < 0.2 * at("gravity-without-preload")
+    assert at("gravity-with-preload") == pytest.approx(at("resonance"), rel=0.2)
+
+
+def test_table_5_7_resonance_needs_less_work_with_friction(run_scenario):
+    v = run_scenario("punch_press/table-5.7-friction.yaml")["variants"]
+    works = []
+    for case in "abc":
+        conv, res = v[f"{case}-conventional"]["metrics"], v[f"{case}-resonance"]["metrics"]
+        assert res["work_per_cycle"] < 0.5 * conv["work_per_cycle"]
+        assert res["torque_rms"] < conv["torque_rms"]
+        works.append(conv["work_per_cycle"])
+    assert works[0] < works[1] < works[2]  # more friction, more work (Table 5.7)
+
+
+def test_table_5_8_punching_work_definitions(run_scenario):
+    """Net work per cycle equals the punching work (10 J) in both setups, so the published 72.58 / 22.7 J
+    must be the positive-only work of Eq. 3.13; the resonance setup's peak is higher but its RMS lower."""
+    v = run_scenario("punch_press/table-5.8-punching.yaml")["variants"]
+    conv, res = v["conventional"]["metrics"], v["resonance"]["metrics"]
+    for m in (conv, res):
+        assert m["work_per_cycle"] == pytest.approx(10.0, rel=2e-3)
+    assert conv["work_positive_per_cycle"] == pytest.approx(72.58, rel=0.25)
+    assert res["work_positive_per_cycle"] == pytest.approx(22.7, rel=0.25)
+    assert res["torque_peak"] > conv["torque_peak"]  # Table 5.8: 207.18 vs 191.39
+    assert res["torque_rms"] < 0.6 * conv["torque_rms"]  # 14.88 vs 28.16
+
+
+def test_blanking_load_does_its_work_against_the_downstroke():
+    from cosim.mechanism import Link, MechanismParameters
+    from cosim.mechanism.kinematics import kinematics
+    from cosim.mechanism.punching import blanking_force_spline, penetration_depth
+    p = MechanismParameters("slider-crank", Link(0.05, 4.33, 1.5e-3, 0.0045), Link(0.17013, 1.8, 6.9e-3, 0.085), 42.71)
+    spline = blanking_force_spline(p, 10.3e3, 10.0)
+    a = np.linspace(0, 2 * np.pi, 200001)
+    k = kinematics(p, a, 1.0, 0.0)
+    f = spline(a)
+    assert np.max(f) == pytest.approx(10.3e3, rel=5e-3)  # the 0.1 deg table samples the peak
+    assert -np.trapezoid(f * k.slider_velocity, a) == pytest.approx(10.0, rel=2e-3)
+    assert np.all(f[a > np.pi + 1e-3] == 0)
+    assert penetration_depth(10.3e3, 10.0) == pytest.approx(1.894e-3, rel=1e-3)
