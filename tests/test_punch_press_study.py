@@ -115,3 +115,21 @@ def test_blanking_load_does_its_work_against_the_downstroke():
     assert -np.trapezoid(f * k.slider_velocity, a) == pytest.approx(10.0, rel=2e-3)
     assert np.all(f[a > np.pi + 1e-3] == 0)
     assert penetration_depth(10.3e3, 10.0) == pytest.approx(1.894e-3, rel=1e-3)
+
+
+def test_table_5_9_servo_drive_electrical_power(run_scenario):
+    """Servo FMU through a 10.9 belt ratio at 1787 rpm: the crank runs at 17.17 rad/s. Resonance lowers the
+    mean active power with and without punching (Table 5.9: -2.8 % and -4.6 %) and the RMS without punching
+    (-8.8 %). Not reproduced: with punching the resonance setup's RMS is higher here (its punching torque
+    peak is higher, Table 5.8), where the prototype measured -6.4 %: the prototype's ~200 W of losses,
+    which flatten its power curve, are not in the model (README)."""
+    v = run_scenario("punch_press/table-5.9-servo.yaml")["variants"]
+    for name, r in v.items():
+        assert r["metrics"]["speed_mean"] == pytest.approx(1787 * 2 * np.pi / 60 / 10.9, rel=1e-3), name
+    m = {name: r["metrics"] for name, r in v.items()}
+    assert m["resonance"]["electrical_power_mean"] < m["conventional"]["electrical_power_mean"]
+    assert m["resonance"]["electrical_power_rms"] < m["conventional"]["electrical_power_rms"]
+    assert m["resonance-punching"]["electrical_power_mean"] < m["conventional-punching"]["electrical_power_mean"]
+    assert m["resonance-punching"]["electrical_power_rms"] > m["conventional-punching"]["electrical_power_rms"]
+    for kind in ("conventional", "resonance"):
+        assert m[f"{kind}-punching"]["electrical_power_mean"] > m[kind]["electrical_power_mean"]
