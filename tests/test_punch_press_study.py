@@ -133,3 +133,18 @@ def test_table_5_9_servo_drive_electrical_power(run_scenario):
     assert m["resonance-punching"]["electrical_power_rms"] > m["conventional-punching"]["electrical_power_rms"]
     for kind in ("conventional", "resonance"):
         assert m[f"{kind}-punching"]["electrical_power_mean"] > m[kind]["electrical_power_mean"]
+
+
+def test_study_report_is_complete(tmp_path):
+    import re
+
+    from conftest import run_cli
+    proc = run_cli("study", "punch_press", "--out", str(tmp_path / "report"), "-q")
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "report" / "README.md").read_text()
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert len(images) == 4 and all((tmp_path / "report" / i).stat().st_size > 10_000 for i in images)
+    for reference in ("Fig. 5.12", "Fig. 5.13", "Table 5.5", "Table 5.6", "Table 5.7", "Table 5.8", "Table 5.9"):
+        assert reference in text
+    rows = [line for line in text.splitlines() if line.startswith("| Table")]
+    assert len(rows) >= 10 and all(" yes |" in r or " no |" in r for r in rows)

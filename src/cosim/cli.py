@@ -188,8 +188,8 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
 
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
-    from .studies import compressor
-    studies = {"compressor": compressor.build}
+    from .studies import compressor, punch_press
+    studies = {"compressor": compressor.build, "punch_press": punch_press.build}
     out = Path(args.out) if args.out else Path("reports") / args.study
     try:
         path = studies[args.study](out, progress=not args.quiet)
@@ -294,7 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
     spline.set_defaults(func=cmd_force_spline)
 
     study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
-    study.add_argument("study", choices=["compressor"])
+    study.add_argument("study", choices=["compressor", "punch_press"])
     study.add_argument("--out", help="report folder (default reports/<study>)")
     study.add_argument("-q", "--quiet", action="store_true")
     study.set_defaults(func=cmd_study)

@@ -8,72 +8,25 @@ simulated one with the deviation, the tolerance and the reason for any deviation
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from ..results import atomic_write_text
-from ..scenario import load_scenario
-from ..simulate import VariantResult, run_variant
 from ..sweep import SweepSetup, parse_values, run_points
 from ..sweep_output import VARIANT_COLOURS
 from ..tune import tune
+from .common import Check, checks_table, last_cycle, plt, run_scenario, save, scenarios_dir
 
 BAR, P_AMB = 1e5, 1.013e5
-SCENARIOS = (Path.cwd() / "scenarios" / "compressor" if (Path.cwd() / "scenarios" / "compressor").is_dir()
-             else Path(__file__).resolve().parents[3] / "scenarios" / "compressor")
-
-
-@dataclass
-class Check:
-    quantity: str
-    published: float
-    simulated: float
-    unit: str
-    tolerance: float  # relative
-    note: str = ""
-
-    @property
-    def deviation(self) -> float:
-        return (self.simulated - self.published) / self.published
-
-    @property
-    def passed(self) -> bool:
-        return abs(self.deviation) <= self.tolerance
-
-
-def _plt():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
-def _save(fig, path: Path) -> str:
-    fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
-    tmp.replace(path)
-    _plt().close(fig)
-    return path.name
-
-
-def _run(name: str, progress: bool) -> dict[str, VariantResult]:
-    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
-    return {cfg.name: run_variant(cfg, progress) for cfg in scenario.variants}
-
-
-def _last_cycle(r: VariantResult, key: str) -> tuple[np.ndarray, np.ndarray]:
-    w = r.window
-    sl = slice(w.start, w.stop + 1)
-    angle = np.degrees(r.series["crank_angle"][sl] - w.start_angle)
-    return angle, r.series[key][sl]
+SCENARIOS = scenarios_dir("compressor")
+run = partial(run_scenario, SCENARIOS)
 
 
 def build(out: Path, progress: bool = True) -> Path:
     """Run the study and write out/README.md with its figures; returns the Markdown path."""
-    plt = _plt()
+    pyplot = plt()
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     checks: list[Check] = []
@@ -82,18 +35,18 @@ def build(out: Path, progress: bool = True) -> Path:
           " setup (no spring) in red, resonance setup (springs) in blue throughout.", ""]
 
     # Fig. 5.3: pressure build-up and the piston force cycle
-    build_up = _run("fig-5.3-pressure-build-up", progress)["base"]
+    build_up = run("fig-5.3-pressure-build-up", progress)["base"]
     s = build_up.series
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig, (a, b) = pyplot.subplots(1, 2, figsize=(11, 3.8))
     a.plot(s["time"], (s["cylinder.p_cyl"] - P_AMB) / BAR, lw=0.6, label="cylinder")
     a.plot(s["time"], (s["cylinder.p_tank"] - P_AMB) / BAR, lw=1.5, label="tank")
     a.set(xlabel="time [s]", ylabel="pressure [bar gauge]", title="Fig. 5.3a: pressure build-up")
     a.legend()
-    angle, force = _last_cycle(build_up, "cylinder.F_piston")
+    angle, force = last_cycle(build_up, "cylinder.F_piston")
     b.plot(angle, -force)
     b.set(xlabel="crank angle [deg, 0 = TDC]", ylabel="gas force on the piston towards the crank [N]",
           title="Fig. 5.3b: piston force over the last revolution")
-    md += ["## Pressure build-up and piston force (Fig. 5.3)", "", f"![Fig. 5.3]({_save(fig, out / 'fig-5.3.png')})", "",
+    md += ["## Pressure build-up and piston force (Fig. 5.3)", "", f"![Fig. 5.3]({save(fig, out / 'fig-5.3.png')})", "",
            "Relief valve at 8.7 bar, 84.69 rad/s, dead volume 62 cm^3 (the 0.62 L of Table 5.1 cannot exceed"
            " 1.71 bar absolute; see the notes below). Suction opens after re-expansion, compression follows"
            " from BDC (180 deg), discharge until TDC.", ""]
@@ -110,7 +63,7 @@ def build(out: Path, progress: bool = True) -> Path:
     setup = SweepSetup(SCENARIOS / "fig-5.4-5.6-torque-speed.yaml")
     points = setup.points({"drive.speed": parse_values("10:150:1 rad/s")})
     results = run_points(setup, points, progress=progress)
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8))
+    fig, axes = pyplot.subplots(1, 3, figsize=(14, 3.8))
     for variant in ("conventional", "resonance"):
         rows = [r for r in results if r.point.variant == variant and r.error is None]
         w = [r.parameters["drive.speed"] for r in rows]
@@ -123,16 +76,16 @@ def build(out: Path, progress: bool = True) -> Path:
     axes[0].set(xlabel="crank speed [rad/s]", ylabel="input torque [N m]", title="Fig. 5.4: torque vs speed")
     axes[1].set(xlabel="crank speed [rad/s]", ylabel="input power [W]", title="Fig. 5.6: positive power demand")
     res = tune(setup, "resonance", "drive.speed", ("40 rad/s", "120 rad/s"))
-    cycle = _run("fig-5.4-5.6-torque-speed", progress)
+    cycle = run("fig-5.4-5.6-torque-speed", progress)
     for variant, r in cycle.items():
-        angle, torque = _last_cycle(r, "torque")
+        angle, torque = last_cycle(r, "torque")
         axes[2].plot(angle, torque, color=VARIANT_COLOURS[variant], label=f"{variant}: torque")
         axes[2].plot(angle, torque * 84.69 / 100, color=VARIANT_COLOURS[variant], ls=":", label=f"{variant}: power / 100 W")
     axes[2].set(xlabel="crank angle [deg]", ylabel="torque [N m], power [100 W]", title="Fig. 5.5: one cycle at 84.69 rad/s")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    md += ["## Unloaded torque and power vs speed (Figs. 5.4-5.6)", "", f"![Figs. 5.4-5.6]({_save(fig, out / 'fig-5.4-5.6.png')})", "",
+    md += ["## Unloaded torque and power vs speed (Figs. 5.4-5.6)", "", f"![Figs. 5.4-5.6]({save(fig, out / 'fig-5.4-5.6.png')})", "",
            f"M = 1.5 kg, two 6.25 kN/m springs in parallel (12.5 kN/m), no dissipation. The resonance finder gives"
            f" {res['optimum']:.2f} rad/s; Eq. 2.3 with m2 + m3 = 1.65 kg gives {res['estimate']:.2f} rad/s (the"
            " slider-crank's resonance lies below it, Section 2.2).", ""]
@@ -147,7 +100,7 @@ def build(out: Path, progress: bool = True) -> Path:
     # Fig. 5.7: loaded maps from the force splines
     setup7 = SweepSetup(SCENARIOS / "fig-5.7-loaded.yaml")
     results7 = run_points(setup7, setup7.points({"drive.speed": parse_values("10:200:2 rad/s")}), progress=progress)
-    fig, axes = plt.subplots(1, 4, figsize=(15, 3.6), sharey=True)
+    fig, axes = pyplot.subplots(1, 4, figsize=(15, 3.6), sharey=True)
     table = ["| relief setting | resonant speed without springs | with springs | RMS torque there, without / with |",
              "| --- | --- | --- | --- |"]
     for ax, pressure in zip(axes, ("2.5", "5", "7.5", "10")):
@@ -165,13 +118,13 @@ def build(out: Path, progress: bool = True) -> Path:
                      f" | {tuned['conventional']['value']:.2f} / {tuned['resonance']['value']:.2f} N m |")
     axes[0].set_ylabel("RMS input torque [N m]")
     axes[0].legend(fontsize=7)
-    md += ["## Loaded torque maps (Fig. 5.7)", "", f"![Fig. 5.7]({_save(fig, out / 'fig-5.7.png')})", "",
+    md += ["## Loaded torque maps (Fig. 5.7)", "", f"![Fig. 5.7]({save(fig, out / 'fig-5.7.png')})", "",
            "M = 3 kg, piston force from the splines exported from the compressor-stage FMU (`cosim force-spline`)."
            " The air compression acts as a spring: the springless setup has its own resonance, and at its own"
            " resonant speed each setup needs about the same RMS torque, as Section 5.1.2 states.", "", *table, ""]
 
     # the hand-off: spline vs coupled
-    hand_off = _run("spline-vs-coupled", progress)
+    hand_off = run("spline-vs-coupled", progress)
     md += ["## The Amesim-to-ADAMS hand-off (Section 5.1.2)", "",
            "| metric | fully coupled FMU | force spline | difference |", "| --- | --- | --- | --- |"]
     for metric in ("torque_peak", "torque_rms", "work_per_cycle", "joint_B_peak"):
@@ -180,8 +133,8 @@ def build(out: Path, progress: bool = True) -> Path:
     md.append("")
 
     # Section 5.1.3: VFD ramp
-    ramp = _run("section-5.1.3-vfd-ramp", progress)
-    fig, ax = plt.subplots(figsize=(7, 3.8))
+    ramp = run("section-5.1.3-vfd-ramp", progress)
+    fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for variant, r in ramp.items():
         s = r.series
         turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
@@ -192,18 +145,14 @@ def build(out: Path, progress: bool = True) -> Path:
            title="Fig. 5.9 / Table 5.3: induction-motor ramp, relief 1 bar")
     ax.grid(alpha=0.3)
     ax.legend()
-    md += ["## Induction motor on a VFD ramp (Section 5.1.3)", "", f"![Section 5.1.3]({_save(fig, out / 'section-5.1.3.png')})", "",
+    md += ["## Induction motor on a VFD ramp (Section 5.1.3)", "", f"![Section 5.1.3]({save(fig, out / 'section-5.1.3.png')})", "",
            "M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio 2.5 (not given), VFD 5-40 Hz at 2 Hz/s. The spring setup's"
            " rod force has a narrow minimum near its natural frequency (24.8 rad/s by Eq. 2.3); the prototype's"
            " measured resonance (56.5 rad/s without valves) does not follow from the stated M and k_eq"
            " (sqrt(2500 / 4.05) = 24.8 rad/s), so only the trend of Table 5.3 is compared.", ""]
 
-    md += ["## Published vs simulated", "", "| quantity | published | cosim | deviation | tolerance | pass | note |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]
-    for c in checks:
-        md.append(f"| {c.quantity} | {c.published:g} {c.unit} | {c.simulated:.4g} | {100 * c.deviation:+.1f} % |"
-                  f" {100 * c.tolerance:.1f} % | {'yes' if c.passed else 'no'} | {c.note} |")
-    md += ["", "## Interpretations and deviations", "",
+    md += checks_table(checks)
+    md += ["## Interpretations and deviations", "",
            "* Dead volume: Table 5.1's 0.62 L exceeds the swept volume (0.283 L); the cylinder could then reach only"
            " 1.013 (0.903 / 0.62)^1.4 = 1.71 bar absolute. Any dead volume below about 70 cm^3 lets the"
            " compression reach the 9.85 bar absolute of Fig. 5.3; 62 cm^3 (0.062 L, a decimal slip) is used.",
