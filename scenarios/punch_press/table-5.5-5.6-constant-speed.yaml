@@ -21,3 +21,11 @@ variants:
   conventional: {spring: null}
   resonance: {}
   resonance-published: {spring: {preload: 305.65 N}}
+published:   # Table 5.5, Table 5.6 (published x = cosim y, across the slider axis)
+  conventional: {torque_peak: 34.48, torque_rms: 20.14, joint_A_y_peak: 243.91, joint_A_x_peak: 950.24,
+                 joint_A_y_rms: 143.61, joint_A_x_rms: 680.06, joint_B_y_peak: 238.0, joint_B_x_peak: 902.11,
+                 joint_C_y_peak: 224.71, joint_C_x_peak: 863.89, joint_D_y_peak: 224.78}
+  resonance: {torque_peak: {value: 12.21, note: "not reproducible with the Eq. 2.61 preload"}, torque_rms: 6.59}
+  resonance-published: {torque_peak: {value: 12.21, tolerance: 0.05}, torque_rms: {value: 6.59, tolerance: 0.07},
+                        joint_A_x_peak: {value: 270.18, tolerance: 0.05}, joint_B_x_peak: {value: 228.90, tolerance: 0.05},
+                        joint_C_x_peak: {value: 213.89, tolerance: 0.05}}

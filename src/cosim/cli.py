@@ -204,6 +204,61 @@ def cmd_study(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from .report import ReportError, build_report
+    try:
+        path = build_report([Path(f) for f in args.results], Path(args.out))
+    except ReportError as exc:
+        _error(str(exc))
+        return EXIT_BAD_INPUT
+    print(f"report: {path}")
+    return EXIT_OK
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    """Run every committed scenario and both studies, then build the report (the README's main job)."""
+    from .report import build_report
+    from .results import summary_dict, write_results
+    from .studies import compressor, punch_press
+    out = Path(args.out)
+    files = sorted(Path(args.scenarios).rglob("*.yaml"))
+    if not files:
+        _error(f"{args.scenarios}: no scenario files")
+        return EXIT_BAD_INPUT
+    started = time.perf_counter()
+    run_dirs, failed = [], []
+    bar = tqdm(files, desc="reproduce", unit="scenario", disable=args.quiet or None)
+    for f in bar:
+        bar.set_postfix_str(f.stem)
+        try:
+            scenario = load_scenario(f)
+            t0 = time.perf_counter()
+            results = [run_variant(cfg, progress=False) for cfg in scenario.variants]
+        except ScenarioError as exc:
+            for problem in exc.problems:
+                _error(problem)
+            failed.append(f)
+            continue
+        except SimulationError as exc:
+            _error(f"{f}: {exc}")
+            failed.append(f)
+            continue
+        target = out / "runs" / f.parent.name / f.stem
+        write_results(target, summary_dict(scenario.name, scenario.path, scenario.sha256,
+                                           scenario.spec.mechanism.type, results, time.perf_counter() - t0), results)
+        run_dirs.append(target)
+    bar.close()
+    studies = {}
+    for name, build in (("compressor", compressor.build), ("punch_press", punch_press.build)):
+        if not args.quiet:
+            print(f"study {name} ...", flush=True)
+        studies[name] = build(out / name, progress=False).relative_to(out)
+    path = build_report(run_dirs, out, studies)
+    print(f"{len(run_dirs)} of {len(files)} scenarios and {len(studies)} studies in "
+          f"{time.perf_counter() - started:.0f} s; report: {path}")
+    return EXIT_FAILED if failed else EXIT_OK
+
+
 def cmd_build_fmus(args: argparse.Namespace) -> int:
     """Rebuild fmus/ from Modelica/ (or, with --check, fail if fmus/ is stale)."""
     import tempfile
@@ -298,6 +353,17 @@ def build_parser() -> argparse.ArgumentParser:
     study.add_argument("--out", help="report folder (default reports/<study>)")
     study.add_argument("-q", "--quiet", action="store_true")
     study.set_defaults(func=cmd_study)
+
+    report = sub.add_parser("report", help="HTML and Markdown report of run folders")
+    report.add_argument("results", nargs="+", help="folders written by cosim run")
+    report.add_argument("--out", default="reports", help="report folder (default reports)")
+    report.set_defaults(func=cmd_report)
+
+    reproduce = sub.add_parser("reproduce", help="run every committed scenario and study, and build the report")
+    reproduce.add_argument("--out", default="reports", help="report folder (default reports)")
+    reproduce.add_argument("--scenarios", default="scenarios", help="scenario folder (default scenarios)")
+    reproduce.add_argument("-q", "--quiet", action="store_true")
+    reproduce.set_defaults(func=cmd_reproduce)
 
     build = sub.add_parser("build-fmus", help="rebuild the FMUs in fmus/ from the Modelica sources")
     build.add_argument("--modelica", default="Modelica", help="folder holding the Cosim package (default Modelica)")

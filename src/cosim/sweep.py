@@ -106,7 +106,7 @@ class SweepSetup:
         if not isinstance(raw, dict):
             raise ScenarioError([f"{self.path}: (top level): expected a mapping of scenario keys"])
         self.raw = raw
-        self.base = {k: v for k, v in raw.items() if k not in ("variants", "sweep", "tune")}
+        self.base = {k: v for k, v in raw.items() if k not in ("variants", "sweep", "tune", "published")}
         self.variants = {str(k): (v or {}) for k, v in (raw.get("variants") or {"base": {}}).items()}
 
     def variant_raw(self, point: SweepPoint) -> dict[str, Any]:

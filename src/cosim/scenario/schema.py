@@ -229,6 +229,9 @@ class ScenarioSpec(Strict):
     record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
     sweep: SweepSection | None = None
     tune: TuneSection | None = None
+    published: dict[str, dict[str, float | dict[str, Any]]] | None = Field(
+        None, description="published values per variant and metric, for the report: a number or {value, tolerance, absolute, note}")
+    published_tolerance: float = Field(0.03, gt=0, description="default relative tolerance of the published values")
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":

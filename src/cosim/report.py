@@ -1,0 +1,214 @@
+"""`cosim report RESULTS_DIR... --out DIR`: a self-contained HTML (and Markdown) report of runs.
+
+For every results folder (written by `cosim run`) the report shows what the scenario reproduces,
+the input torque over the last revolution of every variant (conventional red, resonance blue, the
+same colours everywhere), the main metrics of each variant, and, where the scenario declares
+`published:` values, each published value beside the simulated one with deviation, tolerance and
+pass/fail. Provenance: git commit, hashes of scenario files and FMUs, package versions, run dates
+and wall times.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import html
+import json
+import platform
+import subprocess
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .results import atomic_write_text
+from .studies.common import plt, save
+from .sweep_output import VARIANT_COLOURS
+
+#: metrics shown in every run's table, when present
+MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
+                ("joint_A_peak", "N"), ("shaking_moment_rms", "N m"), ("speed_min", "rad/s"), ("speed_max", "rad/s"),
+                ("electrical_power_mean", "W"), ("cylinder_pressure_max", "Pa"), ("piston_force_peak", "N")]
+OTHER_COLOURS = ["tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:gray", "tab:olive", "tab:cyan", "black"]
+PACKAGES = ["cosim", "numpy", "scipy", "fmpy", "casadi", "pymoca", "pint", "pydantic", "CoolProp", "matplotlib", "dask"]
+
+
+class ReportError(ValueError):
+    """A results folder is missing or incomplete."""
+
+
+def colour(variant: str, index: int) -> str:
+    for key, c in VARIANT_COLOURS.items():
+        if variant == key or variant.endswith(f"-{key}") or variant.startswith(f"{key}-"):
+            return c
+    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
+
+
+def read_run(folder: Path) -> dict:
+    summary_path = folder / "summary.json"
+    if not summary_path.is_file():
+        raise ReportError(f"{folder}: no summary.json (not a cosim run folder, or the run did not finish)")
+    summary = json.loads(summary_path.read_text())
+    scenario_path = Path(summary.get("scenario_file", ""))
+    spec = {}
+    if scenario_path.is_file():
+        spec = yaml.safe_load(scenario_path.read_text()) or {}
+    return {"folder": folder, "summary": summary, "spec": spec, "scenario_path": scenario_path}
+
+
+def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]) -> dict[str, dict[str, np.ndarray]]:
+    """The given columns over each variant's summary window, from timeseries.csv."""
+    out: dict[str, dict[str, list]] = {}
+    with (folder / "timeseries.csv").open() as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        index = {c: header.index(c) for c in ["time", *columns] if c in header}
+        for row in reader:
+            variant = row[0]
+            w = windows.get(variant)
+            if w is None:
+                continue
+            t = float(row[index["time"]])
+            if w["start_time"] - 1e-12 <= t <= w["end_time"] + 1e-12:
+                bucket = out.setdefault(variant, {c: [] for c in index})
+                for c, i in index.items():
+                    bucket[c].append(float(row[i]))
+    return {v: {c: np.asarray(vals) for c, vals in cols.items()} for v, cols in out.items()}
+
+
+def published_rows(run: dict) -> list[dict]:
+    """Published values of the scenario (`published:` section) against the run's metrics."""
+    rows = []
+    spec = run["spec"]
+    default_tol = float((spec.get("published_tolerance") or 0.03))
+    for variant, values in (spec.get("published") or {}).items():
+        metrics = run["summary"]["variants"].get(variant, {}).get("metrics", {})
+        for metric, entry in (values or {}).items():
+            entry = entry if isinstance(entry, dict) else {"value": entry}
+            value = float(entry["value"])
+            tol = float(entry.get("tolerance", default_tol))
+            absolute = float(entry.get("absolute", 0.0))
+            sim = metrics.get(metric)
+            if sim is None:
+                rows.append({"variant": variant, "metric": metric, "published": value, "simulated": None,
+                             "deviation": None, "tolerance": tol, "passed": False, "note": "metric not in the run"})
+                continue
+            deviation = (sim - value) / value if value else None
+            passed = abs(sim - value) <= tol * abs(value) + absolute
+            rows.append({"variant": variant, "metric": metric, "published": value, "simulated": sim,
+                         "deviation": deviation, "tolerance": tol, "passed": passed, "note": entry.get("note", "")})
+    return rows
+
+
+def _git_commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
+                              timeout=10).stdout.strip()
+    except Exception:
+        return "unknown (not a git checkout)"
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def provenance(runs: list[dict]) -> dict:
+    versions = {}
+    for p in PACKAGES:
+        try:
+            versions[p] = metadata.version(p)
+        except metadata.PackageNotFoundError:
+            versions[p] = "not installed"
+    fmus = {}
+    for run in runs:
+        for v in run["summary"]["variants"].values():
+            for name, f in (v.get("fmus") or {}).items():
+                path = Path(f["path"])
+                if path.is_file():
+                    fmus[str(path)] = _sha256(path)
+    return {"git_commit": _git_commit(), "report_date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "python": platform.python_version(), "packages": versions, "fmus": fmus,
+            "scenarios": {str(r["scenario_path"]): r["summary"].get("scenario_sha256", "") for r in runs},
+            "runs": {r["summary"]["scenario"]: {"run_at": r["summary"]["provenance"]["run_at"],
+                                                "wall_time_s": r["summary"]["provenance"]["wall_time_s"]} for r in runs}}
+
+
+def _torque_figure(run: dict, out: Path) -> str:
+    summary = run["summary"]
+    windows = {v: d["window"] for v, d in summary["variants"].items()}
+    series = last_cycle_series(run["folder"], windows, ["crank_angle", "torque"])
+    pyplot = plt()
+    fig, ax = pyplot.subplots(figsize=(7, 3.4))
+    for i, (variant, s) in enumerate(series.items()):
+        angle = np.degrees(s["crank_angle"] - s["crank_angle"][0])
+        ax.plot(angle, s["torque"], color=colour(variant, i), label=variant)
+    ax.set(xlabel="crank angle over the last revolution [deg]", ylabel="input torque [N m]",
+           title=f"{summary['scenario']}: input torque")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return save(fig, out / f"{summary['scenario']}-torque.png")
+
+
+def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None) -> Path:
+    """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path."""
+    runs = [read_run(Path(f)) for f in folders]
+    out.mkdir(parents=True, exist_ok=True)
+    prov = provenance(runs)
+    md = ["# cosim report", "", f"Git commit `{prov['git_commit']}`, generated {prov['report_date']}.", ""]
+    body = ["<h1>cosim report</h1>", f"<p>Git commit <code>{html.escape(prov['git_commit'])}</code>, generated "
+            f"{html.escape(prov['report_date'])}.</p>"]
+    if extra_reports:
+        md += ["Study reports: " + ", ".join(f"[{k}]({v})" for k, v in extra_reports.items()), ""]
+        body.append("<p>Study reports: " + ", ".join(f'<a href="{html.escape(str(v))}">{html.escape(k)}</a>'
+                                                     for k, v in extra_reports.items()) + "</p>")
+    totals = [0, 0]
+    for run in runs:
+        summary, spec = run["summary"], run["spec"]
+        name = summary["scenario"]
+        image = _torque_figure(run, out)
+        reproduces = spec.get("reproduces", "")
+        md += [f"## {name}", "", f"Reproduces: {reproduces}", "", f"![{name}]({image})", ""]
+        body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>",
+                 f'<img src="{html.escape(image)}" alt="{html.escape(name)} torque">']
+        if summary.get("status") != "complete":
+            md.append("**Incomplete run.**")
+            body.append("<p><strong>Incomplete run.</strong></p>")
+        metrics = [(m, u) for m, u in MAIN_METRICS if any(m in v["metrics"] for v in summary["variants"].values())]
+        head = ["variant"] + [f"{m} [{u}]" for m, u in metrics]
+        md += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+        body.append("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
+        for variant, v in summary["variants"].items():
+            cells = [variant] + [f"{v['metrics'][m]:.4g}" if m in v["metrics"] else "" for m, _ in metrics]
+            md.append("| " + " | ".join(cells) + " |")
+            body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+        body.append("</table>")
+        md.append("")
+        rows = published_rows(run)
+        if rows:
+            head = ["variant", "metric", "published", "cosim", "deviation", "tolerance", "pass", "note"]
+            md += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+            body.append("<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>")
+            for r in rows:
+                cells = [r["variant"], r["metric"], f"{r['published']:.4g}",
+                         "-" if r["simulated"] is None else f"{r['simulated']:.4g}",
+                         "-" if r["deviation"] is None else f"{100 * r['deviation']:+.1f} %",
+                         f"{100 * r['tolerance']:.1f} %", "yes" if r["passed"] else "no", r["note"]]
+                totals[0] += 1
+                totals[1] += r["passed"]
+                md.append("| " + " | ".join(cells) + " |")
+                body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+            body.append("</table>")
+            md.append("")
+    md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", "",
+           f"Published values within tolerance: {totals[1]} of {totals[0]}."]
+    body += ["<h2>Provenance</h2>", f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>",
+             f"<p>Published values within tolerance: {totals[1]} of {totals[0]}.</p>"]
+    style = ("body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
+             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}")
+    page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
+            f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+    atomic_write_text(out / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(out / "index.html", page)
+    return out / "index.html"

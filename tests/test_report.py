@@ -1,0 +1,72 @@
+"""`cosim report`: every image the HTML references exists and decodes; tables agree with summary.json."""
+
+import json
+from html.parser import HTMLParser
+
+import matplotlib.image
+import pytest
+
+from conftest import SCENARIOS, run_cli
+
+
+class _Collect(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.images, self.cells, self.links = [], [], []
+        self._in_cell = False
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "img":
+            self.images.append(attrs["src"])
+        if tag == "a":
+            self.links.append(attrs["href"])
+        self._in_cell = tag == "td"
+
+    def handle_data(self, data):
+        if self._in_cell:
+            self.cells.append(data)
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("report")
+    runs = []
+    for rel in ("chapter3/table-3.1-slider-crank.yaml", "punch_press/table-5.5-5.6-constant-speed.yaml"):
+        out = tmp / rel.replace("/", "-")
+        assert run_cli("run", str(SCENARIOS / rel), "--out", str(out), "-q").returncode == 0
+        runs.append(out)
+    proc = run_cli("report", *map(str, runs), "--out", str(tmp / "report"))
+    assert proc.returncode == 0, proc.stderr
+    return tmp / "report", runs
+
+
+def test_html_references_only_existing_images_that_decode(report):
+    folder, _ = report
+    parser = _Collect()
+    parser.feed((folder / "index.html").read_text())
+    assert len(parser.images) == 2
+    for src in parser.images:
+        image = matplotlib.image.imread(folder / src)
+        assert image.shape[0] > 100 and image.shape[1] > 100
+    assert (folder / "report.md").is_file()
+
+
+def test_report_tables_agree_with_summaries(report):
+    folder, runs = report
+    parser = _Collect()
+    parser.feed((folder / "index.html").read_text())
+    cells = set(parser.cells)
+    for run in runs:
+        summary = json.loads((run / "summary.json").read_text())
+        for variant in summary["variants"].values():
+            assert f"{variant['metrics']['torque_peak']:.4g}" in cells
+            assert f"{variant['metrics']['joint_A_peak']:.4g}" in cells
+    text = (folder / "index.html").read_text()
+    assert "Provenance" in text and "git_commit" in text and "scenario" in text
+    assert "Published values within tolerance" in text
+
+
+def test_report_of_a_folder_without_results_is_an_input_error(tmp_path):
+    proc = run_cli("report", str(tmp_path), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 2 and "no summary.json" in proc.stderr
