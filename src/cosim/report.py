@@ -97,8 +97,11 @@ def published_rows(run: dict) -> list[dict]:
                 continue
             deviation = (sim - value) / value if value else None
             passed = abs(sim - value) <= tol * abs(value) + absolute
+            note = entry.get("note", "")
+            if not passed and not note and deviation is not None and abs(deviation) > 0.05:
+                note = "UNEXPLAINED deviation over 5 %"
             rows.append({"variant": variant, "metric": metric, "published": value, "simulated": sim,
-                         "deviation": deviation, "tolerance": tol, "passed": passed, "note": entry.get("note", "")})
+                         "deviation": deviation, "tolerance": tol, "passed": passed, "note": note})
     return rows
 
 
@@ -151,6 +154,43 @@ def _torque_figure(run: dict, out: Path) -> str:
     return save(fig, out / f"{summary['scenario']}-torque.png")
 
 
+def _time_figure(run: dict, out: Path) -> str | None:
+    """Torque-driven and ramp runs: crank speed, and FMU electrical power, over time; ramp torque vs speed."""
+    summary = run["summary"]
+    columns = ["crank_speed", "torque"]
+    with (run["folder"] / "timeseries.csv").open() as fh:
+        header = next(csv.reader(fh))
+    power = [c for c in header if c.endswith(".P_el")]
+    windows = {v: {"start_time": 0.0, "end_time": np.inf} for v in summary["variants"]}
+    series = last_cycle_series(run["folder"], windows, columns + power)
+    first = next(iter(series.values()))
+    if np.ptp(first["crank_speed"]) < 1e-9 * max(1.0, abs(first["crank_speed"][0])):
+        return None  # constant speed: nothing over time worth showing
+    pyplot = plt()
+    ramp = run["spec"].get("drive", {}).get("type") == "ramp"
+    fig, axes = pyplot.subplots(1, 2, figsize=(11, 3.4))
+    for i, (variant, s) in enumerate(series.items()):
+        c = colour(variant, i)
+        if ramp:
+            axes[0].plot(s["crank_speed"], s["torque"], color=c, lw=0.4, label=variant)
+        else:
+            axes[0].plot(s["time"], s["crank_speed"], color=c, label=variant)
+        if power:
+            axes[1].plot(s["time"], np.sum([s[p] for p in power], axis=0), color=c, lw=0.6, label=variant)
+        else:
+            axes[1].plot(s["time"], s["torque"], color=c, lw=0.4, label=variant)
+    if ramp:
+        axes[0].set(xlabel="crank speed [rad/s]", ylabel="input torque [N m]", title="torque vs speed over the ramp")
+    else:
+        axes[0].set(xlabel="time [s]", ylabel="crank speed [rad/s]", title="crank speed")
+    axes[1].set(xlabel="time [s]", ylabel="electrical power [W]" if power else "input torque [N m]",
+                title="electrical input power" if power else "input torque")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return save(fig, out / f"{summary['scenario']}-time.png")
+
+
 def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None) -> Path:
     """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path."""
     runs = [read_run(Path(f)) for f in folders]
@@ -172,6 +212,10 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         md += [f"## {name}", "", f"Reproduces: {reproduces}", "", f"![{name}]({image})", ""]
         body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>",
                  f'<img src="{html.escape(image)}" alt="{html.escape(name)} torque">']
+        over_time = _time_figure(run, out)
+        if over_time:
+            md += [f"![{name} over time]({over_time})", ""]
+            body.append(f'<img src="{html.escape(over_time)}" alt="{html.escape(name)} over time">')
         if summary.get("status") != "complete":
             md.append("**Incomplete run.**")
             body.append("<p><strong>Incomplete run.</strong></p>")

@@ -37,7 +37,7 @@ def build(out: Path, progress: bool = True) -> Path:
     # Fig. 5.3: pressure build-up and the piston force cycle
     build_up = run("fig-5.3-pressure-build-up", progress)["base"]
     s = build_up.series
-    fig, (a, b) = pyplot.subplots(1, 2, figsize=(11, 3.8))
+    fig, (a, b, pv) = pyplot.subplots(1, 3, figsize=(15, 3.8))
     a.plot(s["time"], (s["cylinder.p_cyl"] - P_AMB) / BAR, lw=0.6, label="cylinder")
     a.plot(s["time"], (s["cylinder.p_tank"] - P_AMB) / BAR, lw=1.5, label="tank")
     a.set(xlabel="time [s]", ylabel="pressure [bar gauge]", title="Fig. 5.3a: pressure build-up")
@@ -46,6 +46,12 @@ def build(out: Path, progress: bool = True) -> Path:
     b.plot(angle, -force)
     b.set(xlabel="crank angle [deg, 0 = TDC]", ylabel="gas force on the piston towards the crank [N]",
           title="Fig. 5.3b: piston force over the last revolution")
+    _, volume = last_cycle(build_up, "cylinder.V_cyl")
+    _, pressure = last_cycle(build_up, "cylinder.p_cyl")
+    pv.plot(volume * 1e6, pressure / BAR)
+    pv.set(xlabel="cylinder volume [cm^3]", ylabel="cylinder pressure [bar abs]", title="p-V diagram, last revolution")
+    for ax in (a, b, pv):
+        ax.grid(alpha=0.3)
     md += ["## Pressure build-up and piston force (Fig. 5.3)", "", f"![Fig. 5.3]({save(fig, out / 'fig-5.3.png')})", "",
            "Relief valve at 8.7 bar, 84.69 rad/s, dead volume 62 cm^3 (the 0.62 L of Table 5.1 cannot exceed"
            " 1.71 bar absolute; see the notes below). Suction opens after re-expansion, compression follows"
