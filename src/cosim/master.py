@@ -32,12 +32,7 @@ SOLVERS = {"LSODA": LSODA, "Radau": Radau, "BDF": BDF, "RK45": RK45, "DOP853": D
 
 
 class CouplingError(RuntimeError):
-    """The coupled run failed; `partial` holds what was recorded up to the failure."""
-
-    def __init__(self, message: str, partial: dict[str, np.ndarray] | None = None, reached: float = 0.0):
-        super().__init__(message)
-        self.partial = partial or {}
-        self.reached = reached
+    """The coupled run failed (the samples recorded up to the failure are kept by `integrate`)."""
 
 
 @dataclass
@@ -351,7 +346,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     finally:
         bar.close()
     if not rows:
-        raise CouplingError(error or "nothing was simulated", {}, 0.0)
+        raise CouplingError(error or "nothing was simulated")
     time = np.array([r[0] for r in rows])
     recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
     signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}

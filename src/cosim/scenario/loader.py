@@ -146,11 +146,11 @@ def _load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
     return ConstantForce(ld.force)
 
 
-def _check_joint_names(spec: ScenarioSpec, prefix: str) -> list[str]:
+def _check_joint_names(spec: ScenarioSpec) -> list[str]:
     if spec.friction is None:
         return []
     allowed = JOINTS[spec.mechanism.type]
-    return [f"{prefix}friction.joints.{j}: no such joint in a {spec.mechanism.type}; expected one of {list(allowed)}"
+    return [f"friction.joints.{j}: no such joint in a {spec.mechanism.type}; expected one of {list(allowed)}"
             for j in spec.friction.joints if j not in allowed]
 
 
@@ -160,7 +160,7 @@ def _build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[V
         spec = ScenarioSpec.model_validate(merged)
     except ValidationError as exc:
         return None, _messages(exc, merged, "")
-    problems = _check_joint_names(spec, "")
+    problems = _check_joint_names(spec)
     try:
         load = _load(spec, base_dir)
     except LoadFileError as exc:
