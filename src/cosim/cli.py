@@ -25,12 +25,7 @@ def _error(message: str) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    try:
-        scenario = load_scenario(args.scenario)
-    except ScenarioError as exc:
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
+    scenario = load_scenario(args.scenario)
     out_dir = Path(args.out) if args.out else Path("out") / scenario.name
     started = time.perf_counter()
     results = []
@@ -93,10 +88,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         grid, metrics, variants = _grid(args, setup)
         points = setup.points(grid, variants)
         setup.check_any_valid(points)
-    except ScenarioError as exc:
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
     except ValueError as exc:
         _error(f"{args.scenario}: {exc}")
         return EXIT_BAD_INPUT
@@ -132,10 +123,6 @@ def cmd_tune(args: argparse.Namespace) -> int:
         if unknown:
             raise ValueError(f"no variant named {unknown[0]!r}; have {list(setup.variants)}")
         results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
-    except ScenarioError as exc:
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
     except ValueError as exc:
         _error(f"{args.scenario}: {exc}")
         return EXIT_BAD_INPUT
@@ -154,12 +141,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
     from .splines import cycle_force, write_force_spline
-    try:
-        scenario = load_scenario(args.scenario)
-    except ScenarioError as exc:
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
+    scenario = load_scenario(args.scenario)
     variants = [v for v in scenario.variants if not args.variant or v.name in args.variant]
     if args.variant and len(variants) != len(set(args.variant)):
         _error(f"{scenario.path}: --variant: no such variant; have {[v.name for v in scenario.variants]}")
@@ -193,10 +175,6 @@ def cmd_study(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("reports") / args.study
     try:
         path = studies[args.study](out, progress=not args.quiet)
-    except ScenarioError as exc:
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
     except SimulationError as exc:
         _error(str(exc))
         return EXIT_FAILED
@@ -380,6 +358,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except ScenarioError as exc:  # bad input, from any command: one line per problem
+        for problem in exc.problems:
+            _error(problem)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         _error("interrupted")
         return 130

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .fmu import FMU, FMUError
-from .units import registry
+from .units import parse_quantity, registry
 
 #: mechanism quantities that can feed FMU inputs (functions of the mechanism's states only) [SI unit]
 MECHANISM_OUTPUTS = {"time": "s", "crank_angle": "rad", "crank_speed": "rad/s",
@@ -31,17 +31,10 @@ def pint_unit(fmu_unit: str) -> str:
 
 def convert(value, fmu_unit: str) -> float:
     """A scenario value (number = SI, or a quantity string) in the FMU's unit; ValueError if incompatible."""
-    if isinstance(value, bool):
-        raise ValueError(f"expected a number or a quantity, got {value!r}")
-    if isinstance(value, (int, float)):
-        return float(value)
-    if not isinstance(value, str):
-        raise ValueError(f"expected a number or a quantity, got {value!r}")
     ureg = registry()
-    try:
-        q = ureg.Quantity(value.strip().replace("^", "**"))
-    except Exception:
-        raise ValueError(f"cannot read {value!r} as a quantity") from None
+    q = parse_quantity(value, "a number or a quantity", numeric_strings=False)
+    if isinstance(q, float):  # a plain number is SI
+        return q
     target = ureg.Quantity(1.0, pint_unit(fmu_unit)) if fmu_unit else None
     if target is None:
         if getattr(q, "dimensionless", True):

@@ -45,6 +45,27 @@ class UnitError(ValueError):
     """A value does not have the expected physical dimension or cannot be parsed."""
 
 
+def parse_quantity(value: object, expected: str, numeric_strings: bool = True) -> "float | pint.Quantity":
+    """A scenario value as a plain float (a number, taken as SI) or a pint quantity (a string with a unit).
+
+    `expected` describes the wanted value for the error messages ("a length such as '50 mm'").
+    With `numeric_strings`, a number written as a string ("40") is a plain float too.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise UnitError(f"expected {expected}, got {value!r}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if numeric_strings:
+        try:
+            return float(value)
+        except ValueError:
+            pass
+    try:
+        return registry().Quantity(value.strip().replace("^", "**"))
+    except Exception as exc:  # pint raises several unrelated exception types
+        raise UnitError(f"expected {expected}, could not read {value!r} ({exc.__class__.__name__})") from None
+
+
 def to_si(value: object, dimension: str) -> float:
     """Convert ``value`` to a float in the SI unit of ``dimension``.
 
@@ -55,21 +76,8 @@ def to_si(value: object, dimension: str) -> float:
     dim_string, si_unit, example = DIMENSIONS[dimension]
     noun = "dimensionless number" if dimension == "dimensionless" else dimension.replace("_", " ")
     expected = f"a {noun} such as '{example}'"
-    if isinstance(value, bool):
-        raise UnitError(f"expected {expected}, got {value!r}")
-    if isinstance(value, (int, float)):
-        return float(value)
-    if not isinstance(value, str):
-        raise UnitError(f"expected {expected}, got {value!r}")
-    try:
-        return float(value)  # a number written as a string is SI too
-    except ValueError:
-        pass
+    quantity = parse_quantity(value, expected)
     ureg = registry()
-    try:
-        quantity = ureg.Quantity(value.strip().replace("^", "**"))
-    except Exception as exc:  # pint raises several unrelated exception types
-        raise UnitError(f"expected {expected}, could not read {value!r} ({exc.__class__.__name__})") from None
     if not isinstance(quantity, pint.Quantity):
         return float(quantity)
     wanted = ureg.get_dimensionality(dim_string) if dim_string else ureg.dimensionless.dimensionality
