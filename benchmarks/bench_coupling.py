@@ -83,8 +83,8 @@ def raw_fmpy() -> tuple[float, str]:
 
 
 def cosim_master() -> tuple[float, str]:
-    from cosim.scenario import load_scenario
-    from cosim.simulate import run_variant
+    import cosim
+    from cosim.engine.run import run_system
     text = textwrap.dedent(f"""\
         name: bench-coupling
         mechanism:
@@ -104,9 +104,9 @@ def cosim_master() -> tuple[float, str]:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.yaml"
         path.write_text(text)
-        cfg = load_scenario(path).variants[0]
+        system = cosim.load(path).system()
         t0 = time.perf_counter()
-        result = run_variant(cfg, progress=False)
+        result = run_system(system, progress=False)
         elapsed = time.perf_counter() - t0
     solver = result.info["solver"]
     return elapsed, f"LSODA, {solver['rhs_calls']} right-hand-side calls, {solver['steps']} steps"

@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from cosim.sweep import SweepSetup, parse_values, run_points
+from cosim.analysis.sweep import SweepSetup, parse_values, run_points
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios/chapter3/table-3.4-slider-crank.yaml"
 

@@ -105,7 +105,7 @@ def test_every_problem_is_reported(tmp_path):
 
 
 def test_failed_run_leaves_no_summary_claiming_completion(tmp_path):
-    from cosim.results import write_results
+    from cosim.results.files import write_results
     out = tmp_path / "out"
     out.mkdir()
     (out / "summary.json").write_text('{"status": "complete"}')

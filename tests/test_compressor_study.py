@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, SCENARIOS, run_cli
-from cosim.sweep import SweepSetup, parse_values, run_points
-from cosim.tune import tune
+from cosim.analysis.sweep import SweepSetup, parse_values, run_points
+from cosim.analysis.tune import tune
 
 BAR = 1e5
 P_AMB = 1.013e5

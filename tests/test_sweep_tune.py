@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from conftest import SCENARIOS, run_cli
-from cosim.sweep import SweepSetup, parse_values, run_points
-from cosim.tune import tune
+from cosim.analysis.sweep import SweepSetup, parse_values, run_points
+from cosim.analysis.tune import tune
 
 SY = SCENARIOS / "chapter3/table-3.1-scotch-yoke.yaml"
 SC = SCENARIOS / "chapter3/table-3.1-slider-crank.yaml"

@@ -5,8 +5,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from cosim.scenario import load_scenario
-from cosim.simulate import run_variant
+import cosim
 
 COAST = textwrap.dedent("""\
     name: coast
@@ -26,7 +25,7 @@ COAST = textwrap.dedent("""\
 def test_free_coast_conserves_energy(tmp_path, kind):
     path = tmp_path / "coast.yaml"
     path.write_text(COAST.format(kind=kind))
-    result = run_variant(load_scenario(path).variants[0], progress=False)
+    result = cosim.load(path).run()
     s = result.series
     energy = s["kinetic_energy"] + s["potential_energy"]
     assert np.ptp(energy) < 1e-7 * np.max(s["kinetic_energy"])

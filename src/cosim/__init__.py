@@ -1,3 +1,18 @@
-"""cosim: co-simulation of resonance-balanced slider-crank and Scotch-yoke mechanisms."""
+"""cosim: co-simulation of resonance-balanced slider-crank and Scotch-yoke mechanisms.
+
+Python API (see README, "Scripting from Python"): `cosim.load(path)` parses and assembles a
+scenario, `.run(variant, **overrides)` returns a `Run` with `.metrics`, `.series`, `.units` and
+`.to_dataframe()`; `cosim.sweep(path, grid)` runs a parameter grid. Imported on first use, so
+`import cosim` stays light.
+"""
 
 __version__ = "0.1.0"
+
+__all__ = ["load", "sweep", "__version__"]
+
+
+def __getattr__(name: str):
+    if name in ("load", "sweep"):
+        from . import api
+        return getattr(api, name)
+    raise AttributeError(f"module 'cosim' has no attribute {name!r}")

@@ -1,7 +1,8 @@
-"""Command line: ``cosim run SCENARIO.yaml [--out DIR]``.
+"""Command line: ``cosim COMMAND ...`` (``cosim --help``). Each command parses its input, makes one
+call into the package and writes what it returns.
 
-Exit codes: 0 success, 1 the simulation failed, 2 bad input (scenario file, arguments).
-Errors are one line each on stderr, never a traceback.
+Exit codes: 0 success, 1 the simulation failed (`RunError`), 2 bad input (`InputError`: scenario
+file, arguments). Errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -11,11 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from tqdm import tqdm
-
-from .results import summary_dict, write_results
-from .scenario.loader import ScenarioError, load_scenario
-from .simulate import SimulationError, run_variant
+from .errors import CosimError, InputError, SimulationError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -24,23 +21,39 @@ def _error(message: str) -> None:
     print(f"cosim: error: {message}", file=sys.stderr)
 
 
-def cmd_run(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
-    out_dir = Path(args.out) if args.out else Path("out") / scenario.name
-    started = time.perf_counter()
+def _load(path: str):
+    """Parse and assemble a scenario file: every problem is found before any work starts."""
+    from .assemble import assemble_scenario
+    from .scenario.loader import load_scenario
+    scenario = load_scenario(path)
+    return scenario, assemble_scenario(scenario)
+
+
+def _run_all(scenario, systems, progress: bool):
+    """Run every variant; a solver failure names the scenario file."""
+    from tqdm import tqdm
+
+    from .engine.run import run_system
     results = []
-    bar = tqdm(scenario.variants, desc=scenario.name, unit="variant", disable=args.quiet or None, leave=False)
+    bar = tqdm(systems, desc=scenario.name, unit="variant", disable=not progress or None, leave=False)
     try:
-        for cfg in bar:
-            bar.set_postfix_str(cfg.name)
-            results.append(run_variant(cfg, progress=not args.quiet))
+        for system in bar:
+            bar.set_postfix_str(system.name)
+            results.append(run_system(system, progress=progress))
     except SimulationError as exc:
-        _error(f"{scenario.path}: {exc}")
-        return EXIT_FAILED
+        raise SimulationError(f"{scenario.path}: {exc}") from None
     finally:
         bar.close()
-    summary = summary_dict(scenario.name, scenario.path, scenario.sha256, scenario.spec.mechanism.type,
-                           results, time.perf_counter() - started)
+    return results
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .results.files import summary_dict, write_results
+    scenario, systems = _load(args.scenario)
+    out_dir = Path(args.out) if args.out else Path("out") / scenario.name
+    started = time.perf_counter()
+    results = _run_all(scenario, systems, not args.quiet)
+    summary = summary_dict(scenario, results, time.perf_counter() - started)
     try:
         write_results(out_dir, summary, results)
     except OSError as exc:
@@ -63,34 +76,36 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], list[str] | None]:
     """Grid from --param options, or else from the scenario's sweep: section."""
-    from .sweep import canonical, parse_values
-    section = setup.raw.get("sweep") or {}
+    from .analysis.sweep import canonical, parse_values
+    section = setup.scenario.spec.sweep
     specs = args.param or [f"{k}={v if isinstance(v, str) else ','.join(map(str, v))}"
-                           for k, v in (section.get("parameters") or {}).items()]
+                           for k, v in (section.parameters if section else {}).items()]
     if not specs:
-        raise ValueError("no parameters to sweep: give --param KEY=start:stop:step[unit] or a sweep: section")
+        raise InputError(f"{setup.path}: no parameters to sweep: give --param KEY=start:stop:step[unit] "
+                         "or a sweep: section")
     grid: dict[str, list] = {}
     for spec in specs:
         key, sep, values = spec.partition("=")
         if not sep or not key.strip():
-            raise ValueError(f"--param {spec!r}: expected KEY=start:stop:step[unit], e.g. drive.speed=10:120:2rad/s")
-        grid[canonical(key.strip())] = parse_values(values)
-    metrics = args.metric or section.get("metrics") or ["torque_rms", "torque_peak", "power_positive_mean"]
-    return grid, metrics, args.variant or section.get("variants")
+            raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
+                             "e.g. drive.speed=10:120:2rad/s")
+        try:
+            grid[canonical(key.strip())] = parse_values(values)
+        except ValueError as exc:
+            raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
+    metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
+    return grid, metrics, args.variant or (section.variants if section else None)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .sweep import SweepSetup, run_points
-    from .sweep_output import write_sweep
-    try:
-        setup = SweepSetup(args.scenario)
-        load_scenario(args.scenario)  # the scenario itself must be valid
-        grid, metrics, variants = _grid(args, setup)
-        points = setup.points(grid, variants)
-        setup.check_any_valid(points)
-    except ValueError as exc:
-        _error(f"{args.scenario}: {exc}")
-        return EXIT_BAD_INPUT
+    from .analysis.sweep import SweepSetup, run_points
+    from .analysis.sweep_output import write_sweep
+    from .assemble import assemble_scenario
+    setup = SweepSetup(args.scenario)
+    assemble_scenario(setup.scenario)  # the scenario itself must be valid
+    grid, metrics, variants = _grid(args, setup)
+    points = setup.points(grid, variants)
+    setup.check_any_valid(points)
     started = time.perf_counter()
     results = run_points(setup, points, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
     failed = [r for r in results if r.error is not None]
@@ -106,31 +121,30 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
-    from .sweep import SweepSetup
-    from .sweep_output import write_tune
-    from .tune import tune
+    from .analysis.sweep import SweepSetup
+    from .analysis.sweep_output import write_tune
+    from .analysis.tune import tune
+    from .assemble import assemble_scenario
+    setup = SweepSetup(args.scenario)
+    assemble_scenario(setup.scenario)
+    section = setup.scenario.spec.tune
+    vary = args.vary or (section.vary if section else None)
+    bounds = args.bounds or (section.bounds if section else None)
+    if not vary or not bounds:
+        raise InputError(f"{args.scenario}: give --vary KEY and --bounds LOW HIGH, or a tune: section")
+    objective = args.minimise or (section.minimise if section else "torque_rms")
+    variants = args.variant or (section.variants if section else None) or list(setup.variants)
+    unknown = [v for v in variants if v not in setup.variants]
+    if unknown:
+        raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
     try:
-        setup = SweepSetup(args.scenario)
-        load_scenario(args.scenario)
-        section = setup.raw.get("tune") or {}
-        vary = args.vary or section.get("vary")
-        bounds = args.bounds or section.get("bounds")
-        if not vary or not bounds:
-            raise ValueError("give --vary KEY and --bounds LOW HIGH, or a tune: section")
-        objective = args.minimise or section.get("minimise", "torque_rms")
-        variants = args.variant or section.get("variants") or list(setup.variants)
-        unknown = [v for v in variants if v not in setup.variants]
-        if unknown:
-            raise ValueError(f"no variant named {unknown[0]!r}; have {list(setup.variants)}")
         results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
+    except CosimError:
+        raise
     except ValueError as exc:
-        _error(f"{args.scenario}: {exc}")
-        return EXIT_BAD_INPUT
-    except RuntimeError as exc:
-        _error(f"{args.scenario}: {exc}")
-        return EXIT_FAILED
+        raise InputError(f"{args.scenario}: {exc}") from None
     if args.out:
-        write_tune(Path(args.out), setup.raw.get("name", setup.path.stem), results)
+        write_tune(Path(args.out), setup.scenario.name, results)
     for v, r in results.items():
         est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
         print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
@@ -140,28 +154,27 @@ def cmd_tune(args: argparse.Namespace) -> int:
 
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
-    from .splines import cycle_force, write_force_spline
-    scenario = load_scenario(args.scenario)
-    variants = [v for v in scenario.variants if not args.variant or v.name in args.variant]
-    if args.variant and len(variants) != len(set(args.variant)):
-        _error(f"{scenario.path}: --variant: no such variant; have {[v.name for v in scenario.variants]}")
-        return EXIT_BAD_INPUT
+    from .analysis.splines import cycle_force, write_force_spline
+    from .engine.run import run_system
+    scenario, systems = _load(args.scenario)
+    selected = [s for s in systems if not args.variant or s.name in args.variant]
+    if args.variant and len(selected) != len(set(args.variant)):
+        raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = Path(args.out)
-    for cfg in variants:
+    for system in selected:
         try:
-            result = run_variant(cfg, progress=not args.quiet)
+            result = run_system(system, progress=not args.quiet)
         except SimulationError as exc:
-            _error(f"{scenario.path}: {exc}")
-            return EXIT_FAILED
+            raise SimulationError(f"{scenario.path}: {exc}") from None
         if not result.complete:
-            _error(f"{scenario.path}: variant {cfg.name!r} stopped early: {result.error}")
+            _error(f"{scenario.path}: variant {system.name!r} stopped early: {result.error}")
             return EXIT_FAILED
         angles, forces = cycle_force(result, args.step)
-        path = out_dir / f"{cfg.name}.csv"
+        path = out_dir / f"{system.name}.csv"
         w = result.window
         write_force_spline(path, angles, forces,
                            f"slider force along +x [N] vs crank angle [deg, 0 = TDC], last full revolution "
-                           f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {cfg.name} "
+                           f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {system.name} "
                            f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline")
         if not args.quiet:
             print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
@@ -170,39 +183,33 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
 
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
-    from .studies import compressor, punch_press
-    studies = {"compressor": compressor.build, "punch_press": punch_press.build}
+    from .report.studies import study_builder
     out = Path(args.out) if args.out else Path("reports") / args.study
-    try:
-        path = studies[args.study](out, progress=not args.quiet)
-    except SimulationError as exc:
-        _error(str(exc))
-        return EXIT_FAILED
-    print(f"report: {path}")
+    print(f"report: {study_builder(args.study)(out, progress=not args.quiet)}")
     return EXIT_OK
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from .report import ReportError, build_report
-    try:
-        path = build_report([Path(f) for f in args.results], Path(args.out))
-    except ReportError as exc:
-        _error(str(exc))
-        return EXIT_BAD_INPUT
-    print(f"report: {path}")
+    from .report.html import build_report
+    print(f"report: {build_report([Path(f) for f in args.results], Path(args.out))}")
     return EXIT_OK
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
-    """Run every committed scenario and both studies, then build the report (the README's main job)."""
-    from .report import build_report
-    from .results import summary_dict, write_results
-    from .studies import compressor, punch_press
+    """Run every committed scenario and every registered study, then build the report (the README's
+    main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
+    from tqdm import tqdm
+
+    from .api import run_scenario
+    from .assemble import assemble_scenario
+    from .report.html import build_report
+    from .report.studies import STUDIES, study_builder
+    from .results.files import summary_dict, write_results
+    from .scenario.loader import load_scenario
     out = Path(args.out)
     files = sorted(Path(args.scenarios).rglob("*.yaml"))
     if not files:
-        _error(f"{args.scenarios}: no scenario files")
-        return EXIT_BAD_INPUT
+        raise InputError(f"{args.scenarios}: no scenario files")
     started = time.perf_counter()
     run_dirs, failed = [], []
     bar = tqdm(files, desc="reproduce", unit="scenario", disable=args.quiet or None)
@@ -210,27 +217,21 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         bar.set_postfix_str(f.stem)
         try:
             scenario = load_scenario(f)
-            t0 = time.perf_counter()
-            results = [run_variant(cfg, progress=False) for cfg in scenario.variants]
-        except ScenarioError as exc:
-            for problem in exc.problems:
-                _error(problem)
-            failed.append(f)
-            continue
-        except SimulationError as exc:
-            _error(f"{f}: {exc}")
+            runs, wall = run_scenario(scenario, assemble_scenario(scenario))
+        except CosimError as exc:
+            for line in exc.lines:
+                _error(line if line.startswith(str(f)) else f"{f}: {line}")
             failed.append(f)
             continue
         target = out / "runs" / f.parent.name / f.stem
-        write_results(target, summary_dict(scenario.name, scenario.path, scenario.sha256,
-                                           scenario.spec.mechanism.type, results, time.perf_counter() - t0), results)
+        write_results(target, summary_dict(scenario, runs.values(), wall), list(runs.values()))
         run_dirs.append(target)
     bar.close()
     studies = {}
-    for name, build in (("compressor", compressor.build), ("punch_press", punch_press.build)):
+    for name in STUDIES:
         if not args.quiet:
             print(f"study {name} ...", flush=True)
-        studies[name] = build(out / name, progress=False).relative_to(out)
+        studies[name] = study_builder(name)(out / name, progress=False).relative_to(out)
     path = build_report(run_dirs, out, studies)
     print(f"{len(run_dirs)} of {len(files)} scenarios and {len(studies)} studies in "
           f"{time.perf_counter() - started:.0f} s; report: {path}")
@@ -275,8 +276,7 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
                 f"{r.path}: {r.states} states, {r.inputs} inputs, {r.outputs} outputs, {r.parameters} parameters")):
             pass
     except (ModelicaExportError, FMUBuildError) as exc:
-        _error(str(exc).splitlines()[0])
-        return EXIT_FAILED
+        raise type(exc)(str(exc).splitlines()[0]) from None
     if not args.quiet:
         print(f"built {len(models)} FMUs in {time.perf_counter() - started:.1f} s")
     return EXIT_OK
@@ -289,6 +289,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .report.studies import STUDIES
     parser = _Parser(prog="cosim", description="Resonance-balanced slider-crank and Scotch-yoke co-simulation")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="run every variant of a scenario file")
@@ -327,7 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
     spline.set_defaults(func=cmd_force_spline)
 
     study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
-    study.add_argument("study", choices=["compressor", "punch_press"])
+    study.add_argument("study", choices=list(STUDIES))
     study.add_argument("--out", help="report folder (default reports/<study>)")
     study.add_argument("-q", "--quiet", action="store_true")
     study.set_defaults(func=cmd_study)
@@ -358,10 +359,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except ScenarioError as exc:  # bad input, from any command: one line per problem
-        for problem in exc.problems:
-            _error(problem)
-        return EXIT_BAD_INPUT
+    except CosimError as exc:  # bad input (exit 2) or a failed run (exit 1): one line per problem
+        for line in exc.lines:
+            _error(line)
+        return exc.exit_code
     except KeyboardInterrupt:
         _error("interrupted")
         return 130

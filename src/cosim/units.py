@@ -11,6 +11,8 @@ from functools import lru_cache
 
 import pint
 
+from .errors import InputError
+
 #: Dimension name -> (pint dimensionality string, SI unit, example shown in error messages).
 DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "length": ("[length]", "m", "50 mm"),
@@ -41,7 +43,7 @@ def registry() -> pint.UnitRegistry:
     return ureg
 
 
-class UnitError(ValueError):
+class UnitError(InputError):
     """A value does not have the expected physical dimension or cannot be parsed."""
 
 

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from ..errors import RunError
+
 from .flatten import ExplicitModel
 
 #: archive entry that records the hash of the Modelica sources the FMU was built from
@@ -41,7 +43,7 @@ def _captured_output(log: Path):
             os.close(saved[0]), os.close(saved[1])
 
 
-class FMUBuildError(RuntimeError):
+class FMUBuildError(RunError):
     """Compiling the generated C code failed; the message carries the compiler output."""
 
 

@@ -19,12 +19,14 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
+from ..errors import RunError
+
 # pymoca 0.12 calls MX.__div__, which casadi 3.8 no longer defines
 if not hasattr(ca.MX, "__div__"):
     ca.MX.__div__ = ca.MX.__truediv__
 
 
-class ModelicaExportError(RuntimeError):
+class ModelicaExportError(RunError):
     """The model cannot be turned into an explicit ODE (structurally singular, nonlinear block...)."""
 
 

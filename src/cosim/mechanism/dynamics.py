@@ -17,20 +17,17 @@ Units: SI throughout (rad, rad/s, m, N, N m, J, W).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from .friction import friction_coefficient
 from .kinematics import Kinematics, generalized_inertia, kinematics, unit_kinematics
 from .parameters import MechanismParameters
+from .registry import kind_of
 
 _FRICTION_TOL = 1e-12
 _FRICTION_MAX_ITER = 60
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """z component of the cross product of plane vectors, row by row."""
-    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
 def _norm(v: np.ndarray) -> np.ndarray:
@@ -78,11 +75,14 @@ class Dynamics:
 
 
 class Mechanism:
-    """Rigid-body model of a slider-crank or Scotch-yoke (Fig. 2.8) with spring, friction, gravity."""
+    """Rigid-body model of any registered mechanism kind (Fig. 2.8) with spring, friction, gravity;
+    the kind supplies the geometry and the Newton-Euler solve of its bodies."""
 
     def __init__(self, params: MechanismParameters):
         self.params = params
-        self._g = params.gravity_xy
+        self.kind = kind_of(params.kind)
+        #: in-plane gravity [m/s^2]
+        self.gravity_xy = params.gravity_xy
 
     # ------------------------------------------------------------------ kinematics
     def kinematics(self, angle, speed, acceleration) -> Kinematics:
@@ -99,7 +99,7 @@ class Mechanism:
             return np.zeros_like(slider_position)
         return -sp.stiffness * (slider_position - self.params.mid_stroke - sp.free_offset) + sp.preload
 
-    def _rotary_friction(self, joint: str, relative_speed: np.ndarray, force_magnitude: np.ndarray) -> np.ndarray:
+    def rotary_friction(self, joint: str, relative_speed: np.ndarray, force_magnitude: np.ndarray) -> np.ndarray:
         """Friction torque of a pin joint, -mu(w r) r |F|, on the body turning at +relative_speed."""
         jf = self.params.friction.get(joint)
         if jf is None or jf.radius == 0.0:
@@ -107,7 +107,7 @@ class Mechanism:
         mu = friction_coefficient(relative_speed * jf.radius, jf)
         return -mu * jf.radius * force_magnitude
 
-    def _sliding_friction(self, joint: str, velocity: np.ndarray, normal_magnitude: np.ndarray) -> np.ndarray:
+    def sliding_friction(self, joint: str, velocity: np.ndarray, normal_magnitude: np.ndarray) -> np.ndarray:
         """Friction force of a sliding joint, -mu(v) |N|, on the body moving at +velocity."""
         jf = self.params.friction.get(joint)
         if jf is None:
@@ -134,7 +134,7 @@ class Mechanism:
                          + p.rod.mass * np.einsum("ij,ij->i", k.rod_com_velocity, k.rod_com_velocity)
                          + p.rod.inertia * k.rod_speed ** 2
                          + p.slider_mass * k.slider_velocity ** 2)
-        g = self._g
+        g = self.gravity_xy
         gravity = -(p.crank.mass * k.crank_com @ g + p.rod.mass * k.rod_com @ g
                     + p.slider_mass * k.slider_position * g[0])
         spring_energy = np.zeros_like(k.angle)
@@ -149,7 +149,7 @@ class Mechanism:
                        - (p.crank.mass * k.crank_com_velocity @ g + p.rod.mass * k.rod_com_velocity @ g
                           + p.slider_mass * k.slider_velocity * g[0])
                        - f_spring * k.slider_velocity)
-        guide = joints["D"] if p.kind == "slider-crank" else joints["E"]
+        guide = joints[self.kind.guide_joint]
         return Dynamics(
             kin=k, torque=torque, joints=joints, spring_force=f_spring, damping_force=f_damp,
             external_force=f_ext, power_loss=friction_loss + p.slider_damping * k.slider_velocity ** 2,
@@ -162,8 +162,8 @@ class Mechanism:
         (spring, damping, external; gravity is added here). Friction depends on the joint forces, so
         it is iterated to a fixed point (it converges fast: mu r / l is small)."""
         p = self.params
-        applied = slider_force + p.slider_mass * self._g[0]
-        solve = self._solve_slider_crank if p.kind == "slider-crank" else self._solve_scotch_yoke
+        applied = slider_force + p.slider_mass * self.gravity_xy[0]
+        solve = partial(self.kind.solve, self)
         magnitudes = {name: np.zeros_like(k.angle) for name in p.joints}
         torque, joints, friction_loss = solve(k, applied, magnitudes)
         if p.friction:
@@ -182,68 +182,6 @@ class Mechanism:
         f = (self.spring_force(k.slider_position) - self.params.slider_damping * k.slider_velocity
              + np.asarray(external_force, dtype=float))
         return self._solve(k, f)[0]
-
-    def _solve_slider_crank(self, k: Kinematics, applied: np.ndarray, mag: dict[str, np.ndarray]):
-        """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
-        p, g = self.params, self._g
-        l2 = p.rod.length
-        sin_phi, cos_phi = np.sin(k.rod_angle), np.cos(k.rod_angle)
-        # friction at each joint, from the relative motion of the two bodies it connects
-        t_a = self._rotary_friction("A", k.speed, mag["A"])  # on the crank, relative to ground
-        t_b = self._rotary_friction("B", k.rod_speed - k.speed, mag["B"])  # on the rod, relative to crank
-        t_c = self._rotary_friction("C", k.rod_speed, mag["C"])  # on the rod, relative to slider
-        f_d = self._sliding_friction("D", k.slider_velocity, np.abs(mag["D"]))  # on the slider along x
-        # slider: m3 a = F_C + applied + friction (x); 0 = F_Cy + N_D + m3 g_y (y)
-        f_cx = p.slider_mass * k.slider_acceleration - applied - f_d
-        # rod: F_B = m2 (a_G2 - g) + F_C, moment about G2 gives F_Cy
-        rod_inertial = p.rod.mass * (k.rod_com_acceleration - g)
-        b_minus_g2 = k.pin - k.rod_com
-        f_cy = (_cross(b_minus_g2, rod_inertial) + l2 * sin_phi * f_cx + t_b + t_c
-                - p.rod.inertia * k.rod_acceleration) / (l2 * cos_phi)
-        f_c = np.stack([f_cx, f_cy], axis=-1)
-        n_d = -f_cy - p.slider_mass * g[1]
-        f_b = rod_inertial + f_c
-        # crank: F_A = m1 (a_G1 - g) + F_B; moment about G1 gives the input torque
-        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
-        torque = (p.crank.inertia * k.acceleration + _cross(k.crank_com, f_a)
-                  + _cross(k.pin - k.crank_com, f_b) - t_a + t_b)
-        joints = {"A": f_a, "B": f_b, "C": f_c, "D": np.stack([f_d, n_d], axis=-1)}
-        loss = -(t_a * k.speed + t_b * (k.rod_speed - k.speed) + t_c * k.rod_speed + f_d * k.slider_velocity)
-        return torque, joints, loss
-
-    def _solve_scotch_yoke(self, k: Kinematics, applied: np.ndarray, mag: dict[str, np.ndarray]):
-        """Newton-Euler of slider, yoke and crank.
-
-        The crank pin slides in the yoke's slot (normal force along x, sliding friction along y,
-        pin friction torque if joint B has a radius); the yoke is guided by the in-line joint C
-        at its centre of mass and carries the slider at D, so the yoke's moment balance gives
-        the guide forces of C and E (Table 3.2).
-        """
-        p, g = self.params, self._g
-        l1, l2, r2 = p.crank.length, p.rod.length, p.rod.com
-        x_d, x_dd = k.slider_velocity, k.slider_acceleration
-        slot_velocity = k.pin_velocity[:, 1]  # pin velocity along the slot (y) relative to the yoke
-        t_a = self._rotary_friction("A", k.speed, mag["A"])
-        t_b = self._rotary_friction("B", k.speed, mag["B"])  # on the crank, relative to the yoke
-        f_cx = self._sliding_friction("C", x_d, np.abs(mag["C"]))  # on the yoke along x
-        f_ex = self._sliding_friction("E", x_d, np.abs(mag["E"]))  # on the slider along x
-        # slider (x): m3 a = F_Dx + applied + friction
-        f_dx = p.slider_mass * x_dd - applied - f_ex
-        # yoke (x): m2 a = F_Bx + F_Cx - F_Dx + m2 g_x
-        f_bx = p.rod.mass * (x_dd - g[0]) - f_cx + f_dx
-        f_by = self._sliding_friction("B", -slot_velocity, np.abs(f_bx))  # on the yoke, moving at -v_slot
-        # yoke moment about D (it does not rotate): pin force at B, guide C and weight at x_s + r2
-        f_cy = (l2 * f_by + l1 * np.sin(k.angle) * f_bx + t_b) / (r2 - l2) - p.rod.mass * g[1]
-        f_dy = f_by + f_cy + p.rod.mass * g[1]
-        n_e = -f_dy - p.slider_mass * g[1]
-        f_b = np.stack([f_bx, f_by], axis=-1)
-        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
-        torque = (p.crank.inertia * k.acceleration + _cross(k.crank_com, f_a)
-                  + _cross(k.pin - k.crank_com, f_b) - t_a - t_b)
-        joints = {"A": f_a, "B": f_b, "C": np.stack([f_cx, f_cy], axis=-1),
-                  "D": np.stack([f_dx, f_dy], axis=-1), "E": np.stack([f_ex, n_e], axis=-1)}
-        loss = -(t_a * k.speed + t_b * k.speed - f_by * slot_velocity + (f_cx + f_ex) * x_d)
-        return torque, joints, loss
 
     # ------------------------------------------------------------------ forward dynamics
     def crank_acceleration(self, angle, speed, torque, external_force=0.0, unit=None) -> np.ndarray:

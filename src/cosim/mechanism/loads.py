@@ -14,13 +14,15 @@ from typing import Literal, Protocol
 import numpy as np
 from scipy.interpolate import Akima1DInterpolator
 
+from ..errors import InputError
+
 
 class SliderLoad(Protocol):
     def __call__(self, angle: np.ndarray, position: np.ndarray, velocity: np.ndarray,
                  mid_stroke: float, half_stroke: float) -> np.ndarray: ...
 
 
-class LoadFileError(ValueError):
+class LoadFileError(InputError):
     """A force-spline CSV file is missing or malformed."""
 
 

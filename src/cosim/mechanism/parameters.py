@@ -9,34 +9,12 @@ its outer dead centre (TDC, Eq. 2.24 gives x3 = 0 there).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
-
 import numpy as np
 
-MechanismKind = Literal["slider-crank", "scotch-yoke"]
+from .registry import JOINT_DESCRIPTIONS, JOINTS, kind_of
 
-#: Joint names per mechanism (Table 3.2), in reporting order.
-JOINTS: dict[str, tuple[str, ...]] = {
-    "slider-crank": ("A", "B", "C", "D"),
-    "scotch-yoke": ("A", "B", "C", "D", "E"),
-}
-
-#: What each joint connects, and the sign convention of its reported force vector.
-JOINT_DESCRIPTIONS: dict[str, dict[str, str]] = {
-    "slider-crank": {
-        "A": "crank-ground revolute: force of the ground on the crank",
-        "B": "rod-crank pin: force of the crank on the rod",
-        "C": "slider-rod pin: force of the rod on the slider",
-        "D": "slider-ground translational: force of the ground on the slider",
-    },
-    "scotch-yoke": {
-        "A": "crank-ground revolute: force of the ground on the crank",
-        "B": "crank pin in the yoke slot: force of the crank pin on the yoke",
-        "C": "yoke-ground inline guide: force of the ground on the yoke",
-        "D": "slider-yoke joint: force of the yoke on the slider",
-        "E": "slider-ground translational: force of the ground on the slider",
-    },
-}
+#: a registered mechanism kind's name (`registry.KINDS`)
+MechanismKind = str
 
 
 @dataclass(frozen=True)
@@ -102,6 +80,13 @@ class MechanismParameters:
     spring: Spring | None = None
     slider_damping: float = 0.0
     friction: dict[str, JointFriction] = field(default_factory=dict)
+    #: kind-specific geometry (the kind's `geometry_keys`), SI
+    geometry: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def model(self):
+        """The registered kind (cosim.mechanism.kind.MechanismKind) these parameters describe."""
+        return kind_of(self.kind)
 
     @property
     def joints(self) -> tuple[str, ...]:
@@ -114,11 +99,9 @@ class MechanismParameters:
 
     @property
     def mid_stroke(self) -> float:
-        """Slider position at mid-stroke measured from the crank axis [m].
-
-        Both mechanisms reach l2 + l1 at TDC and l2 - l1 at BDC, so mid-stroke is l2.
-        """
-        return self.rod.length
+        """Slider position at mid-stroke measured from the crank axis [m] (l2 for the in-line kinds,
+        which reach l2 + l1 at TDC and l2 - l1 at BDC)."""
+        return kind_of(self.kind).mid_stroke(self)
 
     @property
     def gravity_xy(self) -> np.ndarray:

@@ -1,5 +1,5 @@
-"""Scenario files: schema (pydantic) and loading into typed variant configurations."""
+"""Scenario files: schema (pydantic) and parsing into a typed spec per variant (no runtime objects)."""
 
-from .loader import Scenario, ScenarioError, VariantConfig, load_scenario
+from .loader import Scenario, ScenarioError, VariantSpec, deep_merge, load_scenario, parse_variant, read_yaml
 
-__all__ = ["Scenario", "ScenarioError", "VariantConfig", "load_scenario"]
+__all__ = ["Scenario", "ScenarioError", "VariantSpec", "deep_merge", "load_scenario", "parse_variant", "read_yaml"]

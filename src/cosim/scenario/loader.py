@@ -1,7 +1,8 @@
-"""Read a scenario YAML file once into typed, SI-unit variant configurations.
+"""Parse a scenario YAML file once into a typed, SI-unit specification per variant.
 
-Every problem found is collected and reported together, each naming the file and its YAML key
-(`ScenarioError.problems`); the CLI prints one line per problem and exits with code 2.
+Parsing only: nothing is built or opened here (that is `cosim.assemble`). Every problem found is
+collected and reported together, each naming the file and its YAML key (`ScenarioError.problems`);
+the CLI prints one line per problem and exits with code 2.
 """
 
 from __future__ import annotations
@@ -15,44 +16,38 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from ..mechanism.loads import ConstantForce, ForceSpline, LoadFileError, SliderLoad, StrokeProfile
-from ..mechanism.parameters import JOINTS, JointFriction, Link, MechanismParameters, Spring, auto_preload
-from .schema import DriveSpec, ScenarioSpec, SimulationSpec
-
-#: Joints whose friction is a torque (pin or ball radius), per mechanism.
-ROTARY_JOINTS = {"slider-crank": ("A", "B", "C"), "scotch-yoke": ("A",)}
-#: Joints with relative motion; the Scotch-yoke's slider and yoke move together at D.
-FRICTION_JOINTS = {"slider-crank": ("A", "B", "C", "D"), "scotch-yoke": ("A", "B", "C", "E")}
-
-
-class ScenarioError(Exception):
-    """One or more problems in a scenario file; `problems` holds one line each."""
-
-    def __init__(self, problems: list[str]):
-        super().__init__("\n".join(problems))
-        self.problems = problems
+from ..errors import ScenarioError
+from .schema import ScenarioSpec
 
 
 @dataclass(frozen=True)
-class VariantConfig:
-    """One runnable variant: the mechanism, its load, drive and simulation settings (SI units)."""
+class VariantSpec:
+    """One variant of a scenario: its name, its validated spec (SI) and the folder relative paths
+    in it are resolved against."""
 
     name: str
-    mechanism: MechanismParameters
-    drive: Any  # one of the drive specs of schema.DriveSpec
-    simulation: SimulationSpec
-    load: SliderLoad | None
     spec: ScenarioSpec
-    coupling: Any = None  # cosim.coupling.CouplingPlan when the scenario declares FMUs
+    base_dir: Path
 
 
 @dataclass(frozen=True)
 class Scenario:
+    """A parsed scenario file: the base spec, its variants, and where it came from."""
+
     name: str
     path: Path
     sha256: str
     spec: ScenarioSpec
-    variants: list[VariantConfig]
+    variants: list[VariantSpec]
+    raw: dict[str, Any]
+
+    @property
+    def base_raw(self) -> dict[str, Any]:
+        """The scenario's own keys without variants and the sweep/tune/published sections."""
+        return {k: v for k, v in self.raw.items() if k not in ("variants", "sweep", "tune", "published")}
+
+    def variant_overrides(self) -> dict[str, dict[str, Any]]:
+        return {str(k): (v or {}) for k, v in (self.raw.get("variants") or {"base": {}}).items()}
 
 
 def deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -103,82 +98,16 @@ def _messages(error: ValidationError, raw: Any, prefix: str) -> list[str]:
     return problems
 
 
-def _mechanism(spec: ScenarioSpec) -> MechanismParameters:
-    m = spec.mechanism
-    crank = Link(m.crank.length, m.crank.mass, m.crank.inertia,
-                 m.crank.length / 2 if m.crank.com is None else m.crank.com)
-    rod = Link(m.rod.length, m.rod.mass, m.rod.inertia, m.rod.length / 2 if m.rod.com is None else m.rod.com)
-    spring = None
-    if spec.spring is not None:
-        preload = spec.spring.preload
-        if preload == "auto":
-            preload = auto_preload(m.gravity, rod.mass, m.slider.mass)
-        spring = Spring(spec.spring.stiffness, float(preload or 0.0), spec.spring.free_offset)
-    friction: dict[str, JointFriction] = {}
-    if spec.friction is not None:
-        f = spec.friction
-        for joint in FRICTION_JOINTS[m.type]:
-            override = f.joints.get(joint)
-            radius = f.pin_radius if joint in ROTARY_JOINTS[m.type] else 0.0
-            if override is not None and override.radius is not None:
-                radius = override.radius
-            vt = f.transition_velocity if f.transition_velocity is not None else 1.5 * f.stiction_velocity
-            friction[joint] = JointFriction(
-                static=override.static if override and override.static is not None else f.static,
-                dynamic=override.dynamic if override and override.dynamic is not None else f.dynamic,
-                radius=radius, stiction_velocity=f.stiction_velocity, transition_velocity=vt)
-    return MechanismParameters(m.type, crank, rod, m.slider.mass, tuple(m.gravity), spring,
-                               m.slider.damping, friction)
-
-
-def _load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
-    ld = spec.load
-    if ld is None:
-        return None
-    if ld.type == "blanking":
-        from ..mechanism.punching import blanking_force_spline
-        return blanking_force_spline(_mechanism(spec), ld.peak_force, ld.work)
-    if ld.type == "spline":
-        path = Path(ld.file)
-        return ForceSpline.from_csv(path if path.is_absolute() else base_dir / path, ld.scale)
-    if ld.type == "profile":
-        return StrokeProfile(ld.shape, ld.amplitude, ld.sharpness)
-    return ConstantForce(ld.force)
-
-
-def _check_joint_names(spec: ScenarioSpec) -> list[str]:
-    if spec.friction is None:
-        return []
-    allowed = JOINTS[spec.mechanism.type]
-    return [f"friction.joints.{j}: no such joint in a {spec.mechanism.type}; expected one of {list(allowed)}"
-            for j in spec.friction.joints if j not in allowed]
-
-
-def _build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[VariantConfig | None, list[str]]:
-    """Validate one merged variant; returns its configuration (or None) and its problems (unprefixed keys)."""
+def parse_variant(merged: dict[str, Any]) -> tuple[ScenarioSpec | None, list[str]]:
+    """Validate one merged variant tree; returns its spec (or None) and its problems (unprefixed keys)."""
     try:
-        spec = ScenarioSpec.model_validate(merged)
+        return ScenarioSpec.model_validate(merged), []
     except ValidationError as exc:
         return None, _messages(exc, merged, "")
-    problems = _check_joint_names(spec)
-    try:
-        load = _load(spec, base_dir)
-    except LoadFileError as exc:
-        return None, problems + [f"load.file: {exc}"]
-    coupling = None
-    if spec.fmus or spec.connections:
-        from ..coupling import build_plan
-        coupling, found = build_plan(spec, base_dir)
-        problems += found
-    if problems:
-        return None, problems
-    return VariantConfig(name, _mechanism(spec), spec.drive, spec.simulation, load, spec, coupling), []
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Parse and validate a scenario file into its variants; raises ScenarioError listing all problems."""
-    path = Path(path)
-    where = f"{path}: "
+def read_yaml(path: Path) -> tuple[str, dict[str, Any]]:
+    """The text of a scenario file and its top-level mapping; ScenarioError naming the file otherwise."""
     try:
         text = path.read_text()
     except OSError as exc:
@@ -190,30 +119,36 @@ def load_scenario(path: str | Path) -> Scenario:
         line = f" line {mark.line + 1}" if mark else ""
         raise ScenarioError([f"{path}:{line}: not valid YAML ({getattr(exc, 'problem', exc)})"]) from None
     if not isinstance(raw, dict):
-        raise ScenarioError([f"{where}(top level): expected a mapping of scenario keys"])
+        raise ScenarioError([f"{path}: (top level): expected a mapping of scenario keys"])
+    return text, raw
 
-    try:
-        base = ScenarioSpec.model_validate(raw)
-    except ValidationError as exc:
-        raise ScenarioError([where + m for m in _messages(exc, raw, "")]) from None
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Parse and validate a scenario file into its variants; raises ScenarioError listing all problems.
+
+    A problem the base file already has is reported once, under its own key."""
+    path = Path(path)
+    where = f"{path}: "
+    text, raw = read_yaml(path)
+    base, problems = parse_variant(raw)
+    if base is None:
+        raise ScenarioError([where + m for m in problems])
     base_raw = {k: v for k, v in raw.items() if k != "variants"}
-    _, base_problems = _build_variant("base", base_raw, path.parent)
+    _, base_problems = parse_variant(base_raw)
     problems = [where + m for m in base_problems]
-
-    variants: list[VariantConfig] = []
+    variants: list[VariantSpec] = []
     for name, overrides in (raw.get("variants") or {"base": {}}).items():
         prefix = f"variants.{name}." if raw.get("variants") else ""
         if overrides is not None and not isinstance(overrides, dict):
             problems.append(f"{where}variants.{name}: expected a mapping of overrides, got {overrides!r}")
             continue
-        config, found = _build_variant(str(name), deep_merge(base_raw, overrides or {}), path.parent)
-        # a problem the base file already has is reported once, under its own key
+        spec, found = parse_variant(deep_merge(base_raw, overrides or {}))
         problems += [where + prefix + m for m in found if m not in base_problems]
-        if config is not None:
-            variants.append(config)
+        if spec is not None:
+            variants.append(VariantSpec(str(name), spec, path.parent))
     if problems:
         raise ScenarioError(list(dict.fromkeys(problems)))
-    return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants)
+    return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants, raw)
 
 
-__all__ = ["ScenarioError", "Scenario", "VariantConfig", "load_scenario", "deep_merge", "DriveSpec"]
+__all__ = ["ScenarioError", "Scenario", "VariantSpec", "load_scenario", "parse_variant", "deep_merge", "read_yaml"]

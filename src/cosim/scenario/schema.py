@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
+from ..mechanism.registry import KINDS
 from ..units import to_si
 
 
@@ -62,21 +63,38 @@ class SliderSpec(Strict):
 
 
 class MechanismSpec(Strict):
-    type: Literal["slider-crank", "scotch-yoke"]
+    type: str = Field(description="a registered mechanism kind (cosim.mechanism.registry.KINDS)")
     crank: LinkSpec
     rod: LinkSpec
     slider: SliderSpec
     gravity: tuple[Acceleration, Acceleration, Acceleration] = (0.0, 0.0, 0.0)
+    geometry: dict[str, Any] = Field(default_factory=dict, description="kind-specific geometry, e.g. offset")
+
+    @field_validator("type")
+    @classmethod
+    def _kind(cls, value: str) -> str:
+        if value not in KINDS:
+            raise ValueError(f"expected {' or '.join(repr(k) for k in KINDS)}, got {value!r}")
+        return value
+
+    @field_validator("geometry", mode="before")
+    @classmethod
+    def _geometry_keys(cls, value: Any, info) -> dict[str, float]:
+        kind = KINDS.get(info.data.get("type", ""))
+        if not isinstance(value, dict):
+            raise ValueError(f"expected a mapping of geometry keys, got {value!r}")
+        allowed = kind.geometry_keys if kind else {}
+        unknown = [k for k in value if k not in allowed]
+        if unknown:
+            raise ValueError(f"unknown key {unknown[0]!r} for a {info.data.get('type')}; expected one of {sorted(allowed)}")
+        return {k: to_si(v, allowed[k]) for k, v in value.items()}
 
     @model_validator(mode="after")
     def _geometry(self) -> "MechanismSpec":
-        if self.type == "slider-crank" and self.rod.length <= self.crank.length:
-            raise ValueError(f"rod.length ({self.rod.length:g} m) must be longer than crank.length "
-                             f"({self.crank.length:g} m) for a slider-crank to turn fully")
         rod_com = self.rod.length / 2 if self.rod.com is None else self.rod.com
-        if self.type == "scotch-yoke" and rod_com >= self.rod.length:
-            raise ValueError("rod.com (the yoke's guide C) must lie between the slot and the slider joint D, "
-                             "i.e. be shorter than rod.length")
+        problems = KINDS[self.type].geometry_problems(self.crank.length, self.rod.length, rod_com, self.geometry)
+        if problems:
+            raise ValueError("; ".join(problems))
         return self
 
 
@@ -212,6 +230,20 @@ class TuneSection(Strict):
     variants: list[str] | None = None
 
 
+class PublishedValue(Strict):
+    """A value the dissertation publishes for a metric of a variant, and how it is compared."""
+
+    value: float
+    tolerance: float | None = Field(None, gt=0, description="relative; default published_tolerance")
+    absolute: float = Field(0.0, ge=0, description="absolute allowance in the metric's SI unit")
+    note: str = ""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bare_number(cls, data: Any) -> Any:
+        return {"value": data} if isinstance(data, (int, float)) and not isinstance(data, bool) else data
+
+
 class ScenarioSpec(Strict):
     name: str
     description: str = ""
@@ -229,7 +261,7 @@ class ScenarioSpec(Strict):
     record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
     sweep: SweepSection | None = None
     tune: TuneSection | None = None
-    published: dict[str, dict[str, float | dict[str, Any]]] | None = Field(
+    published: dict[str, dict[str, PublishedValue]] | None = Field(
         None, description="published values per variant and metric, for the report: a number or {value, tolerance, absolute, note}")
     published_tolerance: float = Field(0.03, gt=0, description="default relative tolerance of the published values")
 

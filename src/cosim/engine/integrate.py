@@ -1,4 +1,6 @@
-"""Co-simulation master: the Python mechanism coupled to FMUs, driven by a scenario's coupling plan.
+"""The one stepped loop of every torque-driven or coupled run: the mechanism, alone or coupled to FMUs.
+
+Without FMUs the state is the crank angle and speed of a torque drive. With FMUs:
 
 Model-Exchange FMUs are integrated together with the mechanism's states in one error-controlled
 ODE solve (a scipy `OdeSolver`, stepped here so that a failure keeps the samples so far); their
@@ -23,16 +25,14 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from tqdm import tqdm
 
-from .coupling import CouplingPlan, Endpoint
-from .fmu import FMU, CoSimulationInstance, FMUError, ModelExchangeInstance
-from .mechanism.dynamics import Mechanism
-from .mechanism.kinematics import slider_state, unit_kinematics
+from ..errors import CouplingError, FMUError
+from ..fmi.description import FMU
+from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
+from ..fmi.plan import CouplingPlan, Endpoint
+from ..mechanism.dynamics import Mechanism
+from ..mechanism.kinematics import unit_kinematics
 
 SOLVERS = {"LSODA": LSODA, "Radau": Radau, "BDF": BDF, "RK45": RK45, "DOP853": DOP853}
-
-
-class CouplingError(RuntimeError):
-    """The coupled run failed (the samples recorded up to the failure are kept by `integrate`)."""
 
 
 @dataclass
@@ -66,16 +66,22 @@ class _Coupled:
 
 
 class CoupledSystem:
-    """Mechanism plus FMUs; use as a context manager (FMUs are released on exit)."""
+    """Mechanism plus FMUs (possibly none); use as a context manager (FMUs are released on exit)."""
 
-    def __init__(self, cfg, gas_parameters: dict[str, float] | None = None):
-        self.cfg = cfg
-        self.plan: CouplingPlan = cfg.coupling
-        self.mech = Mechanism(cfg.mechanism)
-        self.torque_driven = cfg.drive.type == "torque"
-        self.gas_parameters = gas_parameters or {}
+    def __init__(self, system):
+        self.system = system
+        self.name = system.name
+        self.simulation = system.simulation
+        self.drive = system.drive
+        self.plan: CouplingPlan = system.plan or CouplingPlan()
+        self.mech = Mechanism(system.mechanism)
+        self.kind = self.mech.kind
+        self.torque_driven = system.drive.torque_driven
+        self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
         self.blocks: list[_Coupled] = []
+        #: unit of every recorded FMU variable, "FMU.variable" -> unit string of its description
+        self.units: dict[str, str] = {}
 
     # ------------------------------------------------------------------ set-up
     def __enter__(self) -> "CoupledSystem":
@@ -90,13 +96,13 @@ class CoupledSystem:
         self._stack.close()
 
     def _open(self) -> None:
-        plan, sim = self.plan, self.cfg.simulation
+        plan, sim = self.plan, self.simulation
         needed = {str(c.source) for c in plan.connections}
         offset = 2 if self.torque_driven else 0
         for fp in plan.fmus:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             kind = "me" if fp.interface == "model-exchange" else "cs"
-            instance = fmu.model_exchange() if kind == "me" else fmu.co_simulation()
+            instance = model_exchange(fmu) if kind == "me" else co_simulation(fmu)
             self._stack.callback(instance.close)
             parameters = dict(fp.parameters)
             if fp.gas == "coolprop":
@@ -109,6 +115,7 @@ class CoupledSystem:
                              [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
                              plan.record.get(fp.name, []), step=fp.step)
             block.setup_accessors()
+            self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
             if kind == "me":
                 n = instance.nx
                 block.state_slice = slice(offset, offset + n)
@@ -132,7 +139,7 @@ class CoupledSystem:
     def initial_state(self) -> np.ndarray:
         y = np.zeros(self.size)
         if self.torque_driven:
-            y[0], y[1] = self.cfg.drive.initial_angle, self.cfg.drive.initial_speed
+            y[0], y[1] = self.drive.initial_angle, self.drive.initial_speed
         for b in self.blocks:
             if b.kind == "me" and b.instance.nx:
                 y[b.state_slice] = b.instance.states()
@@ -141,18 +148,14 @@ class CoupledSystem:
     # ------------------------------------------------------------------ evaluation
     def crank_motion(self, t: float, y: np.ndarray) -> tuple[float, float, float | None]:
         """Angle, speed and (prescribed drives) acceleration of the crank at time t."""
-        d = self.cfg.drive
         if self.torque_driven:
             return float(y[0]), float(y[1]), None
-        if d.type == "constant-speed":
-            return d.initial_angle + d.speed * t, d.speed, 0.0
-        return (d.initial_angle + d.initial_speed * t + 0.5 * d.acceleration * t * t,
-                d.initial_speed + d.acceleration * t, d.acceleration)
+        return self.drive.motion_at(t)
 
     def evaluate(self, t: float, y: np.ndarray, record: bool = False):
         """All coupled signals at (t, y): returns (signals, crank accel, state derivative, recorded)."""
         angle, speed, acceleration = self.crank_motion(t, y)
-        position, velocity = slider_state(self.mech.params, angle, speed)
+        position, velocity = self.kind.slider_state(self.mech.params, angle, speed)
         signals = {"mechanism.time": t, "mechanism.crank_angle": angle, "mechanism.crank_speed": speed,
                    "mechanism.slider_position": position, "mechanism.slider_velocity": velocity}
         dy = np.zeros(self.size)
@@ -185,18 +188,17 @@ class CoupledSystem:
         load = self._scenario_load(angle, position, velocity)
         if self.torque_driven:
             unit = unit_kinematics(self.mech.params, np.array([angle]))
-            from .simulate import drive_torque
-            drive = torque + float(drive_torque(self.cfg, np.array([speed]))[0])
+            drive = torque + self.drive.torque_at(speed)
             acceleration = float(self.mech.crank_acceleration(np.array([angle]), np.array([speed]),
                                                               np.array([drive]), force + load, unit=unit)[0])
             dy[0], dy[1] = speed, acceleration
         return signals, acceleration, dy, recorded
 
     def _scenario_load(self, angle: float, position: float, velocity: float) -> float:
-        if self.cfg.load is None:
+        if self.system.load is None:
             return 0.0
-        p = self.cfg.mechanism
-        return float(np.asarray(self.cfg.load(np.array([angle]), np.array([position]), np.array([velocity]),
+        p = self.system.mechanism
+        return float(np.asarray(self.system.load(np.array([angle]), np.array([position]), np.array([velocity]),
                                               p.mid_stroke, p.crank.length)).ravel()[0])
 
     # ------------------------------------------------------------------ co-simulation FMUs
@@ -252,6 +254,7 @@ class CoupledRun:
     error: str | None
     steps: int
     rhs_calls: int
+    units: dict[str, str] = field(default_factory=dict)
 
 
 class _CoSimulationClock:
@@ -260,7 +263,7 @@ class _CoSimulationClock:
     def __init__(self, system: CoupledSystem, y0: np.ndarray, default_step: float):
         self.system = system
         self.blocks = system.cs_blocks()
-        sim = system.cfg.simulation
+        sim = system.simulation
         self.duration = sim.duration
         self.tolerance = max(sim.rtol, 1e-6) ** 0.5
         self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
@@ -289,7 +292,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     whenever the continuous solution reaches their communication time, with inputs from it, so the
     continuous part sees their outputs interpolated between, or extrapolated beyond, the last two
     communication points (its steps are limited to the communication step)."""
-    cfg, sim = system.cfg, system.cfg.simulation
+    sim = system.simulation
     duration = sim.duration
     step = sim.output_step or 1e-3
     t_out = np.linspace(0.0, duration, int(round(duration / step)) + 1)
@@ -304,7 +307,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
         signals, acc, _, recorded = system.evaluate(t, y, record=True)
         rows.append((t, np.array(y, copy=True), acc, recorded, signals))
 
-    bar = tqdm(total=duration, desc=f"{cfg.name}: co-simulation", unit="s", leave=False,
+    bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
     y0 = system.initial_state()
     next_out, steps, error = 0, 0, None
@@ -351,7 +354,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
     signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
-                      recorded, signals, error is None, error, steps, calls[0])
+                      recorded, signals, error is None, error, steps, calls[0], system.units)
 
 
 def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:

@@ -7,8 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scenario import load_scenario
-from ..simulate import VariantResult, run_variant
+from ...api import run_scenario as cached_runs
+from ...plotting import plt, save
+from ...results.run import Run
+from ...results.series import per_revolution
+from ...scenario import load_scenario
+
+__all__ = ["Check", "checks_table", "last_cycle", "per_revolution", "plt", "run_scenario", "save", "scenarios_dir"]
 
 
 def scenarios_dir(study: str) -> Path:
@@ -35,31 +40,12 @@ class Check:
         return abs(self.deviation) <= self.tolerance
 
 
-def plt():
-    """matplotlib.pyplot on the Agg backend (no display needed)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+def run_scenario(folder: Path, name: str, progress: bool) -> dict[str, Run]:
+    """Every variant of folder/<name>.yaml (each scenario runs once per process, see cosim.api)."""
+    return cached_runs(load_scenario(folder / f"{name}.yaml"), progress=progress)[0]
 
 
-def save(fig, path: Path) -> str:
-    """Write a figure atomically as PNG; returns its file name for the Markdown link."""
-    fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=110)
-    tmp.replace(path)
-    plt().close(fig)
-    return path.name
-
-
-def run_scenario(folder: Path, name: str, progress: bool) -> dict[str, VariantResult]:
-    """Every variant of folder/<name>.yaml."""
-    scenario = load_scenario(folder / f"{name}.yaml")
-    return {cfg.name: run_variant(cfg, progress) for cfg in scenario.variants}
-
-
-def last_cycle(r: VariantResult, key: str) -> tuple[np.ndarray, np.ndarray]:
+def last_cycle(r: Run, key: str) -> tuple[np.ndarray, np.ndarray]:
     """Crank angle [deg from the window start] and `key` over the last full revolution."""
     w = r.window
     sl = slice(w.start, w.stop + 1)

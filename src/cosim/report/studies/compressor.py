@@ -13,11 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results import atomic_write_text
-from ..sweep import SweepSetup, parse_values, run_points
-from ..sweep_output import VARIANT_COLOURS
-from ..tune import tune
-from .common import Check, checks_table, last_cycle, plt, run_scenario, save, scenarios_dir
+from ...plotting import VARIANT_COLOURS
+from ...results.files import atomic_write_text
+from ...analysis.sweep import SweepSetup, parse_values, run_points
+from ...analysis.tune import tune
+from .common import Check, checks_table, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 BAR, P_AMB = 1e5, 1.013e5
 SCENARIOS = scenarios_dir("compressor")
@@ -142,10 +142,8 @@ def build(out: Path, progress: bool = True) -> Path:
     ramp = run("section-5.1.3-vfd-ramp", progress)
     fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for variant, r in ramp.items():
-        s = r.series
-        turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
-        cycles = np.unique(turn)[1:-1]
-        ax.plot([s["crank_speed"][turn == i].mean() for i in cycles], [np.ptp(s["rod_force"][turn == i]) for i in cycles],
+        speed, peak_to_peak = per_revolution(r.series, "rod_force", np.ptp)
+        ax.plot(speed, peak_to_peak,
                 color=VARIANT_COLOURS[variant], label=variant)
     ax.set(xlabel="crank speed [rad/s]", ylabel="rod force, peak to peak per revolution [N]",
            title="Fig. 5.9 / Table 5.3: induction-motor ramp, relief 1 bar")

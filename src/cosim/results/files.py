@@ -1,4 +1,4 @@
-"""Write run results atomically: DIR/timeseries.csv, then DIR/summary.json.
+"""Run folders: write DIR/timeseries.csv and DIR/summary.json atomically, and read them back.
 
 Each file is written to a temporary file in DIR and moved into place with os.replace, so a
 reader never sees a half-written file; summary.json is written last and says "complete", so
@@ -18,18 +18,10 @@ from typing import Iterable
 
 import numpy as np
 
-from . import __version__
-from .mechanism.parameters import JOINT_DESCRIPTIONS
-from .simulate import VariantResult
-
-#: SI unit of every time-series column (documented in docs/scenarios.md).
-COLUMN_UNITS = {
-    "time": "s", "crank_angle": "rad", "crank_speed": "rad/s", "crank_acceleration": "rad/s^2",
-    "slider_position": "m", "slider_velocity": "m/s", "slider_acceleration": "m/s^2", "rod_angle": "rad",
-    "torque": "N*m", "power": "W", "spring_force": "N", "damping_force": "N", "external_force": "N",
-    "power_loss": "W", "kinetic_energy": "J", "potential_energy": "J", "shaking_moment": "N*m",
-    "rod_force": "N", "drive_torque": "N*m",
-}
+from .. import __version__
+from ..errors import ResultsError
+from ..mechanism.registry import JOINT_DESCRIPTIONS
+from .run import Run
 
 
 def atomic_write_text(path: Path, text: str) -> None:
@@ -47,7 +39,7 @@ def atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-def timeseries_csv(results: Iterable[VariantResult]) -> str:
+def timeseries_csv(results: Iterable[Run]) -> str:
     """All variants in one long-format CSV: a `variant` column, then SI-unit columns."""
     results = list(results)
     columns = list(results[0].series)
@@ -64,15 +56,23 @@ def timeseries_csv(results: Iterable[VariantResult]) -> str:
     return out.getvalue()
 
 
-def summary_dict(scenario_name: str, scenario_path: Path, sha256: str, kind: str,
-                 results: Iterable[VariantResult], wall_time: float) -> dict:
+def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
+    """summary.json of a parsed scenario's runs: metrics per variant, what the scenario reproduces
+    and publishes (so a report needs nothing but the run folder), and provenance."""
     results = list(results)
     complete = all(r.complete for r in results)
+    spec = scenario.spec
+    kind = spec.mechanism.type
     return {
-        "scenario": scenario_name,
+        "scenario": scenario.name,
         "status": "complete" if complete else "incomplete",
-        "scenario_file": str(scenario_path),
-        "scenario_sha256": sha256,
+        "scenario_file": str(scenario.path),
+        "scenario_sha256": scenario.sha256,
+        "reproduces": spec.reproduces,
+        "description": spec.description,
+        "drive": spec.drive.type,
+        "published": {v: {m: p.model_dump() for m, p in values.items()} for v, values in (spec.published or {}).items()},
+        "published_tolerance": spec.published_tolerance,
         "mechanism": kind,
         "units": "SI (N, N*m, J, W, rad/s, m)",
         "joints": JOINT_DESCRIPTIONS[kind],
@@ -90,10 +90,27 @@ def summary_dict(scenario_name: str, scenario_path: Path, sha256: str, kind: str
     }
 
 
-def write_results(out_dir: Path, summary: dict, results: list[VariantResult]) -> None:
+def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
     """Write timeseries.csv then summary.json (the completion marker) into `out_dir`."""
     out_dir = Path(out_dir)
     # an old summary must not vouch for the new time series while it is being replaced
     (out_dir / "summary.json").unlink(missing_ok=True)
     atomic_write_text(out_dir / "timeseries.csv", timeseries_csv(results))
     atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
+
+
+def read_run(folder: Path) -> dict:
+    """A run folder written by `write_results`: {"folder", "summary"}; ResultsError if it is not one."""
+    folder = Path(folder)
+    summary_path = folder / "summary.json"
+    if not summary_path.is_file():
+        raise ResultsError(f"{folder}: no summary.json (not a cosim run folder, or the run did not finish)")
+    try:
+        summary = json.loads(summary_path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ResultsError(f"{summary_path}: not a readable summary ({exc})") from None
+    if not isinstance(summary, dict) or not isinstance(summary.get("variants"), dict) or "scenario" not in summary:
+        raise ResultsError(f"{summary_path}: not a cosim summary (no scenario or variants)")
+    if not (folder / "timeseries.csv").is_file():
+        raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
+    return {"folder": folder, "summary": summary}

@@ -12,7 +12,8 @@ from typing import Any
 
 from scipy.optimize import minimize_scalar
 
-from .scenario.loader import ScenarioError, _build_variant
+from ..assemble import build_variant
+from ..errors import RunError, ScenarioError
 from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
 
 TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
@@ -20,19 +21,20 @@ TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
 
 def si_value(setup: SweepSetup, variant: str, path: str, value: Any) -> float:
     """The SI value the schema gives `value` at `path` (for bounds written with units)."""
-    cfg, problems = _build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, value),))), setup.path.parent)
-    if cfg is None:
+    system, spec, problems = build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, value),))),
+                                           setup.path.parent)
+    if system is None:
         raise ScenarioError([f"{setup.path}: {path} = {value!r}: {p}" for p in problems])
-    return float(get_path(cfg.spec.model_dump(), path))
+    return float(get_path(spec.model_dump(), path))
 
 
 def estimate(setup: SweepSetup, variant: str, path: str, optimum: float) -> float | None:
     """Eq. 2.3 / 3.7 estimate of the optimum: w = sqrt(k / (m2 + m3)) solved for the varied parameter."""
-    cfg, _ = _build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, optimum),))), setup.path.parent)
-    if cfg is None or cfg.mechanism.spring is None:
+    system, _, _ = build_variant(variant, setup.variant_raw(SweepPoint(variant, ((path, optimum),))), setup.path.parent)
+    if system is None or system.mechanism.spring is None:
         return None
-    k, m2, m = cfg.mechanism.spring.stiffness, cfg.mechanism.rod.mass, cfg.mechanism.reciprocating_mass
-    speed = getattr(cfg.drive, "speed", None)
+    k, m2, m = system.mechanism.spring.stiffness, system.mechanism.rod.mass, system.mechanism.reciprocating_mass
+    speed = getattr(system.drive, "speed", None)
     if path == "drive.speed":
         return math.sqrt(k / m)
     if speed is None:
@@ -57,7 +59,7 @@ def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any
         point = SweepPoint(variant, ((path, float(x)),))
         r = evaluate_point(str(setup.path), setup.variant_raw(point), point)
         if r.error is not None:
-            raise RuntimeError(f"variant {variant!r} at {path} = {x:.6g}: {r.error}")
+            raise RunError(f"variant {variant!r} at {path} = {x:.6g}: {r.error}")
         if objective not in r.metrics:
             raise ScenarioError([f"{setup.path}: objective {objective!r} is not a metric; have {sorted(r.metrics)}"])
         evaluations.append((float(x), r.metrics[objective]))

@@ -11,7 +11,6 @@ and wall times.
 from __future__ import annotations
 
 import csv
-import hashlib
 import html
 import json
 import platform
@@ -21,41 +20,16 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-import yaml
 
-from .results import atomic_write_text
-from .studies.common import plt, save
-from .sweep_output import VARIANT_COLOURS
+from ..plotting import colour, plt, save
+from ..results.files import atomic_write_text, read_run
+from .published import published_rows
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
                 ("joint_A_peak", "N"), ("shaking_moment_rms", "N m"), ("speed_min", "rad/s"), ("speed_max", "rad/s"),
                 ("electrical_power_mean", "W"), ("cylinder_pressure_max", "Pa"), ("piston_force_peak", "N")]
-OTHER_COLOURS = ["tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:gray", "tab:olive", "tab:cyan", "black"]
 PACKAGES = ["cosim", "numpy", "scipy", "fmpy", "casadi", "pymoca", "pint", "pydantic", "CoolProp", "matplotlib", "dask"]
-
-
-class ReportError(ValueError):
-    """A results folder is missing or incomplete."""
-
-
-def colour(variant: str, index: int) -> str:
-    for key, c in VARIANT_COLOURS.items():
-        if variant == key or variant.endswith(f"-{key}") or variant.startswith(f"{key}-"):
-            return c
-    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
-
-
-def read_run(folder: Path) -> dict:
-    summary_path = folder / "summary.json"
-    if not summary_path.is_file():
-        raise ReportError(f"{folder}: no summary.json (not a cosim run folder, or the run did not finish)")
-    summary = json.loads(summary_path.read_text())
-    scenario_path = Path(summary.get("scenario_file", ""))
-    spec = {}
-    if scenario_path.is_file():
-        spec = yaml.safe_load(scenario_path.read_text()) or {}
-    return {"folder": folder, "summary": summary, "spec": spec, "scenario_path": scenario_path}
 
 
 def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]) -> dict[str, dict[str, np.ndarray]]:
@@ -78,43 +52,12 @@ def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]
     return {v: {c: np.asarray(vals) for c, vals in cols.items()} for v, cols in out.items()}
 
 
-def published_rows(run: dict) -> list[dict]:
-    """Published values of the scenario (`published:` section) against the run's metrics."""
-    rows = []
-    spec = run["spec"]
-    default_tol = float((spec.get("published_tolerance") or 0.03))
-    for variant, values in (spec.get("published") or {}).items():
-        metrics = run["summary"]["variants"].get(variant, {}).get("metrics", {})
-        for metric, entry in (values or {}).items():
-            entry = entry if isinstance(entry, dict) else {"value": entry}
-            value = float(entry["value"])
-            tol = float(entry.get("tolerance", default_tol))
-            absolute = float(entry.get("absolute", 0.0))
-            sim = metrics.get(metric)
-            if sim is None:
-                rows.append({"variant": variant, "metric": metric, "published": value, "simulated": None,
-                             "deviation": None, "tolerance": tol, "passed": False, "note": "metric not in the run"})
-                continue
-            deviation = (sim - value) / value if value else None
-            passed = abs(sim - value) <= tol * abs(value) + absolute
-            note = entry.get("note", "")
-            if not passed and not note and deviation is not None and abs(deviation) > 0.05:
-                note = "UNEXPLAINED deviation over 5 %"
-            rows.append({"variant": variant, "metric": metric, "published": value, "simulated": sim,
-                         "deviation": deviation, "tolerance": tol, "passed": passed, "note": note})
-    return rows
-
-
 def _git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
                               timeout=10).stdout.strip()
     except Exception:
         return "unknown (not a git checkout)"
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def provenance(runs: list[dict]) -> dict:
@@ -128,12 +71,10 @@ def provenance(runs: list[dict]) -> dict:
     for run in runs:
         for v in run["summary"]["variants"].values():
             for name, f in (v.get("fmus") or {}).items():
-                path = Path(f["path"])
-                if path.is_file():
-                    fmus[str(path)] = _sha256(path)
+                fmus[str(f["path"])] = f.get("sha256", "not recorded")
     return {"git_commit": _git_commit(), "report_date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "python": platform.python_version(), "packages": versions, "fmus": fmus,
-            "scenarios": {str(r["scenario_path"]): r["summary"].get("scenario_sha256", "") for r in runs},
+            "scenarios": {str(r["summary"].get("scenario_file", "")): r["summary"].get("scenario_sha256", "") for r in runs},
             "runs": {r["summary"]["scenario"]: {"run_at": r["summary"]["provenance"]["run_at"],
                                                 "wall_time_s": r["summary"]["provenance"]["wall_time_s"]} for r in runs}}
 
@@ -167,7 +108,7 @@ def _time_figure(run: dict, out: Path) -> str | None:
     if np.ptp(first["crank_speed"]) < 1e-9 * max(1.0, abs(first["crank_speed"][0])):
         return None  # constant speed: nothing over time worth showing
     pyplot = plt()
-    ramp = run["spec"].get("drive", {}).get("type") == "ramp"
+    ramp = run["summary"].get("drive") == "ramp"
     fig, axes = pyplot.subplots(1, 2, figsize=(11, 3.4))
     for i, (variant, s) in enumerate(series.items()):
         c = colour(variant, i)
@@ -205,10 +146,10 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
                                                      for k, v in extra_reports.items()) + "</p>")
     totals = [0, 0]
     for run in runs:
-        summary, spec = run["summary"], run["spec"]
+        summary = run["summary"]
         name = summary["scenario"]
         image = _torque_figure(run, out)
-        reproduces = spec.get("reproduces", "")
+        reproduces = summary.get("reproduces", "")
         md += [f"## {name}", "", f"Reproduces: {reproduces}", "", f"![{name}]({image})", ""]
         body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>",
                  f'<img src="{html.escape(image)}" alt="{html.escape(name)} torque">']

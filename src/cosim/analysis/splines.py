@@ -14,11 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .results import atomic_write_text
-from .simulate import VariantResult
+from ..results.files import atomic_write_text
+from ..results.run import Run
 
 
-def cycle_force(result: VariantResult, step_deg: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+def cycle_force(result: Run, step_deg: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Crank angle [deg, 0 = TDC] and slider force [N along +x] over the last full revolution."""
     w, s = result.window, result.series
     if not w.complete:

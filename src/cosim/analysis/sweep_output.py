@@ -7,11 +7,9 @@ import io
 import json
 from pathlib import Path
 
-from .results import atomic_write_text
+from ..plotting import VARIANT_COLOURS, plt, save
+from ..results.files import atomic_write_text
 from .sweep import PointResult
-
-#: colours used for the conventional and resonance setups in every plot
-VARIANT_COLOURS = {"conventional": "tab:red", "resonance": "tab:blue"}
 
 
 def sweep_rows(results: list[PointResult]) -> tuple[list[str], list[dict]]:
@@ -50,14 +48,11 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
 
 def plot_sweep(path: Path, columns: list[str], rows: list[dict], metrics: list[str]) -> Path:
     """Metric vs the first swept parameter, one line per variant (and per value of a second parameter)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    pyplot = plt()
     params = [c for c in columns[1:] if c in rows[0] and c not in metrics and not c.startswith(("torque", "joint", "power", "speed", "work", "shaking", "cycle"))]
     x_key, group_key = params[0], (params[1] if len(params) > 1 else None)
     metrics = [m for m in metrics if m in rows[0]] or ["torque_rms"]
-    fig, axes = plt.subplots(len(metrics), 1, figsize=(7, 2.8 * len(metrics)), sharex=True, squeeze=False)
+    fig, axes = pyplot.subplots(len(metrics), 1, figsize=(7, 2.8 * len(metrics)), sharex=True, squeeze=False)
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["variant"], row.get(group_key) if group_key else None), []).append(row)
@@ -71,11 +66,7 @@ def plot_sweep(path: Path, columns: list[str], rows: list[dict], metrics: list[s
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     axes[-1, 0].set_xlabel(f"{x_key} [{PARAMETER_UNITS.get(x_key.rsplit('.', 1)[-1], 'SI')}]")
-    fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    tmp.replace(path)
+    save(fig, path, dpi=120)
     return path
 
 

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..results import atomic_write_text
-from ..sweep_output import VARIANT_COLOURS
-from .common import Check, checks_table, last_cycle, plt, run_scenario, save, scenarios_dir
+from ...plotting import VARIANT_COLOURS
+from ...results.files import atomic_write_text
+from .common import Check, checks_table, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 SCENARIOS = scenarios_dir("punch_press")
 run = partial(run_scenario, SCENARIOS)
@@ -23,12 +23,8 @@ COLOURS = {**VARIANT_COLOURS, "resonance-published": "tab:cyan", "gravity-conven
 
 
 def _envelope(r):
-    s = r.series
-    turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
-    cycles = np.unique(turn)[1:-1]
-    speed = np.array([s["crank_speed"][turn == i].mean() for i in cycles])
-    return speed, np.array([s["torque"][turn == i].min() for i in cycles]), np.array([s["torque"][turn == i].max() for i in cycles])
-
+    speed, low = per_revolution(r.series, "torque", np.min)
+    return speed, low, per_revolution(r.series, "torque", np.max)[1]
 
 def build(out: Path, progress: bool = True) -> Path:
     pyplot = plt()

@@ -11,8 +11,9 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .fmu import FMU, FMUError
-from .units import parse_quantity, registry
+from ..errors import FMUError
+from ..units import parse_quantity, registry
+from .description import FMU, file_sha256
 
 #: mechanism quantities that can feed FMU inputs (functions of the mechanism's states only) [SI unit]
 MECHANISM_OUTPUTS = {"time": "s", "crank_angle": "rad", "crank_speed": "rad/s",
@@ -69,6 +70,7 @@ class FMUPlan:
     outputs: list[str]
     inputs: list[str]
     fmi_version: str
+    sha256: str = ""
 
 
 @dataclass(frozen=True)
@@ -165,7 +167,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             if missing:
                 problems.append(f"{key}.gas: coolprop needs parameters R and gamma; {fs.path} lacks {missing}")
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
-                                 fmu.names("output"), fmu.names("input"), fmu.fmi_version))
+                                 fmu.names("output"), fmu.names("input"), fmu.fmi_version, file_sha256(path)))
         fmu.close()
 
     destinations: dict[str, int] = {}

@@ -2,7 +2,7 @@
 
 A point is a set of overrides of scenario keys (``drive.speed``, ``spring.stiffness``,
 ``mechanism.slider.mass`` ...) applied to a variant, validated by the scenario schema like any
-scenario file, and simulated with :func:`cosim.simulate.run_variant`. Points are independent, so
+scenario file, and simulated with :func:`cosim.engine.run.run_system`. Points are independent, so
 they run on local worker processes (default) or on an existing Dask cluster
 (``scheduler="tcp://host:port"``); the results are the same whichever executor ran them.
 """
@@ -18,10 +18,11 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
-from .scenario.loader import ScenarioError, _build_variant, deep_merge
+from ..assemble import build_variant
+from ..errors import ScenarioError
+from ..scenario.loader import deep_merge, load_scenario
 
 #: Short names accepted for the most swept keys.
 ALIASES = {
@@ -95,19 +96,14 @@ class PointResult:
 
 
 class SweepSetup:
-    """The raw scenario (YAML) and its variants, from which points are built and validated."""
+    """A parsed scenario (validated as a whole) and its variants, from which points are built."""
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
-        try:
-            raw = yaml.safe_load(self.path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise ScenarioError([f"{self.path}: cannot read the scenario file ({exc})"]) from None
-        if not isinstance(raw, dict):
-            raise ScenarioError([f"{self.path}: (top level): expected a mapping of scenario keys"])
-        self.raw = raw
-        self.base = {k: v for k, v in raw.items() if k not in ("variants", "sweep", "tune", "published")}
-        self.variants = {str(k): (v or {}) for k, v in (raw.get("variants") or {"base": {}}).items()}
+        self.scenario = load_scenario(self.path)
+        self.raw = self.scenario.raw
+        self.base = self.scenario.base_raw
+        self.variants = self.scenario.variant_overrides()
 
     def variant_raw(self, point: SweepPoint) -> dict[str, Any]:
         tree = deep_merge(self.base, self.variants[point.variant])
@@ -129,7 +125,7 @@ class SweepSetup:
         invalid among valid ones are reported as failed points when the sweep runs."""
         problems = []
         for point in points:
-            _, found = _build_variant(point.variant, self.variant_raw(point), self.path.parent)
+            _, _, found = build_variant(point.variant, self.variant_raw(point), self.path.parent)
             if not found:
                 return
             label = ", ".join(f"{k}={v}" for k, v in point.overrides)
@@ -147,17 +143,20 @@ class SweepSetup:
 
 def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> PointResult:
     """Run one point (in a worker). Never raises: a failure is returned as the result's error."""
-    from .simulate import run_variant  # imported in the worker
+    from ..engine.run import run_system  # imported in the worker
 
     result = PointResult(point)
     try:
-        cfg, problems = _build_variant(point.variant, raw, Path(setup_path).parent)
-        if cfg is None:
+        system, spec, problems = build_variant(point.variant, raw, Path(setup_path).parent)
+        if system is None:
             result.error = "; ".join(problems)
             return result
-        dumped = cfg.spec.model_dump()
+        dumped = spec.model_dump()
         result.parameters = {k: float(get_path(dumped, k)) for k, _ in point.overrides}
-        result.metrics = run_variant(cfg, progress=False).metrics
+        run = run_system(system, progress=False)
+        if not run.complete:
+            raise RuntimeError(run.message)
+        result.metrics = run.metrics
     except Exception as exc:  # a failed point is reported and kept out of the table
         result.error = f"{type(exc).__name__}: {exc}"
     return result

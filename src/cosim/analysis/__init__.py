@@ -1,0 +1,1 @@
+"""Analyses over many runs: parameter sweeps, tuning, and the force-spline export."""

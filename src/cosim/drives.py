@@ -1,0 +1,99 @@
+"""Crank drives: a prescribed motion (constant speed, linear speed ramp) or a torque line.
+
+A prescribed drive gives the crank motion as a function of time, `motion(t)` -> angle [rad],
+speed [rad/s], acceleration [rad/s^2], and its own sample grid. A torque drive makes angle and speed
+states of the engine's ODE; its torque-speed line `torque(speed)` [N m] adds to any torque an FMU
+puts on `mechanism.crank_torque` (Section 3.9).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ConstantSpeed:
+    """Crank turning at `speed` [rad/s] from `initial_angle` [rad]."""
+
+    speed: float
+    initial_angle: float = 0.0
+    torque_driven = False
+
+    def motion(self, t):
+        t = np.asarray(t, dtype=float)
+        return self.initial_angle + self.speed * t, np.full_like(t, self.speed), np.zeros_like(t)
+
+    def motion_at(self, t: float) -> tuple[float, float, float]:
+        """Angle, speed and acceleration at one time, in plain floats (the engine's right-hand side)."""
+        return self.initial_angle + self.speed * t, self.speed, 0.0
+
+    def time_grid(self, sim) -> np.ndarray:
+        """Sample times [s]: `sim.cycles` revolutions at `sim.samples_per_cycle`, or `sim.duration`."""
+        if sim.duration is not None:
+            step = sim.output_step or 2 * np.pi / (self.speed * sim.samples_per_cycle)
+            return np.linspace(0.0, sim.duration, max(2, int(round(sim.duration / step))) + 1)
+        n = sim.cycles * sim.samples_per_cycle + 1
+        return np.linspace(0.0, sim.cycles * 2 * np.pi / self.speed, n)
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """Linear speed ramp at constant angular acceleration [rad/s^2] from `initial_speed` to `final_speed`."""
+
+    acceleration: float
+    final_speed: float
+    initial_speed: float = 0.0
+    initial_angle: float = 0.0
+    torque_driven = False
+
+    def motion(self, t):
+        t = np.asarray(t, dtype=float)
+        speed = self.initial_speed + self.acceleration * t
+        angle = self.initial_angle + self.initial_speed * t + 0.5 * self.acceleration * t * t
+        return angle, speed, np.full_like(t, self.acceleration)
+
+    def motion_at(self, t: float) -> tuple[float, float, float]:
+        return (self.initial_angle + self.initial_speed * t + 0.5 * self.acceleration * t * t,
+                self.initial_speed + self.acceleration * t, self.acceleration)
+
+    def time_grid(self, sim) -> np.ndarray:
+        duration = sim.duration or (self.final_speed - self.initial_speed) / self.acceleration
+        step = sim.output_step or min(1e-3, 2 * np.pi / (self.final_speed * 64))
+        return np.linspace(0.0, duration, int(np.ceil(duration / step)) + 1)
+
+
+@dataclass(frozen=True)
+class TorqueLine:
+    """Torque drive: stall_torque * (1 - speed / no_load_speed) [N m], or a constant stall_torque
+    without no_load_speed; the crank starts at `initial_angle` [rad] and `initial_speed` [rad/s]."""
+
+    stall_torque: float = 0.0
+    no_load_speed: float | None = None
+    initial_speed: float = 0.0
+    initial_angle: float = 0.0
+    torque_driven = True
+
+    def torque(self, speed):
+        """Drive torque [N m] at crank speed(s) [rad/s], same shape as `speed`."""
+        if self.no_load_speed is None:
+            return np.full_like(np.asarray(speed, float), self.stall_torque)
+        return self.stall_torque * (1.0 - np.asarray(speed, float) / self.no_load_speed)
+
+    def torque_at(self, speed: float) -> float:
+        if self.no_load_speed is None:
+            return self.stall_torque
+        return self.stall_torque * (1.0 - speed / self.no_load_speed)
+
+
+Drive = ConstantSpeed | Ramp | TorqueLine
+
+
+def drive_from_spec(spec) -> Drive:
+    """The runtime drive of a validated drive section (schema.DriveSpec)."""
+    if spec.type == "constant-speed":
+        return ConstantSpeed(spec.speed, spec.initial_angle)
+    if spec.type == "ramp":
+        return Ramp(spec.acceleration, spec.final_speed, spec.initial_speed, spec.initial_angle)
+    return TorqueLine(spec.stall_torque, spec.no_load_speed, spec.initial_speed, spec.initial_angle)

@@ -1,0 +1,59 @@
+"""Run one assembled system: prescribed motion by vectorised inverse dynamics, anything else (a
+torque drive, FMUs) through the one stepped loop of `integrate`; then the series and metrics."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..mechanism.dynamics import Mechanism
+from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle
+from ..results.run import Run
+from ..results.series import series_from
+from .prescribed import inverse_dynamics, prescribed_motion
+
+
+def run_system(system, progress: bool = True) -> Run:
+    """Simulate one variant and compute its summary metrics over the last full crank cycle.
+
+    A prescribed run that cannot be evaluated raises SimulationError; an integrated run that fails
+    part-way returns its samples so far with status -1 and the reason in `message`."""
+    if system.coupled or system.drive.torque_driven:
+        return _integrated(system, progress)
+    mech = Mechanism(system.mechanism)
+    t, angle, speed, acc = prescribed_motion(system)
+    dyn = inverse_dynamics(system, mech, angle, speed, acc)
+    if not np.all(np.isfinite(dyn.torque)):
+        raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
+    series = series_from(t, dyn, mech.kind)
+    window = last_cycle(t, angle)
+    return Run(system.name, series, cycle_metrics(series, mech.kind.joints, window), window, system.info())
+
+
+def _integrated(system, progress: bool) -> Run:
+    from ..errors import CouplingError, FMUError
+    from .integrate import CoupledSystem, integrate
+    try:
+        with CoupledSystem(system) as coupled:
+            run = integrate(coupled, progress)
+    except (CouplingError, FMUError) as exc:
+        raise SimulationError(f"variant {system.name!r}: {exc}") from None
+    mech = Mechanism(system.mechanism)
+    sig = run.signals
+    angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
+    acc = run.accel if system.drive.torque_driven else system.drive.motion(run.time)[2]
+    dyn = inverse_dynamics(system, mech, angle, speed, acc, sig["mechanism.slider_force"])
+    series = series_from(run.time, dyn, mech.kind)
+    if system.coupled:
+        series["drive_torque"] = sig["mechanism.crank_torque"]
+        series.update(run.recorded)
+    window = last_cycle(run.time, angle)
+    metrics = cycle_metrics(series, mech.kind.joints, window)
+    if system.coupled:
+        metrics |= fmu_metrics(series, window)
+    info = system.info()
+    info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
+    if system.plan is not None:
+        info["units"] = run.units
+    return Run(system.name, series, metrics, window, info, 0 if run.complete else -1,
+               "complete" if run.complete else run.error)

@@ -1,0 +1,111 @@
+"""An FMU archive and its model description, read once: variables (typed, with units), states.
+
+`FMU` reads modelDescription.xml, extracts the archive into a temporary folder when an instance
+is first needed and removes it on close (use it as a context manager). Instances (Model Exchange,
+Co-Simulation) are in `cosim.fmi.instance`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from fmpy import read_model_description
+
+from ..errors import FMUError
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file, read in blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class VariableInfo:
+    name: str
+    value_reference: int
+    causality: str
+    variability: str
+    unit: str
+    description: str
+    start: float | None
+
+
+class FMU:
+    """An FMU archive: its model description and extracted binaries. Close it to clean up."""
+
+    def __init__(self, path: str | Path, name: str | None = None):
+        self.path = Path(path)
+        self.name = name or self.path.stem
+        if not self.path.is_file():
+            raise FMUError(self.name, f"file not found: {self.path}")
+        try:
+            self.description = read_model_description(str(self.path))
+        except Exception as exc:
+            raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None
+        md = self.description
+        self.fmi_version = md.fmiVersion.split(".")[0]
+        self.variables: dict[str, VariableInfo] = {}
+        for v in md.modelVariables:
+            start = None
+            try:
+                start = float(v.start) if v.start is not None else None
+            except (TypeError, ValueError):
+                pass
+            self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
+                                                  v.variability or "continuous", v.unit or "",
+                                                  v.description or "", start)
+        self.state_count = len(md.derivatives)
+        self.state_names = [d.variable.derivative.name if d.variable.derivative is not None else d.variable.name
+                            for d in md.derivatives]
+        self._dir: Path | None = None
+
+    # ----------------------------------------------------------------- variables
+    def names(self, causality: str) -> list[str]:
+        return [n for n, v in self.variables.items() if v.causality == causality]
+
+    def variable(self, name: str) -> VariableInfo:
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise FMUError(self.name, f"has no variable {name!r}") from None
+
+    @property
+    def supports_model_exchange(self) -> bool:
+        return self.description.modelExchange is not None
+
+    @property
+    def supports_co_simulation(self) -> bool:
+        return self.description.coSimulation is not None
+
+    # ----------------------------------------------------------------- life cycle
+    def _unzipped(self) -> Path:
+        if self._dir is None:
+            self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{self.name}-"))
+            try:
+                shutil.unpack_archive(str(self.path), str(self._dir), "zip")
+            except Exception as exc:
+                raise FMUError(self.name, f"cannot extract {self.path}: {exc}") from None
+        return self._dir
+
+    def close(self) -> None:
+        if self._dir is not None:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            self._dir = None
+
+    def __enter__(self) -> "FMU":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def unzipped(self) -> Path:
+        """The extracted archive (extracted on first use)."""
+        return self._unzipped()

@@ -1,0 +1,234 @@
+"""FMU instances for the engine: Model Exchange and Co-Simulation, FMI 2 and FMI 3.
+
+The differences between FMI 2 and FMI 3 (function names, argument lists, the order of the
+initialisation calls) live in two small strategy classes, `Fmi2Calls` and `Fmi3Calls`, bound once
+per instance. Every FMI call goes through `Instance.call`, the one place where fmpy's
+FMICallException (or a crash of the binary) becomes an `FMUError` naming the FMU and the call.
+Get/set of Float64 variables uses preallocated ctypes buffers (`RealAccessor`), so the engine's
+right-hand side does no allocation.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from typing import Any, Callable
+
+import numpy as np
+from fmpy.fmi1 import FMICallException
+
+from ..errors import FMUError
+from .description import FMU
+
+
+class Fmi2Calls:
+    """FMI 2.0 calls on an fmpy FMU2 instance."""
+
+    version = "2"
+
+    def __init__(self, raw):
+        self.raw = raw
+        self.get_real = lambda comp, refs, n, buf: raw.fmi2GetReal(comp, refs, n, buf)
+        self.set_real = lambda comp, refs, n, buf: raw.fmi2SetReal(comp, refs, n, buf)
+
+    def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
+        set_values()
+        self.raw.setupExperiment(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
+        self.raw.enterInitializationMode()
+        self.raw.exitInitializationMode()
+
+    def model_exchange(self):
+        r = self.raw
+        return r.fmi2SetTime, r.fmi2SetContinuousStates, r.fmi2GetContinuousStates, r.fmi2GetDerivatives
+
+    get_state, set_state, free_state = "getFMUstate", "setFMUstate", "freeFMUstate"
+
+
+class Fmi3Calls:
+    """FMI 3.0 calls on an fmpy FMU3 instance."""
+
+    version = "3"
+
+    def __init__(self, raw):
+        self.raw = raw
+        self.get_real = lambda comp, refs, n, buf: raw.fmi3GetFloat64(comp, refs, n, buf, n)
+        self.set_real = lambda comp, refs, n, buf: raw.fmi3SetFloat64(comp, refs, n, buf, n)
+
+    def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
+        self.raw.enterInitializationMode(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
+        set_values()
+        self.raw.exitInitializationMode()
+
+    def model_exchange(self):
+        r = self.raw
+        return r.fmi3SetTime, r.fmi3SetContinuousStates, r.fmi3GetContinuousStates, r.fmi3GetContinuousStateDerivatives
+
+    get_state, set_state, free_state = "getFMUState", "setFMUState", "freeFMUState"
+
+
+class Instance:
+    """Common part of ME and CS instances: life cycle, the call choke point, Float64 get/set."""
+
+    kind = ""
+
+    def __init__(self, fmu: FMU, instance_name: str):
+        self.fmu = fmu
+        self.name = fmu.name
+        md = fmu.description
+        interface = md.modelExchange if self.kind == "me" else md.coSimulation
+        try:
+            self.raw = self._class()(guid=md.guid, unzipDirectory=str(fmu.unzipped()),
+                                     modelIdentifier=interface.modelIdentifier, instanceName=instance_name)
+            self.raw.instantiate()
+        except FMUError:
+            raise
+        except Exception as exc:
+            raise FMUError(self.name, f"cannot instantiate: {exc}") from None
+        self.component = self.raw.component
+        self.calls: Fmi2Calls | Fmi3Calls = Fmi3Calls(self.raw) if fmu.fmi_version == "3" else Fmi2Calls(self.raw)
+        self.terminated = False
+
+    def _class(self):
+        raise NotImplementedError
+
+    def call(self, fn: Callable[..., Any], *args, what: str | None = None) -> Any:
+        """Call an FMI function; any failure becomes an FMUError naming this FMU (the one choke point)."""
+        try:
+            return fn(*args)
+        except FMICallException as exc:
+            raise FMUError(self.name, f"{what + ': ' if what else ''}{exc}") from None
+        except OSError as exc:
+            raise FMUError(self.name, f"{what or getattr(fn, '__name__', 'an FMI call')} crashed: {exc}") from None
+
+    def reals(self, names: list[str]) -> "RealAccessor":
+        """A reusable accessor for a fixed list of variables (fast repeated get/set)."""
+        return RealAccessor(self, [self.fmu.variable(n).value_reference for n in names])
+
+    def set_reals(self, values: dict[str, float]) -> None:
+        if values:
+            self.reals(list(values)).set(list(values.values()))
+
+    def get_reals(self, names: list[str]) -> np.ndarray:
+        return self.reals(names).get()
+
+    def initialize(self, start_time: float, parameters: dict[str, float], tolerance: float | None = None,
+                   stop_time: float | None = None) -> None:
+        """Set parameters and start values, and run the initialisation mode."""
+        self.call(self.calls.initialize, lambda: self.set_reals(parameters), tolerance, start_time, stop_time,
+                  what="initialisation failed")
+
+    def close(self) -> None:
+        try:
+            if not self.terminated:
+                self.raw.terminate()
+                self.terminated = True
+        except Exception:
+            pass
+        try:
+            self.raw.freeInstance()
+        except Exception:
+            pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class RealAccessor:
+    """get/set of a fixed list of Float64 variables through preallocated ctypes arrays."""
+
+    def __init__(self, instance: Instance, refs: list[int]):
+        self.instance = instance
+        self.n = len(refs)
+        self._refs = (ctypes.c_uint32 * self.n)(*refs)
+        self._buf = (ctypes.c_double * self.n)()
+        self._get, self._set = instance.calls.get_real, instance.calls.set_real
+
+    def get(self) -> np.ndarray:
+        if self.n:
+            self.instance.call(self._get, self.instance.component, self._refs, self.n, self._buf)
+        return np.frombuffer(self._buf, dtype=float, count=self.n).copy()
+
+    def set(self, values) -> None:
+        if not self.n:
+            return
+        self._buf[:] = [float(v) for v in values]
+        self.instance.call(self._set, self.instance.component, self._refs, self.n, self._buf)
+
+
+class ModelExchangeInstance(Instance):
+    """States and derivatives of an ME FMU, evaluated inside the engine's ODE right-hand side."""
+
+    kind = "me"
+
+    def _class(self):
+        from fmpy.fmi2 import FMU2Model
+        from fmpy.fmi3 import FMU3Model
+        return FMU3Model if self.fmu.fmi_version == "3" else FMU2Model
+
+    def initialize(self, start_time, parameters, tolerance=None, stop_time=None) -> None:
+        super().initialize(start_time, parameters, tolerance, stop_time)
+        self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
+        self.nx = self.fmu.state_count
+        self._x = (ctypes.c_double * max(self.nx, 1))()
+        self._dx = (ctypes.c_double * max(self.nx, 1))()
+        self._set_time, self._set_x, self._get_x, self._get_dx = self.calls.model_exchange()
+
+    def states(self) -> np.ndarray:
+        if self.nx:
+            self.call(self._get_x, self.component, self._x, self.nx)
+        return np.frombuffer(self._x, dtype=float, count=self.nx).copy()
+
+    def set_time(self, t: float) -> None:
+        self.call(self._set_time, self.component, t)
+
+    def set_states(self, x) -> None:
+        if self.nx:
+            self._x[:] = [float(v) for v in x]
+            self.call(self._set_x, self.component, self._x, self.nx)
+
+    def derivatives(self) -> np.ndarray:
+        if self.nx:
+            self.call(self._get_dx, self.component, self._dx, self.nx)
+        return np.frombuffer(self._dx, dtype=float, count=self.nx).copy()
+
+
+class CoSimulationInstance(Instance):
+    """A CS FMU stepped at communication points; FMU state get/set when the FMU can."""
+
+    kind = "cs"
+
+    def _class(self):
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+        return FMU3Slave if self.fmu.fmi_version == "3" else FMU2Slave
+
+    @property
+    def can_get_and_set_state(self) -> bool:
+        cs = self.fmu.description.coSimulation
+        return bool(getattr(cs, "canGetAndSetFMUState", False) or getattr(cs, "canGetAndSetFMUstate", False))
+
+    def do_step(self, t: float, h: float) -> None:
+        self.call(self.raw.doStep, t, h, what=f"step from t = {t:.6g} s (h = {h:.3g} s) failed")
+
+    def get_state(self):
+        return self.call(getattr(self.raw, self.calls.get_state))
+
+    def set_state(self, state) -> None:
+        self.call(getattr(self.raw, self.calls.set_state), state)
+
+    def free_state(self, state) -> None:
+        self.call(getattr(self.raw, self.calls.free_state), state)
+
+
+def model_exchange(fmu: FMU, instance_name: str | None = None) -> ModelExchangeInstance:
+    if not fmu.supports_model_exchange:
+        raise FMUError(fmu.name, "does not support Model Exchange")
+    return ModelExchangeInstance(fmu, instance_name or fmu.name)
+
+
+def co_simulation(fmu: FMU, instance_name: str | None = None) -> CoSimulationInstance:
+    if not fmu.supports_co_simulation:
+        raise FMUError(fmu.name, "does not support Co-Simulation")
+    return CoSimulationInstance(fmu, instance_name or fmu.name)

@@ -1,0 +1,71 @@
+"""The interface every mechanism kind implements (one class per kind, registered in `registry`).
+
+A kind knows its geometry and its equations of motion: the closed-form positions and angle
+derivatives of every body (`unit_kinematics`), the planar Newton-Euler solve of its bodies for the
+input torque and joint forces (`solve`), and the few facts the rest of cosim needs (joint names,
+which joints have friction, the slider guide, the rod's axial force). Everything else, the drive,
+spring, loads, energies, forward dynamics, is the same for every kind and lives in `dynamics`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from .geometry import UnitKinematics
+
+if TYPE_CHECKING:
+    from .dynamics import Mechanism
+    from .geometry import Kinematics
+    from .parameters import MechanismParameters
+
+
+class MechanismKind:
+    """One mechanism kind. Subclasses set the class attributes and implement the three methods."""
+
+    #: name used in scenario files (`mechanism.type`)
+    name: ClassVar[str] = ""
+    #: joint names in reporting order, with what each connects and the sign of its force (Table 3.2)
+    joint_descriptions: ClassVar[dict[str, str]] = {}
+    #: joints with relative motion, which take friction (`friction:`)
+    friction_joints: ClassVar[tuple[str, ...]] = ()
+    #: joints whose friction is a torque on a pin radius (the others slide)
+    rotary_joints: ClassVar[tuple[str, ...]] = ()
+    #: the slider's guide to the frame (its normal force gives the shaking moment, Section 3.3)
+    guide_joint: ClassVar[str] = ""
+    #: extra geometry keys (`mechanism.geometry`) -> their dimension (cosim.units.DIMENSIONS), default 0
+    geometry_keys: ClassVar[dict[str, str]] = {}
+
+    @property
+    def joints(self) -> tuple[str, ...]:
+        return tuple(self.joint_descriptions)
+
+    def mid_stroke(self, p: "MechanismParameters") -> float:
+        """Slider position at mid-stroke, from the crank axis [m]: l2 when TDC is l2 + l1, BDC l2 - l1."""
+        return p.rod.length
+
+    def geometry_problems(self, crank_length: float, rod_length: float, rod_com: float,
+                          geometry: dict[str, float]) -> list[str]:
+        """What makes this geometry unable to turn fully (empty when it can); lengths in m."""
+        return []
+
+    def unit_kinematics(self, p: "MechanismParameters", angle: np.ndarray) -> UnitKinematics:
+        """Positions and their first and second derivatives with respect to the crank angle."""
+        raise NotImplementedError
+
+    def slider_state(self, p: "MechanismParameters", angle: float, speed: float) -> tuple[float, float]:
+        """Slider position [m] and velocity [m/s] at one angle and speed in plain floats (hot path).
+        The default goes through `unit_kinematics`; kinds override it with their closed form."""
+        u = self.unit_kinematics(p, np.array([angle]))
+        return float(u.slider[0][0]), float(u.slider[1][0]) * speed
+
+    def solve(self, mech: "Mechanism", k: "Kinematics", applied: np.ndarray, magnitudes: dict[str, np.ndarray]):
+        """Input torque, joint forces {name: (n, 2)} and friction loss [W] for kinematics `k` and the
+        force `applied` on the slider along x (gravity on the slider included); friction is taken from
+        the joint-force `magnitudes` of the previous fixed-point iterate."""
+        raise NotImplementedError
+
+    def rod_force(self, joints: dict[str, np.ndarray], rod_angle: np.ndarray) -> np.ndarray:
+        """Axial force of the connecting rod [N], positive in compression (the prototype's sensor, Fig. 4.4)."""
+        raise NotImplementedError

@@ -1,0 +1,88 @@
+"""The Scotch-yoke (Fig. 2.8b): crank A-B, pin B sliding in the yoke's slot, yoke guided at C, slider
+joined to the yoke at D and guided along x (E)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import UnitKinematics, cross, pair, rotating_point
+from .kind import MechanismKind
+
+
+class ScotchYoke(MechanismKind):
+    name = "scotch-yoke"
+    joint_descriptions = {
+        "A": "crank-ground revolute: force of the ground on the crank",
+        "B": "crank pin in the yoke slot: force of the crank pin on the yoke",
+        "C": "yoke-ground inline guide: force of the ground on the yoke",
+        "D": "slider-yoke joint: force of the yoke on the slider",
+        "E": "slider-ground translational: force of the ground on the slider",
+    }
+    # the slider and the yoke move together at D
+    friction_joints = ("A", "B", "C", "E")
+    rotary_joints = ("A",)
+    guide_joint = "E"
+
+    def geometry_problems(self, crank_length, rod_length, rod_com, geometry):
+        if rod_com >= rod_length:
+            return ["rod.com (the yoke's guide C) must lie between the slot and the slider joint D, "
+                    "i.e. be shorter than rod.length"]
+        return []
+
+    def unit_kinematics(self, p, angle) -> UnitKinematics:
+        # The slot centre line follows x_s = l1 cos a (Eq. 2.51); the slider joint D sits at x_s + l2,
+        # the yoke's centre of mass and in-line guide C at x_s + r2. (Eq. 2.33 writes x3 = l1 sin a,
+        # measuring the angle from the y axis; cosim uses TDC at 0 rad for both kinds.)
+        a = np.atleast_1d(np.asarray(angle, dtype=float))
+        c, s = np.cos(a), np.sin(a)
+        l1, l2, r1, r2 = p.crank.length, p.rod.length, p.crank.com, p.rod.com
+        pin = rotating_point(l1, c, s)
+        g1 = rotating_point(r1, c, s)
+        zeros = np.zeros_like(a)
+        xs = (pin[0][:, 0], pin[1][:, 0], pin[2][:, 0])
+        g2 = (pair(xs[0] + r2, zeros), pair(xs[1], zeros), pair(xs[2], zeros))
+        return UnitKinematics(a, pin, g1, g2, (zeros, zeros, zeros), (xs[0] + l2, xs[1], xs[2]))
+
+    def slider_state(self, p, angle: float, speed: float) -> tuple[float, float]:
+        l1, l2 = p.crank.length, p.rod.length
+        return l1 * math.cos(angle) + l2, -l1 * math.sin(angle) * speed
+
+    def solve(self, mech, k, applied, mag):
+        """Newton-Euler of slider, yoke and crank.
+
+        The crank pin slides in the yoke's slot (normal force along x, sliding friction along y,
+        pin friction torque if joint B has a radius); the yoke is guided by the in-line joint C
+        at its centre of mass and carries the slider at D, so the yoke's moment balance gives
+        the guide forces of C and E (Table 3.2).
+        """
+        p, g = mech.params, mech.gravity_xy
+        l1, l2, r2 = p.crank.length, p.rod.length, p.rod.com
+        x_d, x_dd = k.slider_velocity, k.slider_acceleration
+        slot_velocity = k.pin_velocity[:, 1]  # pin velocity along the slot (y) relative to the yoke
+        t_a = mech.rotary_friction("A", k.speed, mag["A"])
+        t_b = mech.rotary_friction("B", k.speed, mag["B"])  # on the crank, relative to the yoke
+        f_cx = mech.sliding_friction("C", x_d, np.abs(mag["C"]))  # on the yoke along x
+        f_ex = mech.sliding_friction("E", x_d, np.abs(mag["E"]))  # on the slider along x
+        # slider (x): m3 a = F_Dx + applied + friction
+        f_dx = p.slider_mass * x_dd - applied - f_ex
+        # yoke (x): m2 a = F_Bx + F_Cx - F_Dx + m2 g_x
+        f_bx = p.rod.mass * (x_dd - g[0]) - f_cx + f_dx
+        f_by = mech.sliding_friction("B", -slot_velocity, np.abs(f_bx))  # on the yoke, moving at -v_slot
+        # yoke moment about D (it does not rotate): pin force at B, guide C and weight at x_s + r2
+        f_cy = (l2 * f_by + l1 * np.sin(k.angle) * f_bx + t_b) / (r2 - l2) - p.rod.mass * g[1]
+        f_dy = f_by + f_cy + p.rod.mass * g[1]
+        n_e = -f_dy - p.slider_mass * g[1]
+        f_b = np.stack([f_bx, f_by], axis=-1)
+        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
+        torque = (p.crank.inertia * k.acceleration + cross(k.crank_com, f_a)
+                  + cross(k.pin - k.crank_com, f_b) - t_a - t_b)
+        joints = {"A": f_a, "B": f_b, "C": np.stack([f_cx, f_cy], axis=-1),
+                  "D": np.stack([f_dx, f_dy], axis=-1), "E": np.stack([f_ex, n_e], axis=-1)}
+        loss = -(t_a * k.speed + t_b * k.speed - f_by * slot_velocity + (f_cx + f_ex) * x_d)
+        return torque, joints, loss
+
+    def rod_force(self, joints, rod_angle):
+        """The crank pin pushes the yoke along +x."""
+        return joints["B"][:, 0]

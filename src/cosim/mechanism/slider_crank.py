@@ -1,0 +1,94 @@
+"""The in-line slider-crank (Fig. 2.8a): crank A-B, connecting rod B-C, slider C guided along x (D)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import UnitKinematics, cross, pair, rotating_point
+from .kind import MechanismKind
+
+
+class SliderCrank(MechanismKind):
+    name = "slider-crank"
+    joint_descriptions = {
+        "A": "crank-ground revolute: force of the ground on the crank",
+        "B": "rod-crank pin: force of the crank on the rod",
+        "C": "slider-rod pin: force of the rod on the slider",
+        "D": "slider-ground translational: force of the ground on the slider",
+    }
+    friction_joints = ("A", "B", "C", "D")
+    rotary_joints = ("A", "B", "C")
+    guide_joint = "D"
+
+    def geometry_problems(self, crank_length, rod_length, rod_com, geometry):
+        if rod_length <= crank_length:
+            return [f"rod.length ({rod_length:g} m) must be longer than crank.length "
+                    f"({crank_length:g} m) for a slider-crank to turn fully"]
+        return []
+
+    def slider_offset(self, p) -> float:
+        """Distance of the slider axis from the crank axis along y [m] (0: in line)."""
+        return 0.0
+
+    def unit_kinematics(self, p, angle) -> UnitKinematics:
+        a = np.atleast_1d(np.asarray(angle, dtype=float))
+        c, s = np.cos(a), np.sin(a)
+        l1, l2, r1, r2, e = p.crank.length, p.rod.length, p.crank.com, p.rod.com, self.slider_offset(p)
+        pin = rotating_point(l1, c, s)
+        g1 = rotating_point(r1, c, s)
+        # Eq. 2.50: l1 sin a + l2 sin phi = e (phi = -beta of Eq. 2.25), slider at l1 cos a + l2 cos phi
+        sin_phi = (e - l1 * s) / l2 if e else -(l1 / l2) * s
+        cos_phi = np.sqrt(1.0 - sin_phi * sin_phi)
+        phi = np.arctan2(sin_phi, cos_phi)
+        phi_1 = -l1 * c / (l2 * cos_phi)  # Eq. 2.26 per unit speed
+        phi_2 = (l2 * phi_1 * phi_1 * sin_phi + l1 * s) / (l2 * cos_phi)
+        x = l1 * c + l2 * cos_phi  # Eq. 2.27 measured from the crank axis
+        x_1 = -l1 * s - l2 * phi_1 * sin_phi  # Eq. 2.28 per unit speed
+        x_2 = -l1 * c - l2 * (phi_2 * sin_phi + phi_1 * phi_1 * cos_phi)
+        u, n = pair(cos_phi, sin_phi), pair(-sin_phi, cos_phi)  # along and across the rod B -> C
+        g2 = (pin[0] + r2 * u, pin[1] + r2 * phi_1[:, None] * n,
+              pin[2] + r2 * (phi_2[:, None] * n - (phi_1 * phi_1)[:, None] * u))  # Eqs. 2.29-2.31
+        return UnitKinematics(a, pin, g1, g2, (phi, phi_1, phi_2), (x, x_1, x_2))
+
+    def slider_state(self, p, angle: float, speed: float) -> tuple[float, float]:
+        """Eqs. 2.27-2.28 in plain floats (numpy's per-call cost on one element would dominate)."""
+        l1, l2, e = p.crank.length, p.rod.length, self.slider_offset(p)
+        c, s = math.cos(angle), math.sin(angle)
+        if e:
+            return super().slider_state(p, angle, speed)
+        root = math.sqrt(l2 * l2 - (l1 * s) ** 2)
+        return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
+
+    def solve(self, mech, k, applied, mag):
+        """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
+        p, g = mech.params, mech.gravity_xy
+        l2 = p.rod.length
+        sin_phi, cos_phi = np.sin(k.rod_angle), np.cos(k.rod_angle)
+        # friction at each joint, from the relative motion of the two bodies it connects
+        t_a = mech.rotary_friction("A", k.speed, mag["A"])  # on the crank, relative to ground
+        t_b = mech.rotary_friction("B", k.rod_speed - k.speed, mag["B"])  # on the rod, relative to crank
+        t_c = mech.rotary_friction("C", k.rod_speed, mag["C"])  # on the rod, relative to slider
+        f_d = mech.sliding_friction("D", k.slider_velocity, np.abs(mag["D"]))  # on the slider along x
+        # slider: m3 a = F_C + applied + friction (x); 0 = F_Cy + N_D + m3 g_y (y)
+        f_cx = p.slider_mass * k.slider_acceleration - applied - f_d
+        # rod: F_B = m2 (a_G2 - g) + F_C, moment about G2 gives F_Cy
+        rod_inertial = p.rod.mass * (k.rod_com_acceleration - g)
+        b_minus_g2 = k.pin - k.rod_com
+        f_cy = (cross(b_minus_g2, rod_inertial) + l2 * sin_phi * f_cx + t_b + t_c
+                - p.rod.inertia * k.rod_acceleration) / (l2 * cos_phi)
+        f_c = np.stack([f_cx, f_cy], axis=-1)
+        n_d = -f_cy - p.slider_mass * g[1]
+        f_b = rod_inertial + f_c
+        # crank: F_A = m1 (a_G1 - g) + F_B; moment about G1 gives the input torque
+        f_a = p.crank.mass * (k.crank_com_acceleration - g) + f_b
+        torque = (p.crank.inertia * k.acceleration + cross(k.crank_com, f_a)
+                  + cross(k.pin - k.crank_com, f_b) - t_a + t_b)
+        joints = {"A": f_a, "B": f_b, "C": f_c, "D": np.stack([f_d, n_d], axis=-1)}
+        loss = -(t_a * k.speed + t_b * (k.rod_speed - k.speed) + t_c * k.rod_speed + f_d * k.slider_velocity)
+        return torque, joints, loss
+
+    def rod_force(self, joints, rod_angle):
+        """The rod pushes the slider along B -> C: the force of the rod on the slider along the rod."""
+        return joints["C"][:, 0] * np.cos(rod_angle) + joints["C"][:, 1] * np.sin(rod_angle)

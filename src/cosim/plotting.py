@@ -1,0 +1,36 @@
+"""Shared plotting conventions: matplotlib on the Agg backend, atomic PNG writes, variant colours
+(conventional red, resonance blue, everywhere)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+#: colours used for the conventional and resonance setups in every plot
+VARIANT_COLOURS = {"conventional": "tab:red", "resonance": "tab:blue"}
+OTHER_COLOURS = ["tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:gray", "tab:olive", "tab:cyan", "black"]
+
+
+def colour(variant: str, index: int) -> str:
+    """The colour of a variant: by its conventional/resonance name part, else the index-th other colour."""
+    for key, c in VARIANT_COLOURS.items():
+        if variant == key or variant.endswith(f"-{key}") or variant.startswith(f"{key}-"):
+            return c
+    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
+
+
+def plt():
+    """matplotlib.pyplot on the Agg backend (no display needed)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def save(fig, path: Path, dpi: int = 110) -> str:
+    """Write a figure atomically as PNG; returns its file name for the Markdown link."""
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=dpi)
+    tmp.replace(path)
+    plt().close(fig)
+    return path.name

@@ -1,0 +1,20 @@
+"""The registry of application studies: `cosim study NAME` and `cosim reproduce` take their choices
+from `STUDIES`. A study is one module with `TITLE` and `build(out: Path, progress: bool) -> Path`
+(the Markdown report it wrote); adding one is that module and one line here."""
+
+from __future__ import annotations
+
+from importlib import import_module
+from pathlib import Path
+from typing import Callable
+
+#: study name -> module (imported on first use, so the CLI starts fast)
+STUDIES: dict[str, str] = {
+    "compressor": "cosim.report.studies.compressor",
+    "punch_press": "cosim.report.studies.punch_press",
+}
+
+
+def study_builder(name: str) -> Callable[[Path, bool], Path]:
+    """The `build` function of a registered study."""
+    return import_module(STUDIES[name]).build
