@@ -38,21 +38,54 @@ def random_mechanism(rng: np.random.Generator, kind: str, friction: bool = False
         rng.uniform(0, 5), fr)
 
 
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+def run_cli_process(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """`cosim ARGS` as a real subprocess (the CLI smoke tests)."""
     return subprocess.run([sys.executable, "-m", "cosim.cli", *args], capture_output=True, text=True,
                           cwd=cwd or ROOT)
 
 
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """`cosim ARGS` in this process (same exit code, stdout and stderr as the console script)."""
+    import contextlib
+    import io
+    import os
+
+    from cosim.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    previous = os.getcwd()
+    os.chdir(cwd or ROOT)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(list(args))
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else 1
+    finally:
+        os.chdir(previous)
+    return subprocess.CompletedProcess(["cosim", *args], code, out.getvalue(), err.getvalue())
+
+
+def run_committed(relative: str):
+    """Every variant of a committed scenario, run in this process once per session (cosim.api caches
+    runs by path and content hash, so the studies reuse them too): (scenario, {variant: Run})."""
+    from cosim.api import run_scenario
+    from cosim.scenario import load_scenario
+    scenario = load_scenario(SCENARIOS / relative)
+    return scenario, run_scenario(scenario)[0]
+
+
 @pytest.fixture(scope="session")
 def scenario_output(tmp_path_factory):
-    """Run a committed scenario through `cosim run` once per session; returns the output folder."""
+    """A committed scenario's run folder (summary.json, timeseries.csv), written once per session."""
+    from cosim.results.files import summary_dict, write_results
     cache: dict[str, Path] = {}
 
     def _run(relative: str) -> Path:
         if relative not in cache:
             out = tmp_path_factory.mktemp("run")
-            proc = run_cli("run", str(SCENARIOS / relative), "--out", str(out), "-q")
-            assert proc.returncode == 0, proc.stderr
+            scenario, runs = run_committed(relative)
+            assert all(r.complete for r in runs.values()), [r.message for r in runs.values()]
+            write_results(out, summary_dict(scenario, runs.values(), 0.0), list(runs.values()))
             cache[relative] = out
         return cache[relative]
 
@@ -61,7 +94,7 @@ def scenario_output(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def run_scenario(scenario_output):
-    """The summary.json of a committed scenario run through `cosim run`."""
+    """The summary.json of a committed scenario run."""
     return lambda relative: json.loads((scenario_output(relative) / "summary.json").read_text())
 
 

@@ -6,7 +6,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from conftest import SCENARIOS, read_timeseries, run_cli
+from conftest import SCENARIOS, read_timeseries, run_cli, run_cli_process
 
 GOOD = textwrap.dedent("""\
     name: cli-check
@@ -33,7 +33,7 @@ def write(tmp_path, text, name="scenario.yaml"):
 
 def test_run_writes_summary_and_timeseries(tmp_path):
     out = tmp_path / "out"
-    proc = run_cli("run", str(write(tmp_path, GOOD)), "--out", str(out))
+    proc = run_cli_process("run", str(write(tmp_path, GOOD)), "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["scenario"] == "cli-check" and summary["status"] == "complete"
@@ -93,13 +93,13 @@ def test_bad_scenarios_give_one_line_errors(tmp_path, label, text, message):
 
 
 def test_missing_scenario_file(tmp_path):
-    proc = run_cli("run", str(tmp_path / "none.yaml"))
+    proc = run_cli_process("run", str(tmp_path / "none.yaml"))
     assert proc.returncode == 2 and "cannot read the scenario file" in proc.stderr and "Traceback" not in proc.stderr
 
 
 def test_every_problem_is_reported(tmp_path):
     text = GOOD.replace("length: 50 mm", "length: 50 kg").replace("slider: {mass: 1 kg}", "slider: {mass: 1 kg, x: 1}")
-    proc = run_cli("run", str(write(tmp_path, text)))
+    proc = run_cli_process("run", str(write(tmp_path, text)))
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 2
 

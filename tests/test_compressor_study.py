@@ -97,14 +97,11 @@ def test_vfd_ramp_shows_the_resonance_region_in_the_rod_force(scenario_output):
     """Section 5.1.3 / Table 5.3 trends: on the induction-motor speed ramp the spring setup's peak-to-peak
     connecting-rod force has a minimum near its natural frequency (sqrt(2500 / 4.05) = 24.8 rad/s, shifted
     by the slider-crank), where it is clearly below the springless setup's (Table 5.3: 6-21 % lower)."""
-    from conftest import read_timeseries
-    series = read_timeseries(scenario_output("compressor/section-5.1.3-vfd-ramp.yaml"))
+    from conftest import run_committed
+    from cosim.results.series import per_revolution
     maps = {}
-    for variant, s in series.items():
-        turn = np.floor(s["crank_angle"] / (2 * np.pi)).astype(int)
-        cycles = np.unique(turn)[1:-1]
-        maps[variant] = (np.array([s["crank_speed"][turn == i].mean() for i in cycles]),
-                         np.array([np.ptp(s["rod_force"][turn == i]) for i in cycles]))
+    for variant, run in run_committed("compressor/section-5.1.3-vfd-ramp.yaml")[1].items():
+        maps[variant] = per_revolution(run.series, "rod_force", np.ptp)
         assert maps[variant][0][-1] > 45  # the ramp swept through the resonance
     speed, pp = maps["resonance"]
     best = int(np.argmin(pp))
@@ -116,8 +113,8 @@ def test_vfd_ramp_shows_the_resonance_region_in_the_rod_force(scenario_output):
 def test_study_report_is_complete(tmp_path):
     """`cosim study compressor` writes the Markdown report; every figure it names exists."""
     import re
-    proc = run_cli("study", "compressor", "--out", str(tmp_path / "report"), "-q")
-    assert proc.returncode == 0, proc.stderr
+    from cosim.report.studies import study_builder
+    study_builder("compressor")(tmp_path / "report", progress=False)
     text = (tmp_path / "report" / "README.md").read_text()
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert len(images) == 4

@@ -138,9 +138,8 @@ def test_table_5_9_servo_drive_electrical_power(run_scenario):
 def test_study_report_is_complete(tmp_path):
     import re
 
-    from conftest import run_cli
-    proc = run_cli("study", "punch_press", "--out", str(tmp_path / "report"), "-q")
-    assert proc.returncode == 0, proc.stderr
+    from cosim.report.studies import study_builder
+    study_builder("punch_press")(tmp_path / "report", progress=False)
     text = (tmp_path / "report" / "README.md").read_text()
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert len(images) == 4 and all((tmp_path / "report" / i).stat().st_size > 10_000 for i in images)

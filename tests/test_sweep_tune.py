@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import SCENARIOS, run_cli
+from conftest import SCENARIOS, run_cli, run_cli_process
 from cosim.analysis.sweep import SweepSetup, parse_values, run_points
 from cosim.analysis.tune import tune
 
@@ -49,7 +49,7 @@ def test_sweep_cli_table_and_failed_points(tmp_path):
 
 
 def test_sweep_with_only_bad_points_is_an_input_error(tmp_path):
-    proc = run_cli("sweep", str(SC), "--param", "drive.sped=20:30:5rad/s", "--out", str(tmp_path / "o"))
+    proc = run_cli_process("sweep", str(SC), "--param", "drive.sped=20:30:5rad/s", "--out", str(tmp_path / "o"))
     assert proc.returncode == 2 and "unknown key" in proc.stderr
     assert not (tmp_path / "o").exists()
 

@@ -6,7 +6,7 @@ scenario, `.run(variant, **overrides)` returns a `Run` with `.metrics`, `.series
 `import cosim` stays light.
 """
 
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = ["load", "sweep", "__version__"]
 

@@ -243,8 +243,12 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     import tempfile
     import zipfile
 
-    from .fmu_build import MODELS, ModelicaExportError, build_all, stale_fmus
-    from .fmu_build.export import FMUBuildError
+    try:
+        from .fmu_build import MODELS, ModelicaExportError, build_all, stale_fmus
+        from .fmu_build.export import FMUBuildError
+    except ImportError as exc:
+        raise InputError(f"cosim build-fmus needs the build extra ({exc.name} is missing): "
+                         "pip install 'cosim[build]'") from None
     modelica, fmus = Path(args.modelica), Path(args.fmus)
     if not (modelica / "Cosim" / "package.mo").is_file():
         _error(f"{modelica}: no Modelica package Cosim/package.mo here")

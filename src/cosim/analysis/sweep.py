@@ -21,7 +21,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ..assemble import build_variant
-from ..errors import ScenarioError
+from ..errors import InputError, ScenarioError
 from ..scenario.loader import deep_merge, load_scenario
 
 #: Short names accepted for the most swept keys.
@@ -196,8 +196,11 @@ def run_points(setup: SweepSetup, points: list[SweepPoint], workers: int | None 
 
     try:
         if scheduler is not None:
-            from dask.distributed import Client
-            from dask.distributed import as_completed as dask_completed
+            try:
+                from dask.distributed import Client
+                from dask.distributed import as_completed as dask_completed
+            except ImportError:
+                raise InputError("--scheduler needs the dask extra: pip install 'cosim[dask]'") from None
             with Client(scheduler, timeout="30s") as client:
                 futures = [client.submit(_evaluate_batch, str(setup.path), b, pure=False) for b in batches]
                 for fut in dask_completed(futures):

@@ -10,12 +10,7 @@ speed times a function of angle and every acceleration is acceleration * dq/da +
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:
-    from .parameters import MechanismParameters
 
 
 def pair(x: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -9,16 +9,14 @@ spring, loads, energies, forward dynamics, is the same for every kind and lives 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-from .geometry import UnitKinematics
+from .geometry import Kinematics, UnitKinematics
 
-if TYPE_CHECKING:
-    from .dynamics import Mechanism
-    from .geometry import Kinematics
-    from .parameters import MechanismParameters
+# Type hints name cosim.mechanism.parameters.MechanismParameters and cosim.mechanism.dynamics.Mechanism
+# as strings: both modules import the registry of kinds, so importing them here would make a cycle.
 
 
 class MechanismKind:
@@ -60,7 +58,7 @@ class MechanismKind:
         u = self.unit_kinematics(p, np.array([angle]))
         return float(u.slider[0][0]), float(u.slider[1][0]) * speed
 
-    def solve(self, mech: "Mechanism", k: "Kinematics", applied: np.ndarray, magnitudes: dict[str, np.ndarray]):
+    def solve(self, mech: "Mechanism", k: Kinematics, applied: np.ndarray, magnitudes: dict[str, np.ndarray]):
         """Input torque, joint forces {name: (n, 2)} and friction loss [W] for kinematics `k` and the
         force `applied` on the slider along x (gravity on the slider included); friction is taken from
         the joint-force `magnitudes` of the previous fixed-point iterate."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 import numpy as np
 
-from .registry import JOINT_DESCRIPTIONS, JOINTS, kind_of
+from .registry import JOINTS, kind_of
 
 #: a registered mechanism kind's name (`registry.KINDS`)
 MechanismKind = str

@@ -18,7 +18,7 @@ from typing import Iterable
 
 import numpy as np
 
-from .. import __version__
+from ..version import __version__
 from ..errors import ResultsError
 from ..mechanism.registry import JOINT_DESCRIPTIONS
 from .run import Run

@@ -20,6 +20,7 @@ from ...analysis.tune import tune
 from .common import Check, checks_table, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 BAR, P_AMB = 1e5, 1.013e5
+TITLE = "Compressor study (Section 5.1)"
 SCENARIOS = scenarios_dir("compressor")
 run = partial(run_scenario, SCENARIOS)
 

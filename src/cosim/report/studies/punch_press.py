@@ -15,6 +15,7 @@ from ...plotting import VARIANT_COLOURS
 from ...results.files import atomic_write_text
 from .common import Check, checks_table, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
+TITLE = "Punch press study (Section 5.2)"
 SCENARIOS = scenarios_dir("punch_press")
 run = partial(run_scenario, SCENARIOS)
 #: colours beyond conventional (red) and resonance (blue)
