@@ -240,45 +240,31 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 def cmd_build_fmus(args: argparse.Namespace) -> int:
     """Rebuild fmus/ from Modelica/ (or, with --check, fail if fmus/ is stale)."""
-    import tempfile
-    import zipfile
-
     try:
-        from .fmu_build import MODELS, ModelicaExportError, build_all, stale_fmus
+        from .fmu_build import MODELS, ModelicaExportError, build_all, differing_fmus
         from .fmu_build.export import FMUBuildError
     except ImportError as exc:
         raise InputError(f"cosim build-fmus needs the build extra ({exc.name} is missing): "
                          "pip install 'cosim[build]'") from None
     modelica, fmus = Path(args.modelica), Path(args.fmus)
     if not (modelica / "Cosim" / "package.mo").is_file():
-        _error(f"{modelica}: no Modelica package Cosim/package.mo here")
-        return EXIT_BAD_INPUT
+        raise InputError(f"{modelica}: no Modelica package Cosim/package.mo here")
     models = tuple(args.model) if args.model else MODELS
     unknown = [m for m in models if m not in MODELS]
     if unknown:
-        _error(f"--model {unknown[0]}: not an exported model; expected one of {list(MODELS)}")
-        return EXIT_BAD_INPUT
+        raise InputError(f"--model {unknown[0]}: not an exported model; expected one of {list(MODELS)}")
     started = time.perf_counter()
+    report = None if args.quiet else (lambda r: print(
+        f"{r.path}: {r.states} states, {r.inputs} inputs, {r.outputs} outputs, {r.parameters} parameters"))
     try:
         if args.check:
-            stale = stale_fmus(modelica, fmus, models)
-            with tempfile.TemporaryDirectory() as tmp:
-                for report in build_all(modelica, Path(tmp), models):
-                    committed = fmus / report.path.name
-                    if report.model in stale:
-                        continue
-                    with zipfile.ZipFile(report.path) as new, zipfile.ZipFile(committed) as old:
-                        if any(e not in old.namelist() or new.read(e) != old.read(e)
-                               for e in new.namelist() if not e.startswith("binaries/")):
-                            stale.append(report.model)
+            stale = differing_fmus(modelica, fmus, models)
             if stale:
-                _error(f"{fmus}: stale or missing FMUs {sorted(set(stale))}; run `cosim build-fmus` and commit fmus/")
+                _error(f"{fmus}: stale or missing FMUs {stale}; run `cosim build-fmus` and commit fmus/")
                 return EXIT_FAILED
             print(f"fmus/ is up to date with {modelica}/ ({len(models)} FMUs, {time.perf_counter() - started:.1f} s)")
             return EXIT_OK
-        for r in build_all(modelica, fmus, models, progress=None if args.quiet else lambda r: print(
-                f"{r.path}: {r.states} states, {r.inputs} inputs, {r.outputs} outputs, {r.parameters} parameters")):
-            pass
+        build_all(modelica, fmus, models, progress=report)
     except (ModelicaExportError, FMUBuildError) as exc:
         raise type(exc)(str(exc).splitlines()[0]) from None
     if not args.quiet:

@@ -28,7 +28,7 @@ from tqdm import tqdm
 from ..errors import CouplingError, FMUError
 from ..fmi.description import FMU
 from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
-from ..fmi.plan import CouplingPlan, Endpoint
+from ..fmi.plan import CouplingPlan, Endpoint, Interface
 from ..mechanism.dynamics import Mechanism
 from ..mechanism.kinematics import unit_kinematics
 
@@ -40,7 +40,7 @@ class _Coupled:
     """An instantiated FMU with its accessors for the connected inputs and the needed outputs."""
 
     name: str
-    kind: str  # "me" or "cs"
+    model_exchange: bool  # else co-simulation
     instance: ModelExchangeInstance | CoSimulationInstance
     input_names: list[str]
     input_sources: list[str]  # signal keys feeding the inputs
@@ -101,8 +101,8 @@ class CoupledSystem:
         offset = 2 if self.torque_driven else 0
         for fp in plan.fmus:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
-            kind = "me" if fp.interface == "model-exchange" else "cs"
-            instance = model_exchange(fmu) if kind == "me" else co_simulation(fmu)
+            me = fp.interface is Interface.MODEL_EXCHANGE
+            instance = model_exchange(fmu) if me else co_simulation(fmu)
             self._stack.callback(instance.close)
             parameters = dict(fp.parameters)
             if fp.gas == "coolprop":
@@ -110,13 +110,13 @@ class CoupledSystem:
             inputs = [c for c in plan.inputs_of(fp.name)]
             starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality == "input"}
             instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
-            block = _Coupled(fp.name, kind, instance, [c.destination.variable for c in inputs],
+            block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [str(c.source) for c in inputs],
                              [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
                              plan.record.get(fp.name, []), step=fp.step)
             block.setup_accessors()
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
-            if kind == "me":
+            if me:
                 n = instance.nx
                 block.state_slice = slice(offset, offset + n)
                 block.state_names = fmu.state_names
@@ -141,7 +141,7 @@ class CoupledSystem:
         if self.torque_driven:
             y[0], y[1] = self.drive.initial_angle, self.drive.initial_speed
         for b in self.blocks:
-            if b.kind == "me" and b.instance.nx:
+            if b.model_exchange and b.instance.nx:
                 y[b.state_slice] = b.instance.states()
         return y
 
@@ -161,7 +161,7 @@ class CoupledSystem:
         dy = np.zeros(self.size)
         recorded: dict[str, float] = {}
         for b in self.blocks:
-            if b.kind == "me":
+            if b.model_exchange:
                 inst = b.instance
                 inst.set_time(t)
                 if inst.nx:
@@ -203,7 +203,7 @@ class CoupledSystem:
 
     # ------------------------------------------------------------------ co-simulation FMUs
     def cs_blocks(self) -> list[_Coupled]:
-        return [b for b in self.blocks if b.kind == "cs"]
+        return [b for b in self.blocks if not b.model_exchange]
 
     def cs_sample(self, b: _Coupled) -> np.ndarray:
         return np.concatenate([b.outputs.get(), b.recorded.get()])
@@ -363,7 +363,7 @@ def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:
     if system.torque_driven and i < 2:
         return f"the solver diverged at t = {t:.6g} s: the crank {'angle' if i == 0 else 'speed'} is not finite"
     for b in system.blocks:
-        if b.kind == "me" and b.state_slice.start <= i < b.state_slice.stop:
+        if b.model_exchange and b.state_slice.start <= i < b.state_slice.stop:
             name = b.state_names[i - b.state_slice.start]
             return f"the solver diverged at t = {t:.6g} s: state {name!r} of FMU {b.name!r} is not finite"
     return f"the solver diverged at t = {t:.6g} s"

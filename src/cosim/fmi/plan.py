@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
 
 from ..errors import FMUError
@@ -58,11 +59,18 @@ def compatible(unit_a: str, unit_b: str) -> bool:
         return True
 
 
+class Interface(str, Enum):
+    """The FMI interface an FMU is coupled through."""
+
+    MODEL_EXCHANGE = "model-exchange"
+    CO_SIMULATION = "co-simulation"
+
+
 @dataclass
 class FMUPlan:
     name: str
     path: Path
-    interface: str  # "model-exchange" or "co-simulation"
+    interface: Interface
     parameters: dict[str, float]
     start: dict[str, float]
     step: float | None
@@ -139,12 +147,12 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             continue
         loaded[name] = fmu
         if fs.interface == "auto":
-            interface = "model-exchange" if fmu.supports_model_exchange else "co-simulation"
+            interface = Interface.MODEL_EXCHANGE if fmu.supports_model_exchange else Interface.CO_SIMULATION
         else:
-            interface = fs.interface
-        if interface == "model-exchange" and not fmu.supports_model_exchange:
+            interface = Interface(fs.interface)
+        if interface is Interface.MODEL_EXCHANGE and not fmu.supports_model_exchange:
             problems.append(f"{key}.interface: {fs.path} has no Model Exchange interface")
-        if interface == "co-simulation" and not fmu.supports_co_simulation:
+        if interface is Interface.CO_SIMULATION and not fmu.supports_co_simulation:
             problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
         params, starts = {}, {}
         for group, values, wanted, target in (("parameters", fs.parameters, ("parameter",), params),

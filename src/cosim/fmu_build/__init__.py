@@ -73,4 +73,21 @@ def stale_fmus(modelica_dir: Path, fmus_dir: Path, models: tuple[str, ...] = MOD
     return stale
 
 
-__all__ = ["MODELS", "BuildReport", "ModelicaExportError", "build_all", "stale_fmus", "combined_hash"]
+def differing_fmus(modelica_dir: Path, fmus_dir: Path, models: tuple[str, ...] = MODELS) -> list[str]:
+    """Names of FMUs in `fmus_dir` that a rebuild would change: missing, built from other sources, or
+    with other contents (every entry but the platform binaries, which gcc versions may vary)."""
+    import tempfile
+    stale = stale_fmus(modelica_dir, fmus_dir, models)
+    with tempfile.TemporaryDirectory() as tmp:
+        for report in build_all(modelica_dir, Path(tmp), models):
+            if report.model in stale:
+                continue
+            with zipfile.ZipFile(report.path) as new, zipfile.ZipFile(fmus_dir / report.path.name) as old:
+                if any(e not in old.namelist() or new.read(e) != old.read(e)
+                       for e in new.namelist() if not e.startswith("binaries/")):
+                    stale.append(report.model)
+    return sorted(set(stale))
+
+
+__all__ = ["MODELS", "BuildReport", "ModelicaExportError", "build_all", "stale_fmus", "differing_fmus",
+           "combined_hash"]

@@ -110,21 +110,36 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
     return m
 
 
+@dataclass(frozen=True)
+class FmuMetric:
+    """A summary metric of an FMU output, declared by the output's variable name (exact match)."""
+
+    variable: str  # FMU output name, e.g. "P_el" (recorded as "<fmu>.P_el")
+    metric: str  # metric name prefix in summary.json
+    reductions: tuple[str, ...]  # of "mean", "rms" (time averages), "max", "peak" (max |x|)
+    combine: str  # "sum": add the variable over every FMU that has it; "first": the first FMU's
+    description: str = ""
+
+
+#: every FMU-output metric cosim computes; the names in summary.json are metric + "_" + reduction
+FMU_METRICS: tuple[FmuMetric, ...] = (
+    FmuMetric("P_el", "electrical_power", ("mean", "rms"), "sum", "electrical input power of the drives [W]"),
+    FmuMetric("p_cyl", "cylinder_pressure", ("max",), "first", "cylinder pressure, absolute [Pa]"),
+    FmuMetric("F_piston", "piston_force", ("peak",), "first", "gas force on the piston [N]"),
+)
+
+
 def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, float]:
-    """Metrics of FMU outputs over the window: electrical power (sum of every FMU's P_el), cylinder
-    pressure maximum (p_cyl, absolute Pa) and piston force peak (F_piston, N)."""
+    """The declared FMU_METRICS over the window, for the recorded FMU outputs they name."""
     sl = slice(window.start, window.stop + 1)
     avg = _Averages(series["time"][sl])
+    reduce = {"mean": avg.mean, "rms": avg.rms, "max": lambda x: float(np.max(x)), "peak": peak}
     out: dict[str, float] = {}
-    power = [v for k, v in series.items() if k.endswith(".P_el")]
-    if power:
-        p = np.sum(power, axis=0)[sl]
-        out["electrical_power_mean"] = avg.mean(p)
-        out["electrical_power_rms"] = avg.rms(p)
-    pressures = [v for k, v in series.items() if k.endswith(".p_cyl")]
-    if pressures:
-        out["cylinder_pressure_max"] = float(np.max(pressures[0][sl]))
-    forces = [v for k, v in series.items() if k.endswith(".F_piston")]
-    if forces:
-        out["piston_force_peak"] = peak(forces[0][sl])
+    for d in FMU_METRICS:
+        columns = [v for k, v in series.items() if "." in k and k.split(".", 1)[1] == d.variable]
+        if not columns:
+            continue
+        x = (np.sum(columns, axis=0) if d.combine == "sum" else columns[0])[sl]
+        for r in d.reductions:
+            out[f"{d.metric}_{r}"] = reduce[r](x)
     return out
