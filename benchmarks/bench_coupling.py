@@ -90,7 +90,7 @@ def cosim_master() -> tuple[float, str]:
         mechanism:
           type: slider-crank
           crank:  {{length: 50 mm, mass: 0.85 kg, inertia: 772.66 kg*mm^2, com: 0 mm}}
-          rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}}
+          rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}}
           slider: {{mass: 1.5 kg}}
         fmus:
           cylinder: {{path: {FMU}, parameters: {{V_dead: 62 cm^3, x_top: 218 mm}}}}

@@ -64,7 +64,9 @@ def test_report_tables_agree_with_summaries(report):
             assert f"{variant['metrics']['joint_A_peak']:.4g}" in cells
     text = (folder / "index.html").read_text()
     assert "Provenance" in text and "git_commit" in text and "scenario" in text
-    assert "Published values within tolerance" in text
+    # the verdict table of every published value comes first, before the runs
+    assert text.index("Verdicts of every published value") < text.index("<h2 id=")
+    assert "reproduced" in text and "fitted" in text  # Table 3.1 reproduces; the 70 % preload rows are fitted
 
 
 def test_report_of_a_folder_without_results_is_an_input_error(tmp_path):

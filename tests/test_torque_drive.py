@@ -31,14 +31,3 @@ def test_free_coast_conserves_energy(tmp_path, kind):
     assert np.ptp(energy) < 1e-7 * np.max(s["kinetic_energy"])
     assert np.ptp(s["crank_speed"]) > 0.1  # the speed really fluctuates
     np.testing.assert_allclose(s["torque"], 0.0, atol=1e-9)
-
-
-@pytest.mark.parametrize("mech, variant, low, high", [
-    ("slider-crank", "conventional", 29.96, 30.35), ("slider-crank", "resonance", 30.11, 30.19),
-    ("scotch-yoke", "conventional", 29.98, 30.33), ("scotch-yoke", "resonance", 30.15, 30.16),
-])
-def test_section_3_9_speed_range_with_motor_characteristic(run_scenario, mech, variant, low, high):
-    """Fig. 3.24 speed extremes within 0.03 rad/s, with the Table 3.5 motor's steady-state torque line."""
-    m = run_scenario(f"chapter3/section-3.9-linear-motor-{mech}.yaml")["variants"][variant]["metrics"]
-    assert m["speed_min"] == pytest.approx(low, abs=0.03)
-    assert m["speed_max"] == pytest.approx(high, abs=0.03)

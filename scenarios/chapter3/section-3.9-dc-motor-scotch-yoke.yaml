@@ -23,6 +23,6 @@ variants:
   resonance: {}
 published:   # Fig. 3.24 speed range (0.03 rad/s), Fig. 3.25 RMS motor torque
   conventional: {speed_min: {value: 29.98, tolerance: 0.001}, speed_max: {value: 30.33, tolerance: 0.001},
-                 torque_rms: {value: 1.61, tolerance: 0.05}}
+                 torque_rms: 1.61}
   resonance: {speed_min: {value: 30.15, tolerance: 0.001}, speed_max: {value: 30.16, tolerance: 0.001},
-              torque_rms: {value: 0.09, tolerance: 0.05, note: "a lossless Scotch-yoke at resonance needs no torque (Eq. 3.9)"}}
+              torque_rms: {value: 0.09, expect: not reproducible, cause: "a lossless Scotch-yoke at resonance needs no torque (Eq. 3.9)"}}

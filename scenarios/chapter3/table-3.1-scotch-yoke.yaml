@@ -19,11 +19,11 @@ variants:
   resonance-case2: {spring: {stiffness: 625 N/m}}
 published_tolerance: 0.015
 published:   # Table 3.1, Table 3.2, Section 3.3 (ADAMS' residuals of exact zeros given as absolute)
-  conventional: {torque_peak: {value: 1.56, absolute: 0.005}, torque_rms: {value: 1.10, absolute: 0.005},
+  conventional: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005},
                  joint_A_peak: 78.13, joint_B_peak: 62.50, joint_C_peak: 20.83, joint_D_peak: 32.55, joint_E_peak: 20.83,
                  joint_A_rms: 56.40, joint_B_rms: 44.25, joint_C_rms: 14.71, joint_D_rms: 26.57, joint_E_rms: 14.71,
-                 shaking_moment_rms: {value: 2.27, absolute: 0.005}}
-  resonance: {joint_A_peak: 15.63, joint_B_peak: {value: 0.020, absolute: 0.03}, joint_D_peak: 31.25,
-              joint_A_rms: 15.62, joint_D_rms: 22.11, shaking_moment_rms: {value: 0.0013, absolute: 0.002}}
+                 shaking_moment_rms: {value: 2.27, rounding: 0.005}}
+  resonance: {joint_A_peak: 15.63, joint_B_peak: {value: 0.020, rounding: 0.03}, joint_D_peak: 31.25,
+              joint_A_rms: 15.62, joint_D_rms: 22.11, shaking_moment_rms: {value: 0.0013, rounding: 0.002}}
   resonance-case2: {joint_A_peak: 46.88, joint_B_peak: 31.25, joint_C_peak: 10.40, joint_D_peak: 10.40,
-                    joint_A_rms: 34.95, joint_B_rms: 22.11, joint_C_rms: 7.34, shaking_moment_rms: {value: 1.13, absolute: 0.005}}
+                    joint_A_rms: 34.95, joint_B_rms: 22.11, joint_C_rms: 7.34, shaking_moment_rms: {value: 1.13, rounding: 0.005}}

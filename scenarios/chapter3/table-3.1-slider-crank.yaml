@@ -19,14 +19,14 @@ variants:
   resonance-case2: {spring: {stiffness: 625 N/m}}
 published_tolerance: 0.015
 published:   # Table 3.1, Table 3.2, Section 3.3 (two decimals printed: half a unit added as absolute)
-  conventional: {torque_peak: {value: 1.79, absolute: 0.005}, torque_rms: {value: 1.07, absolute: 0.005},
+  conventional: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005},
                  joint_A_peak: 93.75, joint_B_peak: 78.13, joint_C_peak: 41.67, joint_D_peak: 13.66,
                  joint_A_rms: 59.69, joint_B_rms: 46.69, joint_C_rms: 24.47, joint_D_rms: 7.06,
-                 shaking_moment_rms: {value: 1.25, absolute: 0.005}}
-  resonance: {torque_peak: {value: 0.33, absolute: 0.005}, torque_rms: {value: 0.19, absolute: 0.005},
+                 shaking_moment_rms: {value: 1.25, rounding: 0.005}}
+  resonance: {torque_peak: {value: 0.33, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005},
               joint_A_peak: 31.25, joint_B_peak: 15.63, joint_C_peak: 41.65, joint_D_peak: 9.78,
               joint_A_rms: 21.86, joint_B_rms: 10.86, joint_C_rms: 23.84, joint_D_rms: 6.20,
-              shaking_moment_rms: {value: 0.81, absolute: 0.005}}
+              shaking_moment_rms: {value: 0.81, rounding: 0.005}}
   resonance-case2: {joint_A_peak: 62.5, joint_B_peak: 46.88, joint_C_peak: 10.43, joint_D_peak: 8.96,
                     joint_A_rms: 38.77, joint_B_rms: 25.14, joint_C_rms: 8.26, joint_D_rms: 5.36,
-                    shaking_moment_rms: {value: 0.89, absolute: 0.005}}
+                    shaking_moment_rms: {value: 0.89, rounding: 0.005}}

@@ -23,17 +23,17 @@ variants:
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
 published_tolerance: 0.015
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
-  a-conventional: {torque_peak: {value: 1.56, absolute: 0.005}, torque_rms: {value: 1.10, absolute: 0.005}}
-  b-conventional: {torque_peak: {value: 2.76, note: "ADAMS' slot joint not described; cosim's pin-in-slot Coulomb model gives more"},
-                   torque_rms: {value: 1.45, note: "ADAMS' slot joint not described"},
-                   work_per_cycle: {value: 4.71, note: "ADAMS' slot joint not described; pin rotation friction gives 2.4-3.1 J"}}
-  b-resonance: {torque_peak: {value: 0.04, absolute: 0.005}, torque_rms: {value: 0.04, absolute: 0.005},
-                work_per_cycle: {value: 0.25, absolute: 0.005}}
-  c-conventional: {torque_peak: {value: 1.73, absolute: 0.005}, torque_rms: {value: 1.12, absolute: 0.005},
-                   work_per_cycle: {value: 1.01, note: "exact viscous dissipation c w l1^2 pi = 0.982 J; 1.01 repeats the slider-crank value"}}
-  c-resonance: {torque_peak: {value: 0.31, absolute: 0.005}, torque_rms: {value: 0.19, absolute: 0.005},
-                work_per_cycle: {value: 1.01, note: "exact viscous dissipation c w l1^2 pi = 0.982 J"}}
-  d-conventional: {torque_peak: {value: 2.99, note: "slot joint model, as case b"}, torque_rms: {value: 1.58, note: "slot joint model"},
-                   work_per_cycle: {value: 5.78, note: "slot joint model"}}
-  d-resonance: {torque_peak: {value: 0.48, note: "slot joint model"}, torque_rms: {value: 0.30, note: "slot joint model"},
-                work_per_cycle: {value: 1.67, note: "slot joint model"}}
+  a-conventional: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005}}
+  b-conventional: {torque_peak: {value: 2.76, expect: deviates, cause: "ADAMS' slot joint not described; cosim's pin-in-slot Coulomb model gives more"},
+                   torque_rms: {value: 1.45, expect: deviates, cause: "ADAMS' slot joint not described"},
+                   work_per_cycle: {value: 4.71, expect: deviates, cause: "ADAMS' slot joint not described; pin rotation friction gives 2.4-3.1 J"}}
+  b-resonance: {torque_peak: {value: 0.04, rounding: 0.005}, torque_rms: {value: 0.04, rounding: 0.005},
+                work_per_cycle: {value: 0.25, rounding: 0.005}}
+  c-conventional: {torque_peak: {value: 1.73, rounding: 0.005}, torque_rms: {value: 1.12, rounding: 0.005},
+                   work_per_cycle: {value: 1.01, expect: deviates, cause: "exact viscous dissipation c w l1^2 pi = 0.982 J; 1.01 repeats the slider-crank value"}}
+  c-resonance: {torque_peak: {value: 0.31, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005},
+                work_per_cycle: {value: 1.01, expect: deviates, cause: "exact viscous dissipation c w l1^2 pi = 0.982 J"}}
+  d-conventional: {torque_peak: {value: 2.99, expect: deviates, cause: "slot joint model, as case b"}, torque_rms: {value: 1.58, expect: deviates, cause: "slot joint model"},
+                   work_per_cycle: {value: 5.78, expect: deviates, cause: "slot joint model"}}
+  d-resonance: {torque_peak: {value: 0.48, expect: deviates, cause: "slot joint model"}, torque_rms: {value: 0.30, expect: deviates, cause: "slot joint model"},
+                work_per_cycle: {value: 1.67, expect: deviates, cause: "slot joint model"}}

@@ -23,18 +23,18 @@ variants:
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
 published_tolerance: 0.015
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
-  a-conventional: {torque_peak: {value: 1.79, absolute: 0.005}, torque_rms: {value: 1.07, absolute: 0.005}}
-  a-resonance: {torque_peak: {value: 0.33, absolute: 0.005}, torque_rms: {value: 0.19, absolute: 0.005}}
-  b-conventional: {torque_peak: {value: 2.35, absolute: 0.005}, torque_rms: {value: 1.14, absolute: 0.005},
-                   work_per_cycle: {value: 2.04, absolute: 0.005}}
-  b-resonance: {torque_peak: {value: 0.50, absolute: 0.005},
-                torque_rms: {value: 0.25, absolute: 0.005, note: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"},
-                work_per_cycle: {value: 0.94, absolute: 0.005, note: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"}}
-  c-conventional: {torque_peak: {value: 1.99, absolute: 0.005}, torque_rms: {value: 1.09, absolute: 0.005},
-                   work_per_cycle: {value: 1.01, absolute: 0.005}}
-  c-resonance: {torque_peak: {value: 0.68, absolute: 0.005}, torque_rms: {value: 0.28, absolute: 0.005},
-                work_per_cycle: {value: 1.01, absolute: 0.005}}
-  d-conventional: {torque_peak: {value: 2.57, absolute: 0.005}, torque_rms: {value: 1.23, absolute: 0.005},
-                   work_per_cycle: {value: 3.08, absolute: 0.005}}
-  d-resonance: {torque_peak: {value: 0.85, absolute: 0.005}, torque_rms: {value: 0.39, absolute: 0.005},
-                work_per_cycle: {value: 1.96, absolute: 0.005}}
+  a-conventional: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005}}
+  a-resonance: {torque_peak: {value: 0.33, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005}}
+  b-conventional: {torque_peak: {value: 2.35, rounding: 0.005}, torque_rms: {value: 1.14, rounding: 0.005},
+                   work_per_cycle: {value: 2.04, rounding: 0.005, expect: deviates, cause: "ADAMS joint friction also has the bending-reaction and friction arms of Table 2.1 (out-of-plane moments), absent in a planar model; sliding friction here uses the guide normal force alone"}}
+  b-resonance: {torque_peak: {value: 0.50, rounding: 0.005},
+                torque_rms: {value: 0.25, rounding: 0.005, expect: deviates, cause: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"},
+                work_per_cycle: {value: 0.94, rounding: 0.005, expect: deviates, cause: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"}}
+  c-conventional: {torque_peak: {value: 1.99, rounding: 0.005}, torque_rms: {value: 1.09, rounding: 0.005},
+                   work_per_cycle: {value: 1.01, rounding: 0.005}}
+  c-resonance: {torque_peak: {value: 0.68, rounding: 0.005}, torque_rms: {value: 0.28, rounding: 0.005},
+                work_per_cycle: {value: 1.01, rounding: 0.005}}
+  d-conventional: {torque_peak: {value: 2.57, rounding: 0.005}, torque_rms: {value: 1.23, rounding: 0.005},
+                   work_per_cycle: {value: 3.08, rounding: 0.005}}
+  d-resonance: {torque_peak: {value: 0.85, rounding: 0.005}, torque_rms: {value: 0.39, rounding: 0.005},
+                work_per_cycle: {value: 1.96, rounding: 0.005, expect: deviates, cause: "ADAMS joint friction also has the bending-reaction and friction arms of Table 2.1 (out-of-plane moments), absent in a planar model; sliding friction here uses the guide normal force alone"}}

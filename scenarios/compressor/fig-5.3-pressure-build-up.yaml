@@ -9,7 +9,7 @@ reproduces: Fig. 5.3a (pressure build-up, maximum cylinder pressure), Fig. 5.3b 
 mechanism:
   type: slider-crank
   crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
-  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}
+  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}
   slider: {mass: 1.5 kg}
 fmus:
   cylinder:
@@ -22,3 +22,8 @@ connections:
   - [cylinder.F_piston, mechanism.slider_force]
 drive: {type: constant-speed, speed: 84.69 rad/s}
 simulation: {duration: 4 s, output_step: 0.2 ms, rtol: 1e-7, atol: 1e-9}
+published:   # Fig. 5.3 (gauge pressure, as Amesim's)
+  base:
+    cylinder_gauge_pressure_max: {value: "8.84 bar", source: "Fig. 5.3a", cause: "dead volume read as 62 cm^3 (Table 5.1's 0.62 L cannot exceed 1.71 bar abs); Fig. 5.3b's 2500 N peak piston force is this pressure times the bore area, the same check"}
+    tank_fill_time: {value: 0.85, computed_by: compressor, source: "Fig. 5.3a, text", expect: deviates,
+                     cause: "time to 8.6 bar gauge; the speed of Amesim's prime mover is not given (Table 5.1 footnote): at 84.69 rad/s the 1 L tank needs about 3 s"}

@@ -9,7 +9,7 @@ reproduces: Fig. 5.7
 mechanism:
   type: slider-crank
   crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
-  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}
+  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}
   slider: {mass: 3 kg}
 spring: {stiffness: 12.5 kN/m, preload: auto}
 load: {type: spline, file: splines/relief-5bar.csv}

@@ -7,7 +7,7 @@ reproduces: Section 5.1.2 (Amesim-to-ADAMS spline hand-off)
 mechanism:
   type: slider-crank
   crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
-  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 12.76 kg*mm^2, com: 84 mm}
+  rod:    {length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}
   slider: {mass: 1.5 kg}
 drive: {type: constant-speed, speed: 84.69 rad/s}
 simulation: {cycles: 2, samples_per_cycle: 1440}

@@ -24,8 +24,16 @@ variants:
 published:   # Table 5.5, Table 5.6 (published x = cosim y, across the slider axis)
   conventional: {torque_peak: 34.48, torque_rms: 20.14, joint_A_y_peak: 243.91, joint_A_x_peak: 950.24,
                  joint_A_y_rms: 143.61, joint_A_x_rms: 680.06, joint_B_y_peak: 238.0, joint_B_x_peak: 902.11,
-                 joint_C_y_peak: 224.71, joint_C_x_peak: 863.89, joint_D_y_peak: 224.78}
-  resonance: {torque_peak: {value: 12.21, note: "not reproducible with the Eq. 2.61 preload"}, torque_rms: 6.59}
-  resonance-published: {torque_peak: {value: 12.21, tolerance: 0.05}, torque_rms: {value: 6.59, tolerance: 0.07},
-                        joint_A_x_peak: {value: 270.18, tolerance: 0.05}, joint_B_x_peak: {value: 228.90, tolerance: 0.05},
-                        joint_C_x_peak: {value: 213.89, tolerance: 0.05}}
+                 joint_C_y_peak: 224.71, joint_C_x_peak: 863.89, joint_D_y_peak: 224.78,
+                 joint_B_y_rms: 139.76, joint_B_x_rms: 647.81, joint_C_y_rms: 131.22, joint_C_x_rms: 622.67}
+  resonance: {torque_peak: {value: 12.21, expect: not reproducible, cause: "the documented parameters with the Eq. 2.61 preload give 5.15 N m; the published resonance values need 70 % of that preload, which the text does not state"},
+              torque_rms: {value: 6.59, expect: not reproducible, cause: "as the peak: the Eq. 2.61 preload gives 2.77 N m"}}
+  resonance-published:
+    torque_peak: {value: 12.21, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    torque_rms: {value: 6.59, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_A_x_peak: {value: 270.18, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_B_x_peak: {value: 228.90, rounding: 0.005, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_C_x_peak: {value: 213.89, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_A_y_peak: {value: 84.29, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_B_y_peak: {value: 78.06, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
+    joint_C_y_peak: {value: 64.03, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}

@@ -21,3 +21,28 @@ variants:
   b-resonance: {friction: {static: 0.4, dynamic: 0.2}}
   c-conventional: {spring: null, friction: {static: 0.6, dynamic: 0.3}}
   c-resonance: {friction: {static: 0.6, dynamic: 0.3}}
+published:   # Table 5.7 (two decimals printed)
+  a-conventional:
+    torque_peak: {value: 17.35, expect: not reproducible, cause: &contradiction "Table 5.7's conventional torques (17.35 N m peak at mu 0.1) lie below the frictionless conventional torque of Table 5.5 (34.48 N m) for the same press: the two tables cannot come from one model"}
+    torque_rms: {value: 8.42, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 6.18, expect: not reproducible, cause: *contradiction}
+  a-resonance:
+    torque_peak: {value: 12.86, expect: not reproducible, cause: *contradiction}
+    torque_rms: {value: 6.61, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 2.30, expect: not reproducible, cause: *contradiction}
+  b-conventional:
+    torque_peak: {value: 18.69, expect: not reproducible, cause: *contradiction}
+    torque_rms: {value: 8.61, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 11.89, expect: not reproducible, cause: *contradiction}
+  b-resonance:
+    torque_peak: {value: 13.43, expect: not reproducible, cause: *contradiction}
+    torque_rms: {value: 6.64, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 4.29, expect: not reproducible, cause: *contradiction}
+  c-conventional:
+    torque_peak: {value: 20.04, expect: not reproducible, cause: *contradiction}
+    torque_rms: {value: 8.91, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 17.61, expect: not reproducible, cause: *contradiction}
+  c-resonance:
+    torque_peak: {value: 13.99, expect: not reproducible, cause: *contradiction}
+    torque_rms: {value: 6.69, expect: not reproducible, cause: *contradiction}
+    work_per_cycle: {value: 6.29, expect: not reproducible, cause: *contradiction}

@@ -27,3 +27,16 @@ variants:
   resonance: {}
   conventional-punching: {spring: null, load: {type: blanking, peak_force: 10.3 kN, work: 10 J}}
   resonance-punching: {load: {type: blanking, peak_force: 10.3 kN, work: 10 J}}
+published:   # Table 5.9: measured active power of phase L1 (compared with P_el / 3, a balanced feed)
+  conventional:
+    electrical_power_per_phase_rms: {value: 243.2, expect: deviates, cause: &prototype "measured on the prototype: its motor, drive and friction losses (about 200 W) are not modelled, and the servo parameters are assumptions (docs/scenarios.md); the direction of the mean-power reduction is the comparable result"}
+    electrical_power_per_phase_mean: {value: 211.8, expect: deviates, cause: *prototype}
+  resonance:
+    electrical_power_per_phase_rms: {value: 221.9, expect: deviates, cause: *prototype}
+    electrical_power_per_phase_mean: {value: 205.9, expect: deviates, cause: *prototype}
+  conventional-punching:
+    electrical_power_per_phase_rms: {value: 273.1, expect: deviates, cause: *prototype}
+    electrical_power_per_phase_mean: {value: 250.3, expect: deviates, cause: *prototype}
+  resonance-punching:
+    electrical_power_per_phase_rms: {value: 255.6, expect: deviates, cause: *prototype}
+    electrical_power_per_phase_mean: {value: 238.8, expect: deviates, cause: *prototype}

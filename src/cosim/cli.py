@@ -185,7 +185,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
     out = Path(args.out) if args.out else Path("reports") / args.study
-    print(f"report: {study_builder(args.study)(out, progress=not args.quiet)}")
+    print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
 
 
@@ -227,12 +227,14 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         write_results(target, summary_dict(scenario, runs.values(), wall), list(runs.values()))
         run_dirs.append(target)
     bar.close()
-    studies = {}
+    studies, study_rows = {}, []
     for name in STUDIES:
         if not args.quiet:
             print(f"study {name} ...", flush=True)
-        studies[name] = study_builder(name)(out / name, progress=False).relative_to(out)
-    path = build_report(run_dirs, out, studies)
+        report = study_builder(name)(out / name, progress=False)
+        studies[name] = report.path.relative_to(out)
+        study_rows += report.rows
+    path = build_report(run_dirs, out, studies, study_rows)
     print(f"{len(run_dirs)} of {len(files)} scenarios and {len(studies)} studies in "
           f"{time.perf_counter() - started:.0f} s; report: {path}")
     return EXIT_FAILED if failed else EXIT_OK

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from cosim.mechanism import JointFriction
+from cosim.mechanism import JointFriction, Link, Mechanism, MechanismParameters
 from cosim.mechanism.friction import friction_coefficient
 from cosim.mechanism.loads import ForceSpline, LoadFileError, StrokeProfile, read_force_csv
 
@@ -49,3 +49,32 @@ def test_stroke_profiles_oppose_motion(shape):
     assert np.max(np.abs(out)) == pytest.approx(100.0)
     if shape != "constant":
         assert abs(out[0]) == pytest.approx(0.0, abs=1e-12) and abs(back[-1]) == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("mu", [0.25, 0.5, 0.9])
+def test_sliding_friction_comes_from_the_normal_force_alone(mu):
+    """An analytic guide: massless crank and rod (a two-force member, F_Cy = F_Cx tan phi), a slider of
+    mass m under gravity across the guide and a force along it. The guide's normal force solves
+    N = -m g_y - (m a - F - mu s |N|) tan phi ... in closed form, and the friction is -mu s |N| exactly,
+    not mu / sqrt(1 - mu^2) |N| (the magnitude of the whole guide force)."""
+    m, g_y, force = 2.0, -9.81, 15.0
+    p = MechanismParameters("slider-crank", Link(0.05, 0.0, 0.0, 0.0), Link(0.15, 0.0, 0.0, 0.075), m,
+                            (0.0, g_y, 0.0), None, 0.0,
+                            {"D": JointFriction(mu, mu, 0.0, stiction_velocity=1e-6, transition_velocity=2e-6)})
+    angle = np.linspace(0.2, 2 * np.pi - 0.2, 50)
+    angle = angle[np.abs(np.sin(angle)) > 0.05]  # away from the dead centres, where the slider stops
+    d = Mechanism(p).inverse_dynamics(angle, 10.0, 0.0, force)
+    k = d.kin
+    s, tan_phi = np.sign(k.slider_velocity), np.tan(k.rod_angle)
+    base = -m * g_y - (m * k.slider_acceleration - force) * tan_phi  # N without friction
+    normal = base / (1 + mu * s * tan_phi * np.sign(base))  # f = -mu s |N| enters F_Cx = m a - F - f
+    np.testing.assert_allclose(d.joints["D"][:, 1], normal, rtol=1e-9)
+    np.testing.assert_allclose(d.joints["D"][:, 0], -mu * s * np.abs(normal), rtol=1e-9)
+
+
+def test_friction_without_a_fixed_point_is_an_error_naming_the_joint():
+    from cosim.mechanism.dynamics import FrictionError
+    p = MechanismParameters("slider-crank", Link(0.05, 0.0, 0.0, 0.0), Link(0.06, 0.0, 0.0, 0.03), 2.0,
+                            (0.0, -9.81, 0.0), None, 0.0, {"D": JointFriction(3.0, 3.0, 0.0)})
+    with pytest.raises(FrictionError, match=r"joint D \(static 3, dynamic 3\)"):
+        Mechanism(p).inverse_dynamics(np.linspace(0.5, 2.5, 20), 10.0, 0.0, 50.0)

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from tqdm import tqdm
 
-from ..errors import CouplingError, FMUError
+from ..errors import CouplingError, FMUError, SimulationError
 from ..fmi.description import FMU
 from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
 from ..fmi.plan import CouplingPlan, Endpoint, Interface
@@ -82,6 +82,8 @@ class CoupledSystem:
         self.blocks: list[_Coupled] = []
         #: unit of every recorded FMU variable, "FMU.variable" -> unit string of its description
         self.units: dict[str, str] = {}
+        #: every Float64 parameter's value after initialisation, per FMU (SI as the FMU declares them)
+        self.parameters: dict[str, dict[str, float]] = {}
 
     # ------------------------------------------------------------------ set-up
     def __enter__(self) -> "CoupledSystem":
@@ -116,6 +118,8 @@ class CoupledSystem:
                              plan.record.get(fp.name, []), step=fp.step)
             block.setup_accessors()
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
+            real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
+            self.parameters[fp.name] = dict(zip(real_parameters, map(float, instance.get_reals(real_parameters))))
             if me:
                 n = instance.nx
                 block.state_slice = slice(offset, offset + n)
@@ -255,6 +259,7 @@ class CoupledRun:
     steps: int
     rhs_calls: int
     units: dict[str, str] = field(default_factory=dict)
+    parameters: dict[str, dict[str, float]] = field(default_factory=dict)
 
 
 class _CoSimulationClock:
@@ -344,7 +349,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
                     next_out += 1
                 clock.advance(solver.t, dense)
                 bar.update(solver.t - bar.n)
-    except (FMUError, CouplingError) as exc:
+    except (FMUError, CouplingError, SimulationError) as exc:  # samples so far are kept
         error = str(exc)
     finally:
         bar.close()
@@ -354,7 +359,8 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
     signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
-                      recorded, signals, error is None, error, steps, calls[0], system.units)
+                      recorded, signals, error is None, error, steps, calls[0], system.units,
+                      system.parameters)
 
 
 def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..mechanism.dynamics import Mechanism
+from ..results.compressor import compressor_metrics
 from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle
 from ..results.run import Run
 from ..results.series import series_from
@@ -51,9 +52,16 @@ def _integrated(system, progress: bool) -> Run:
     metrics = cycle_metrics(series, mech.kind.joints, window)
     if system.coupled:
         metrics |= fmu_metrics(series, window)
+        for fmu in system.plan.fmus:  # the compressor figures of the first compressor-stage FMU
+            figures = compressor_metrics(series, window, fmu.name, run.parameters.get(fmu.name, {}),
+                                         metrics["work_per_cycle"])
+            if figures:
+                metrics |= figures
+                break
     info = system.info()
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units
+        info["fmu_parameters"] = run.parameters
     return Run(system.name, series, metrics, window, info, 0 if run.complete else -1,
                "complete" if run.complete else run.error)

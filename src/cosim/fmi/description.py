@@ -36,6 +36,11 @@ class VariableInfo:
     unit: str
     description: str
     start: float | None
+    type: str = "Real"  # FMI 2: Real, Integer, Boolean, String, Enumeration; FMI 3: Float64, Int32, ...
+
+    @property
+    def is_float64(self) -> bool:
+        return self.type in ("Real", "Float64")
 
 
 class FMU:
@@ -61,7 +66,7 @@ class FMU:
                 pass
             self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
                                                   v.variability or "continuous", v.unit or "",
-                                                  v.description or "", start)
+                                                  v.description or "", start, v.type or "Real")
         self.state_count = len(md.derivatives)
         self.state_names = [d.variable.derivative.name if d.variable.derivative is not None else d.variable.name
                             for d in md.derivatives]

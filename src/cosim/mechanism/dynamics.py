@@ -21,6 +21,7 @@ from functools import partial
 
 import numpy as np
 
+from ..errors import SimulationError
 from .friction import friction_coefficient
 from .kinematics import Kinematics, generalized_inertia, kinematics, unit_kinematics
 from .parameters import MechanismParameters
@@ -32,6 +33,10 @@ _FRICTION_MAX_ITER = 60
 
 def _norm(v: np.ndarray) -> np.ndarray:
     return np.hypot(v[..., 0], v[..., 1])
+
+
+class FrictionError(SimulationError):
+    """The joint-friction fixed point was not reached (the message names the joint and coefficients)."""
 
 
 @dataclass(frozen=True)
@@ -159,23 +164,38 @@ class Mechanism:
 
     def _solve(self, k: Kinematics, slider_force: np.ndarray):
         """Torque, joint forces and friction loss for kinematics `k` and a force on the slider along x
-        (spring, damping, external; gravity is added here). Friction depends on the joint forces, so
-        it is iterated to a fixed point (it converges fast: mu r / l is small)."""
+        (spring, damping, external; gravity is added here). Friction depends on the joint forces: a pin
+        joint's on the magnitude of its whole force, a sliding joint's on its normal component only
+        (the friction component is not part of the normal force). It is iterated to a fixed point; one
+        that is not reached (a contracting map needs mu times the lever ratio below 1) is an error
+        naming the joint and its coefficients."""
         p = self.params
         applied = slider_force + p.slider_mass * self.gravity_xy[0]
         solve = partial(self.kind.solve, self)
         magnitudes = {name: np.zeros_like(k.angle) for name in p.joints}
         torque, joints, friction_loss = solve(k, applied, magnitudes)
-        if p.friction:
-            for _ in range(_FRICTION_MAX_ITER):
-                new = {name: _norm(f) for name, f in joints.items()}
-                change = max(float(np.max(np.abs(new[n] - magnitudes[n]), initial=0.0)) for n in new)
-                scale = max(float(np.max(v, initial=0.0)) for v in new.values()) or 1.0
-                magnitudes = new
-                torque, joints, friction_loss = solve(k, applied, magnitudes)
-                if change <= _FRICTION_TOL * scale:
-                    break
-        return torque, joints, friction_loss
+        if not p.friction:
+            return torque, joints, friction_loss
+        for _ in range(_FRICTION_MAX_ITER):
+            new = self.friction_normal_forces(joints)
+            change = {n: float(np.max(np.abs(new[n] - magnitudes[n]), initial=0.0)) for n in new}
+            scale = max(float(np.max(v, initial=0.0)) for v in new.values()) or 1.0
+            magnitudes = new
+            torque, joints, friction_loss = solve(k, applied, magnitudes)
+            if max(change.values()) <= _FRICTION_TOL * scale:
+                return torque, joints, friction_loss
+        worst = max((n for n in change if n in p.friction), key=change.get)
+        jf = p.friction[worst]
+        coefficients = f"static {jf.static:g}, dynamic {jf.dynamic:g}"
+        raise FrictionError(f"joint friction has no fixed point after {_FRICTION_MAX_ITER} iterations: "
+                            f"joint {worst} ({coefficients}) still changes by {change[worst]:.3g} N; "
+                            "the coefficient is too large for this geometry (the joint would lock)")
+
+    def friction_normal_forces(self, joints: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The force each joint's friction is proportional to [N]: the normal component of a sliding
+        joint (the kind's `sliding_normal`), the magnitude of a pin joint's whole force."""
+        normal = self.kind.sliding_normal
+        return {name: np.abs(f[:, normal[name]]) if name in normal else _norm(f) for name, f in joints.items()}
 
     def torque(self, k: Kinematics, external_force=0.0) -> np.ndarray:
         """Input torque only [N m] for kinematics `k` (the hot path of torque-driven runs)."""

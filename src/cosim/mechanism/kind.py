@@ -30,6 +30,8 @@ class MechanismKind:
     friction_joints: ClassVar[tuple[str, ...]] = ()
     #: joints whose friction is a torque on a pin radius (the others slide)
     rotary_joints: ClassVar[tuple[str, ...]] = ()
+    #: sliding joints -> index (0 x, 1 y) of the normal component of their force vector
+    sliding_normal: ClassVar[dict[str, int]] = {}
     #: the slider's guide to the frame (its normal force gives the shaking moment, Section 3.3)
     guide_joint: ClassVar[str] = ""
     #: extra geometry keys (`mechanism.geometry`) -> their dimension (cosim.units.DIMENSIONS), default 0

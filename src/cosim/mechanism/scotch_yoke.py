@@ -24,6 +24,7 @@ class ScotchYoke(MechanismKind):
     friction_joints = ("A", "B", "C", "E")
     rotary_joints = ("A",)
     guide_joint = "E"
+    sliding_normal = {"C": 1, "E": 1}  # guides along x; the slot B's normal is f_bx, used directly in `solve`
 
     def geometry_problems(self, crank_length, rod_length, rod_com, geometry):
         if rod_com >= rod_length:

@@ -21,6 +21,7 @@ class SliderCrank(MechanismKind):
     friction_joints = ("A", "B", "C", "D")
     rotary_joints = ("A", "B", "C")
     guide_joint = "D"
+    sliding_normal = {"D": 1}  # the guide's force is (friction along x, normal along y)
 
     def geometry_problems(self, crank_length, rod_length, rod_com, geometry):
         if rod_length <= crank_length:

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, read_run
-from .published import published_rows
+from .published import Row, counts, html_table, markdown_table, published_rows
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -132,19 +132,23 @@ def _time_figure(run: dict, out: Path) -> str | None:
     return save(fig, out / f"{summary['scenario']}-time.png")
 
 
-def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None) -> Path:
-    """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path."""
+def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None,
+                 extra_rows: list[Row] | None = None) -> Path:
+    """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path. The
+    verdict of every published value (of the runs, and `extra_rows` of the studies) is one table at
+    the top."""
     runs = [read_run(Path(f)) for f in folders]
     out.mkdir(parents=True, exist_ok=True)
     prov = provenance(runs)
     md = ["# cosim report", "", f"Git commit `{prov['git_commit']}`, generated {prov['report_date']}.", ""]
     body = ["<h1>cosim report</h1>", f"<p>Git commit <code>{html.escape(prov['git_commit'])}</code>, generated "
             f"{html.escape(prov['report_date'])}.</p>"]
+    head_md, head_html = len(md), len(body)
     if extra_reports:
         md += ["Study reports: " + ", ".join(f"[{k}]({v})" for k, v in extra_reports.items()), ""]
         body.append("<p>Study reports: " + ", ".join(f'<a href="{html.escape(str(v))}">{html.escape(k)}</a>'
                                                      for k, v in extra_reports.items()) + "</p>")
-    totals = [0, 0]
+    all_rows: list[Row] = list(extra_rows or [])
     for run in runs:
         summary = run["summary"]
         name = summary["scenario"]
@@ -171,25 +175,19 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         body.append("</table>")
         md.append("")
         rows = published_rows(run)
+        all_rows += rows
         if rows:
-            head = ["variant", "metric", "published", "cosim", "deviation", "tolerance", "pass", "note"]
-            md += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
-            body.append("<table><tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>")
-            for r in rows:
-                cells = [r["variant"], r["metric"], f"{r['published']:.4g}",
-                         "-" if r["simulated"] is None else f"{r['simulated']:.4g}",
-                         "-" if r["deviation"] is None else f"{100 * r['deviation']:+.1f} %",
-                         f"{100 * r['tolerance']:.1f} %", "yes" if r["passed"] else "no", r["note"]]
-                totals[0] += 1
-                totals[1] += r["passed"]
-                md.append("| " + " | ".join(cells) + " |")
-                body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
-            body.append("</table>")
-            md.append("")
-    md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", "",
-           f"Published values within tolerance: {totals[1]} of {totals[0]}."]
-    body += ["<h2>Provenance</h2>", f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>",
-             f"<p>Published values within tolerance: {totals[1]} of {totals[0]}.</p>"]
+            md += markdown_table(rows) + [""]
+            body.append(html_table(rows))
+    tally = ", ".join(f"{n} {v}" for v, n in counts(all_rows).items())
+    verdicts_md = ["## Verdicts of every published value", "", f"{len(all_rows)} published values: {tally}.", "",
+                   *markdown_table(all_rows), ""]
+    verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{len(all_rows)} published values: "
+                     f"{html.escape(tally)}.</p>", html_table(all_rows)]
+    md[head_md:head_md] = verdicts_md
+    body[head_html:head_html] = verdicts_html
+    md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", ""]
+    body += ["<h2>Provenance</h2>", f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>"]
     style = ("body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
              "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}")
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"

@@ -1,31 +1,146 @@
-"""The one published-vs-simulated check: a scenario's `published:` values against its run's metrics,
-read from the run's summary.json (where the run recorded them)."""
+"""The one published-vs-simulated check, used by `cosim report`, the study reports and the tests.
+
+A scenario's `published:` section (one place per published value) gives, per variant and metric,
+the published value, its rounding (half a unit of the last printed digit, or a plot's reading
+error), the model tolerance fixed in advance (at most 2 %), and the verdict the evidence is expected
+to support with its cause or fitted parameter. The verdict of a row follows from the numbers:
+
+* **reproduced**: |simulated - published| <= rounding + tolerance |published|;
+* **fitted**: a parameter was chosen to match this value (the row names it);
+* **not reproducible**: the text's data contradict each other (the row says how);
+* **deviates**: outside the allowance; the cause is given, or the row reads UNEXPLAINED.
+
+A row whose computed verdict differs from the scenario's `expect` is `inconsistent`: the tests
+fail on it, so a model change that moves a result across its allowance is noticed.
+"""
 
 from __future__ import annotations
 
+import html
+from dataclasses import dataclass
+from typing import Any
 
-def published_rows(run: dict) -> list[dict]:
-    """Published values of the scenario (`published:` section) against the run's metrics."""
+
+@dataclass(frozen=True)
+class Row:
+    source: str  # scenario (or study) name
+    variant: str
+    metric: str
+    published: float
+    simulated: float | None
+    rounding: float
+    tolerance: float
+    expect: str
+    cause: str = ""
+    fitted: str | None = None
+    where: str = ""  # the table or figure of the dissertation
+    computed_by: str = ""  # a study that computes the quantity (else a run metric)
+
+    @property
+    def allowance(self) -> float:
+        return self.rounding + self.tolerance * abs(self.published)
+
+    @property
+    def deviation(self) -> float | None:
+        if self.simulated is None or self.published == 0:
+            return None
+        return (self.simulated - self.published) / self.published
+
+    @property
+    def within(self) -> bool:
+        return self.simulated is not None and abs(self.simulated - self.published) <= self.allowance
+
+    @property
+    def verdict(self) -> str:
+        if self.simulated is None:
+            return "deviates"
+        if self.expect == "not reproducible":
+            return "not reproducible"
+        if self.expect == "fitted":
+            return "fitted"
+        return "reproduced" if self.within else "deviates"
+
+    @property
+    def explanation(self) -> str:
+        if self.simulated is None:
+            return "metric not in the run"
+        if self.verdict == "fitted":
+            return f"fitted: {self.fitted}" + (f"; {self.cause}" if self.cause else "")
+        if self.verdict in ("deviates", "not reproducible"):
+            return self.cause or "UNEXPLAINED"
+        return self.cause
+
+    @property
+    def consistent(self) -> bool:
+        """The computed verdict is the one the scenario expects (a reproduced row reproduces, a
+        row declared as deviating really is outside its allowance)."""
+        if self.simulated is None:
+            return False
+        if self.expect == "reproduced":
+            return self.within
+        if self.expect == "deviates":
+            return not self.within and bool(self.cause)
+        return True
+
+
+def rows_for(source: str, published: dict[str, dict[str, dict[str, Any]]], default_tolerance: float,
+             metrics: dict[str, dict[str, float]], study: str = "") -> list[Row]:
+    """Rows of a published section (as recorded in summary.json) against metrics per variant: the run
+    metrics' rows, or with `study` the rows of the quantities that study computes."""
     rows = []
-    summary = run["summary"]
-    default_tol = float(summary.get("published_tolerance") or 0.03)
-    for variant, values in (summary.get("published") or {}).items():
-        metrics = run["summary"]["variants"].get(variant, {}).get("metrics", {})
+    for variant, values in (published or {}).items():
         for metric, entry in (values or {}).items():
-            entry = entry if isinstance(entry, dict) else {"value": entry}
-            value = float(entry["value"])
-            tol = float(entry.get("tolerance") if entry.get("tolerance") is not None else default_tol)
-            absolute = float(entry.get("absolute") or 0.0)
-            sim = metrics.get(metric)
-            if sim is None:
-                rows.append({"variant": variant, "metric": metric, "published": value, "simulated": None,
-                             "deviation": None, "tolerance": tol, "passed": False, "note": "metric not in the run"})
+            if entry.get("computed_by", "") != study:
                 continue
-            deviation = (sim - value) / value if value else None
-            passed = abs(sim - value) <= tol * abs(value) + absolute
-            note = entry.get("note", "")
-            if not passed and not note and deviation is not None and abs(deviation) > 0.05:
-                note = "UNEXPLAINED deviation over 5 %"
-            rows.append({"variant": variant, "metric": metric, "published": value, "simulated": sim,
-                         "deviation": deviation, "tolerance": tol, "passed": passed, "note": note})
+            tolerance = entry.get("tolerance")
+            rows.append(Row(source, variant, metric, float(entry["value"]),
+                            metrics.get(variant, {}).get(metric), float(entry.get("rounding") or 0.0),
+                            float(default_tolerance if tolerance is None else tolerance),
+                            entry.get("expect", "reproduced"), entry.get("cause", ""), entry.get("fitted"),
+                            entry.get("source", ""), study))
     return rows
+
+
+def scenario_rows(scenario, runs: dict, study: str = "", extra: dict[str, dict[str, float]] | None = None) -> list[Row]:
+    """Rows of a parsed scenario's published section against its runs ({variant: Run}); with `study`,
+    the rows of the quantities that study computes, from `extra` ({variant: {quantity: value}})."""
+    published = {v: {m: p.model_dump() for m, p in values.items()} for v, values in (scenario.spec.published or {}).items()}
+    metrics = {v: dict(r.metrics) for v, r in runs.items()}
+    for v, values in (extra or {}).items():
+        metrics.setdefault(v, {}).update(values)
+    return rows_for(scenario.name, published, scenario.spec.published_tolerance, metrics, study)
+
+
+def published_rows(run: dict) -> list[Row]:
+    """The rows of a run folder read by results.files.read_run (the run recorded its published values)."""
+    s = run["summary"]
+    return rows_for(s["scenario"], s.get("published") or {}, float(s.get("published_tolerance", 0.015)),
+                    {v: d.get("metrics", {}) for v, d in s["variants"].items()})
+
+
+HEAD = ["source", "variant", "metric", "published", "cosim", "deviation", "allowance", "verdict", "cause / fitted"]
+
+
+def cells(r: Row) -> list[str]:
+    return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, f"{r.published:.5g}",
+            "-" if r.simulated is None else f"{r.simulated:.5g}",
+            "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
+            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", r.verdict, r.explanation]
+
+
+def markdown_table(rows: list[Row]) -> list[str]:
+    lines = ["| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD)]
+    return lines + ["| " + " | ".join(c.replace("|", "/") for c in cells(r)) + " |" for r in rows]
+
+
+def html_table(rows: list[Row]) -> str:
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in HEAD)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells(r)) + "</tr>" for r in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def counts(rows: list[Row]) -> dict[str, int]:
+    out = {v: 0 for v in ("reproduced", "fitted", "deviates", "not reproducible")}
+    for r in rows:
+        out[r.verdict] += 1
+    return out

@@ -119,11 +119,14 @@ class FmuMetric:
     reductions: tuple[str, ...]  # of "mean", "rms" (time averages), "max", "peak" (max |x|)
     combine: str  # "sum": add the variable over every FMU that has it; "first": the first FMU's
     description: str = ""
+    scale: float = 1.0
 
 
 #: every FMU-output metric cosim computes; the names in summary.json are metric + "_" + reduction
 FMU_METRICS: tuple[FmuMetric, ...] = (
     FmuMetric("P_el", "electrical_power", ("mean", "rms"), "sum", "electrical input power of the drives [W]"),
+    FmuMetric("P_el", "electrical_power_per_phase", ("mean", "rms"), "sum",
+              "one phase's share of a balanced three-phase feed, P_el / 3 (Table 5.9 gives phase L1) [W]", 1 / 3),
     FmuMetric("p_cyl", "cylinder_pressure", ("max",), "first", "cylinder pressure, absolute [Pa]"),
     FmuMetric("F_piston", "piston_force", ("peak",), "first", "gas force on the piston [N]"),
 )
@@ -139,7 +142,7 @@ def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, floa
         columns = [v for k, v in series.items() if "." in k and k.split(".", 1)[1] == d.variable]
         if not columns:
             continue
-        x = (np.sum(columns, axis=0) if d.combine == "sum" else columns[0])[sl]
+        x = d.scale * (np.sum(columns, axis=0) if d.combine == "sum" else columns[0])[sl]
         for r in d.reductions:
             out[f"{d.metric}_{r}"] = reduce[r](x)
     return out

@@ -230,18 +230,76 @@ class TuneSection(Strict):
     variants: list[str] | None = None
 
 
-class PublishedValue(Strict):
-    """A value the dissertation publishes for a metric of a variant, and how it is compared."""
+def _published_number(value: Any) -> float:
+    """A published number: a plain number (the metric's SI unit) or a quantity string ("8.84 bar"),
+    converted to SI base units."""
+    if isinstance(value, str):
+        from ..units import registry
+        try:
+            return float(registry().Quantity(value.strip().replace("^", "**")).to_base_units().magnitude)
+        except Exception:
+            raise ValueError(f"expected a number or a quantity such as '8.84 bar', got {value!r}") from None
+    return value
 
-    value: float
-    tolerance: float | None = Field(None, gt=0, description="relative; default published_tolerance")
-    absolute: float = Field(0.0, ge=0, description="absolute allowance in the metric's SI unit")
-    note: str = ""
+
+PublishedNumber = Annotated[float, BeforeValidator(_published_number)]
+
+
+def printed_half_unit(value: Any) -> str | float | None:
+    """Half a unit of the last printed digit of a published value (as written: 1.07 -> 0.005,
+    "8.84 bar" -> "0.005 bar", 2500 -> 50, 13 -> 0.5), in the value's own unit."""
+    import re
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        return None
+    text = value if isinstance(value, str) else (str(value) if isinstance(value, int) else repr(value))
+    m = re.match(r"^\s*[-+]?(\d*)(?:\.(\d*))?(?:[eE]([-+]?\d+))?\s*(.*)$", text)
+    if not m or not (m[1] or m[2]):
+        return None
+    integer, decimals, exponent, unit = m[1] or "", m[2], int(m[3] or 0), m[4]
+    if decimals:
+        half = 0.5 * 10.0 ** (-len(decimals) + exponent)
+    else:
+        zeros = len(integer) - len(integer.rstrip("0")) if integer.strip("0") else 0
+        half = 0.5 * 10.0 ** (zeros + exponent)
+    return f"{half:g} {unit}" if unit else half
+VERDICTS = ("reproduced", "deviates", "fitted", "not reproducible")
+
+
+class PublishedValue(Strict):
+    """A value the dissertation publishes for a metric of a variant, and the verdict it is expected to get.
+
+    The comparison allows the published rounding (`rounding`, absolute; default half a unit of the
+    value's last printed digit, or the reading error of a plot) plus the model tolerance
+    (`tolerance`, relative, at most 2 %, default the scenario's `published_tolerance`), both fixed
+    in advance. `expect` states the verdict the evidence supports, with its `cause` (deviates, not
+    reproducible) or the `fitted` parameter; `cosim report` computes the verdict from the numbers and
+    the tests check the two agree."""
+
+    value: PublishedNumber
+    rounding: PublishedNumber | None = Field(None, ge=0)
+    tolerance: float | None = Field(None, ge=0, le=0.02)
+    expect: Literal["reproduced", "deviates", "fitted", "not reproducible"] = "reproduced"
+    cause: str = ""
+    fitted: str | None = Field(None, description="the parameter chosen to match this value")
+    source: str = Field("", description="where it is published, e.g. 'Table 3.1' or 'Fig. 5.6 (read off the plot)'")
+    computed_by: str = Field("", description="a study that computes this quantity (not a run metric), e.g. compressor")
 
     @model_validator(mode="before")
     @classmethod
     def _bare_number(cls, data: Any) -> Any:
-        return {"value": data} if isinstance(data, (int, float)) and not isinstance(data, bool) else data
+        if isinstance(data, (int, float, str)) and not isinstance(data, bool):
+            data = {"value": data}
+        if isinstance(data, dict) and data.get("rounding") is None and "value" in data:
+            data = {**data, "rounding": printed_half_unit(data["value"])}
+        return data
+
+    @model_validator(mode="after")
+    def _explained(self) -> "PublishedValue":
+        if self.expect in ("deviates", "not reproducible") and not self.cause:
+            raise ValueError(f"expect: {self.expect} needs a cause")
+        if self.expect == "fitted" and not self.fitted:
+            raise ValueError("expect: fitted needs the fitted parameter (fitted: ...)")
+        return self
 
 
 class ScenarioSpec(Strict):
@@ -263,7 +321,8 @@ class ScenarioSpec(Strict):
     tune: TuneSection | None = None
     published: dict[str, dict[str, PublishedValue]] | None = Field(
         None, description="published values per variant and metric, for the report: a number or {value, tolerance, absolute, note}")
-    published_tolerance: float = Field(0.03, gt=0, description="default relative tolerance of the published values")
+    published_tolerance: float = Field(0.015, ge=0, le=0.02,
+                                       description="model tolerance of the published values (relative, at most 2 %)")
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":

@@ -1,6 +1,7 @@
 """The registry of application studies: `cosim study NAME` and `cosim reproduce` take their choices
-from `STUDIES`. A study is one module with `TITLE` and `build(out: Path, progress: bool) -> Path`
-(the Markdown report it wrote); adding one is that module and one line here."""
+from `STUDIES`. A study is one module with `TITLE` and `build(out: Path, progress: bool) ->
+StudyReport` (the Markdown report it wrote and the verdicts of the quantities it computes); adding
+one is that module and one line here."""
 
 from __future__ import annotations
 
@@ -15,6 +16,6 @@ STUDIES: dict[str, str] = {
 }
 
 
-def study_builder(name: str) -> Callable[[Path, bool], Path]:
+def study_builder(name: str) -> Callable[..., object]:
     """The `build` function of a registered study."""
     return import_module(STUDIES[name]).build

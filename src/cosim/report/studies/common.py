@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +12,9 @@ from ...plotting import plt, save
 from ...results.run import Run
 from ...results.series import per_revolution
 from ...scenario import load_scenario
+from ..published import Row, counts, markdown_table, scenario_rows
 
-__all__ = ["Check", "checks_table", "last_cycle", "per_revolution", "plt", "run_scenario", "save", "scenarios_dir"]
+__all__ = ["Checks", "StudyReport", "last_cycle", "per_revolution", "plt", "run_scenario", "save", "scenarios_dir"]
 
 
 def scenarios_dir(study: str) -> Path:
@@ -23,21 +24,35 @@ def scenarios_dir(study: str) -> Path:
 
 
 @dataclass
-class Check:
-    quantity: str
-    published: float
-    simulated: float
-    unit: str
-    tolerance: float  # relative
-    note: str = ""
+class StudyReport:
+    """What a study wrote (its Markdown report) and the verdicts of the quantities it computes beyond
+    the run metrics (`cosim reproduce` puts them in its verdict table beside the runs' rows)."""
 
-    @property
-    def deviation(self) -> float:
-        return (self.simulated - self.published) / self.published
+    path: Path
+    rows: list[Row] = field(default_factory=list)
 
-    @property
-    def passed(self) -> bool:
-        return abs(self.deviation) <= self.tolerance
+
+class Checks:
+    """The published-vs-simulated rows of a study, from the scenarios' `published:` sections."""
+
+    def __init__(self, study: str, folder: Path):
+        self.study, self.folder = study, folder
+        self.rows: list[Row] = []
+
+    def add(self, name: str, runs: dict[str, Run], extra: dict[str, dict[str, float]] | None = None) -> None:
+        """The rows of folder/<name>.yaml: its run metrics, and the quantities in `extra` the study computed."""
+        scenario = load_scenario(self.folder / f"{name}.yaml")
+        self.rows += scenario_rows(scenario, runs) + scenario_rows(scenario, runs, self.study, extra)
+
+    def report(self, path: Path) -> StudyReport:
+        return StudyReport(path, [r for r in self.rows if r.computed_by])
+
+    def table(self) -> list[str]:
+        """Markdown lines of the verdict table."""
+        tally = ", ".join(f"{n} {v}" for v, n in counts(self.rows).items())
+        return ["## Published vs simulated", "", f"{len(self.rows)} published values: {tally}. Allowance: the"
+                " published rounding plus the model tolerance fixed in advance (docs/scenarios.md, published).",
+                "", *markdown_table(self.rows), ""]
 
 
 def run_scenario(folder: Path, name: str, progress: bool) -> dict[str, Run]:
@@ -51,13 +66,3 @@ def last_cycle(r: Run, key: str) -> tuple[np.ndarray, np.ndarray]:
     sl = slice(w.start, w.stop + 1)
     angle = np.degrees(r.series["crank_angle"][sl] - w.start_angle)
     return angle, r.series[key][sl]
-
-
-def checks_table(checks: list[Check]) -> list[str]:
-    """Markdown lines of the published-vs-simulated table."""
-    lines = ["## Published vs simulated", "", "| quantity | published | cosim | deviation | tolerance | pass | note |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
-    for c in checks:
-        lines.append(f"| {c.quantity} | {c.published:g} {c.unit} | {c.simulated:.4g} | {100 * c.deviation:+.1f} % |"
-                     f" {100 * c.tolerance:.1f} % | {'yes' if c.passed else 'no'} | {c.note} |")
-    return lines + [""]

@@ -1,0 +1,51 @@
+"""Every published value of every committed scenario (its `published:` section, the one place it
+lives) against the run, with an honest verdict: a row expected to reproduce is within its rounding
+plus the model tolerance fixed in advance (at most 2 %); a row declared to deviate really is outside
+and names its cause; fitted rows name the fitted parameter; nothing is UNEXPLAINED."""
+
+import pytest
+
+from conftest import SCENARIOS, run_committed
+from cosim.report.published import Row, rows_for
+from cosim.scenario import load_scenario
+
+FILES = [f for f in sorted(SCENARIOS.rglob("*.yaml")) if load_scenario(f).spec.published]
+
+
+def rows_of(relative: str) -> list[Row]:
+    scenario, runs = run_committed(relative)
+    published = {v: {m: p.model_dump() for m, p in values.items()} for v, values in scenario.spec.published.items()}
+    return rows_for(scenario.name, published, scenario.spec.published_tolerance, {v: r.metrics for v, r in runs.items()})
+
+
+@pytest.mark.parametrize("relative", [str(f.relative_to(SCENARIOS)) for f in FILES])
+def test_every_published_value_gets_the_verdict_its_evidence_supports(relative):
+    rows = rows_of(relative)
+    assert rows
+    wrong = [f"{r.variant} {r.metric}: published {r.published:g}, cosim {r.simulated}, allowance {r.allowance:.3g}, "
+             f"expected {r.expect}, verdict {r.verdict} ({r.explanation})" for r in rows if not r.consistent]
+    assert not wrong, wrong
+    assert all(r.explanation != "UNEXPLAINED" for r in rows)
+    assert all(r.tolerance <= 0.02 for r in rows)
+
+
+def test_the_verdict_rules():
+    row = Row("s", "v", "m", 2.04, 1.999, 0.005, 0.015, "reproduced")
+    assert not row.within and row.verdict == "deviates" and row.explanation == "UNEXPLAINED" and not row.consistent
+    assert Row("s", "v", "m", 1.07, 1.0703, 0.005, 0.015, "reproduced").verdict == "reproduced"
+    fitted = Row("s", "v", "m", 12.21, 12.9, 0.005, 0.015, "fitted", fitted="spring.preload")
+    assert fitted.verdict == "fitted" and "spring.preload" in fitted.explanation
+    stale = Row("s", "v", "m", 1.0, 1.001, 0.005, 0.015, "deviates", cause="was off once")
+    assert stale.verdict == "reproduced" and not stale.consistent  # a stale deviation note is noticed
+
+
+def test_default_rounding_is_half_a_unit_of_the_last_printed_digit():
+    from cosim.scenario.schema import PublishedValue
+    assert PublishedValue.model_validate(1.07).rounding == pytest.approx(0.005)
+    assert PublishedValue.model_validate(2500).rounding == pytest.approx(50.0)
+    p = PublishedValue.model_validate("8.84 bar")
+    assert p.value == pytest.approx(8.84e5) and p.rounding == pytest.approx(500.0)
+    with pytest.raises(ValueError, match="needs a cause"):
+        PublishedValue.model_validate({"value": 1.0, "expect": "deviates"})
+    with pytest.raises(ValueError, match="less than or equal to 0.02"):
+        PublishedValue.model_validate({"value": 1.0, "tolerance": 0.05})
