@@ -1,6 +1,8 @@
 """Section 5.1 compressor study: committed scenarios against the published values and the hand-off."""
 
 import csv
+
+import cosim
 import textwrap
 
 import numpy as np
@@ -129,3 +131,21 @@ def test_study_report_is_complete(tmp_path):
     verdicts = [line.split(" | ")[7] for line in rows]
     assert len(rows) >= MIN_ROWS and set(verdicts) <= {"reproduced", "fitted", "deviates", "not reproducible"}
     assert "UNEXPLAINED" not in table
+
+
+def test_spline_hand_off_is_exact_only_at_the_export_speed():
+    """The force spline is the piston force of one operating point. At the export speed (84.69 rad/s) the
+    spline-driven mechanism equals the coupled one to 0.1 %; off that speed (63.5 rad/s, M = 3 kg) the air's
+    state differs (valve timing, re-expansion) and the hand-off errs by several tenths of a per cent in
+    RMS torque and more in work, which the report states."""
+    scenario = cosim.load(SCENARIOS / "compressor/spline-vs-coupled.yaml")
+    at = {v: scenario.run(v).metrics for v in ("spline", "coupled")}
+    off = {v: scenario.run(v, **{"drive.speed": "63.5 rad/s", "mechanism.slider.mass": "3 kg"}).metrics
+           for v in ("spline", "coupled")}
+
+    def gap(m, metric):
+        return abs(m["spline"][metric] - m["coupled"][metric]) / abs(m["coupled"][metric])
+
+    assert gap(at, "torque_rms") < 1e-3 and gap(at, "work_per_cycle") < 1e-3
+    assert 2e-3 < gap(off, "torque_rms") < 2e-2
+    assert 5e-3 < gap(off, "work_per_cycle") < 5e-2

@@ -14,11 +14,16 @@ def test_coolprop_air_matches_table_5_1():
     assert set(gas.fmu_parameters()) == {"R", "gamma"}
 
 
-def test_ideal_gas_error_over_the_compressor_range():
-    """Cylinder and tank stay within 1-11 bar absolute and 250-550 K: the ideal-gas density is within
-    1.2 % of CoolProp's real-gas air there (largest at 11 bar and 250 K; 0.4 % at ambient temperature)."""
+def test_ideal_gas_error_over_the_range_the_gas_reaches(run_scenario):
+    """The compressor's gas reaches about 600 K (cylinder at discharge, and the tank it fills) between 1 and
+    11 bar absolute: over 1-11.2 bar and 290-650 K the ideal-gas density is within 0.5 % of CoolProp's
+    real-gas air (1.0 % if the range is stretched to 250 K). The constant cp of the FMUs is the larger
+    error there: CoolProp's gamma falls from 1.402 at 293 K to about 1.38 at 600 K."""
+    m = run_scenario("compressor/fig-5.3-pressure-build-up.yaml")["variants"]["base"]["metrics"]
+    assert 500.0 < m["discharge_temperature_max"] < 650.0
     R = air_properties().R
-    err = ideal_gas_density_error([1e5, 5e5, 11e5], [250.0, 293.15, 400.0, 550.0], R)
-    assert np.max(np.abs(err)) < 0.012
-    assert np.max(np.abs(err[:, 1])) < 0.005
-    assert abs(err[0, 1]) < 5e-4
+    err = ideal_gas_density_error(np.linspace(1e5, 11.2e5, 12), np.linspace(290.0, 650.0, 10), R)
+    assert np.max(np.abs(err)) < 0.005
+    assert abs(ideal_gas_density_error([1e5], [293.15], R)[0, 0]) < 5e-4
+    hot = air_properties(600.0, 1e6)
+    assert 1.37 < hot.gamma < 1.39

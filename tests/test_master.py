@@ -163,3 +163,17 @@ def test_compressor_stage_coupled_at_constant_speed_with_coolprop_air(tmp_path):
     last = (s["time"] >= v["window"]["start_time"] - 1e-12) & (s["time"] <= v["window"]["end_time"] + 1e-12)
     gas_work = -np.trapezoid(s["external_force"][last] * s["slider_velocity"][last], s["time"][last])
     assert m["work_per_cycle"] == pytest.approx(gas_work, rel=1e-3)
+
+
+def test_unstable_co_simulation_is_never_reported_complete(tmp_path, cs_motor_fmu):
+    """The CS DC motor held over a 0.5 ms communication step against the crank's inertia is an explicit
+    scheme beyond its stability limit (its torque-speed slope is stiff): the coupled speed oscillates. The
+    coupling defect (CS output against the extrapolation the continuous part used) drives the step control,
+    and whatever it does, a run whose last revolution still carries a defect above the tolerance is
+    incomplete (exit 1) with the reason, never 'complete' with wrong numbers. At 0.1 ms it converges."""
+    bad, summary = run(tmp_path, scenario(tmp_path, cs_motor_fmu, ", step: 0.5 ms", name="bad.yaml"), "bad")
+    assert bad.returncode == 1 and "not converged" in bad.stderr and "fmus.<name>.step" in bad.stderr
+    assert summary["status"] == "incomplete"
+    good, summary = run(tmp_path, scenario(tmp_path, cs_motor_fmu, ", step: 0.1 ms", name="good.yaml"), "good")
+    assert good.returncode == 0, good.stderr
+    assert summary["variants"]["base"]["communication"]["largest_coupling_defect"] > 0

@@ -3,8 +3,10 @@ description: >
   The Amesim-to-ADAMS hand-off of Section 5.1.2: the compressor-stage FMU on the Table 5.2
   slider-crank at 84.69 rad/s with the relief valve at 2.5, 5, 7.5 and 10 bar (gauge). The tank
   starts at the relief setting, so the cycle is steady within a few revolutions. Run
-  `cosim force-spline scenarios/compressor/force-splines.yaml --out scenarios/compressor/splines`
-  to regenerate the committed force splines.
+  `cosim force-spline scenarios/compressor/force-splines.yaml --out scenarios/compressor/splines
+  --allow-no-delivery` to regenerate the committed force splines. At 10 bar the tank starts at 11
+  bar abs, above what the stage reaches from ambient with the 62 cm^3 dead volume, and the stage
+  delivers almost no air: that spline is a gas spring (the export refuses it without the flag).
 reproduces: Section 5.1.2 (force splines for Fig. 5.7), Fig. 5.3b
 mechanism:
   type: slider-crank

@@ -154,13 +154,14 @@ def cmd_tune(args: argparse.Namespace) -> int:
 
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
-    from .analysis.splines import cycle_force, write_force_spline
+    from .analysis.splines import cycle_force, no_delivery, write_force_spline
     from .engine.run import run_system
     scenario, systems = _load(args.scenario)
     selected = [s for s in systems if not args.variant or s.name in args.variant]
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = Path(args.out)
+    tables = []  # every variant runs before any file is written: all the splines appear, or none
     for system in selected:
         try:
             result = run_system(system, progress=not args.quiet)
@@ -169,13 +170,19 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
         if not result.complete:
             _error(f"{scenario.path}: variant {system.name!r} stopped early: {result.error}")
             return EXIT_FAILED
+        warning = no_delivery(result)
+        if warning and not args.allow_no_delivery:
+            raise InputError(f"{scenario.path}: variant {system.name!r}: {warning}; this operating point is a gas "
+                             "spring, not a compressor: give --allow-no-delivery to export it anyway")
         angles, forces = cycle_force(result, args.step)
-        path = out_dir / f"{system.name}.csv"
         w = result.window
-        write_force_spline(path, angles, forces,
-                           f"slider force along +x [N] vs crank angle [deg, 0 = TDC], last full revolution "
-                           f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {system.name} "
-                           f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline")
+        comment = (f"slider force along +x [N] vs crank angle [deg, 0 = TDC], last full revolution "
+                   f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {system.name} "
+                   f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline"
+                   + (f"\nWARNING: {warning} (exported with --allow-no-delivery)" if warning else ""))
+        tables.append((out_dir / f"{system.name}.csv", angles, forces, comment))
+    for path, angles, forces, comment in tables:
+        write_force_spline(path, angles, forces, comment)
         if not args.quiet:
             print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
     return EXIT_OK
@@ -316,6 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
     spline.add_argument("--out", required=True, help="folder for <variant>.csv")
     spline.add_argument("--variant", action="append", help="only these variants (repeatable)")
     spline.add_argument("--step", type=float, default=1.0, help="angle step of the table [deg] (default 1)")
+    spline.add_argument("--allow-no-delivery", action="store_true",
+                        help="export an operating point where the compressor stage delivers (almost) no air")
     spline.add_argument("-q", "--quiet", action="store_true")
     spline.set_defaults(func=cmd_force_spline)
 

@@ -32,6 +32,21 @@ def cycle_force(result: Run, step_deg: float = 1.0) -> tuple[np.ndarray, np.ndar
     return grid, np.interp(grid, wrapped[order], force[order], period=360.0)
 
 
+#: below this volumetric efficiency a compressor stage "delivers nothing": it is a gas spring
+MIN_VOLUMETRIC_EFFICIENCY = 0.01
+
+
+def no_delivery(result: Run) -> str | None:
+    """Why the run's compressor stage delivers (almost) no air, or None when it delivers (or is no
+    compressor): the spline of such an operating point describes a gas spring."""
+    eta = result.metrics.get("volumetric_efficiency")
+    if eta is None or eta >= MIN_VOLUMETRIC_EFFICIENCY:
+        return None
+    mass = result.metrics.get("delivered_mass_per_cycle", 0.0)
+    return (f"the compressor stage delivers {mass * 1e3:.2g} g per revolution, a volumetric efficiency of "
+            f"{100 * eta:.2g} % (below {100 * MIN_VOLUMETRIC_EFFICIENCY:g} %)")
+
+
 def write_force_spline(path: Path, angles: np.ndarray, forces: np.ndarray, comment: str) -> None:
     out = io.StringIO()
     for line in comment.splitlines():

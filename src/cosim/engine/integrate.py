@@ -260,22 +260,67 @@ class CoupledRun:
     rhs_calls: int
     units: dict[str, str] = field(default_factory=dict)
     parameters: dict[str, dict[str, float]] = field(default_factory=dict)
+    communication: dict[str, float] = field(default_factory=dict)
+    #: the largest CS coupling defect up to each sample (0 without CS FMUs)
+    coupling_defect: np.ndarray | None = None
 
 
 class _CoSimulationClock:
-    """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals."""
+    """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals.
 
-    def __init__(self, system: CoupledSystem, y0: np.ndarray, default_step: float):
+    Between communication points the continuous part sees each CS output extrapolated linearly from
+    the last two points. After every step the output the FMU actually reached is compared with that
+    prediction: the coupling defect |y - y_predicted| / max |y| estimates the local error of the
+    coupling itself (the inputs are held over the step, an explicit scheme, so a stiff feedback such
+    as a motor's torque-speed slope against the crank's inertia makes a too-long step overshoot and
+    diverge, which the FMU's own outputs and step doubling do not show). The communication step is
+    controlled on it: halved when the defect exceeds the tolerance, doubled again (up to the step the
+    scenario gives) when it is far below. A defect that stays of order one at the smallest allowed
+    step (`MAX_REDUCTIONS` halvings) fails the run, incomplete, with the samples so far."""
+
+    MAX_REDUCTIONS = 10
+    UNSTABLE_STEPS = 20
+
+    def __init__(self, system: CoupledSystem, y0: np.ndarray, default_step: float, t_out: np.ndarray | None = None):
         self.system = system
         self.blocks = system.cs_blocks()
         sim = system.simulation
+        #: the largest coupling defect between consecutive output samples (bounded by the output grid)
+        self.t_out = t_out if t_out is not None else np.array([0.0, sim.duration])
+        self.defects = np.zeros(len(self.t_out))
         self.duration = sim.duration
         self.tolerance = max(sim.rtol, 1e-6) ** 0.5
         self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
-        self.h = self.h_max
+        self.h_min = self.h_max / 2 ** self.MAX_REDUCTIONS
+        self.h = self.h_ceiling = self.h_max
         self.t = 0.0
+        self._scale = {b.name: 1e-300 for b in self.blocks}
+        self._unstable = self._growth = 0
+        self._last_defect, self._last_taken = 0.0, 0.0
+        #: the smallest communication step the defect control took, and how often it halved the step
+        self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+
+    def summary(self) -> dict[str, float]:
+        """How the communication step was controlled (empty without CS FMUs)."""
+        if not self.blocks:
+            return {}
+        return {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
+                "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance}
+
+    def _defect(self, t1: float) -> float:
+        """The largest relative coupling defect of the step just taken, and the blocks moved on to t1."""
+        defect = 0.0
+        for b in self.blocks:
+            actual = self.system.cs_sample(b)
+            if len(actual):
+                self._scale[b.name] = max(self._scale[b.name], float(np.max(np.abs(actual))))
+                if len(b.cs_times) > 1:
+                    defect = max(defect, float(np.max(np.abs(actual - b.extrapolated(t1)))) / self._scale[b.name])
+            b.cs_times = [b.cs_times[-1], t1]
+            b.cs_values = [b.cs_values[-1], actual]
+        return defect
 
     def advance(self, until: float, state_at) -> None:
         """Step the CS FMUs until their time exceeds `until` (or the end); state_at(t) gives y(t)."""
@@ -284,10 +329,32 @@ class _CoSimulationClock:
             taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), signals,
                                                          self.tolerance)
             self.t += taken
-            for b in self.blocks:
-                b.cs_times = [b.cs_times[-1], self.t]
-                b.cs_values = [b.cs_values[-1], self.system.cs_sample(b)]
-            self.h = min(suggested, self.h_max)
+            defect = self._defect(self.t)
+            self.largest_defect = max(self.largest_defect, defect)
+            i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
+            self.defects[i] = max(self.defects[i], defect)
+            h = min(suggested, self.h)
+            # a defect that grows step after step at the same step size is the coupling diverging: a step
+            # this long is never taken again (a stiff loop would diverge again); a single large defect (a
+            # fast transient) only halves the next step
+            self._growth = self._growth + 1 if defect > 1.5 * self._last_defect and taken == self._last_taken else 0
+            self._last_defect, self._last_taken = defect, taken
+            if self._growth >= 3 and defect > self.tolerance:
+                self.h_ceiling = min(self.h_ceiling, h / 2)
+                self._growth = 0
+            if defect > self.tolerance and h > self.h_min * 1.5:
+                h /= 2
+                self.halvings += 1
+            elif defect < self.tolerance / 10:
+                h = min(2 * h, self.h_ceiling)
+            h = min(h, self.h_ceiling)
+            self._unstable = self._unstable + 1 if defect > 0.5 and h <= self.h_min * 1.5 else 0
+            if self._unstable >= self.UNSTABLE_STEPS:
+                raise CouplingError(f"the co-simulation is unstable at t = {self.t:.6g} s: the CS outputs jump by "
+                                    f"{100 * defect:.0f} % of their range at every communication step even at "
+                                    f"h = {h:.3g} s; give the FMU a smaller step (fmus.<name>.step)")
+            self.h = h
+            self.smallest_step = min(self.smallest_step, h)
 
 
 def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
@@ -315,9 +382,9 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
     y0 = system.initial_state()
-    next_out, steps, error = 0, 0, None
+    next_out, steps, error, clock = 0, 0, None, None
     try:
-        clock = _CoSimulationClock(system, y0, step)
+        clock = _CoSimulationClock(system, y0, step, t_out)
         if system.size == 0:
             # no continuous states: the CS FMUs step, algebraic ME FMUs are evaluated at the samples
             for t in t_out:
@@ -360,7 +427,16 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
                       recorded, signals, error is None, error, steps, calls[0], system.units,
-                      system.parameters)
+                      system.parameters, clock.summary() if clock is not None else {},
+                      _defect_at_samples(clock, time))
+
+
+def _defect_at_samples(clock: _CoSimulationClock | None, time: np.ndarray) -> np.ndarray | None:
+    """The coupling defect of the CS steps that ended in each sample interval, on the samples' times."""
+    if clock is None or not clock.blocks:
+        return None
+    index = np.clip(np.searchsorted(clock.t_out, time), 0, len(clock.defects) - 1)
+    return clock.defects[index]
 
 
 def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:

@@ -58,10 +58,22 @@ def _integrated(system, progress: bool) -> Run:
             if figures:
                 metrics |= figures
                 break
+    status, message = (0, "complete") if run.complete else (-1, run.error)
+    if run.coupling_defect is not None and status == 0:
+        in_window = run.coupling_defect[window.start:window.stop + 1]
+        tolerance = run.communication["tolerance"]
+        if in_window.size and float(np.max(in_window)) > tolerance:
+            worst = window.start + int(np.argmax(in_window))
+            status, message = -1, (
+                f"the co-simulation is not converged over the last revolution: the coupling defect of the "
+                f"co-simulation FMUs reaches {float(np.max(in_window)):.3g} (tolerance {tolerance:.3g}) near t = "
+                f"{run.time[worst]:.6g} s, so the coupled signals there are not trustworthy; give the FMU a smaller "
+                f"communication step (fmus.<name>.step, now {run.communication['step']:.3g} s)")
     info = system.info()
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units
         info["fmu_parameters"] = run.parameters
-    return Run(system.name, series, metrics, window, info, 0 if run.complete else -1,
-               "complete" if run.complete else run.error)
+        if run.communication:
+            info["communication"] = run.communication
+    return Run(system.name, series, metrics, window, info, status, message)

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...api import load
 from ...plotting import VARIANT_COLOURS
 from ...results.files import atomic_write_text
 from ...analysis.sweep import SweepSetup, parse_values, run_points
@@ -20,6 +21,8 @@ from ...analysis.tune import tune
 from .common import Checks, StudyReport, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 BAR, P_AMB = 1e5, 1.013e5
+#: an operating point away from the one the 5 bar spline was exported at
+OFF_SPEED = {"drive.speed": "63.5 rad/s", "mechanism.slider.mass": "3 kg"}
 TITLE = "Compressor study (Section 5.1)"
 SCENARIOS = scenarios_dir("compressor")
 run = partial(run_scenario, SCENARIOS)
@@ -132,14 +135,39 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "M = 3 kg, piston force from the splines exported from the compressor-stage FMU (`cosim force-spline`)."
            " The air compression acts as a spring: the springless setup has its own resonance, and at its own"
            " resonant speed each setup needs about the same RMS torque, as Section 5.1.2 states.", "", *table, ""]
+    exports = run("force-splines", progress)
+    md += ["What the stage does at the operating points the splines were exported from (84.69 rad/s, tank"
+           " pre-charged to the relief setting; `cosim force-spline` refuses an operating point below 1 %"
+           " volumetric efficiency unless given `--allow-no-delivery`):", "",
+           "| relief setting | delivered per revolution | volumetric efficiency | indicated work | discharge temperature |",
+           "| --- | --- | --- | --- | --- |"]
+    for variant, r in exports.items():
+        m = r.metrics
+        md.append(f"| {variant.removeprefix('relief-')} | {m['delivered_mass_per_cycle'] * 1e3:.3g} g |"
+                  f" {100 * m['volumetric_efficiency']:.2g} % | {m['indicated_work_per_cycle']:.3g} J |"
+                  f" {m.get('discharge_temperature_max', float('nan')):.0f} K |")
+    md += ["", "**The 10 bar curve is a gas spring, not a compressor.** With the 62 cm^3 dead volume the stage"
+           " cannot push the tank much past 10 bar gauge: from ambient at 84.69 rad/s the tank creeps to 10.0 bar"
+           " after about 10 s, where the relief valve only just cracks. The spline export therefore pre-charges the"
+           " tank to 11 bar absolute, and in that state the stage delivers almost no air (table above): the"
+           " piston compresses and re-expands the same gas. The 10 bar panel of Fig. 5.7 shows the torque of that"
+           " gas spring, which is why its springless resonance lies highest.", ""]
 
     # the hand-off: spline vs coupled
     hand_off = run("spline-vs-coupled", progress)
+    scenario = load(SCENARIOS / "spline-vs-coupled.yaml")
+    off = {v: scenario.run(v, **OFF_SPEED).metrics for v in ("coupled", "spline")}
     md += ["## The Amesim-to-ADAMS hand-off (Section 5.1.2)", "",
-           "| metric | fully coupled FMU | force spline | difference |", "| --- | --- | --- | --- |"]
+           "A force spline is the piston force of one operating point. At the export speed the spline-driven"
+           " mechanism equals the coupled one; off that speed (63.5 rad/s, M = 3 kg, the 5 bar spline) the air's"
+           " state differs (valve timing, re-expansion) and the hand-off is no longer exact:", "",
+           "| metric | coupled, 84.69 rad/s | spline | difference | coupled, 63.5 rad/s, 3 kg | spline | difference |",
+           "| --- | --- | --- | --- | --- | --- | --- |"]
     for metric in ("torque_peak", "torque_rms", "work_per_cycle", "joint_B_peak"):
         c, sp = hand_off["coupled"].metrics[metric], hand_off["spline"].metrics[metric]
-        md.append(f"| {metric} | {c:.4g} | {sp:.4g} | {100 * (sp - c) / c:+.3f} % |")
+        co, so = off["coupled"][metric], off["spline"][metric]
+        md.append(f"| {metric} | {c:.4g} | {sp:.4g} | {100 * (sp - c) / c:+.3f} % | {co:.4g} | {so:.4g} |"
+                  f" {100 * (so - co) / co:+.2f} % |")
     md.append("")
 
     # Section 5.1.3: VFD ramp
@@ -157,7 +185,9 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio 2.5 (not given), VFD 5-40 Hz at 2 Hz/s. The spring setup's"
            " rod force has a narrow minimum near its natural frequency (24.8 rad/s by Eq. 2.3); the prototype's"
            " measured resonance (56.5 rad/s without valves) does not follow from the stated M and k_eq"
-           " (sqrt(2500 / 4.05) = 24.8 rad/s), so only the trend of Table 5.3 is compared.", ""]
+           " (sqrt(2500 / 4.05) = 24.8 rad/s), so only the trend of Table 5.3 is compared. The induction motor's"
+           " R_s, R_r, L_sigma, pole pairs, voltage and the belt ratio are assumptions (docs/drive-assumptions.md"
+           " gives each with its datasheet range).", ""]
 
     md += checks.table()
     md += ["## Interpretations and deviations", "",

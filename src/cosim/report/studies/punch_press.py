@@ -129,7 +129,11 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     md += ["## Assumptions", "",
            "* Gravity along the slider axis towards the crank, crank centre of mass 4.5 mm from the axis, rod inertia"
            " Ixx: together they reproduce the conventional Tables 5.5 and 5.6 within 1 %.",
-           "* Spring 13015 N/m = (m2 + m3) 17.1^2, force-free at mid-stroke; belt ratio 10.9 for the servo runs.", "",
+           "* Spring 13015 N/m = (m2 + m3) 17.1^2, force-free at mid-stroke; belt ratio 10.9 for the servo runs.",
+           "* Every servo-drive parameter the dissertation does not give (speed-loop gains, torque limit, torque"
+           " constant, winding resistance, inverter efficiency, the 20 W standby loss, bus capacitor, rectifier,"
+           " braking chopper, belt ratio) is an assumption; docs/drive-assumptions.md lists each with the datasheet"
+           " range it comes from. The prototype's ~200 W of friction and motor losses are not modelled.", "",
            f"Run time {time.perf_counter() - started:.0f} s."]
     path = out / "README.md"
     atomic_write_text(path, "\n".join(md) + "\n")
