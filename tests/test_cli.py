@@ -104,11 +104,14 @@ def test_every_problem_is_reported(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 2
 
 
-def test_failed_run_leaves_no_summary_claiming_completion(tmp_path):
+def test_a_failed_rewrite_keeps_the_previous_results(tmp_path):
+    """Results appear all together or not at all: a rewrite that fails half-way (here: the series cannot be
+    formatted) leaves the previous summary.json and timeseries.csv as they were, and no temporary behind."""
     from cosim.results.files import write_results
     out = tmp_path / "out"
     out.mkdir()
     (out / "summary.json").write_text('{"status": "complete"}')
+    (out / "timeseries.csv").write_text("variant,time\nbase,0\n")
 
     class Boom(Exception):
         pass
@@ -122,7 +125,9 @@ def test_failed_run_leaves_no_summary_claiming_completion(tmp_path):
 
     with pytest.raises(Boom):
         write_results(out, {}, [BadResult()])
-    assert not (out / "summary.json").exists()
+    assert (out / "summary.json").read_text() == '{"status": "complete"}'
+    assert (out / "timeseries.csv").read_text() == "variant,time\nbase,0\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
 def test_committed_scenarios_all_validate():

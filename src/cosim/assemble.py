@@ -125,9 +125,15 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
     if spec.fmus or spec.connections:
         plan, found = build_plan(spec, base_dir)
         problems += found
+    drive = drive_from_spec(spec.drive)
+    samples = drive.sample_count(spec.simulation)
+    if samples > spec.simulation.max_samples:
+        problems.append(f"simulation: {samples:.3g} output samples (about {samples * 45 * 8 / 2 ** 30:.3g} GiB of "
+                        f"series) exceed simulation.max_samples ({spec.simulation.max_samples}); lengthen output_step, "
+                        "shorten the run, or raise max_samples explicitly")
     if problems:
         return None, problems
-    return System(name, mechanism_parameters(spec), drive_from_spec(spec.drive), spec.simulation, load, plan,
+    return System(name, mechanism_parameters(spec), drive, spec.simulation, load, plan,
                   _gas_parameters(spec, plan)), []
 
 

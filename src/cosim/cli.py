@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 from .errors import CosimError, InputError, SimulationError
+from .results.files import check_out_dir, exclusive, safe_file_name
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -50,12 +51,13 @@ def _run_all(scenario, systems, progress: bool):
 def cmd_run(args: argparse.Namespace) -> int:
     from .results.files import summary_dict, write_results
     scenario, systems = _load(args.scenario)
-    out_dir = Path(args.out) if args.out else Path("out") / scenario.name
+    out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
     started = time.perf_counter()
     results = _run_all(scenario, systems, not args.quiet)
     summary = summary_dict(scenario, results, time.perf_counter() - started)
     try:
-        write_results(out_dir, summary, results)
+        with exclusive(out_dir):
+            write_results(out_dir, summary, results)
     except OSError as exc:
         _error(f"{out_dir}: cannot write results ({exc.strerror or exc})")
         return EXIT_FAILED
@@ -68,6 +70,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         for r in results:
             m = r.metrics
+            if not r.window.complete:
+                print(f"{scenario.name} [{r.name}]: no full monotonic crank revolution, so no cycle metrics")
+                continue
             print(f"{scenario.name} [{r.name}]: torque peak {m['torque_peak']:.4g} N*m, "
                   f"rms {m['torque_rms']:.4g} N*m, work/cycle {m['work_per_cycle']:.4g} J")
         print(f"results in {out_dir}/ (summary.json, timeseries.csv)")
@@ -90,7 +95,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
         try:
-            grid[canonical(key.strip())] = parse_values(values)
+            grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
@@ -101,19 +106,33 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
     from .analysis.sweep_output import write_sweep
     from .assemble import assemble_scenario
+    from .analysis.sweep import check_workers
+    from .results.catalogue import known_metrics
     setup = SweepSetup(args.scenario)
-    assemble_scenario(setup.scenario)  # the scenario itself must be valid
+    if args.force:
+        setup.max_points = 10 ** 9
+    systems = assemble_scenario(setup.scenario)  # the scenario itself must be valid
+    workers = 1 if args.scheduler else check_workers(args.workers, args.force)
     grid, metrics, variants = _grid(args, setup)
+    names = known_metrics(systems)
+    unknown = [m for m in metrics if m not in names]
+    if unknown:
+        raise InputError(f"{setup.path}: --metric {unknown[0]}: not a metric of this scenario; expected one of "
+                         f"{sorted(names)[:12]}...")
     points = setup.points(grid, variants)
     setup.check_any_valid(points)
+    out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     started = time.perf_counter()
-    results = run_points(setup, points, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
-    failed = [r for r in results if r.error is not None]
-    for r in failed:
-        _error(f"{setup.path}: point {r.point.variant} " + ", ".join(f"{k}={v}" for k, v in r.point.overrides)
-               + f" failed: {r.error}")
-    out_dir = Path(args.out) if args.out else Path("out") / f"{setup.path.stem}-sweep"
-    files = write_sweep(out_dir, results, metrics)
+    with exclusive(out_dir):
+        results = run_points(setup, points, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
+        failed = [r for r in results if r.error is not None]
+        for r in failed:
+            _error(f"{setup.path}: point {r.point.variant} " + ", ".join(f"{k}={v}" for k, v in r.point.overrides)
+                   + f" failed: {r.error}")
+        if len(failed) == len(results):
+            _error(f"{setup.path}: every point failed; {out_dir}/ is left as it was")
+            return EXIT_FAILED
+        files = write_sweep(out_dir, results, metrics)
     if not args.quiet:
         print(f"{len(results) - len(failed)} of {len(results)} points in {time.perf_counter() - started:.2f} s; "
               f"wrote {', '.join(str(f) for f in files)}")
@@ -160,7 +179,7 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     selected = [s for s in systems if not args.variant or s.name in args.variant]
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")
-    out_dir = Path(args.out)
+    out_dir = check_out_dir(Path(args.out))
     tables = []  # every variant runs before any file is written: all the splines appear, or none
     for system in selected:
         try:
@@ -191,14 +210,14 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
-    out = Path(args.out) if args.out else Path("reports") / args.study
+    out = check_out_dir(Path(args.out) if args.out else Path("reports") / args.study)
     print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
 
 
 def cmd_report(args: argparse.Namespace) -> int:
     from .report.html import build_report
-    print(f"report: {build_report([Path(f) for f in args.results], Path(args.out))}")
+    print(f"report: {build_report([Path(f) for f in args.results], check_out_dir(Path(args.out)))}")
     return EXIT_OK
 
 
@@ -213,7 +232,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     from .report.studies import STUDIES, study_builder
     from .results.files import summary_dict, write_results
     from .scenario.loader import load_scenario
-    out = Path(args.out)
+    out = check_out_dir(Path(args.out))
     files = sorted(Path(args.scenarios).rglob("*.yaml"))
     if not files:
         raise InputError(f"{args.scenarios}: no scenario files")
@@ -281,6 +300,16 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _angle_step(text: str) -> float:
+    try:
+        step = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an angle step in degrees, got {text!r}") from None
+    if not 0.001 <= step <= 90.0:
+        raise argparse.ArgumentTypeError(f"expected an angle step between 0.001 and 90 deg, got {text!r}")
+    return step
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line and exit code 2, as for bad scenarios
         _error(message)
@@ -305,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--variant", action="append", help="only these variants (repeatable)")
     sweep.add_argument("--out", help="output directory (default: out/<scenario>-sweep)")
     sweep.add_argument("--workers", type=int, help="local worker processes (default: available cores)")
+    sweep.add_argument("--force", action="store_true", help="allow more workers than cores and grids over 100,000 points")
     sweep.add_argument("--scheduler", help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
     sweep.add_argument("-q", "--quiet", action="store_true")
     sweep.set_defaults(func=cmd_sweep)
@@ -322,7 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     spline.add_argument("scenario")
     spline.add_argument("--out", required=True, help="folder for <variant>.csv")
     spline.add_argument("--variant", action="append", help="only these variants (repeatable)")
-    spline.add_argument("--step", type=float, default=1.0, help="angle step of the table [deg] (default 1)")
+    spline.add_argument("--step", type=_angle_step, default=1.0, help="angle step of the table [deg] (default 1)")
     spline.add_argument("--allow-no-delivery", action="store_true",
                         help="export an operating point where the compressor stage delivers (almost) no air")
     spline.add_argument("-q", "--quiet", action="store_true")

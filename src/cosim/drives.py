@@ -29,13 +29,17 @@ class ConstantSpeed:
         """Angle, speed and acceleration at one time, in plain floats (the engine's right-hand side)."""
         return self.initial_angle + self.speed * t, self.speed, 0.0
 
+    def sample_count(self, sim) -> int:
+        if sim.duration is not None:
+            step = sim.output_step or 2 * np.pi / (self.speed * sim.samples_per_cycle)
+            return max(2, int(min(round(sim.duration / step), 2 ** 62))) + 1
+        return sim.cycles * sim.samples_per_cycle + 1
+
     def time_grid(self, sim) -> np.ndarray:
         """Sample times [s]: `sim.cycles` revolutions at `sim.samples_per_cycle`, or `sim.duration`."""
         if sim.duration is not None:
-            step = sim.output_step or 2 * np.pi / (self.speed * sim.samples_per_cycle)
-            return np.linspace(0.0, sim.duration, max(2, int(round(sim.duration / step))) + 1)
-        n = sim.cycles * sim.samples_per_cycle + 1
-        return np.linspace(0.0, sim.cycles * 2 * np.pi / self.speed, n)
+            return np.linspace(0.0, sim.duration, self.sample_count(sim))
+        return np.linspace(0.0, sim.cycles * 2 * np.pi / self.speed, self.sample_count(sim))
 
 
 @dataclass(frozen=True)
@@ -58,10 +62,14 @@ class Ramp:
         return (self.initial_angle + self.initial_speed * t + 0.5 * self.acceleration * t * t,
                 self.initial_speed + self.acceleration * t, self.acceleration)
 
-    def time_grid(self, sim) -> np.ndarray:
+    def sample_count(self, sim) -> int:
         duration = sim.duration or (self.final_speed - self.initial_speed) / self.acceleration
         step = sim.output_step or min(1e-3, 2 * np.pi / (self.final_speed * 64))
-        return np.linspace(0.0, duration, int(np.ceil(duration / step)) + 1)
+        return int(min(np.ceil(duration / step), 2 ** 62)) + 1
+
+    def time_grid(self, sim) -> np.ndarray:
+        duration = sim.duration or (self.final_speed - self.initial_speed) / self.acceleration
+        return np.linspace(0.0, duration, self.sample_count(sim))
 
 
 @dataclass(frozen=True)
@@ -74,6 +82,9 @@ class TorqueLine:
     initial_speed: float = 0.0
     initial_angle: float = 0.0
     torque_driven = True
+
+    def sample_count(self, sim) -> int:
+        return int(min(round(sim.duration / (sim.output_step or 1e-3)), 2 ** 62)) + 1
 
     def torque(self, speed):
         """Drive torque [N m] at crank speed(s) [rad/s], same shape as `speed`."""

@@ -7,6 +7,7 @@ This module is the only place that knows about pint.
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 
 import pint
@@ -56,16 +57,45 @@ def parse_quantity(value: object, expected: str, numeric_strings: bool = True) -
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise UnitError(f"expected {expected}, got {value!r}")
     if isinstance(value, (int, float)):
-        return float(value)
+        return _finite(float(value), value, expected)
     if numeric_strings:
         try:
-            return float(value)
+            number = float(value)
         except ValueError:
-            pass
+            number = None
+        if number is not None:
+            return _finite(number, value, expected)
+    match = QUANTITY.match(value) if len(value) <= 100 else None
+    if match is None or not _bounded_unit(match["unit"]):
+        raise UnitError(f"expected {expected}: a number and a unit, not an expression, got {value!r}")
     try:
-        return registry().Quantity(value.strip().replace("^", "**"))
+        quantity = registry().Quantity(float(match["number"]), match["unit"].strip().replace("^", "**"))
     except Exception as exc:  # pint raises several unrelated exception types
         raise UnitError(f"expected {expected}, could not read {value!r} ({exc.__class__.__name__})") from None
+    _finite(float(quantity.magnitude), value, expected)
+    return quantity
+
+
+#: a quantity is a number and a unit made of names, multiplication, division and small integer
+#: powers ("1 kg*mm^2", "5 N*s/m", "1787 rpm", "20 degC"); nothing pint would evaluate as arithmetic
+QUANTITY = re.compile(r"^\s*(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d{1,3})?)\s*"
+                      r"(?P<unit>[A-Za-z%(\u00b0\u00b5\u03a9][A-Za-z0-9_*/^() .\-\u00b0\u00b5\u03a9]*)\s*$")
+
+
+def _bounded_unit(unit: str) -> bool:
+    """Exponents of at most two digits, never a power of a power (pint would evaluate 9**9**9)."""
+    powers = re.findall(r"(?:\*\*|\^)\s*\(?\s*(-?\d+)", unit)
+    return all(len(p.lstrip("-")) <= 2 for p in powers) and not re.search(r"(?:\*\*|\^)\s*-?\d+\s*(?:\*\*|\^)", unit)
+
+
+#: the largest SI magnitude accepted; anything beyond is a typo, not a machine
+MAX_MAGNITUDE = 1e15
+
+
+def _finite(x: float, value: object, expected: str) -> float:
+    if not math.isfinite(x) or abs(x) > MAX_MAGNITUDE:
+        raise UnitError(f"expected {expected}, got {value!r} (not a finite value below {MAX_MAGNITUDE:g})")
+    return x
 
 
 def to_si(value: object, dimension: str) -> float:
@@ -81,6 +111,9 @@ def to_si(value: object, dimension: str) -> float:
     quantity = parse_quantity(value, expected)
     ureg = registry()
     if not isinstance(quantity, pint.Quantity):
+        if dimension == "temperature":
+            raise UnitError(f"expected {expected} with its unit ('293.15 K' or '20 degC'), got the bare number "
+                            f"{value!r}: a bare temperature is ambiguous")
         return float(quantity)
     wanted = ureg.get_dimensionality(dim_string) if dim_string else ureg.dimensionless.dimensionality
     if quantity.dimensionality != wanted:
@@ -88,6 +121,5 @@ def to_si(value: object, dimension: str) -> float:
     if dimension == "angular_velocity" and "hertz" in str(quantity.units):
         # pint treats the radian as dimensionless, so 1 Hz would silently become 1 rad/s.
         return float(quantity.to("Hz").magnitude) * 2.0 * math.pi
-    if si_unit:
-        return float(quantity.to(si_unit).magnitude)
-    return float(quantity.to("dimensionless").magnitude)
+    si = float(quantity.to(si_unit).magnitude) if si_unit else float(quantity.to("dimensionless").magnitude)
+    return _finite(si, value, expected)

@@ -12,6 +12,8 @@ from __future__ import annotations
 import itertools
 import os
 import re
+import sys
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ..assemble import build_variant
-from ..errors import InputError, ScenarioError
+from ..errors import InputError, RunError, ScenarioError
 from ..scenario.loader import deep_merge, load_scenario
 
 #: Short names accepted for the most swept keys.
@@ -41,7 +43,7 @@ def canonical(path: str) -> str:
 _RANGE = re.compile(r"^\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*:\s*([-+0-9.eE]+)\s*(.*)$")
 
 
-def parse_values(text: str) -> list[str]:
+def parse_values(text: str, limit: int | None = None) -> list[str]:
     """Grid values of a ``--param`` as quantity strings the schema converts.
 
     ``"10:120:2 rad/s"`` = 10 to 120 inclusive in steps of 2; ``"10, 25, 40 rad/s"`` = a list.
@@ -53,6 +55,9 @@ def parse_values(text: str) -> list[str]:
         if step <= 0 or stop < start:
             raise ValueError(f"range {text!r}: expected start:stop:step with step > 0 and stop >= start")
         n = int(np.floor((stop - start) / step + 1e-9)) + 1
+        limit = MAX_POINTS if limit is None else limit
+        if n > limit:
+            raise ValueError(f"range {text!r} has {n:.3g} values; at most {limit} run without --force")
         values = start + step * np.arange(n)
         return [f"{v:.12g} {unit}".strip() for v in values]
     parts = [p.strip() for p in text.split(",") if p.strip()]
@@ -104,6 +109,7 @@ class SweepSetup:
         self.raw = self.scenario.raw
         self.base = self.scenario.base_raw
         self.variants = self.scenario.variant_overrides()
+        self.max_points = MAX_POINTS
 
     def variant_raw(self, point: SweepPoint) -> dict[str, Any]:
         tree = deep_merge(self.base, self.variants[point.variant])
@@ -138,6 +144,10 @@ class SweepSetup:
         if unknown:
             raise ScenarioError([f"{self.path}: variants: no variant named {u!r}; have {list(self.variants)}" for u in unknown])
         keys = [canonical(k) for k in grid]
+        count = len(names) * int(np.prod([len(v) for v in grid.values()]))
+        if count > self.max_points:
+            raise ScenarioError([f"{self.path}: the grid has {count} points (variants x values); at most "
+                                 f"{self.max_points} run without --force"])
         return [SweepPoint(v, tuple(zip(keys, combo))) for v in names for combo in itertools.product(*grid.values())]
 
 
@@ -164,6 +174,59 @@ def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> P
 
 def _evaluate_batch(setup_path: str, jobs: list[tuple[int, dict[str, Any], SweepPoint]]) -> list[tuple[int, PointResult]]:
     return [(index, evaluate_point(setup_path, raw, point)) for index, raw, point in jobs]
+
+
+#: seconds to reach a Dask scheduler, and without any worker before a sweep is given up
+CONNECT_TIMEOUT = 5.0
+NO_WORKER_TIMEOUT = 60.0
+#: the largest grid run without an explicit force (points times variants)
+MAX_POINTS = 100_000
+
+
+def _die_with_parent() -> None:
+    """Worker initializer: on Linux, the kernel ends this worker when the parent process dies."""
+    try:
+        import ctypes
+        import signal
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except Exception:
+        pass
+
+
+def _collect_dask(client, futures, collect) -> None:
+    """Collect futures as they finish; say when workers are lost, and give up when none is left."""
+    from dask.distributed import wait
+    pending, known, alone_since = set(futures), None, None
+    while pending:
+        try:
+            done, pending = wait(list(pending), timeout=2.0, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            done = set()
+        for fut in done:
+            collect(fut.result())
+        workers = len(client.scheduler_info().get("workers", {}))
+        if known is not None and workers < known:
+            print(f"cosim: warning: the Dask cluster lost {known - workers} worker(s); {workers} left", file=sys.stderr)
+        known = workers
+        if workers == 0 and pending:
+            alone_since = alone_since or time.monotonic()
+            if time.monotonic() - alone_since > NO_WORKER_TIMEOUT:
+                raise RunError(f"the Dask cluster has had no worker for {NO_WORKER_TIMEOUT:g} s; "
+                               f"{len(pending)} batch(es) of points did not run")
+        else:
+            alone_since = None
+
+
+def check_workers(workers: int | None, force: bool = False) -> int:
+    """The number of local worker processes: at least 1, at most the available cores unless forced."""
+    cores = default_workers()
+    if workers is None:
+        return cores
+    if workers < 1:
+        raise InputError(f"--workers {workers}: expected at least 1")
+    if workers > cores and not force:
+        raise InputError(f"--workers {workers}: more than the {cores} available cores; give --force to use them anyway")
+    return workers
 
 
 def default_workers() -> int:
@@ -201,15 +264,18 @@ def run_points(setup: SweepSetup, points: list[SweepPoint], workers: int | None 
                 from dask.distributed import as_completed as dask_completed
             except ImportError:
                 raise InputError("--scheduler needs the dask extra: pip install 'cosim[dask]'") from None
-            with Client(scheduler, timeout="30s") as client:
+            try:
+                client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT}s")
+            except (OSError, TimeoutError) as exc:
+                raise RunError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+            with client:
                 futures = [client.submit(_evaluate_batch, str(setup.path), b, pure=False) for b in batches]
-                for fut in dask_completed(futures):
-                    collect(fut.result())
+                _collect_dask(client, futures, collect)
         elif workers == 1:
             for b in batches:
                 collect(_evaluate_batch(str(setup.path), b))
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
+            with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent) as pool:
                 for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
                     collect(fut.result())
     finally:

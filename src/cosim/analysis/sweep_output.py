@@ -5,6 +5,8 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
+import tempfile
 from pathlib import Path
 
 from ..plotting import VARIANT_COLOURS, plt, save
@@ -37,9 +39,14 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
     except ImportError:
         pass
     else:
-        tmp = out_dir / ".sweep.parquet.tmp"
-        pq.write_table(pa.Table.from_pylist(rows), tmp)
-        tmp.replace(out_dir / "sweep.parquet")
+        fd, name = tempfile.mkstemp(prefix=".sweep.parquet.", suffix=".tmp", dir=out_dir)
+        os.close(fd)
+        try:
+            pq.write_table(pa.Table.from_pylist(rows), name)
+            os.replace(name, out_dir / "sweep.parquet")
+        except BaseException:
+            Path(name).unlink(missing_ok=True)
+            raise
         written.append(out_dir / "sweep.parquet")
     if rows:
         written.append(plot_sweep(out_dir / "sweep.png", columns, rows, plot_metrics))

@@ -28,7 +28,8 @@ def run_system(system, progress: bool = True) -> Run:
         raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
     series = series_from(t, dyn, mech.kind)
     window = last_cycle(t, angle)
-    return Run(system.name, series, cycle_metrics(series, mech.kind.joints, window), window, system.info())
+    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete else {}
+    return Run(system.name, series, metrics, window, system.info())
 
 
 def _integrated(system, progress: bool) -> Run:
@@ -49,8 +50,8 @@ def _integrated(system, progress: bool) -> Run:
         series["drive_torque"] = sig["mechanism.crank_torque"]
         series.update(run.recorded)
     window = last_cycle(run.time, angle)
-    metrics = cycle_metrics(series, mech.kind.joints, window)
-    if system.coupled:
+    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete else {}
+    if system.coupled and window.complete:
         metrics |= fmu_metrics(series, window)
         for fmu in system.plan.fmus:  # the compressor figures of the first compressor-stage FMU
             figures = compressor_metrics(series, window, fmu.name, run.parameters.get(fmu.name, {}),

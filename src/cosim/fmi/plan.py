@@ -8,6 +8,8 @@ problems are returned together, each naming its YAML key.
 from __future__ import annotations
 
 import re
+
+import fmpy
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -121,6 +123,13 @@ def resolve_path(path: str, scenario_dir: Path) -> Path | None:
     return None
 
 
+def _platforms(path: Path) -> list[str]:
+    try:
+        return list(fmpy.supported_platforms(str(path)))
+    except Exception:
+        return []
+
+
 def _split(endpoint: str) -> tuple[str, str] | None:
     owner, sep, var = endpoint.partition(".")
     return (owner, var) if sep and owner and var else None
@@ -154,6 +163,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             problems.append(f"{key}.interface: {fs.path} has no Model Exchange interface")
         if interface is Interface.CO_SIMULATION and not fmu.supports_co_simulation:
             problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
+        platforms = _platforms(path)
+        if fmpy.platform not in platforms and fmpy.platform_tuple not in platforms:
+            problems.append(f"{key}.path: {fs.path} has no binary for this platform ({fmpy.platform}); it has "
+                            f"{sorted(p for p in platforms if p != 'c-code') or 'none'}")
         params, starts = {}, {}
         for group, values, wanted, target in (("parameters", fs.parameters, ("parameter",), params),
                                               ("start", fs.start, ("local", "input", "output"), starts)):
@@ -165,6 +178,11 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                 if info.causality not in wanted:
                     problems.append(f"{key}.{group}.{var}: is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                     f"{info.causality} of the FMU, expected {' or '.join(wanted)}")
+                    continue
+                if (group == "start" and info.causality != "input" and interface is Interface.MODEL_EXCHANGE
+                        and var not in fmu.state_names):
+                    problems.append(f"{key}.start.{var}: not a continuous state of the FMU; a Model Exchange "
+                                    f"start value is given for an input or a state ({fmu.state_names})")
                     continue
                 try:
                     target[var] = convert(value, info.unit)
@@ -254,6 +272,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                 problems.append(f"record[{i}]: {item!r}: expected FMU.VARIABLE of a declared FMU")
                 continue
             fmu_name, var = parts
+            info = loaded[fmu_name].variables.get(var) if fmu_name in loaded else None
+            if info is None:
+                problems.append(f"record[{i}]: {item!r}: FMU {fmu_name!r} has no variable {var!r}")
+                continue
             plan.record[fmu_name].append(var)
     if problems:
         return None, problems

@@ -22,6 +22,10 @@ class SliderLoad(Protocol):
                  mid_stroke: float, half_stroke: float) -> np.ndarray: ...
 
 
+#: a force-spline CSV larger than this is refused (a 0.1 deg table is about 60 KB)
+MAX_SPLINE_BYTES = 10_000_000
+
+
 class LoadFileError(InputError):
     """A force-spline CSV file is missing or malformed."""
 
@@ -30,17 +34,26 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Read a two-column CSV of crank angle [deg] and force [N]; a header row is allowed."""
     if not path.is_file():
         raise LoadFileError(f"{path}: file not found")
+    if path.stat().st_size > MAX_SPLINE_BYTES:
+        raise LoadFileError(f"{path}: {path.stat().st_size} bytes; a force spline is at most {MAX_SPLINE_BYTES} bytes")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise LoadFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     angles, forces = [], []
-    with path.open(newline="") as fh:
-        for lineno, row in enumerate(csv.reader(fh), start=1):
-            if not row or row[0].strip().startswith("#"):
-                continue
-            try:
-                angles.append(float(row[0]))
-                forces.append(float(row[1]))
-            except (ValueError, IndexError):
-                if angles:  # a header row is allowed before the data
-                    raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N', got {row!r}")
+    for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
+        if not row or row[0].strip().startswith("#"):
+            continue
+        try:
+            angle, force = float(row[0]), float(row[1])
+        except (ValueError, IndexError):
+            if angles:  # a header row is allowed before the data
+                raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N', got {row!r}")
+            continue
+        if not (np.isfinite(angle) and np.isfinite(force)):
+            raise LoadFileError(f"{path}:{lineno}: expected finite numbers, got {row!r}")
+        angles.append(angle)
+        forces.append(force)
     if len(angles) < 4:
         raise LoadFileError(f"{path}: expected at least 4 rows of 'angle_deg,force_N', got {len(angles)}")
     a, f = np.asarray(angles), np.asarray(forces)

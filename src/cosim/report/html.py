@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..plotting import colour, plt, save
-from ..results.files import atomic_write_text, read_run
+from ..results.files import atomic_write_text, read_run, safe_file_name
 from .published import Row, counts, html_table, markdown_table, published_rows
 
 #: metrics shown in every run's table, when present
@@ -92,7 +92,7 @@ def _torque_figure(run: dict, out: Path) -> str:
            title=f"{summary['scenario']}: input torque")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    return save(fig, out / f"{summary['scenario']}-torque.png")
+    return save(fig, out / f"{safe_file_name(summary['scenario'])}-torque.png")
 
 
 def _time_figure(run: dict, out: Path) -> str | None:
@@ -129,7 +129,7 @@ def _time_figure(run: dict, out: Path) -> str | None:
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    return save(fig, out / f"{summary['scenario']}-time.png")
+    return save(fig, out / f"{safe_file_name(summary['scenario'])}-time.png")
 
 
 def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None,

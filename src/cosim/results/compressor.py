@@ -25,6 +25,10 @@ import numpy as np
 
 from .metrics import Window, _Averages
 
+#: the figures' names in summary.json
+NAMES = ("delivered_mass_per_cycle", "mass_flow_mean", "free_air_delivery", "volumetric_efficiency",
+         "indicated_work_per_cycle", "isentropic_efficiency", "isothermal_efficiency", "specific_energy",
+         "discharge_temperature_max", "cylinder_gauge_pressure_max")
 #: the FMU outputs and parameters the figures need
 OUTPUTS = ("p_cyl", "V_cyl", "T_cyl", "mdot_discharge", "p_tank")
 PARAMETERS = ("p_amb", "T_amb", "R", "gamma")

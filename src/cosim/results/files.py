@@ -7,11 +7,15 @@ a run that fails leaves no summary that looks finished.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
+import re
+import shutil
 import platform
 import tempfile
+from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Iterable
@@ -19,7 +23,7 @@ from typing import Iterable
 import numpy as np
 
 from ..version import __version__
-from ..errors import ResultsError
+from ..errors import InputError, ResultsError
 from ..mechanism.registry import JOINT_DESCRIPTIONS
 from .run import Run
 
@@ -52,8 +56,16 @@ def timeseries_csv(results: Iterable[Run]) -> str:
         data = np.column_stack([r.series.get(c, np.full(n, np.nan)) for c in columns])
         body = io.StringIO()
         np.savetxt(body, data, fmt="%.10g", delimiter=",")
-        out.write("".join(f"{r.name},{line}\n" for line in body.getvalue().splitlines()))
+        name = _csv_field(r.name)
+        out.write("".join(f"{name},{line}\n" for line in body.getvalue().splitlines()))
     return out.getvalue()
+
+
+def _csv_field(text: str) -> str:
+    """A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180)."""
+    if any(c in text for c in ',"\r\n'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
 
 
 def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
@@ -90,13 +102,118 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
     }
 
 
-def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
-    """Write timeseries.csv then summary.json (the completion marker) into `out_dir`."""
+def safe_file_name(name: str) -> str:
+    """A name (read from a scenario or a results file, never trusted) as one safe file-name component."""
+    cleaned = re.sub(r"[^A-Za-z0-9_.+-]", "_", str(name))[:100].lstrip(".")
+    return cleaned or "unnamed"
+
+
+def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
+    """Refuse an output folder that cannot be written, before any work starts (InputError, exit 2):
+    an existing file, a path below a file, or a folder whose nearest existing ancestor is read-only."""
     out_dir = Path(out_dir)
-    # an old summary must not vouch for the new time series while it is being replaced
-    (out_dir / "summary.json").unlink(missing_ok=True)
-    atomic_write_text(out_dir / "timeseries.csv", timeseries_csv(results))
-    atomic_write_text(out_dir / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"{what} {out_dir}: exists and is not a folder")
+    ancestor = out_dir
+    while not ancestor.exists():
+        if ancestor.parent == ancestor:
+            break
+        ancestor = ancestor.parent
+    if ancestor.exists() and not ancestor.is_dir():
+        raise InputError(f"{what} {out_dir}: {ancestor} is a file, so the folder cannot be made")
+    target = out_dir if out_dir.exists() else ancestor
+    writable_parent = out_dir.parent if out_dir.exists() else ancestor
+    if not os.access(target, os.W_OK | os.X_OK) or not os.access(writable_parent, os.W_OK | os.X_OK):
+        raise InputError(f"{what} {out_dir}: not writable")
+    return out_dir
+
+
+def _clean_stale(out_dir: Path) -> None:
+    """Remove temporaries of earlier runs into `out_dir` that were interrupted (their process is gone)."""
+    for stale in out_dir.parent.glob(f".{out_dir.name}.*.tmp"):
+        pid = stale.name.rsplit(".", 2)[-2].split("-")[0]
+        if pid.isdigit() and _alive(int(pid)):
+            continue
+        shutil.rmtree(stale, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+@contextmanager
+def exclusive(out_dir: Path):
+    """Hold the output folder for this process: a second cosim writing there is refused with a clear
+    message (a lock file beside the folder; one left by a process that is gone is taken over)."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    lock = out_dir.parent / f".{out_dir.name}.lock"
+    for _ in range(2):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            try:
+                pid = int(lock.read_text().strip() or 0)
+            except (OSError, ValueError):
+                pid = 0
+            if pid and _alive(pid):
+                raise InputError(f"{out_dir}: another cosim (process {pid}) is writing there; wait for it or "
+                                 "choose another --out") from None
+            lock.unlink(missing_ok=True)  # left by a process that is gone
+            continue
+        with os.fdopen(fd, "w") as fh:
+            fh.write(str(os.getpid()))
+        break
+    try:
+        yield out_dir
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
+    """Write timeseries.csv and summary.json into `out_dir`, all together or not at all.
+
+    Both files are written into a temporary sibling folder, which then replaces `out_dir`: a reader
+    (or a crash, Ctrl-C, a full disk) sees the old results or the new ones, never a mix, and a failed
+    rerun leaves the previous results in place. summary.json records the time series' SHA-256, so a
+    truncated or edited timeseries.csv is noticed when it is read back."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    _clean_stale(out_dir)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{os.getpid()}-", suffix=".tmp", dir=out_dir.parent))
+    try:
+        csv_text = timeseries_csv(results)
+        summary = {**summary, "timeseries_sha256": hashlib.sha256(csv_text.encode()).hexdigest()}
+        for name, text in (("timeseries.csv", csv_text),
+                           ("summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")):
+            with open(tmp / name, "w", newline="") as fh:
+                fh.write(text)
+                fh.flush()
+                os.fsync(fh.fileno())
+        _swap_in(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _swap_in(tmp: Path, out_dir: Path) -> None:
+    """Replace `out_dir` by the folder `tmp`, keeping any other files the old folder had (figures)."""
+    if out_dir.is_dir():
+        for item in out_dir.iterdir():
+            if item.name not in ("timeseries.csv", "summary.json") and not (tmp / item.name).exists():
+                os.replace(item, tmp / item.name)
+        old = out_dir.with_name(f".{out_dir.name}.{os.getpid()}-old.tmp")
+        os.replace(out_dir, old)
+        os.replace(tmp, out_dir)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(tmp, out_dir)
 
 
 def read_run(folder: Path) -> dict:
@@ -111,6 +228,15 @@ def read_run(folder: Path) -> dict:
         raise ResultsError(f"{summary_path}: not a readable summary ({exc})") from None
     if not isinstance(summary, dict) or not isinstance(summary.get("variants"), dict) or "scenario" not in summary:
         raise ResultsError(f"{summary_path}: not a cosim summary (no scenario or variants)")
-    if not (folder / "timeseries.csv").is_file():
+    series = folder / "timeseries.csv"
+    if not series.is_file():
         raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
+    recorded = summary.get("timeseries_sha256")
+    if recorded is not None:
+        h = hashlib.sha256()
+        with open(series, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+        if h.hexdigest() != recorded:
+            raise ResultsError(f"{series}: does not match the summary beside it (truncated or changed after the run)")
     return {"folder": folder, "summary": summary}

@@ -28,19 +28,25 @@ class Window:
         return {"start_time": self.start_time, "end_time": self.end_time, "start_angle": self.start_angle,
                 "end_angle": self.end_angle, "full_cycle": self.complete,
                 "description": "last full crank revolution" if self.complete else
-                "whole run (less than one full revolution)"}
+                "no full monotonic crank revolution: no cycle metrics"}
 
 
 def last_cycle(time: np.ndarray, angle: np.ndarray) -> Window:
     """The last full revolution: between the last two samples that reach successive multiples of 2 pi
-    counted from the initial angle. Falls back to the whole run if it covers less than a revolution."""
-    turns = np.floor((angle - angle[0]) / (2 * np.pi) + 1e-9)
+    counted from the initial angle, over which the crank turns monotonically (forwards or backwards)
+    through at least 2 pi. A crank that rocks back and forth across a multiple of 2 pi has no such
+    window: the result is then the whole run with complete=False, and no cycle metrics are computed."""
+    direction = 1.0 if angle[-1] >= angle[0] else -1.0
+    travel = direction * (angle - angle[0])
+    turns = np.floor(travel / (2 * np.pi) + 1e-9)
     boundaries = np.flatnonzero(np.diff(turns) > 0) + 1
     boundaries = np.concatenate([[0], boundaries]) if turns[0] == 0 else boundaries
-    if len(boundaries) < 2:
-        return Window(0, len(time) - 1, float(time[0]), float(time[-1]), float(angle[0]), float(angle[-1]), False)
-    i0, i1 = int(boundaries[-2]), int(boundaries[-1])
-    return Window(i0, i1, float(time[i0]), float(time[i1]), float(angle[i0]), float(angle[i1]), True)
+    steps = np.diff(travel)
+    for k in range(len(boundaries) - 1, 0, -1):
+        i0, i1 = int(boundaries[k - 1]), int(boundaries[k])
+        if turns[i1] == turns[i0] + 1 and np.all(steps[i0:i1] >= 0):
+            return Window(i0, i1, float(time[i0]), float(time[i1]), float(angle[i0]), float(angle[i1]), True)
+    return Window(0, len(time) - 1, float(time[0]), float(time[-1]), float(angle[0]), float(angle[-1]), False)
 
 
 def _weights(t: np.ndarray) -> np.ndarray:
@@ -146,3 +152,4 @@ def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, floa
         for r in d.reductions:
             out[f"{d.metric}_{r}"] = reduce[r](x)
     return out
+

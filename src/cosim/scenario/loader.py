@@ -17,7 +17,7 @@ import yaml
 from pydantic import ValidationError
 
 from ..errors import ScenarioError
-from .schema import ScenarioSpec
+from .schema import SAFE_NAME, ScenarioSpec
 
 
 @dataclass(frozen=True)
@@ -106,14 +106,47 @@ def parse_variant(merged: dict[str, Any]) -> tuple[ScenarioSpec | None, list[str
         return None, _messages(exc, merged, "")
 
 
+#: a scenario file larger than this is refused before it is read (the committed ones are ~2 KB)
+MAX_SCENARIO_BYTES = 1_000_000
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a mapping that repeats a key (YAML says keys are unique; PyYAML
+    would silently keep the last one)."""
+
+
+def _unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r} (first on line {seen[key] + 1})", key_node.start_mark)
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _unique_mapping)
+
+
 def read_yaml(path: Path) -> tuple[str, dict[str, Any]]:
     """The text of a scenario file and its top-level mapping; ScenarioError naming the file otherwise."""
     try:
-        text = path.read_text()
+        if not path.is_file():
+            what = "no such file" if not path.exists() else "not a regular file"
+            raise ScenarioError([f"{path}: cannot read the scenario file ({what})"])
+        size = path.stat().st_size
+        if size > MAX_SCENARIO_BYTES:
+            raise ScenarioError([f"{path}: the scenario file has {size} bytes; at most {MAX_SCENARIO_BYTES} are read"])
+        data = path.read_bytes()
     except OSError as exc:
         raise ScenarioError([f"{path}: cannot read the scenario file ({exc.strerror or exc})"]) from None
     try:
-        raw = yaml.safe_load(text)
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError([f"{path}: the scenario file is not UTF-8 text (byte {exc.start})"]) from None
+    try:
+        raw = yaml.load(text, Loader=_UniqueKeyLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f" line {mark.line + 1}" if mark else ""
@@ -139,6 +172,10 @@ def load_scenario(path: str | Path) -> Scenario:
     variants: list[VariantSpec] = []
     for name, overrides in (raw.get("variants") or {"base": {}}).items():
         prefix = f"variants.{name}." if raw.get("variants") else ""
+        if not isinstance(name, str) or not SAFE_NAME.fullmatch(name):
+            problems.append(f"{where}variants.{name!r}: a variant name is letters, digits and '_', '-', '.', '+' "
+                            "(it names files and CSV rows), starting with a letter or digit")
+            continue
         if overrides is not None and not isinstance(overrides, dict):
             problems.append(f"{where}variants.{name}: expected a mapping of overrides, got {overrides!r}")
             continue

@@ -6,6 +6,7 @@ taken as SI. Every model forbids unknown keys, so a misspelt key is an error, no
 
 from __future__ import annotations
 
+import re
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
@@ -44,6 +45,21 @@ Angle = _quantity("angle")
 Torque = _quantity("torque")
 PositiveTime = _quantity("time", 0.0, strict=True)
 Coefficient = _quantity("dimensionless", 0.0)
+
+
+#: names that become file names and CSV fields (scenario, variant and FMU names): no path separators,
+#: no leading dot, no comma, quote or newline
+SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,99}")
+
+
+def _safe_name(value: str) -> str:
+    if not isinstance(value, str) or not SAFE_NAME.fullmatch(value):
+        raise ValueError(f"expected a name of letters, digits and '_', '-', '.', '+' starting with a letter or "
+                         f"digit (it names files), got {value!r}")
+    return value
+
+
+SafeName = Annotated[str, BeforeValidator(_safe_name)]
 
 
 class Strict(BaseModel):
@@ -202,8 +218,8 @@ class GasSpec(Strict):
 
 
 class SimulationSpec(Strict):
-    cycles: int = Field(2, ge=1, description="crank revolutions of a constant-speed run")
-    samples_per_cycle: int = Field(1440, ge=16)
+    cycles: int = Field(2, ge=1, le=10_000, description="crank revolutions of a constant-speed run")
+    samples_per_cycle: int = Field(1440, ge=16, le=1_000_000)
     duration: PositiveTime | None = None
     output_step: PositiveTime | None = None
     rtol: float = Field(1e-8, gt=0, lt=1)
@@ -211,6 +227,7 @@ class SimulationSpec(Strict):
     max_step: PositiveTime | None = None
     max_speed: PositiveAngularVelocity = Field(1e4, description="a crank speed beyond this is treated as divergence")
     method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
+    max_samples: int = Field(10_000_000, ge=2, description="refuse a run with more output samples (memory bound)")
 
 
 class SweepSection(Strict):
@@ -303,7 +320,7 @@ class PublishedValue(Strict):
 
 
 class ScenarioSpec(Strict):
-    name: str
+    name: SafeName
     description: str = ""
     reproduces: str = Field("", description="figure or table of the dissertation this scenario reproduces")
     mechanism: MechanismSpec
@@ -313,7 +330,7 @@ class ScenarioSpec(Strict):
     drive: DriveSpec
     simulation: SimulationSpec = SimulationSpec()
     variants: dict[str, dict[str, Any] | None] | None = None
-    fmus: dict[str, FMUSpec] = Field(default_factory=dict)
+    fmus: dict[SafeName, FMUSpec] = Field(default_factory=dict)
     connections: list[tuple[str, str]] = Field(default_factory=list)
     gas: GasSpec = GasSpec()
     record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
