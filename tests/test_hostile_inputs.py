@@ -208,3 +208,33 @@ def test_failing_torque_driven_run_keeps_its_samples(tmp_path):
     assert proc.returncode == 1 and "max_speed" in proc.stderr
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert summary["status"] == "incomplete" and (tmp_path / "o" / "timeseries.csv").stat().st_size > 100
+
+
+def test_connections_convert_units_of_the_same_dimension(tmp_path):
+    """An FMU input declared in rpm is fed the crank speed converted from rad/s (scale 60 / 2 pi), not the
+    rad/s number: the DC motor, whose equations read its input as given, then settles 2 pi / 60 times
+    lower than with a rad/s input (the conversion reaches the FMU; it is not passed through silently)."""
+    import math
+    import re
+
+    from cosim.api import load
+    fmu = tmp_path / "rpm.fmu"
+    with zipfile.ZipFile(ROOT / "fmus/DCShuntMotor.fmu") as src, zipfile.ZipFile(fmu, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                text = data.decode()
+                text = text.replace('<Unit name="rad/s" />', '<Unit name="rad/s" />\n        <Unit name="rpm" />')
+                text = re.sub(r'(<Float64 [^>]*name="w"[^>]*?unit=")rad/s"', r'\1rpm"', text)
+                assert 'unit="rpm"' in text
+                data = text.encode()
+            dst.writestr(item, data)
+    runs = {}
+    for name, path in (("rad/s", ROOT / "fmus/DCShuntMotor.fmu"), ("rpm", fmu)):
+        scenario = tmp_path / f"{name.replace('/', '')}.yaml"
+        scenario.write_text(MOTOR.replace(str(ROOT / "fmus/DCShuntMotor.fmu"), str(path))
+                            .replace("duration: 0.2 s", "duration: 3 s"))
+        runs[name] = load(scenario).run()
+    assert runs["rpm"].complete
+    ratio = runs["rpm"].metrics["speed_mean"] / runs["rad/s"].metrics["speed_mean"]
+    assert ratio == pytest.approx(2 * math.pi / 60, rel=2e-3)

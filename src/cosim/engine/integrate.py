@@ -49,9 +49,16 @@ class _Coupled:
     state_slice: slice = field(default_factory=lambda: slice(0, 0))
     state_names: list[str] = field(default_factory=list)
     step: float | None = None
+    #: unit conversion of each input: value = source * scale + offset
+    input_scale: list[float] = field(default_factory=list)
+    input_offset: list[float] = field(default_factory=list)
     # co-simulation: outputs at the last two communication points, for linear extrapolation
     cs_times: list[float] = field(default_factory=list)
     cs_values: list[np.ndarray] = field(default_factory=list)
+
+    def input_values(self, signals: dict[str, float]) -> list[float]:
+        """The connected inputs from the coupled signals, in the FMU's units."""
+        return [signals[s] * k + o for s, k, o in zip(self.input_sources, self.input_scale, self.input_offset)]
 
     def setup_accessors(self) -> None:
         self.inputs = self.instance.reals(self.input_names)
@@ -115,7 +122,8 @@ class CoupledSystem:
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [str(c.source) for c in inputs],
                              [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
-                             plan.record.get(fp.name, []), step=fp.step)
+                             plan.record.get(fp.name, []), step=fp.step,
+                             input_scale=[c.scale for c in inputs], input_offset=[c.offset for c in inputs])
             block.setup_accessors()
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
             real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
@@ -137,7 +145,8 @@ class CoupledSystem:
             self.blocks.append(block)
         self.size = offset
         self.mech_inputs = {
-            target: [str(c.source) for c in plan.connections if c.destination == Endpoint("mechanism", target)]
+            target: [(str(c.source), c.scale, c.offset) for c in plan.connections
+                     if c.destination == Endpoint("mechanism", target)]
             for target in ("slider_force", "crank_torque")}
 
     def initial_state(self) -> np.ndarray:
@@ -170,7 +179,7 @@ class CoupledSystem:
                 inst.set_time(t)
                 if inst.nx:
                     inst.set_states(y[b.state_slice])
-                b.inputs.set([signals[s] for s in b.input_sources])
+                b.inputs.set(b.input_values(signals))
                 values = b.outputs.get()
                 if inst.nx:
                     dy[b.state_slice] = inst.derivatives()
@@ -186,8 +195,8 @@ class CoupledSystem:
             if not np.all(np.isfinite(values)):
                 bad = [n for n, v in zip(b.output_names, values) if not math.isfinite(v)]
                 raise FMUError(b.name, f"output {bad[0]!r} is not finite at t = {t:.6g} s")
-        force = sum((signals[s] for s in self.mech_inputs["slider_force"]), 0.0)
-        torque = sum((signals[s] for s in self.mech_inputs["crank_torque"]), 0.0)
+        force = sum((signals[s] * k + o for s, k, o in self.mech_inputs["slider_force"]), 0.0)
+        torque = sum((signals[s] * k + o for s, k, o in self.mech_inputs["crank_torque"]), 0.0)
         signals["mechanism.slider_force"], signals["mechanism.crank_torque"] = force, torque
         load = self._scenario_load(angle, position, velocity)
         if self.torque_driven:
@@ -218,7 +227,7 @@ class CoupledSystem:
         returns the step taken and the step suggested next."""
         blocks = self.cs_blocks()
         for b in blocks:
-            b.inputs.set([signals[s] for s in b.input_sources])
+            b.inputs.set(b.input_values(signals))
         if not all(b.instance.can_get_and_set_state for b in blocks):
             for b in blocks:
                 b.instance.do_step(t, h)

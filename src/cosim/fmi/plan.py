@@ -7,6 +7,7 @@ problems are returned together, each naming its YAML key.
 
 from __future__ import annotations
 
+import math
 import re
 
 import fmpy
@@ -48,6 +49,26 @@ def convert(value, fmu_unit: str) -> float:
         unit = getattr(q, "units", "")
         raise ValueError(f"unit mismatch: {value!r} ({unit}) cannot be converted to the FMU's unit {fmu_unit!r}")
     return float(q.to(pint_unit(fmu_unit)).magnitude)
+
+
+def conversion(source_unit: str, destination_unit: str) -> tuple[float, float]:
+    """(scale, offset) taking a value in `source_unit` to `destination_unit` (an affine map, for units
+    with an offset such as degC); (1, 0) when either has no unit. A frequency in Hz and an angular speed
+    in rad/s are 2 pi apart (pint treats the radian as dimensionless and would not see it)."""
+    if not source_unit or not destination_unit:
+        return 1.0, 0.0
+    ureg = registry()
+    src, dst = pint_unit(source_unit), pint_unit(destination_unit)
+    at = lambda x: float(ureg.Quantity(x, src).to(dst).magnitude)  # noqa: E731
+    offset = at(0.0)
+    scale = at(1.0) - offset
+    cycles = ("Hz" in source_unit, "Hz" in destination_unit)
+    radians = ("rad" in source_unit, "rad" in destination_unit)
+    if cycles[0] and radians[1] and not radians[0]:
+        scale *= 2 * math.pi
+    elif cycles[1] and radians[0] and not radians[1]:
+        scale /= 2 * math.pi
+    return scale, offset
 
 
 def compatible(unit_a: str, unit_b: str) -> bool:
@@ -94,8 +115,12 @@ class Endpoint:
 
 @dataclass(frozen=True)
 class Connection:
+    """source -> destination; the destination gets source * scale + offset (their units converted)."""
+
     source: Endpoint
     destination: Endpoint
+    scale: float = 1.0
+    offset: float = 0.0
 
 
 @dataclass
@@ -244,7 +269,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             problems.append(f"{key}: {d_end} is already driven by connections[{destinations[str(d_end)]}]")
             continue
         destinations[str(d_end)] = index
-        plan.connections.append(Connection(s_end, d_end))
+        plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit)))
 
     if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
         problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
