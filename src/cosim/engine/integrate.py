@@ -117,12 +117,17 @@ class CoupledSystem:
             if fp.gas == "coolprop":
                 parameters = {**self.gas_parameters, **parameters}
             inputs = [c for c in plan.inputs_of(fp.name)]
-            starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality == "input"}
+            # start values are set before initialisation: every one for a CS FMU (its states are its own),
+            # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)
+            starts = {k: v for k, v in fp.start.items() if not me or fmu.variables[k].causality == "input"}
             instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
+            if me and instance.next_event_time is not None:
+                raise FMUError(fp.name, f"schedules a time event at t = {instance.next_event_time:.6g} s; cosim's "
+                                        "Model Exchange loop does not handle events yet")
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [str(c.source) for c in inputs],
                              [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
-                             plan.record.get(fp.name, []), step=fp.step,
+                             plan.record.get(fp.name, []), step=fp.step or fmu.default_step,
                              input_scale=[c.scale for c in inputs], input_offset=[c.offset for c in inputs])
             block.setup_accessors()
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
@@ -184,12 +189,11 @@ class CoupledSystem:
                 if inst.nx:
                     dy[b.state_slice] = inst.derivatives()
                 if record:
-                    recorded.update({f"{b.name}.{n}": v for n, v in zip(b.record_names, b.recorded.get())})
+                    recorded.update(_finite_record(b, b.recorded.get(), t))
             else:
                 values = b.extrapolated(t)[: len(b.output_names)]
                 if record:
-                    rec = b.extrapolated(t)[len(b.output_names):]
-                    recorded.update({f"{b.name}.{n}": v for n, v in zip(b.record_names, rec)})
+                    recorded.update(_finite_record(b, b.extrapolated(t)[len(b.output_names):], t))
             for n, v in zip(b.output_names, values):
                 signals[f"{b.name}.{n}"] = float(v)
             if not np.all(np.isfinite(values)):
@@ -213,6 +217,23 @@ class CoupledSystem:
         p = self.system.mechanism
         return float(np.asarray(self.system.load(np.array([angle]), np.array([position]), np.array([velocity]),
                                               p.mid_stroke, p.crank.length)).ravel()[0])
+
+    def completed_step(self, t: float, y: np.ndarray) -> None:
+        """After an accepted solver step, tell every ME FMU (fmi2/fmi3CompletedIntegratorStep) at the step's
+        end; a step event is refused (not yet handled), a request to terminate ends the run complete."""
+        for b in self.blocks:
+            if not b.model_exchange:
+                continue
+            inst = b.instance
+            inst.set_time(t)
+            if inst.nx:
+                inst.set_states(y[b.state_slice])
+            enter_event, terminate = inst.completed_step()
+            if terminate:
+                raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
+            if enter_event:
+                raise FMUError(b.name, f"requests a step event at t = {t:.6g} s; cosim's Model Exchange loop does "
+                                       "not handle events yet")
 
     # ------------------------------------------------------------------ co-simulation FMUs
     def cs_blocks(self) -> list[_Coupled]:
@@ -256,6 +277,14 @@ class CoupledSystem:
             h /= 2
 
 
+class Terminated(Exception):
+    """An FMU asked to end the simulation (terminateSimulation) at `time`."""
+
+    def __init__(self, message: str, time: float):
+        super().__init__(message)
+        self.time = time
+
+
 @dataclass
 class CoupledRun:
     time: np.ndarray
@@ -270,6 +299,8 @@ class CoupledRun:
     units: dict[str, str] = field(default_factory=dict)
     parameters: dict[str, dict[str, float]] = field(default_factory=dict)
     communication: dict[str, float] = field(default_factory=dict)
+    #: why an FMU ended the run early at its own request (the run is complete up to there)
+    terminated: str | None = None
     #: the largest CS coupling defect up to each sample (0 without CS FMUs)
     coupling_defect: np.ndarray | None = None
 
@@ -310,6 +341,11 @@ class _CoSimulationClock:
         self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+        if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
+            signals = system.evaluate(0.0, y0)[0]
+            for b in self.blocks:
+                b.inputs.set(b.input_values(signals))
+                b.cs_values = [system.cs_sample(b)]
 
     def summary(self) -> dict[str, float]:
         """How the communication step was controlled (empty without CS FMUs)."""
@@ -391,7 +427,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
     y0 = system.initial_state()
-    next_out, steps, error, clock = 0, 0, None, None
+    next_out, steps, error, clock, terminated, dense = 0, 0, None, None, None, None
     try:
         clock = _CoSimulationClock(system, y0, step, t_out)
         if system.size == 0:
@@ -419,12 +455,18 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
                                         f"{solver.y[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
                 if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(solver.t)):
                     raise CouplingError(f"the solver stalled at t = {solver.t:.6g} s: step size {solver.step_size:.3g} s")
+                system.completed_step(solver.t, solver.y)
                 dense = solver.dense_output()
                 while next_out < len(t_out) and t_out[next_out] <= solver.t + 1e-12:
                     sample(float(t_out[next_out]), dense(t_out[next_out]))
                     next_out += 1
                 clock.advance(solver.t, dense)
                 bar.update(solver.t - bar.n)
+    except Terminated as stop:  # the FMU asked to stop: the run ends here, complete
+        terminated = str(stop)
+        while next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
+            sample(float(t_out[next_out]), dense(t_out[next_out]))
+            next_out += 1
     except (FMUError, CouplingError, SimulationError) as exc:  # samples so far are kept
         error = str(exc)
     finally:
@@ -437,7 +479,15 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
                       recorded, signals, error is None, error, steps, calls[0], system.units,
                       system.parameters, clock.summary() if clock is not None else {},
-                      _defect_at_samples(clock, time))
+                      terminated, _defect_at_samples(clock, time))
+
+
+def _finite_record(b: _Coupled, values: np.ndarray, t: float) -> dict[str, float]:
+    """The recorded outputs of a block by name; a NaN or infinite one ends the run, naming it."""
+    if not np.all(np.isfinite(values)):
+        bad = next(n for n, v in zip(b.record_names, values) if not math.isfinite(v))
+        raise FMUError(b.name, f"recorded output {bad!r} is not finite at t = {t:.6g} s")
+    return {f"{b.name}.{n}": v for n, v in zip(b.record_names, values)}
 
 
 def _defect_at_samples(clock: _CoSimulationClock | None, time: np.ndarray) -> np.ndarray | None:

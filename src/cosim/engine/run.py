@@ -60,6 +60,8 @@ def _integrated(system, progress: bool) -> Run:
                 metrics |= figures
                 break
     status, message = (0, "complete") if run.complete else (-1, run.error)
+    if run.complete and run.terminated:
+        message = f"complete: {run.terminated}"
     if run.coupling_defect is not None and status == 0:
         in_window = run.coupling_defect[window.start:window.stop + 1]
         tolerance = run.communication["tolerance"]
@@ -77,4 +79,6 @@ def _integrated(system, progress: bool) -> Run:
         info["fmu_parameters"] = run.parameters
         if run.communication:
             info["communication"] = run.communication
+        if run.terminated:
+            info["terminated"] = run.terminated
     return Run(system.name, series, metrics, window, info, status, message)

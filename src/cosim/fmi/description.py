@@ -64,10 +64,17 @@ class FMU:
                 start = float(v.start) if v.start is not None else None
             except (TypeError, ValueError):
                 pass
+            declared = getattr(v, "declaredType", None)
+            unit = v.unit or (getattr(declared, "unit", None) if declared is not None else None) or ""
             self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
-                                                  v.variability or "continuous", v.unit or "",
+                                                  v.variability or "continuous", unit,
                                                   v.description or "", start, v.type or "Real")
         self.state_count = len(md.derivatives)
+        #: state-event indicators of the Model Exchange interface
+        self.event_indicators = int(md.numberOfEventIndicators or 0)
+        experiment = md.defaultExperiment
+        #: the FMU's own communication step (defaultExperiment stepSize), if it gives one [s]
+        self.default_step = float(experiment.stepSize) if experiment is not None and experiment.stepSize else None
         self.state_names = [d.variable.derivative.name if d.variable.derivative is not None else d.variable.name
                             for d in md.derivatives]
         self._dir: Path | None = None

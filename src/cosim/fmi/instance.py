@@ -40,6 +40,10 @@ class Fmi2Calls:
         r = self.raw
         return r.fmi2SetTime, r.fmi2SetContinuousStates, r.fmi2GetContinuousStates, r.fmi2GetDerivatives
 
+    def event_update(self):
+        """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
+        return self.raw.newDiscreteStates()
+
     get_state, set_state, free_state = "getFMUstate", "setFMUstate", "freeFMUstate"
 
 
@@ -61,6 +65,10 @@ class Fmi3Calls:
     def model_exchange(self):
         r = self.raw
         return r.fmi3SetTime, r.fmi3SetContinuousStates, r.fmi3GetContinuousStates, r.fmi3GetContinuousStateDerivatives
+
+    def event_update(self):
+        """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
+        return self.raw.updateDiscreteStates()
 
     get_state, set_state, free_state = "getFMUState", "setFMUState", "freeFMUState"
 
@@ -167,8 +175,26 @@ class ModelExchangeInstance(Instance):
         from fmpy.fmi3 import FMU3Model
         return FMU3Model if self.fmu.fmi_version == "3" else FMU2Model
 
+    #: bound of the event iteration at one time instant (FMI's superdense time steps)
+    MAX_EVENT_ITERATIONS = 100
+
     def initialize(self, start_time, parameters, tolerance=None, stop_time=None) -> None:
+        """Initialisation mode, then the initial event iteration in Event Mode (FMI 2 fmi2NewDiscreteStates,
+        FMI 3 fmi3UpdateDiscreteStates, until no further update is needed), then Continuous-Time Mode."""
         super().initialize(start_time, parameters, tolerance, stop_time)
+        self.terminate_requested = False
+        self.next_event_time: float | None = None
+        for _ in range(self.MAX_EVENT_ITERATIONS):
+            needed, terminate, _, _, next_defined, next_time = self.call(self.calls.event_update,
+                                                                         what="the initial event iteration failed")
+            if terminate:
+                self.terminate_requested = True
+                break
+            if not needed:
+                break
+        else:
+            raise FMUError(self.name, f"the initial event iteration did not settle in {self.MAX_EVENT_ITERATIONS} updates")
+        self.next_event_time = float(next_time) if next_defined else None
         self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
         self.nx = self.fmu.state_count
         self._x = (ctypes.c_double * max(self.nx, 1))()
@@ -187,6 +213,10 @@ class ModelExchangeInstance(Instance):
         if self.nx:
             self._x[:] = [float(v) for v in x]
             self.call(self._set_x, self.component, self._x, self.nx)
+
+    def completed_step(self) -> tuple[bool, bool]:
+        """fmi2/fmi3CompletedIntegratorStep after an accepted step: (enter event mode, terminate)."""
+        return tuple(bool(x) for x in self.call(self.raw.completedIntegratorStep, what="completed integrator step"))
 
     def derivatives(self) -> np.ndarray:
         if self.nx:

@@ -188,6 +188,12 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             problems.append(f"{key}.interface: {fs.path} has no Model Exchange interface")
         if interface is Interface.CO_SIMULATION and not fmu.supports_co_simulation:
             problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
+        if interface is Interface.MODEL_EXCHANGE and fmu.event_indicators:
+            alternative = ("; it also has a Co-Simulation interface: give interface: co-simulation"
+                           if fmu.supports_co_simulation else "")
+            problems.append(f"{key}: {fs.path} has {fmu.event_indicators} event indicator(s) (state events); "
+                            f"cosim's Model Exchange loop does not locate state events yet, and would integrate "
+                            f"through them{alternative}")
         platforms = _platforms(path)
         if fmpy.platform not in platforms and fmpy.platform_tuple not in platforms:
             problems.append(f"{key}.path: {fs.path} has no binary for this platform ({fmpy.platform}); it has "
@@ -274,13 +280,20 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
     if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
         problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
                         f"{spec.drive.type!r}; use drive: {{type: torque}}")
+    for c in plan.connections:
+        if c.source.owner == c.destination.owner != "mechanism":
+            problems.append(f"connections: algebraic loop {c.source} -> {c.destination}: an FMU output wired to its "
+                            "own input (cosim does not solve algebraic loops)")
     # FMU evaluation order: an FMU whose inputs come from another FMU's outputs comes after it
     order, pending = [], {f.name for f in plan.fmus}
     while pending:
         ready = [n for n in pending if all(c.source.owner not in pending or c.source.owner == n
                                            for c in plan.inputs_of(n))]
         if not ready:
-            problems.append(f"connections: algebraic loop between FMUs {sorted(pending)}")
+            chain = " -> ".join(f"{c.source} -> {c.destination}" for c in plan.connections
+                                if c.source.owner in pending and c.destination.owner in pending)
+            problems.append(f"connections: algebraic loop between FMUs {sorted(pending)}: {chain} (cosim does not "
+                            "solve algebraic loops)")
             break
         order += sorted(ready)
         pending -= set(ready)
