@@ -110,26 +110,36 @@ def read_timeseries(out: Path) -> dict[str, dict[str, np.ndarray]]:
     return {v: dict(zip(header[1:], np.asarray(r).T)) for v, r in rows.items()}
 
 
-def build_cs_fmu(destination: Path) -> Path:
-    """Compile the hand-written FMI 2.0 Co-Simulation DC motor (tests/data/dc_motor_cs) into an FMU."""
+def build_c_fmu(folder: str, identifier: str, destination: Path) -> Path:
+    """Compile a hand-written C FMU of tests/data/<folder> (FMI 2 headers of fmpy's package) into an FMU."""
     import shutil
     import zipfile
 
     import fmpy
-    src = ROOT / "tests" / "data" / "dc_motor_cs"
-    build = destination.parent / "dc_motor_cs_build"
+    src = ROOT / "tests" / "data" / folder
+    build = destination.parent / f"{identifier}_build"
     build.mkdir(parents=True, exist_ok=True)
-    library = build / "dc_motor_cs.so"
+    library = build / f"{identifier}.so"
     headers = Path(fmpy.__file__).parent / "c-code"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", str(src / "dc_motor_cs.c"), "-o", str(library),
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", str(src / f"{identifier}.c"), "-o", str(library),
                     "-lm"], check=True, capture_output=True)
     with zipfile.ZipFile(destination, "w") as zf:
         zf.write(src / "modelDescription.xml", "modelDescription.xml")
-        zf.write(library, "binaries/linux64/dc_motor_cs.so")
+        zf.write(library, f"binaries/linux64/{identifier}.so")
     shutil.rmtree(build, ignore_errors=True)
     return destination
+
+
+def build_cs_fmu(destination: Path) -> Path:
+    """The hand-written FMI 2.0 Co-Simulation DC motor (tests/data/dc_motor_cs) as an FMU."""
+    return build_c_fmu("dc_motor_cs", "dc_motor_cs", destination)
 
 
 @pytest.fixture(scope="session")
 def cs_motor_fmu(tmp_path_factory) -> Path:
     return build_cs_fmu(tmp_path_factory.mktemp("cs") / "DCShuntMotorCS.fmu")
+
+
+@pytest.fixture(scope="session")
+def bouncing_ball_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("bouncing_ball_me", "bouncing_ball", tmp_path_factory.mktemp("bb") / "BouncingBall.fmu")

@@ -177,3 +177,33 @@ def test_unstable_co_simulation_is_never_reported_complete(tmp_path, cs_motor_fm
     good, summary = run(tmp_path, scenario(tmp_path, cs_motor_fmu, ", step: 0.1 ms", name="good.yaml"), "good")
     assert good.returncode == 0, good.stderr
     assert summary["variants"]["base"]["communication"]["largest_coupling_defect"] > 0
+
+
+def test_bouncing_ball_state_events_in_a_run_coupled_to_the_mechanism(tmp_path, bouncing_ball_fmu):
+    """A Model Exchange FMU with a state event (FMI 2.0, hand-written C, tests/data/bouncing_ball_me),
+    run beside a turning crank: its event indicator h is watched after every step, each zero crossing is
+    located on the solver's dense output, the FMU goes through Event Mode, and the solve restarts from
+    its new states. Bounce times against t1 = sqrt(2 h0 / g), t(k+1) = t(k) + 2 e^k t1 (1e-4 s asked;
+    the location is to the solver's time resolution); the ball never falls through the floor. The same
+    FMU through fmpy's simulate_fmu bounces at the same times."""
+    import math
+
+    from fmpy import simulate_fmu
+
+    import cosim
+    path = tmp_path / "bb.yaml"
+    path.write_text(BASE.format(fmu=bouncing_ball_fmu, extra=", parameters: {h0: 2 m}", connections="  []",
+                                duration="3 s").replace("drive: {type: torque, initial_speed: 0 rad/s}",
+                                                        "drive: {type: constant-speed, speed: 25 rad/s}"))
+    run = cosim.load(path).run()
+    assert run.complete and run.metrics["speed_mean"] == pytest.approx(25.0)
+    events = run.info["events"]["motor"]
+    t1 = math.sqrt(2 * 2.0 / 9.81)
+    analytic = [t1]
+    for k in range(1, 4):
+        analytic.append(analytic[-1] + 2 * 0.7 ** k * t1)
+    np.testing.assert_allclose(events["state_changes"][:4], analytic, atol=1e-4)
+    assert run.series["motor.h"].min() > -1e-6 and run.series["motor.bounces"][-1] >= 4
+    reference = simulate_fmu(str(bouncing_ball_fmu), stop_time=3.0, start_values={"h0": 2.0}, output=["bounces"])
+    first = [reference["time"][np.argmax(reference["bounces"] >= k)] for k in range(1, 5)]
+    np.testing.assert_allclose(first, analytic, atol=2e-3)  # fmpy reports them on its output grid

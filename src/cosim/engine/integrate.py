@@ -121,9 +121,8 @@ class CoupledSystem:
             # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)
             starts = {k: v for k, v in fp.start.items() if not me or fmu.variables[k].causality == "input"}
             instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
-            if me and instance.next_event_time is not None:
-                raise FMUError(fp.name, f"schedules a time event at t = {instance.next_event_time:.6g} s; cosim's "
-                                        "Model Exchange loop does not handle events yet")
+            if me and instance.terminate_requested:
+                raise FMUError(fp.name, "asked to terminate during its initialisation")
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [str(c.source) for c in inputs],
                              [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
@@ -218,9 +217,10 @@ class CoupledSystem:
         return float(np.asarray(self.system.load(np.array([angle]), np.array([position]), np.array([velocity]),
                                               p.mid_stroke, p.crank.length)).ravel()[0])
 
-    def completed_step(self, t: float, y: np.ndarray) -> None:
+    def completed_step(self, t: float, y: np.ndarray) -> list["_Coupled"]:
         """After an accepted solver step, tell every ME FMU (fmi2/fmi3CompletedIntegratorStep) at the step's
-        end; a step event is refused (not yet handled), a request to terminate ends the run complete."""
+        end; returns the FMUs that ask for a step event; a request to terminate ends the run complete."""
+        asking = []
         for b in self.blocks:
             if not b.model_exchange:
                 continue
@@ -232,8 +232,13 @@ class CoupledSystem:
             if terminate:
                 raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
             if enter_event:
-                raise FMUError(b.name, f"requests a step event at t = {t:.6g} s; cosim's Model Exchange loop does "
-                                       "not handle events yet")
+                asking.append(b)
+        return asking
+
+    def time_event_blocks(self, t: float) -> list["_Coupled"]:
+        """The ME FMUs whose time event is due at t."""
+        return [b for b in self.blocks if b.model_exchange and b.instance.next_event_time is not None
+                and b.instance.next_event_time <= t + 1e-12 * max(1.0, abs(t))]
 
     # ------------------------------------------------------------------ co-simulation FMUs
     def cs_blocks(self) -> list[_Coupled]:
@@ -277,6 +282,98 @@ class CoupledSystem:
             h /= 2
 
 
+class _EventLocator:
+    """State, time and step events of the ME FMUs (FMI 2 and 3 Model Exchange).
+
+    State events: after every accepted step the event indicators are evaluated at the step's end; an
+    indicator that crosses zero (FMI 2's definition: from z > 0 to z <= 0, or from z <= 0 to z > 0) is
+    located by bisection on the solver's dense output, with the inputs the mechanism gives at each
+    trial time, to the solver's time resolution; the event is handled at the first instant after the
+    crossing. Time events: the solver is bounded by the earliest `nextEventTime`. Step events: from
+    CompletedIntegratorStep. At an event the FMU enters Event Mode, updates its discrete states until
+    it needs no more, and the solve restarts from its (possibly changed) states. Event times and
+    counts are recorded per FMU."""
+
+    MAX_BISECTIONS = 200
+    MAX_EVENTS = 1_000_000
+
+    def __init__(self, system: CoupledSystem):
+        self.system = system
+        self.blocks = [b for b in system.blocks if b.model_exchange and b.instance.nz]
+        self.log: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
+        #: the events after which the FMU's continuous states changed (a bounce, a reset)
+        self.jumps: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
+        self.count = 0
+        self._z = self._indicators(0.0, system.initial_state()) if self.blocks else None
+
+    def next_time_event(self) -> float:
+        times = [b.instance.next_event_time for b in self.system.blocks
+                 if b.model_exchange and b.instance.next_event_time is not None]
+        return min(times) if times else np.inf
+
+    def _indicators(self, t: float, y: np.ndarray) -> list[np.ndarray]:
+        self.system.evaluate(t, y)  # sets time, states and inputs of every ME FMU
+        return [b.instance.indicators() for b in self.blocks]
+
+    @staticmethod
+    def _crossed(before: np.ndarray, after: np.ndarray) -> np.ndarray:
+        return ((before > 0) & (after <= 0)) | ((before <= 0) & (after > 0))
+
+    def locate(self, t_old: float, t_new: float, dense) -> tuple[float, list[_Coupled]] | None:
+        """The first state event in (t_old, t_new] and the FMUs it concerns, or None."""
+        if not self.blocks:
+            return None
+        before = self._z
+        after = self._indicators(t_new, dense(t_new))
+        if not any(self._crossed(a, b).any() for a, b in zip(before, after)):
+            self._pending = after
+            return None
+        lo, hi = t_old, t_new
+        resolution = 1e-12 * max(1.0, abs(t_new)) + 1e-15
+        for _ in range(self.MAX_BISECTIONS):
+            if hi - lo <= resolution:
+                break
+            mid = 0.5 * (lo + hi)
+            z_mid = self._indicators(mid, dense(mid))
+            if any(self._crossed(a, m).any() for a, m in zip(before, z_mid)):
+                hi = mid
+            else:
+                lo, before = mid, z_mid
+        z_hi = self._indicators(hi, dense(hi))
+        blocks = [b for b, a, z in zip(self.blocks, before, z_hi) if self._crossed(a, z).any()]
+        return hi, blocks
+
+    def accept(self, t: float, y: np.ndarray) -> None:
+        """The step to t had no state event: its indicators become the reference of the next step."""
+        if self.blocks:
+            self._z = getattr(self, "_pending", None) or self._indicators(t, y)
+            self._pending = None
+
+    def handle(self, t: float, y: np.ndarray, blocks: list[_Coupled]) -> np.ndarray:
+        """Handle an event of `blocks` at time t with the continuous state y; returns the state to restart from."""
+        self.system.evaluate(t, y)
+        for b in blocks:
+            changed = b.instance.handle_event(t)
+            self.log[b.name].append(t)
+            if changed:
+                self.jumps[b.name].append(t)
+            if b.instance.terminate_requested:
+                raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
+            if changed and b.instance.nx:
+                y[b.state_slice] = b.instance.states()
+        self.count += 1
+        if self.count > self.MAX_EVENTS:
+            raise CouplingError(f"more than {self.MAX_EVENTS} events by t = {t:.6g} s (chattering)")
+        if self.blocks:
+            self._z = self._indicators(t, y)
+            self._pending = None
+        return y
+
+    def summary(self) -> dict[str, dict]:
+        return {name: {"count": len(times), "times": times[:1000], "state_changes": self.jumps[name][:1000]}
+                for name, times in self.log.items() if times}
+
+
 class Terminated(Exception):
     """An FMU asked to end the simulation (terminateSimulation) at `time`."""
 
@@ -303,6 +400,8 @@ class CoupledRun:
     terminated: str | None = None
     #: the largest CS coupling defect up to each sample (0 without CS FMUs)
     coupling_defect: np.ndarray | None = None
+    #: events handled per ME FMU: {"count", "times"}
+    events: dict[str, dict] = field(default_factory=dict)
 
 
 class _CoSimulationClock:
@@ -427,7 +526,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
     y0 = system.initial_state()
-    next_out, steps, error, clock, terminated, dense = 0, 0, None, None, None, None
+    next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
     try:
         clock = _CoSimulationClock(system, y0, step, t_out)
         if system.size == 0:
@@ -440,10 +539,26 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
         else:
             clock.advance(0.0, lambda _t: y0)
             max_step = min(sim.max_step or np.inf, clock.h_max)
-            solver = SOLVERS[sim.method](fun, 0.0, y0, duration, rtol=sim.rtol, atol=sim.atol, max_step=max_step)
+            events = _EventLocator(system)
+            t0 = 0.0
+
+            def start(t: float, y: np.ndarray):
+                """A fresh solver from (t, y), bounded by the next time event of any ME FMU."""
+                return SOLVERS[sim.method](fun, t, y, min(duration, events.next_time_event()), rtol=sim.rtol,
+                                           atol=sim.atol, max_step=max_step)
+
+            solver = start(t0, y0)
             sample(0.0, y0)
             next_out = 1
-            while solver.status == "running":
+            while True:
+                if solver.status != "running":
+                    if solver.t >= duration - 1e-12 * max(1.0, duration):
+                        break
+                    # a time event: the solver stopped at it
+                    y_new = events.handle(solver.t, np.array(solver.y), system.time_event_blocks(solver.t))
+                    solver = start(solver.t, y_new)
+                    continue
+                t_old = solver.t
                 message = solver.step()
                 steps += 1
                 if solver.status == "failed":
@@ -455,13 +570,25 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
                                         f"{solver.y[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
                 if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(solver.t)):
                     raise CouplingError(f"the solver stalled at t = {solver.t:.6g} s: step size {solver.step_size:.3g} s")
-                system.completed_step(solver.t, solver.y)
                 dense = solver.dense_output()
-                while next_out < len(t_out) and t_out[next_out] <= solver.t + 1e-12:
+                crossing = events.locate(t_old, solver.t, dense)
+                t_end = solver.t if crossing is None else crossing[0]
+                while next_out < len(t_out) and t_out[next_out] <= t_end + 1e-12 and (
+                        crossing is None or t_out[next_out] < t_end):
                     sample(float(t_out[next_out]), dense(t_out[next_out]))
                     next_out += 1
-                clock.advance(solver.t, dense)
-                bar.update(solver.t - bar.n)
+                clock.advance(t_end, dense)
+                bar.update(t_end - bar.n)
+                if crossing is not None:  # a state event: handle it and restart from the FMUs' new states
+                    te, blocks = crossing
+                    y_new = events.handle(te, np.array(dense(te)), blocks)
+                    solver = start(te, y_new)
+                    continue
+                step_event = system.completed_step(solver.t, solver.y)
+                if step_event:
+                    y_new = events.handle(solver.t, np.array(solver.y), step_event)
+                    solver = start(solver.t, y_new)
+                events.accept(solver.t, solver.y)
     except Terminated as stop:  # the FMU asked to stop: the run ends here, complete
         terminated = str(stop)
         while next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
@@ -479,7 +606,7 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
                       recorded, signals, error is None, error, steps, calls[0], system.units,
                       system.parameters, clock.summary() if clock is not None else {},
-                      terminated, _defect_at_samples(clock, time))
+                      terminated, _defect_at_samples(clock, time), events.summary() if events is not None else {})
 
 
 def _finite_record(b: _Coupled, values: np.ndarray, t: float) -> dict[str, float]:

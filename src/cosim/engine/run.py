@@ -81,4 +81,6 @@ def _integrated(system, progress: bool) -> Run:
             info["communication"] = run.communication
         if run.terminated:
             info["terminated"] = run.terminated
+        if run.events:
+            info["events"] = run.events
     return Run(system.name, series, metrics, window, info, status, message)

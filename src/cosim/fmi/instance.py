@@ -44,6 +44,9 @@ class Fmi2Calls:
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
         return self.raw.newDiscreteStates()
 
+    def event_indicators(self, buffer, n: int) -> None:
+        self.raw.fmi2GetEventIndicators(self.raw.component, buffer, n)
+
     get_state, set_state, free_state = "getFMUstate", "setFMUstate", "freeFMUstate"
 
 
@@ -69,6 +72,9 @@ class Fmi3Calls:
     def event_update(self):
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
         return self.raw.updateDiscreteStates()
+
+    def event_indicators(self, buffer, n: int) -> None:
+        self.raw.fmi3GetEventIndicators(self.raw.component, buffer, n)
 
     get_state, set_state, free_state = "getFMUState", "setFMUState", "freeFMUState"
 
@@ -182,19 +188,11 @@ class ModelExchangeInstance(Instance):
         """Initialisation mode, then the initial event iteration in Event Mode (FMI 2 fmi2NewDiscreteStates,
         FMI 3 fmi3UpdateDiscreteStates, until no further update is needed), then Continuous-Time Mode."""
         super().initialize(start_time, parameters, tolerance, stop_time)
+        self.nz = self.fmu.event_indicators
+        self._z = (ctypes.c_double * max(self.nz, 1))()
         self.terminate_requested = False
         self.next_event_time: float | None = None
-        for _ in range(self.MAX_EVENT_ITERATIONS):
-            needed, terminate, _, _, next_defined, next_time = self.call(self.calls.event_update,
-                                                                         what="the initial event iteration failed")
-            if terminate:
-                self.terminate_requested = True
-                break
-            if not needed:
-                break
-        else:
-            raise FMUError(self.name, f"the initial event iteration did not settle in {self.MAX_EVENT_ITERATIONS} updates")
-        self.next_event_time = float(next_time) if next_defined else None
+        self.event_iteration("the initial event iteration")
         self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
         self.nx = self.fmu.state_count
         self._x = (ctypes.c_double * max(self.nx, 1))()
@@ -213,6 +211,40 @@ class ModelExchangeInstance(Instance):
         if self.nx:
             self._x[:] = [float(v) for v in x]
             self.call(self._set_x, self.component, self._x, self.nx)
+
+    def event_iteration(self, what: str = "the event iteration") -> bool:
+        """In Event Mode: update the discrete states until the FMU needs no further update (bounded);
+        records a terminate request and the next time event; returns whether the continuous states
+        changed (the integrator must then restart from the FMU's new states)."""
+        changed = False
+        for _ in range(self.MAX_EVENT_ITERATIONS):
+            needed, terminate, nominals, values, next_defined, next_time = self.call(self.calls.event_update,
+                                                                                     what=f"{what} failed")
+            changed = changed or bool(values) or bool(nominals)
+            if terminate:
+                self.terminate_requested = True
+                break
+            if not needed:
+                break
+        else:
+            raise FMUError(self.name, f"{what} did not settle in {self.MAX_EVENT_ITERATIONS} updates")
+        self.next_event_time = float(next_time) if next_defined else None
+        return changed
+
+    def handle_event(self, t: float) -> bool:
+        """The event at time t: Event Mode, the event iteration, back to Continuous-Time Mode; returns
+        whether the continuous states changed."""
+        self.set_time(t)
+        self.call(self.raw.enterEventMode, what=f"cannot enter event mode at t = {t:.6g} s")
+        changed = self.event_iteration(f"the event iteration at t = {t:.6g} s")
+        self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
+        return changed
+
+    def indicators(self) -> np.ndarray:
+        """The event indicators at the current time, states and inputs."""
+        if self.nz:
+            self.call(self.calls.event_indicators, self._z, self.nz, what="get event indicators")
+        return np.frombuffer(self._z, dtype=float, count=self.nz).copy()
 
     def completed_step(self) -> tuple[bool, bool]:
         """fmi2/fmi3CompletedIntegratorStep after an accepted step: (enter event mode, terminate)."""

@@ -188,12 +188,6 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             problems.append(f"{key}.interface: {fs.path} has no Model Exchange interface")
         if interface is Interface.CO_SIMULATION and not fmu.supports_co_simulation:
             problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
-        if interface is Interface.MODEL_EXCHANGE and fmu.event_indicators:
-            alternative = ("; it also has a Co-Simulation interface: give interface: co-simulation"
-                           if fmu.supports_co_simulation else "")
-            problems.append(f"{key}: {fs.path} has {fmu.event_indicators} event indicator(s) (state events); "
-                            f"cosim's Model Exchange loop does not locate state events yet, and would integrate "
-                            f"through them{alternative}")
         platforms = _platforms(path)
         if fmpy.platform not in platforms and fmpy.platform_tuple not in platforms:
             problems.append(f"{key}.path: {fs.path} has no binary for this platform ({fmpy.platform}); it has "
