@@ -143,3 +143,8 @@ def cs_motor_fmu(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def bouncing_ball_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("bouncing_ball_me", "bouncing_ball", tmp_path_factory.mktemp("bb") / "BouncingBall.fmu")
+
+
+@pytest.fixture(scope="session")
+def counter_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("counter_me", "counter", tmp_path_factory.mktemp("counter") / "Counter.fmu")

@@ -207,3 +207,24 @@ def test_bouncing_ball_state_events_in_a_run_coupled_to_the_mechanism(tmp_path, 
     reference = simulate_fmu(str(bouncing_ball_fmu), stop_time=3.0, start_values={"h0": 2.0}, output=["bounces"])
     first = [reference["time"][np.argmax(reference["bounces"] >= k)] for k in range(1, 5)]
     np.testing.assert_allclose(first, analytic, atol=2e-3)  # fmpy reports them on its output grid
+
+
+def test_time_events_step_the_counter_and_its_terminate_request_ends_the_run(tmp_path, counter_fmu):
+    """A Model Exchange FMU without states whose count steps at every whole second (nextEventTime) and
+    which asks to terminate at the third: the solver is bounded by each time event, the FMU goes through
+    Event Mode there, and the run ends at t = 3 s, complete, saying why; the validator finds nothing."""
+    from fmpy.validation import validate_fmu
+
+    import cosim
+    assert validate_fmu(str(counter_fmu)) == []
+    path = tmp_path / "counter.yaml"
+    path.write_text(BASE.format(fmu=counter_fmu, extra="", connections="  []", duration="10 s")
+                    .replace("drive: {type: torque, initial_speed: 0 rad/s}",
+                             "drive: {type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"))
+    run = cosim.load(path).run()
+    assert run.complete and "asked to terminate at t = 3 s" in run.message
+    assert run.info["events"]["motor"]["times"] == pytest.approx([1.0, 2.0, 3.0], abs=1e-9)
+    t, count = run.series["time"], run.series["motor.count"]
+    assert t[-1] == pytest.approx(3.0)
+    for k in (1, 2):
+        assert np.all(count[(t > k + 1e-3) & (t < k + 1 - 1e-3)] == k)

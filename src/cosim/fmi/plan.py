@@ -204,6 +204,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                     problems.append(f"{key}.{group}.{var}: is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                     f"{info.causality} of the FMU, expected {' or '.join(wanted)}")
                     continue
+                if not info.is_float64:
+                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} "
+                                    "variable; cosim sets Float64 (Real) variables only, not yet other types")
+                    continue
                 if (group == "start" and info.causality != "input" and interface is Interface.MODEL_EXCHANGE
                         and var not in fmu.state_names):
                     problems.append(f"{key}.start.{var}: not a continuous state of the FMU; a Model Exchange "
@@ -217,8 +221,9 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             missing = [v for v in ("R", "gamma") if fmu.variables.get(v) is None]
             if missing:
                 problems.append(f"{key}.gas: coolprop needs parameters R and gamma; {fs.path} lacks {missing}")
+        outputs = [n for n in fmu.names("output") if fmu.variables[n].is_float64]
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
-                                 fmu.names("output"), fmu.names("input"), fmu.fmi_version, file_sha256(path)))
+                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
         fmu.close()
 
     destinations: dict[str, int] = {}
@@ -256,6 +261,11 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             if info.causality != causality:
                 problems.append(f"{key}: {text!r}: causality mismatch, {var!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                 f"{info.causality} of FMU {owner!r}, a {role} must be an {causality}")
+                ends.append(None)
+                continue
+            if not info.is_float64:
+                problems.append(f"{key}: {text!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} variable; "
+                                "cosim connects Float64 (Real) variables only, not yet other types")
                 ends.append(None)
                 continue
             ends.append((Endpoint(owner, var), info.unit))
@@ -307,6 +317,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             info = loaded[fmu_name].variables.get(var) if fmu_name in loaded else None
             if info is None:
                 problems.append(f"record[{i}]: {item!r}: FMU {fmu_name!r} has no variable {var!r}")
+                continue
+            if not info.is_float64:
+                problems.append(f"record[{i}]: {item!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} "
+                                "variable; cosim records Float64 (Real) variables only, not yet other types")
                 continue
             plan.record[fmu_name].append(var)
     if problems:
