@@ -121,7 +121,7 @@ def build_c_fmu(folder: str, identifier: str, destination: Path) -> Path:
     build.mkdir(parents=True, exist_ok=True)
     library = build / f"{identifier}.so"
     headers = Path(fmpy.__file__).parent / "c-code"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", str(src / f"{identifier}.c"), "-o", str(library),
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", f"-I{src.parent}", str(src / f"{identifier}.c"), "-o", str(library),
                     "-lm"], check=True, capture_output=True)
     with zipfile.ZipFile(destination, "w") as zf:
         zf.write(src / "modelDescription.xml", "modelDescription.xml")
