@@ -19,6 +19,8 @@ P_AMB = 1.013e5
 def test_fig_5_3_pressure_and_piston_force_are_one_check(run_scenario):
     """Fig. 5.3a's maximum cylinder pressure and Fig. 5.3b's peak piston force are one quantity:
     F = (p - p_amb) A with the 60 mm bore (the published value is checked in tests/test_published.py)."""
+    from test_published import check_verdicts
+    check_verdicts("compressor/fig-5.3-pressure-build-up.yaml")
     m = run_scenario("compressor/fig-5.3-pressure-build-up.yaml")["variants"]["base"]["metrics"]
     assert m["cylinder_gauge_pressure_max"] == pytest.approx(m["cylinder_pressure_max"] - P_AMB, rel=1e-12)
     assert m["piston_force_peak"] == pytest.approx(m["cylinder_gauge_pressure_max"] * np.pi / 4 * 0.06 ** 2, rel=1e-9)

@@ -45,6 +45,10 @@ def run(tmp_path, path, out="out"):
 def test_section_3_9_with_the_dc_motor_fmu(run_scenario, mech, variant):
     """The same as the independent monolithic model (the motor's torque line in Python, no FMU) to
     1e-3 rad/s and 0.5 % in RMS torque (Fig. 3.24's values: the scenario's published section)."""
+    from test_published import check_verdicts
+    if variant == "conventional":  # the published values of Fig. 3.24/3.25, once per scenario
+        check_verdicts({"slider-crank": "chapter3/section-3.9-dc-motor-slider-crank.yaml",
+                        "scotch-yoke": "chapter3/section-3.9-dc-motor-scotch-yoke.yaml"}[mech])
     coupled = run_scenario(f"chapter3/section-3.9-dc-motor-{mech}.yaml")["variants"][variant]
     mono = run_scenario(f"chapter3/section-3.9-linear-motor-{mech}.yaml")["variants"][variant]["metrics"]
     m = coupled["metrics"]

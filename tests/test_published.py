@@ -10,6 +10,12 @@ from cosim.report.published import Row, rows_for
 from cosim.scenario import load_scenario
 
 FILES = [f for f in sorted(SCENARIOS.rglob("*.yaml")) if load_scenario(f).spec.published]
+#: published scenarios whose verdicts are checked beside the other tests of their (expensive) runs, in
+#: the same test file, so that a parallel test run simulates each of them once
+CHECKED_ELSEWHERE = {"chapter3/section-3.9-dc-motor-slider-crank.yaml": "tests/test_master.py",
+                     "chapter3/section-3.9-dc-motor-scotch-yoke.yaml": "tests/test_master.py",
+                     "punch_press/table-5.9-servo.yaml": "tests/test_punch_press_study.py",
+                     "compressor/fig-5.3-pressure-build-up.yaml": "tests/test_compressor_study.py"}
 
 
 def rows_of(relative: str) -> list[Row]:
@@ -18,8 +24,8 @@ def rows_of(relative: str) -> list[Row]:
     return rows_for(scenario.name, published, scenario.spec.published_tolerance, {v: r.metrics for v, r in runs.items()})
 
 
-@pytest.mark.parametrize("relative", [str(f.relative_to(SCENARIOS)) for f in FILES])
-def test_every_published_value_gets_the_verdict_its_evidence_supports(relative):
+def check_verdicts(relative: str) -> None:
+    """Every row of the scenario gets the verdict its evidence supports (see the module docstring)."""
     rows = rows_of(relative)
     assert rows
     wrong = [f"{r.variant} {r.metric}: published {r.published:g}, cosim {r.simulated}, allowance {r.allowance:.3g}, "
@@ -27,6 +33,19 @@ def test_every_published_value_gets_the_verdict_its_evidence_supports(relative):
     assert not wrong, wrong
     assert all(r.explanation != "UNEXPLAINED" for r in rows)
     assert all(r.tolerance <= 0.02 for r in rows)
+
+
+@pytest.mark.parametrize("relative", [r for r in (str(f.relative_to(SCENARIOS)) for f in FILES)
+                                      if r not in CHECKED_ELSEWHERE])
+def test_every_published_value_gets_the_verdict_its_evidence_supports(relative):
+    check_verdicts(relative)
+
+
+def test_every_published_scenario_is_checked_somewhere():
+    for relative, where in CHECKED_ELSEWHERE.items():
+        assert (SCENARIOS / relative).is_file()
+        text = (SCENARIOS.parent / where).read_text()
+        assert "check_verdicts(" in text and f'"{relative}"' in text, where
 
 
 def test_the_verdict_rules():

@@ -104,6 +104,8 @@ def test_table_5_9_servo_drive_electrical_power(run_scenario):
     (-8.8 %). Not reproduced: with punching the resonance setup's RMS is higher here (its punching torque
     peak is higher, Table 5.8), where the prototype measured -6.4 %: the prototype's ~200 W of losses,
     which flatten its power curve, are not in the model (README)."""
+    from test_published import check_verdicts
+    check_verdicts("punch_press/table-5.9-servo.yaml")
     v = run_scenario("punch_press/table-5.9-servo.yaml")["variants"]
     for name, r in v.items():
         assert r["metrics"]["speed_mean"] == pytest.approx(1787 * 2 * np.pi / 60 / 10.9, rel=1e-3), name
