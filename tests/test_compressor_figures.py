@@ -75,3 +75,32 @@ def test_figures_follow_their_definitions(stage):
     assert m["specific_energy"] == pytest.approx(m["work_per_cycle"] / delivered, rel=1e-12)
     assert 0 < m["isothermal_efficiency"] < m["isentropic_efficiency"] < 1.0
     assert m["discharge_temperature_max"] > par["T_amb"] * (6e5 / 1.013e5) ** (0.4 / 1.4) * 0.95
+
+
+def test_energy_closes_with_temperature_dependent_cp(tmp_path):
+    """With gas: coolprop the FMU's cp(T) follows CoolProp's air (a cubic fitted over 250-700 K): the
+    first law closes with u(T) = h(T) - R T, h(T) = cp_ref T + a1 dT^2/2 + a2 dT^3/3 + a3 dT^4/4, and the
+    discharge is cooler than with a constant cp (more heat capacity at 500-600 K)."""
+    runs = {}
+    for gas in ("coolprop", "coolprop-constant"):
+        path = tmp_path / f"{gas}.yaml"
+        path.write_text(STAGE.format(fmu=ROOT / "fmus/CompressorStage.fmu", relief="5 bar", tank="6.013 bar",
+                                     speed=60, duration=0.5).replace("    start:", f"    gas: {gas}\n    start:"))
+        runs[gas] = cosim.load(path).run()
+    run = runs["coolprop"]
+    s, w, par = run.series, run.window, run.info["fmu_parameters"]["cylinder"]
+    sl = slice(w.start, w.stop + 1)
+    t, p, volume, temperature = s["time"][sl], s["cylinder.p_cyl"][sl], s["cylinder.V_cyl"][sl], s["cylinder.T_cyl"][sl]
+    cp_ref = par["gamma"] * par["R"] / (par["gamma"] - 1)
+
+    def h(T):
+        d = T - par["T_ref"]
+        return cp_ref * T + par["cp_a1"] * d ** 2 / 2 + par["cp_a2"] * d ** 3 / 3 + par["cp_a3"] * d ** 4 / 4
+
+    mass = p * volume / (par["R"] * temperature)
+    internal = mass * (h(temperature) - par["R"] * temperature)
+    enthalpy = np.trapezoid(s["cylinder.mdot_discharge"][sl] * h(temperature)
+                            - s["cylinder.mdot_suction"][sl] * h(par["T_amb"]), t)
+    assert run.metrics["indicated_work_per_cycle"] == pytest.approx(internal[-1] - internal[0] + enthalpy, rel=1e-4)
+    hot, cool = runs["coolprop-constant"].metrics, run.metrics
+    assert cool["discharge_temperature_max"] < hot["discharge_temperature_max"]

@@ -59,7 +59,10 @@ def test_committed_force_splines_are_what_the_fmu_gives(tmp_path):
     peaks = {p: -read_spline(SCENARIOS / f"compressor/splines/relief-{p}bar.csv")[1].min() for p in ("2.5", "5", "7.5", "10")}
     area = np.pi / 4 * 0.06 ** 2
     for p, peak in peaks.items():
-        assert float(p) * BAR * area < peak < (float(p) + 1.0) * BAR * area
+        assert peak < (float(p) + 1.0) * BAR * area
+        if p != "10":  # at 10 bar the cylinder never reaches the pre-charged tank: a gas spring
+            assert float(p) * BAR * area < peak
+    assert "WARNING" in (SCENARIOS / "compressor/splines/relief-10bar.csv").read_text()
 
 
 def test_spline_driven_mechanism_equals_the_coupled_one(run_scenario):

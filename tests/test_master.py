@@ -159,7 +159,9 @@ def test_compressor_stage_coupled_at_constant_speed_with_coolprop_air(tmp_path):
     proc, summary = run(tmp_path, path)
     assert proc.returncode == 0, proc.stderr
     v = summary["variants"]["base"]
-    assert v["gas"]["R"] == pytest.approx(287.05, rel=1e-3) and v["gas"]["gamma"] == pytest.approx(1.402, rel=1e-3)
+    gas = v["gas"]["cylinder"]
+    assert gas["R"] == pytest.approx(287.05, rel=1e-3) and gas["gamma"] == pytest.approx(1.402, rel=1e-3)
+    assert gas["cp_a2"] > 0 and gas["T_ref"] == pytest.approx(293.15)  # cp(T) from CoolProp: it rises with T
     m = v["metrics"]
     assert m["cylinder_pressure_max"] > 1.5e5 and m["piston_force_peak"] > 100  # the tank is still filling
     s = read_timeseries(tmp_path / "out")["base"]

@@ -16,7 +16,11 @@ model CompressorStage "Single-acting reciprocating compressor stage of Fig. 5.2 
   parameter Real p_amb(unit="Pa") = 101300 "ambient pressure (Table 5.1: 1.013 barA)";
   parameter Real T_amb(unit="K") = 293.15 "ambient temperature";
   parameter Real R(unit="J/(kg.K)") = 287 "specific gas constant";
-  parameter Real gamma(unit="1") = 1.4 "ratio of specific heats";
+  parameter Real gamma(unit="1") = 1.4 "ratio of specific heats at T_ref";
+  parameter Real cp_a1(unit="J/(kg.K2)") = 0 "cp(T) = cp_ref + a1 dT + a2 dT^2 + a3 dT^3, dT = T - T_ref (0: constant cp)";
+  parameter Real cp_a2(unit="J/(kg.K3)") = 0 "second-order coefficient of cp(T)";
+  parameter Real cp_a3(unit="J/(kg.K4)") = 0 "third-order coefficient of cp(T)";
+  parameter Real T_ref(unit="K") = 293.15 "reference temperature of cp(T); cp(T_ref) = gamma R / (gamma - 1)";
   input Real x(unit="m") "piston position (mechanism slider position)";
   input Real v(unit="m/s") "piston velocity";
   output Real p_cyl(unit="Pa") "cylinder pressure (absolute)";
@@ -31,27 +35,32 @@ model CompressorStage "Single-acting reciprocating compressor stage of Fig. 5.2 
   Cosim.Ambient amb(p_amb=p_amb, T_amb=T_amb);
   Cosim.CheckValve suction(Cv=Cv_suction, p_crack=p_crack_check, p_max=p_max_check, R=R, gamma=gamma);
   Cosim.Chamber cyl(d_piston=d_piston, d_rod=d_rod, x_top=x_top, V_dead=V_dead, h_wall=h_wall,
-    A_wall=A_wall, T_wall=T_amb, p_back=p_amb, R=R, gamma=gamma);
+    A_wall=A_wall, T_wall=T_amb, p_back=p_amb, R=R, gamma=gamma, cp_a1=cp_a1, cp_a2=cp_a2, cp_a3=cp_a3, T_ref=T_ref);
   Cosim.CheckValve discharge(Cv=Cv_discharge, p_crack=p_crack_check, p_max=p_max_check, R=R, gamma=gamma);
-  Cosim.Tank tank(V=V_tank, h_wall=h_wall, A_wall=A_wall, T_wall=T_amb, R=R, gamma=gamma);
+  Cosim.Tank tank(V=V_tank, h_wall=h_wall, A_wall=A_wall, T_wall=T_amb, R=R, gamma=gamma, cp_a1=cp_a1, cp_a2=cp_a2,
+    cp_a3=cp_a3, T_ref=T_ref);
   Cosim.ReliefValve relief(p_crack=p_crack_relief, G=G_relief);
 protected
   Real cp(unit="J/(kg.K)");
+  Real h_amb(unit="J/kg") "specific enthalpy of the ambient air drawn in";
+  Real dT_amb(unit="K");
 equation
   cp = gamma*R/(gamma - 1);
+  dT_amb = amb.T - T_ref;
+  h_amb = cp*amb.T + cp_a1*dT_amb^2/2 + cp_a2*dT_amb^3/3 + cp_a3*dT_amb^4/4;
   suction.p_in = amb.p;
   suction.T_in = amb.T;
   suction.p_out = cyl.p;
   cyl.x = x;
   cyl.v = v;
   cyl.mdot_in = suction.mdot;
-  cyl.H_in = suction.mdot*cp*amb.T;
+  cyl.H_in = suction.mdot*h_amb;
   cyl.mdot_out = discharge.mdot;
   discharge.p_in = cyl.p;
   discharge.T_in = cyl.T;
   discharge.p_out = tank.p;
   tank.mdot_in = discharge.mdot;
-  tank.H_in = discharge.mdot*cp*cyl.T;
+  tank.H_in = discharge.mdot*cyl.h;
   tank.mdot_out = relief.mdot;
   relief.p_in = tank.p;
   relief.p_out = amb.p;

@@ -33,8 +33,8 @@ class System:
     load: SliderLoad | None = None
     #: FMUs and connections, when the scenario declares FMUs
     plan: CouplingPlan | None = None
-    #: R and gamma for FMUs with `gas: coolprop`, resolved at assembly
-    gas_parameters: dict[str, float] = field(default_factory=dict)
+    #: CoolProp gas parameters per FMU with `gas: coolprop[-constant]` (R, gamma; cp_a1-3, T_ref), resolved at assembly
+    gas_parameters: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
     def coupled(self) -> bool:
@@ -107,11 +107,16 @@ def _joint_name_problems(spec: ScenarioSpec) -> list[str]:
             for j in spec.friction.joints if j not in allowed]
 
 
-def _gas_parameters(spec: ScenarioSpec, plan: CouplingPlan | None) -> dict[str, float]:
-    if plan is None or not any(f.gas == "coolprop" for f in plan.fmus):
+def _gas_parameters(spec: ScenarioSpec, plan: CouplingPlan | None) -> dict[str, dict[str, float]]:
+    """CoolProp gas parameters per FMU that asks for them (gas: coolprop or coolprop-constant)."""
+    wanted = {f.name: f.gas for f in (plan.fmus if plan is not None else []) if f.gas.startswith("coolprop")}
+    if not wanted:
         return {}
-    from .gas import air_properties
-    return air_properties(spec.gas.temperature, spec.gas.pressure).fmu_parameters()
+    from .gas import air_properties, cp_coefficients
+    constant = air_properties(spec.gas.temperature, spec.gas.pressure).fmu_parameters()
+    varying = (cp_coefficients(spec.gas.temperature, spec.gas.pressure)
+               if any(g == "coolprop" for g in wanted.values()) else {})
+    return {name: {**constant, **(varying if gas == "coolprop" else {})} for name, gas in wanted.items()}
 
 
 def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | None, list[str]]:

@@ -114,8 +114,8 @@ class CoupledSystem:
             instance = model_exchange(fmu) if me else co_simulation(fmu)
             self._stack.callback(instance.close)
             parameters = dict(fp.parameters)
-            if fp.gas == "coolprop":
-                parameters = {**self.gas_parameters, **parameters}
+            gas = {k: v for k, v in self.gas_parameters.get(fp.name, {}).items() if k in fmu.variables}
+            parameters = {**gas, **parameters}
             inputs = [c for c in plan.inputs_of(fp.name)]
             # start values are set before initialisation: every one for a CS FMU (its states are its own),
             # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)

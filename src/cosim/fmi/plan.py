@@ -217,10 +217,12 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                     target[var] = convert(value, info.unit)
                 except ValueError as exc:
                     problems.append(f"{key}.{group}.{var}: {exc}")
-        if fs.gas == "coolprop":
-            missing = [v for v in ("R", "gamma") if fmu.variables.get(v) is None]
+        if fs.gas.startswith("coolprop"):
+            needed = ("R", "gamma") + (("cp_a1", "cp_a2", "cp_a3", "T_ref") if fs.gas == "coolprop" else ())
+            missing = [v for v in needed if fmu.variables.get(v) is None]
             if missing:
-                problems.append(f"{key}.gas: coolprop needs parameters R and gamma; {fs.path} lacks {missing}")
+                problems.append(f"{key}.gas: {fs.gas} needs parameters {list(needed)}; {fs.path} lacks {missing}"
+                                + ("; gas: coolprop-constant sets R and gamma only" if fs.gas == "coolprop" else ""))
         outputs = [n for n in fmu.names("output") if fmu.variables[n].is_float64]
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
                                  outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))

@@ -207,7 +207,9 @@ class FMUSpec(Strict):
     start: dict[str, Any] = Field(default_factory=dict, description="initial values of states or inputs")
     interface: Literal["auto", "model-exchange", "co-simulation"] = "auto"
     step: PositiveTime | None = Field(None, description="communication step of a co-simulation FMU")
-    gas: Literal["coolprop", "fmu"] = Field("fmu", description="coolprop: set R and gamma from CoolProp air")
+    gas: Literal["coolprop", "coolprop-constant", "fmu"] = Field(
+        "fmu", description="coolprop: R, gamma and cp(T) from CoolProp air; coolprop-constant: R and gamma only "
+                           "(constant cp); fmu: the FMU's own values")
 
 
 class GasSpec(Strict):

@@ -41,6 +41,30 @@ def _figures_table(run) -> list[str]:
             "| figure | value |", "| --- | --- |", *rows, ""]
 
 
+def _gas_properties_section(build_up, exports) -> list[str]:
+    """Constant cp against CoolProp's cp(T) (the committed runs use the latter, gas: coolprop)."""
+    constant = load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(**{"fmus.cylinder.gas": "coolprop-constant"})
+    splines = load(SCENARIOS / "force-splines.yaml")
+    rows = [("Fig. 5.3, relief 8.7 bar", build_up.metrics, constant.metrics)]
+    for variant in ("relief-2.5bar", "relief-5bar", "relief-7.5bar"):
+        rows.append((f"force-spline point, {variant.removeprefix('relief-')}", exports[variant].metrics,
+                     splines.run(variant, **{"fmus.cylinder.gas": "coolprop-constant"}).metrics))
+    md = ["## Gas properties: constant cp against CoolProp's cp(T)", "",
+          "The cylinder reaches 450-600 K, where air's cp is 1.5-4.5 % above its value at 293 K. The FMUs take"
+          " cp(T) from CoolProp (`gas: coolprop`: a cubic fitted over 250-700 K, within 0.02 % of CoolProp's"
+          " shape); `gas: coolprop-constant` keeps the constant-property model. The difference, from runs of both:", "",
+          "| operating point | delivered per revolution, cp(T) / constant | indicated work | max gauge pressure |"
+          " discharge temperature |", "| --- | --- | --- | --- | --- |"]
+    for label, a, b in rows:
+        md.append(f"| {label} | {a['delivered_mass_per_cycle'] * 1e3:.4g} / {b['delivered_mass_per_cycle'] * 1e3:.4g} g"
+                  f" ({100 * (a['delivered_mass_per_cycle'] / b['delivered_mass_per_cycle'] - 1):+.1f} %) |"
+                  f" {a['indicated_work_per_cycle']:.4g} / {b['indicated_work_per_cycle']:.4g} J |"
+                  f" {a['cylinder_gauge_pressure_max'] / BAR:.4g} / {b['cylinder_gauge_pressure_max'] / BAR:.4g} bar |"
+                  f" {a['discharge_temperature_max']:.0f} / {b['discharge_temperature_max']:.0f} K |")
+    return md + ["", "The ideal-gas law itself is within 0.5 % of CoolProp's density over 1-11.2 bar and 290-650 K"
+                 " (`tests/test_gas.py`); valve flows use gamma at 293 K.", ""]
+
+
 def build(out: Path, progress: bool = True) -> StudyReport:
     """Run the study and write out/README.md with its figures; returns it and the study's verdicts."""
     pyplot = plt()
@@ -145,11 +169,13 @@ def build(out: Path, progress: bool = True) -> StudyReport:
         m = r.metrics
         md.append(f"| {variant.removeprefix('relief-')} | {m['delivered_mass_per_cycle'] * 1e3:.3g} g |"
                   f" {100 * m['volumetric_efficiency']:.2g} % | {m['indicated_work_per_cycle']:.3g} J |"
-                  f" {m.get('discharge_temperature_max', float('nan')):.0f} K |")
+                  + (f" {m['discharge_temperature_max']:.0f} K |" if "discharge_temperature_max" in m
+                     else " - (nothing discharged) |"))
     md += ["", "**The 10 bar curve is a gas spring, not a compressor.** With the 62 cm^3 dead volume the stage"
-           " cannot push the tank much past 10 bar gauge: from ambient at 84.69 rad/s the tank creeps to 10.0 bar"
-           " after about 10 s, where the relief valve only just cracks. The spline export therefore pre-charges the"
-           " tank to 11 bar absolute, and in that state the stage delivers almost no air (table above): the"
+           " cannot reach the 10 bar setting: from ambient at 84.69 rad/s the tank creeps to 9.94 bar gauge after"
+           " 12 s and the relief valve never opens (with a constant cp it just reaches 10.0 bar after 10 s). The"
+           " spline export therefore pre-charges the tank to 11 bar absolute, and in that state the stage delivers"
+           " no air (table above): the"
            " piston compresses and re-expands the same gas. The 10 bar panel of Fig. 5.7 shows the torque of that"
            " gas spring, which is why its springless resonance lies highest.", ""]
 
@@ -189,6 +215,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            " R_s, R_r, L_sigma, pole pairs, voltage and the belt ratio are assumptions (docs/drive-assumptions.md"
            " gives each with its datasheet range).", ""]
 
+    md += _gas_properties_section(build_up, exports)
     md += checks.table()
     md += ["## Interpretations and deviations", "",
            "* Dead volume: Table 5.1's 0.62 L exceeds the swept volume (0.283 L); the cylinder could then reach only"
