@@ -234,3 +234,32 @@ def test_time_events_step_the_counter_and_its_terminate_request_ends_the_run(tmp
     assert t[-1] == pytest.approx(3.0)
     for k in (1, 2):
         assert np.all(count[(t > k + 1e-3) & (t < k + 1 - 1e-3)] == k)
+
+
+@pytest.mark.parametrize("fault, message", [(1, "died of SIGSEGV"), (2, "no progress for 2 s")])
+def test_a_crashing_or_hanging_fmu_in_process_isolation(tmp_path, bouncing_ball_fmu, fault, message):
+    """With simulation.isolation: process a segmentation fault inside an FMU call, or a call that never
+    returns (simulation.fmu_timeout), is a failed, incomplete run: one clear line naming the FMU, exit 1,
+    the samples up to the fault kept, and the folder the FMU was extracted to removed. Without isolation
+    the same FMU runs normally when it does not misbehave (fault 0), with the same results."""
+    import glob
+    before = set(glob.glob("/tmp/cosim-motor-*"))
+    extra = f", parameters: {{fault: {fault}, fault_time: 0.3 s}}"
+    text = BASE.format(fmu=bouncing_ball_fmu, extra=extra, connections="  []", duration="1 s").replace(
+        "drive: {type: torque, initial_speed: 0 rad/s}", "drive: {type: constant-speed, speed: 25 rad/s}").replace(
+        "rtol: 1e-9}", "rtol: 1e-9, isolation: process, fmu_timeout: 2 s}")
+    path = tmp_path / "faulty.yaml"
+    path.write_text(text)
+    proc, summary = run(tmp_path, path)
+    assert proc.returncode == 1 and message in proc.stderr and "motor" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert summary["status"] == "incomplete" and 0.0 < summary["variants"]["base"]["reached_time"] < 0.31
+    assert set(glob.glob("/tmp/cosim-motor-*")) <= before
+    good = tmp_path / "good.yaml"
+    good.write_text(text.replace(f"fault: {fault}", "fault: 0"))
+    proc, isolated = run(tmp_path, good, "good")
+    assert proc.returncode == 0, proc.stderr
+    direct = tmp_path / "direct.yaml"
+    direct.write_text(good.read_text().replace(", isolation: process, fmu_timeout: 2 s", ""))
+    proc, plain = run(tmp_path, direct, "direct")
+    assert plain["variants"]["base"]["metrics"] == isolated["variants"]["base"]["metrics"]

@@ -87,6 +87,8 @@ class CoupledSystem:
         self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
         self.blocks: list[_Coupled] = []
+        #: folders the FMU archives were extracted to (removed on exit; by a watchdog after a crash)
+        self.extracted: list[str] = []
         #: unit of every recorded FMU variable, "FMU.variable" -> unit string of its description
         self.units: dict[str, str] = {}
         #: every Float64 parameter's value after initialisation, per FMU (SI as the FMU declares them)
@@ -112,6 +114,7 @@ class CoupledSystem:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             me = fp.interface is Interface.MODEL_EXCHANGE
             instance = model_exchange(fmu) if me else co_simulation(fmu)
+            self.extracted.append(str(fmu.unzipped()))
             self._stack.callback(instance.close)
             parameters = dict(fp.parameters)
             gas = {k: v for k, v in self.gas_parameters.get(fp.name, {}).items() if k in fmu.variables}
@@ -501,7 +504,7 @@ class _CoSimulationClock:
             self.smallest_step = min(self.smallest_step, h)
 
 
-def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
+def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> CoupledRun:
     """Run the coupled system over the scenario's duration, sampling at the output step.
 
     The continuous part (mechanism and ME FMUs) is one error-controlled solve; CS FMUs are stepped
@@ -519,9 +522,14 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
         calls[0] += 1
         return system.evaluate(t, y)[2]
 
+    sent = [0]
+
     def sample(t, y):
         signals, acc, _, recorded = system.evaluate(t, y, record=True)
         rows.append((t, np.array(y, copy=True), acc, recorded, signals))
+        if on_rows is not None and len(rows) - sent[0] >= STREAM_ROWS:  # the samples so far, to a watchdog
+            on_rows(rows[sent[0]:])
+            sent[0] = len(rows)
 
     bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
@@ -598,13 +606,25 @@ def integrate(system: CoupledSystem, progress: bool = True) -> CoupledRun:
         error = str(exc)
     finally:
         bar.close()
+    if on_rows is not None and len(rows) > sent[0]:
+        on_rows(rows[sent[0]:])
     if not rows:
         raise CouplingError(error or "nothing was simulated")
+    return assemble_run(system, rows, error, steps, calls[0], clock, terminated, events)
+
+
+#: samples sent at a time to a watching parent process (isolation: process)
+STREAM_ROWS = 20
+
+
+def assemble_run(system, rows: list, error: str | None, steps: int, rhs_calls: int, clock=None,
+                 terminated: str | None = None, events=None) -> CoupledRun:
+    """The CoupledRun of the sample rows (t, y, acceleration, recorded, signals) of a run."""
     time = np.array([r[0] for r in rows])
     recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
     signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
     return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
-                      recorded, signals, error is None, error, steps, calls[0], system.units,
+                      recorded, signals, error is None, error, steps, rhs_calls, system.units,
                       system.parameters, clock.summary() if clock is not None else {},
                       terminated, _defect_at_samples(clock, time), events.summary() if events is not None else {})
 

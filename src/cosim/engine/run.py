@@ -36,8 +36,12 @@ def _integrated(system, progress: bool) -> Run:
     from ..errors import CouplingError, FMUError
     from .integrate import CoupledSystem, integrate
     try:
-        with CoupledSystem(system) as coupled:
-            run = integrate(coupled, progress)
+        if system.coupled and system.simulation.isolation == "process":
+            from .isolation import integrate_isolated
+            run = integrate_isolated(system, system.simulation.fmu_timeout)
+        else:
+            with CoupledSystem(system) as coupled:
+                run = integrate(coupled, progress)
     except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {system.name!r}: {exc}") from None
     mech = Mechanism(system.mechanism)

@@ -8,14 +8,16 @@
 #include "fmi2Functions.h"
 #include "fmi2_me_common.h"
 
-enum { H, V, G, E, H0, BOUNCES, NVARS };  /* value references; BOUNCES counts the bounces (a Real output) */
+/* value references; BOUNCES counts the bounces (a Real output); FAULT (1 crash, 2 hang) after FAULT_TIME
+ * is a misbehaving FMU for the tests of cosim's process isolation */
+enum { H, V, G, E, H0, BOUNCES, FAULT, FAULT_TIME, NVARS };
 typedef struct { double v[NVARS]; double time; int mode; } Model;
 
 fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
                               const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
     if (type != fmi2ModelExchange) return NULL;
     Model *m = calloc(1, sizeof(Model));
-    double start[NVARS] = {1, 0, 9.81, 0.7, 1, 0};
+    double start[NVARS] = {1, 0, 9.81, 0.7, 1, 0, 0, 0};
     memcpy(m->v, start, sizeof(start));
     return m;
 }
@@ -65,6 +67,10 @@ fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t n
 fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
     Model *m = c;
     if (nx != 2) return fmi2Error;
+    if (m->v[FAULT] > 0 && m->time > m->v[FAULT_TIME]) {
+        if (m->v[FAULT] == 1) { volatile int *null = NULL; *null = 1; }  /* a segmentation fault */
+        for (;;) {}                                                      /* a call that never returns */
+    }
     dx[0] = m->v[V]; dx[1] = -m->v[G];
     return fmi2OK;
 }

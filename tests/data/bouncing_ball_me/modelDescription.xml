@@ -7,6 +7,7 @@
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Height"><Real quantity="Length" unit="m"/></SimpleType>
@@ -19,11 +20,13 @@
     <ScalarVariable name="e" valueReference="3" causality="parameter" variability="fixed" description="coefficient of restitution"><Real start="0.7"/></ScalarVariable>
     <ScalarVariable name="h0" valueReference="4" causality="parameter" variability="fixed" description="initial height"><Real declaredType="Height" start="1"/></ScalarVariable>
     <ScalarVariable name="bounces" valueReference="5" causality="output" variability="discrete" initial="calculated" description="bounces so far"><Real/></ScalarVariable>
-    <ScalarVariable name="der(der(h))" valueReference="6" causality="local" variability="continuous" initial="calculated" description="acceleration"><Real unit="m/s2" derivative="2"/></ScalarVariable>
+    <ScalarVariable name="fault" valueReference="6" causality="parameter" variability="fixed" description="0 none, 1 crash, 2 hang after fault_time (isolation tests)"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fault_time" valueReference="7" causality="parameter" variability="fixed" description="time after which the fault occurs"><Real start="0" unit="s"/></ScalarVariable>
+    <ScalarVariable name="der(der(h))" valueReference="8" causality="local" variability="continuous" initial="calculated" description="acceleration"><Real unit="m/s2" derivative="2"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1"/><Unknown index="6"/></Outputs>
-    <Derivatives><Unknown index="2"/><Unknown index="7"/></Derivatives>
-    <InitialUnknowns><Unknown index="1"/><Unknown index="2"/><Unknown index="6"/><Unknown index="7"/></InitialUnknowns>
+    <Derivatives><Unknown index="2"/><Unknown index="9"/></Derivatives>
+    <InitialUnknowns><Unknown index="1"/><Unknown index="2"/><Unknown index="6"/><Unknown index="9"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
