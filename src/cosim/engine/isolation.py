@@ -23,6 +23,8 @@ POLL = 0.1
 
 
 def _child(system, connection) -> None:
+    import faulthandler
+    faulthandler.disable()  # a crash of the FMU is reported by the parent, in one line
     try:
         with CoupledSystem(system) as coupled:
             connection.send(("opened", (coupled.extracted, coupled.units, coupled.parameters)))
