@@ -225,8 +225,8 @@ class CoupledSystem:
         end; returns the FMUs that ask for a step event; a request to terminate ends the run complete."""
         asking = []
         for b in self.blocks:
-            if not b.model_exchange:
-                continue
+            if not b.model_exchange or not b.instance.needs_completed_step:
+                continue  # the FMU declares it does not need the call (FMI 2/3 model description)
             inst = b.instance
             inst.set_time(t)
             if inst.nx:

@@ -189,6 +189,8 @@ class ModelExchangeInstance(Instance):
         FMI 3 fmi3UpdateDiscreteStates, until no further update is needed), then Continuous-Time Mode."""
         super().initialize(start_time, parameters, tolerance, stop_time)
         self.nz = self.fmu.event_indicators
+        # FMI 2: unless completedIntegratorStepNotNeeded; FMI 3: if needsCompletedIntegratorStep (fmpy gives both so)
+        self.needs_completed_step = bool(getattr(self.fmu.description.modelExchange, "needsCompletedIntegratorStep", True))
         self._z = (ctypes.c_double * max(self.nz, 1))()
         self.terminate_requested = False
         self.next_event_time: float | None = None
