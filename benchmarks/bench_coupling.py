@@ -26,6 +26,23 @@ ROOT = Path(__file__).resolve().parents[1]
 FMU = ROOT / "fmus" / "CompressorStage.fmu"
 L1, L2, W, DURATION, RTOL = 0.05, 0.168, 50.0, 1.0, 1e-6
 PARAMS = {"V_dead": 62e-6, "x_top": L1 + L2}
+#: the same run as a cosim scenario (also timed by bench_events.py)
+SCENARIO = textwrap.dedent(f"""\
+    name: bench-coupling
+    mechanism:
+      type: slider-crank
+      crank:  {{length: 50 mm, mass: 0.85 kg, inertia: 772.66 kg*mm^2, com: 0 mm}}
+      rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}}
+      slider: {{mass: 1.5 kg}}
+    fmus:
+      cylinder: {{path: {FMU}, parameters: {{V_dead: 62 cm^3, x_top: 218 mm}}}}
+    connections:
+      - [mechanism.slider_position, cylinder.x]
+      - [mechanism.slider_velocity, cylinder.v]
+      - [cylinder.F_piston, mechanism.slider_force]
+    drive: {{type: constant-speed, speed: {W} rad/s}}
+    simulation: {{duration: {DURATION} s, output_step: 0.5 ms, rtol: {RTOL}, atol: 1e-8}}
+    """)
 
 
 def piston(t):
@@ -85,25 +102,9 @@ def raw_fmpy() -> tuple[float, str]:
 def cosim_master() -> tuple[float, str]:
     import cosim
     from cosim.engine.run import run_system
-    text = textwrap.dedent(f"""\
-        name: bench-coupling
-        mechanism:
-          type: slider-crank
-          crank:  {{length: 50 mm, mass: 0.85 kg, inertia: 772.66 kg*mm^2, com: 0 mm}}
-          rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}}
-          slider: {{mass: 1.5 kg}}
-        fmus:
-          cylinder: {{path: {FMU}, parameters: {{V_dead: 62 cm^3, x_top: 218 mm}}}}
-        connections:
-          - [mechanism.slider_position, cylinder.x]
-          - [mechanism.slider_velocity, cylinder.v]
-          - [cylinder.F_piston, mechanism.slider_force]
-        drive: {{type: constant-speed, speed: {W} rad/s}}
-        simulation: {{duration: {DURATION} s, output_step: 0.5 ms, rtol: {RTOL}, atol: 1e-8}}
-        """)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.yaml"
-        path.write_text(text)
+        path.write_text(SCENARIO)
         system = cosim.load(path).system()
         t0 = time.perf_counter()
         result = run_system(system, progress=False)

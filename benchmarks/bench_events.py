@@ -12,28 +12,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_coupling import DURATION, FMU, RTOL, W
+from bench_coupling import SCENARIO
 
 import cosim
 from cosim.engine import integrate as engine
 from cosim.engine.run import run_system
-
-SCENARIO = f"""name: bench-events
-mechanism:
-  type: slider-crank
-  crank:  {{length: 50 mm, mass: 0.85 kg, inertia: 772.66 kg*mm^2, com: 0 mm}}
-  rod:    {{length: 168 mm, mass: 0.15 kg, inertia: 451.95 kg*mm^2, com: 84 mm}}
-  slider: {{mass: 1.5 kg}}
-fmus:
-  cylinder: {{path: {FMU}, parameters: {{V_dead: 62 cm^3, x_top: 218 mm}}}}
-connections:
-  - [mechanism.slider_position, cylinder.x]
-  - [mechanism.slider_velocity, cylinder.v]
-  - [cylinder.F_piston, mechanism.slider_force]
-drive: {{type: constant-speed, speed: {W} rad/s}}
-simulation: {{duration: {DURATION} s, output_step: 0.5 ms, rtol: {RTOL}, atol: 1e-8}}
-"""
-
 
 def once(system) -> float:
     t0 = time.perf_counter()

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .drives import Drive, drive_from_spec
+from .drives import Drive, drive_from_spec, integrated_sample_count
 from .errors import ScenarioError
 from .fmi.plan import CouplingPlan, build_plan
 from .mechanism.loads import ConstantForce, ForceSpline, LoadFileError, SliderLoad, StrokeProfile
@@ -131,7 +131,8 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         plan, found = build_plan(spec, base_dir)
         problems += found
     drive = drive_from_spec(spec.drive)
-    samples = drive.sample_count(spec.simulation)
+    # an FMU-coupled run samples on the integrator's grid whatever its drive
+    samples = integrated_sample_count(spec.simulation) if plan is not None else drive.sample_count(spec.simulation)
     if samples > spec.simulation.max_samples:
         problems.append(f"simulation: {samples:.3g} output samples (about {samples * 45 * 8 / 2 ** 30:.3g} GiB of "
                         f"series) exceed simulation.max_samples ({spec.simulation.max_samples}); lengthen output_step, "

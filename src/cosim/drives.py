@@ -84,7 +84,7 @@ class TorqueLine:
     torque_driven = True
 
     def sample_count(self, sim) -> int:
-        return int(min(round(sim.duration / (sim.output_step or 1e-3)), 2 ** 62)) + 1
+        return integrated_sample_count(sim)
 
     def torque(self, speed):
         """Drive torque [N m] at crank speed(s) [rad/s], same shape as `speed`."""
@@ -99,6 +99,12 @@ class TorqueLine:
 
 
 Drive = ConstantSpeed | Ramp | TorqueLine
+
+
+def integrated_sample_count(sim) -> int:
+    """Samples of a run through the stepped integrator (torque drive or FMUs): every `output_step`
+    (default 1 ms) over `duration`, both ends included."""
+    return int(min(round(sim.duration / (sim.output_step or 1e-3)), 2 ** 62)) + 1
 
 
 def drive_from_spec(spec) -> Drive:

@@ -261,7 +261,6 @@ def run_points(setup: SweepSetup, points: list[SweepPoint], workers: int | None 
         if scheduler is not None:
             try:
                 from dask.distributed import Client
-                from dask.distributed import as_completed as dask_completed
             except ImportError:
                 raise InputError("--scheduler needs the dask extra: pip install 'cosim[dask]'") from None
             try:

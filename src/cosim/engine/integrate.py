@@ -25,6 +25,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 from tqdm import tqdm
 
+from ..drives import integrated_sample_count
 from ..errors import CouplingError, FMUError, SimulationError
 from ..fmi.description import FMU
 from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
@@ -141,13 +142,10 @@ class CoupledSystem:
                 block.state_names = fmu.state_names
                 offset += n
                 state_starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality != "input"}
-                if state_starts:
+                if state_starts:  # the plan has checked that each names a continuous state
                     x = instance.states()
                     for name, value in state_starts.items():
-                        if name in block.state_names:
-                            x[block.state_names.index(name)] = value
-                        else:
-                            raise FMUError(fp.name, f"start value for {name!r}, which is not a continuous state")
+                        x[block.state_names.index(name)] = value
                     instance.set_states(x)
             self.blocks.append(block)
         self.size = offset
@@ -307,6 +305,7 @@ class _EventLocator:
         #: the events after which the FMU's continuous states changed (a bounce, a reset)
         self.jumps: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
         self.count = 0
+        self._pending: list[np.ndarray] | None = None  # indicators at the end of the step just taken
         self._z = self._indicators(0.0, system.initial_state()) if self.blocks else None
 
     def next_time_event(self) -> float:
@@ -349,7 +348,7 @@ class _EventLocator:
     def accept(self, t: float, y: np.ndarray) -> None:
         """The step to t had no state event: its indicators become the reference of the next step."""
         if self.blocks:
-            self._z = getattr(self, "_pending", None) or self._indicators(t, y)
+            self._z = self._pending if self._pending is not None else self._indicators(t, y)
             self._pending = None
 
     def handle(self, t: float, y: np.ndarray, blocks: list[_Coupled]) -> np.ndarray:
@@ -514,7 +513,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     sim = system.simulation
     duration = sim.duration
     step = sim.output_step or 1e-3
-    t_out = np.linspace(0.0, duration, int(round(duration / step)) + 1)
+    t_out = np.linspace(0.0, duration, integrated_sample_count(sim))
     rows: list[tuple[float, np.ndarray, float, dict, dict]] = []
     calls = [0]
 
@@ -548,14 +547,13 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             clock.advance(0.0, lambda _t: y0)
             max_step = min(sim.max_step or np.inf, clock.h_max)
             events = _EventLocator(system)
-            t0 = 0.0
 
             def start(t: float, y: np.ndarray):
                 """A fresh solver from (t, y), bounded by the next time event of any ME FMU."""
                 return SOLVERS[sim.method](fun, t, y, min(duration, events.next_time_event()), rtol=sim.rtol,
                                            atol=sim.atol, max_step=max_step)
 
-            solver = start(t0, y0)
+            solver = start(0.0, y0)
             sample(0.0, y0)
             next_out = 1
             while True:

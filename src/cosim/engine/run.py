@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import SimulationError
+from ..errors import CouplingError, FMUError, SimulationError
 from ..mechanism.dynamics import Mechanism
 from ..results.compressor import compressor_metrics
 from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle
@@ -33,7 +33,6 @@ def run_system(system, progress: bool = True) -> Run:
 
 
 def _integrated(system, progress: bool) -> Run:
-    from ..errors import CouplingError, FMUError
     from .integrate import CoupledSystem, integrate
     try:
         if system.coupled and system.simulation.isolation == "process":

@@ -7,6 +7,7 @@ a run that fails leaves no summary that looks finished.
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import io
 import json
@@ -130,7 +131,7 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
 
 def _clean_stale(out_dir: Path) -> None:
     """Remove temporaries of earlier runs into `out_dir` that were interrupted (their process is gone)."""
-    for stale in out_dir.parent.glob(f".{out_dir.name}.*.tmp"):
+    for stale in out_dir.parent.glob(f".{glob.escape(out_dir.name)}.*.tmp"):
         pid = stale.name.rsplit(".", 2)[-2].split("-")[0]
         if pid.isdigit() and _alive(int(pid)):
             continue

@@ -6,7 +6,6 @@ one is that module and one line here."""
 from __future__ import annotations
 
 from importlib import import_module
-from pathlib import Path
 from typing import Callable
 
 #: study name -> module (imported on first use, so the CLI starts fast)
