@@ -1,17 +1,19 @@
 """Unit conversion at the edges: scenario strings such as ``"50 mm"`` or ``"1787 rpm"`` to SI floats.
 
 Inside cosim every quantity is a plain float in SI units (m, kg, s, N, rad, Pa, K).
-This module is the only place that knows about pint.
+This module is the only place that knows about pint. pint is imported on first use, and the affine
+SI conversion of every unit string it has converted is kept on disk (`cosim.cache`), so a scenario
+whose units were seen before is read without importing pint at all.
 """
 
 from __future__ import annotations
 
 import math
 import re
+import sys
 from functools import lru_cache
 
-import pint
-
+from .cache import DiskCache, library_version
 from .errors import InputError
 
 #: Dimension name -> (pint dimensionality string, SI unit, example shown in error messages).
@@ -37,18 +39,37 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
 }
 
 
+def _pint():
+    """pint, imported on first use. Its optional support of dask arrays would import dask (0.13 s),
+    which cosim never hands it: dask is kept out while pint is imported (a None entry in sys.modules
+    makes that import fail inside pint's guard), then let in again for cosim's own use."""
+    if "pint" not in sys.modules and "dask" not in sys.modules:
+        sys.modules["dask"] = None  # type: ignore[assignment]
+        try:
+            import pint
+        finally:
+            if sys.modules.get("dask", 0) is None:
+                del sys.modules["dask"]
+    import pint
+    return pint
+
+
 @lru_cache(maxsize=1)
-def registry() -> pint.UnitRegistry:
+def registry():
     """The shared pint registry (created once; pint registries are expensive)."""
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
-    return ureg
+    return _pint().UnitRegistry(autoconvert_offset_to_baseunit=True)
+
+
+@lru_cache(maxsize=1)
+def _conversions() -> DiskCache:
+    return DiskCache("units", library_version("pint"))
 
 
 class UnitError(InputError):
     """A value does not have the expected physical dimension or cannot be parsed."""
 
 
-def parse_quantity(value: object, expected: str, numeric_strings: bool = True) -> "float | pint.Quantity":
+def parse_quantity(value: object, expected: str, numeric_strings: bool = True):
     """A scenario value as a plain float (a number, taken as SI) or a pint quantity (a string with a unit).
 
     `expected` describes the wanted value for the error messages ("a length such as '50 mm'").
@@ -108,13 +129,26 @@ def to_si(value: object, dimension: str) -> float:
     dim_string, si_unit, example = DIMENSIONS[dimension]
     noun = "dimensionless number" if dimension == "dimensionless" else dimension.replace("_", " ")
     expected = f"a {noun} such as '{example}'"
+    if isinstance(value, str) and len(value) <= 100:
+        # a unit converted before: its affine map to SI, exactly as pint computed it (see _cached_si)
+        match = QUANTITY.match(value)
+        known = _conversions().get(f"{dimension}|{match['unit'].strip()}") if match else None
+        if isinstance(known, list) and len(known) == 2 and all(type(x) is float for x in known):
+            return _finite(float(match["number"]) * known[0] + known[1], value, expected)
     quantity = parse_quantity(value, expected)
-    ureg = registry()
-    if not isinstance(quantity, pint.Quantity):
+    if isinstance(quantity, float):
         if dimension == "temperature":
             raise UnitError(f"expected {expected} with its unit ('293.15 K' or '20 degC'), got the bare number "
                             f"{value!r}: a bare temperature is ambiguous")
         return float(quantity)
+    si = _pint_si(quantity, value, dimension, expected, noun)
+    _cache_conversion(value, dimension, si)
+    return si
+
+
+def _pint_si(quantity, value: object, dimension: str, expected: str, noun: str) -> float:
+    ureg = registry()
+    dim_string, si_unit, _ = DIMENSIONS[dimension]
     wanted = ureg.get_dimensionality(dim_string) if dim_string else ureg.dimensionless.dimensionality
     if quantity.dimensionality != wanted:
         raise UnitError(f"expected {expected}, got {value!r} ({quantity.units:~} is not a {noun})")
@@ -123,3 +157,19 @@ def to_si(value: object, dimension: str) -> float:
         return float(quantity.to("Hz").magnitude) * 2.0 * math.pi
     si = float(quantity.to(si_unit).magnitude) if si_unit else float(quantity.to("dimensionless").magnitude)
     return _finite(si, value, expected)
+
+
+def _cache_conversion(value: str, dimension: str, si: float) -> None:
+    """Keep a multiplicative unit's factor to SI (pint converts by `value * factor`, so the factor is its
+    conversion of 1), when it gives this value's conversion to the last bit: a cached conversion is
+    pint's own number. Units with an offset (degC) and the Hz -> rad/s case always go through pint."""
+    match = QUANTITY.match(value)
+    unit = match["unit"].strip()
+    at = lambda x: _pint_si(registry().Quantity(x, unit.replace("^", "**")), value, dimension, "", "")  # noqa: E731
+    try:
+        offset = at(0.0)
+        scale = at(1.0) - offset
+    except InputError:
+        return
+    if offset == 0.0 and float(match["number"]) * scale + offset == si:
+        _conversions().put(f"{dimension}|{unit}", [scale, offset])

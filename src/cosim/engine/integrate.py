@@ -13,6 +13,12 @@ step size is controlled by step doubling (one step of h against two of h/2).
 Data flow per evaluation: mechanism states -> mechanism signals (time, crank angle and speed,
 slider position and velocity) -> FMUs in dependency order -> mechanism inputs (slider force,
 crank torque) -> crank acceleration (torque drive) and FMU state derivatives.
+
+The right-hand side is lean: signals live in one list by index (`CoupledSystem.signal_names`), the
+mechanism is the scalar kernel (`cosim.mechanism.kernel`), the FMU's C functions are bound once on
+preallocated buffers, outputs are read only where something needs them inside the solve (a prescribed
+drive needs no slider force), and recorded outputs are read only at the output samples, which are
+taken from the solver's dense output, vectorised per step, into preallocated arrays (`Samples`).
 """
 
 from __future__ import annotations
@@ -30,10 +36,14 @@ from ..errors import CouplingError, FMUError, SimulationError
 from ..fmi.description import FMU
 from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
 from ..fmi.plan import CouplingPlan, Endpoint, Interface
-from ..mechanism.dynamics import Mechanism
-from ..mechanism.kinematics import unit_kinematics
+from ..mechanism.kernel import ScalarKernel
 
 SOLVERS = {"LSODA": LSODA, "Radau": Radau, "BDF": BDF, "RK45": RK45, "DOP853": DOP853}
+
+#: the mechanism's signals, first in every signal list (their indices below)
+MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
+                     "mechanism.slider_velocity", "mechanism.slider_force", "mechanism.crank_torque")
+TIME, ANGLE, SPEED, POSITION, VELOCITY, FORCE, TORQUE = range(len(MECHANISM_SIGNALS))
 
 
 @dataclass
@@ -44,27 +54,34 @@ class _Coupled:
     model_exchange: bool  # else co-simulation
     instance: ModelExchangeInstance | CoSimulationInstance
     input_names: list[str]
-    input_sources: list[str]  # signal keys feeding the inputs
-    output_names: list[str]  # outputs other blocks need during integration
+    #: per input: (index of the source signal, scale, offset): value = source * scale + offset (units)
+    input_sources: list[tuple[int, float, float]]
+    output_names: list[str]  # outputs other blocks need
+    output_index: list[int]  # their signal indices
     record_names: list[str]
+    #: whether the outputs are needed inside the solve (an FMU input or a torque drive uses them)
+    outputs_in_rhs: bool = True
     state_slice: slice = field(default_factory=lambda: slice(0, 0))
     state_names: list[str] = field(default_factory=list)
+    nx: int = 0
     step: float | None = None
-    #: unit conversion of each input: value = source * scale + offset
-    input_scale: list[float] = field(default_factory=list)
-    input_offset: list[float] = field(default_factory=list)
     # co-simulation: outputs at the last two communication points, for linear extrapolation
     cs_times: list[float] = field(default_factory=list)
     cs_values: list[np.ndarray] = field(default_factory=list)
-
-    def input_values(self, signals: dict[str, float]) -> list[float]:
-        """The connected inputs from the coupled signals, in the FMU's units."""
-        return [signals[s] * k + o for s, k, o in zip(self.input_sources, self.input_scale, self.input_offset)]
 
     def setup_accessors(self) -> None:
         self.inputs = self.instance.reals(self.input_names)
         self.outputs = self.instance.reals(self.output_names)
         self.recorded = self.instance.reals(self.record_names)
+        self._input_buffer = self.inputs._buf
+
+    def set_inputs(self, v: list[float]) -> None:
+        """Set the connected inputs from the signal values `v`, in the FMU's units."""
+        if self.inputs.n:
+            buffer = self._input_buffer
+            for i, (j, k, o) in enumerate(self.input_sources):
+                buffer[i] = v[j] * k + o
+            self.inputs.write()
 
     def extrapolated(self, t: float) -> np.ndarray:
         if len(self.cs_times) == 1:
@@ -82,8 +99,7 @@ class CoupledSystem:
         self.simulation = system.simulation
         self.drive = system.drive
         self.plan: CouplingPlan = system.plan or CouplingPlan()
-        self.mech = Mechanism(system.mechanism)
-        self.kind = self.mech.kind
+        self.kernel = ScalarKernel(system.mechanism)
         self.torque_driven = system.drive.torque_driven
         self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
@@ -94,6 +110,12 @@ class CoupledSystem:
         self.units: dict[str, str] = {}
         #: every Float64 parameter's value after initialisation, per FMU (SI as the FMU declares them)
         self.parameters: dict[str, dict[str, float]] = {}
+        #: the coupled signals by index: the mechanism's, then every FMU output another block needs
+        self.signal_names: list[str] = list(MECHANISM_SIGNALS)
+        #: the recorded FMU outputs, "FMU.variable", in the order of `record`
+        self.record_keys: list[str] = []
+        self.rhs_calls = 0
+        self.size = 2 if self.torque_driven else 0
 
     # ------------------------------------------------------------------ set-up
     def __enter__(self) -> "CoupledSystem":
@@ -110,7 +132,9 @@ class CoupledSystem:
     def _open(self) -> None:
         plan, sim = self.plan, self.simulation
         needed = {str(c.source) for c in plan.connections}
-        offset = 2 if self.torque_driven else 0
+        fmu_inputs = {str(c.source) for c in plan.connections if c.destination.owner != "mechanism"}
+        index = {name: i for i, name in enumerate(self.signal_names)}
+        offset = self.size
         for fp in plan.fmus:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             me = fp.interface is Interface.MODEL_EXCHANGE
@@ -127,17 +151,22 @@ class CoupledSystem:
             instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
             if me and instance.terminate_requested:
                 raise FMUError(fp.name, "asked to terminate during its initialisation")
+            outputs = [v for v in fp.outputs if f"{fp.name}.{v}" in needed]
+            for v in outputs:
+                index[f"{fp.name}.{v}"] = len(self.signal_names)
+                self.signal_names.append(f"{fp.name}.{v}")
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
-                             [str(c.source) for c in inputs],
-                             [v for v in fp.outputs if f"{fp.name}.{v}" in needed],
-                             plan.record.get(fp.name, []), step=fp.step or fmu.default_step,
-                             input_scale=[c.scale for c in inputs], input_offset=[c.offset for c in inputs])
+                             [(index[str(c.source)], c.scale, c.offset) for c in inputs],
+                             outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
+                             outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
+                             step=fp.step or fmu.default_step)
             block.setup_accessors()
+            self.record_keys += [f"{fp.name}.{n}" for n in block.record_names]
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
             real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
             self.parameters[fp.name] = dict(zip(real_parameters, map(float, instance.get_reals(real_parameters))))
             if me:
-                n = instance.nx
+                block.nx = n = instance.nx
                 block.state_slice = slice(offset, offset + n)
                 block.state_names = fmu.state_names
                 offset += n
@@ -149,67 +178,99 @@ class CoupledSystem:
                     instance.set_states(x)
             self.blocks.append(block)
         self.size = offset
+        self.v = [0.0] * len(self.signal_names)
         self.mech_inputs = {
-            target: [(str(c.source), c.scale, c.offset) for c in plan.connections
+            target: [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
                      if c.destination == Endpoint("mechanism", target)]
             for target in ("slider_force", "crank_torque")}
+        self._force_inputs, self._torque_inputs = self.mech_inputs["slider_force"], self.mech_inputs["crank_torque"]
+        self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
 
     def initial_state(self) -> np.ndarray:
         y = np.zeros(self.size)
         if self.torque_driven:
             y[0], y[1] = self.drive.initial_angle, self.drive.initial_speed
-        for b in self.blocks:
-            if b.model_exchange and b.instance.nx:
-                y[b.state_slice] = b.instance.states()
+        for b in self._me_states:
+            y[b.state_slice] = b.instance.states()
         return y
 
     # ------------------------------------------------------------------ evaluation
-    def crank_motion(self, t: float, y: np.ndarray) -> tuple[float, float, float | None]:
-        """Angle, speed and (prescribed drives) acceleration of the crank at time t."""
+    def update(self, t: float, y: np.ndarray, mechanism_inputs: bool) -> float | None:
+        """Bring every signal in `v` and every ME FMU to (t, y): mechanism signals, then each FMU in
+        dependency order (time, states, inputs set; outputs read where needed), then, with
+        `mechanism_inputs` (always for a torque drive), the slider force and crank torque. Returns the
+        crank acceleration [rad/s^2] (a prescribed drive's, or the torque drive's when computed)."""
+        v = self.v
         if self.torque_driven:
-            return float(y[0]), float(y[1]), None
-        return self.drive.motion_at(t)
-
-    def evaluate(self, t: float, y: np.ndarray, record: bool = False):
-        """All coupled signals at (t, y): returns (signals, crank accel, state derivative, recorded)."""
-        angle, speed, acceleration = self.crank_motion(t, y)
-        position, velocity = self.kind.slider_state(self.mech.params, angle, speed)
-        signals = {"mechanism.time": t, "mechanism.crank_angle": angle, "mechanism.crank_speed": speed,
-                   "mechanism.slider_position": position, "mechanism.slider_velocity": velocity}
-        dy = np.zeros(self.size)
-        recorded: dict[str, float] = {}
+            angle, speed, acceleration = float(y[0]), float(y[1]), None
+            mechanism_inputs = True
+        else:
+            angle, speed, acceleration = self.drive.motion_at(t)
+        position, velocity = self.kernel.slider_state(angle, speed)
+        v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
         for b in self.blocks:
             if b.model_exchange:
                 inst = b.instance
                 inst.set_time(t)
-                if inst.nx:
+                if b.nx:
                     inst.set_states(y[b.state_slice])
-                b.inputs.set(b.input_values(signals))
-                values = b.outputs.get()
-                if inst.nx:
-                    dy[b.state_slice] = inst.derivatives()
-                if record:
-                    recorded.update(_finite_record(b, b.recorded.get(), t))
+                b.set_inputs(v)
+                if b.output_index and (mechanism_inputs or b.outputs_in_rhs):
+                    values = b.outputs.read().tolist()
+                else:
+                    continue
+            elif b.output_index:
+                values = b.extrapolated(t)[: len(b.output_index)].tolist()
             else:
-                values = b.extrapolated(t)[: len(b.output_names)]
-                if record:
-                    recorded.update(_finite_record(b, b.extrapolated(t)[len(b.output_names):], t))
-            for n, v in zip(b.output_names, values):
-                signals[f"{b.name}.{n}"] = float(v)
-            if not np.all(np.isfinite(values)):
-                bad = [n for n, v in zip(b.output_names, values) if not math.isfinite(v)]
-                raise FMUError(b.name, f"output {bad[0]!r} is not finite at t = {t:.6g} s")
-        force = sum((signals[s] * k + o for s, k, o in self.mech_inputs["slider_force"]), 0.0)
-        torque = sum((signals[s] * k + o for s, k, o in self.mech_inputs["crank_torque"]), 0.0)
-        signals["mechanism.slider_force"], signals["mechanism.crank_torque"] = force, torque
-        load = self._scenario_load(angle, position, velocity)
+                continue
+            for j, x in zip(b.output_index, values):
+                if not math.isfinite(x):
+                    raise FMUError(b.name, f"output {self.signal_names[j].split('.', 1)[1]!r} is not finite "
+                                           f"at t = {t:.6g} s")
+                v[j] = x
+        if mechanism_inputs:
+            force = 0.0
+            for j, k, o in self._force_inputs:
+                force += v[j] * k + o
+            torque = 0.0
+            for j, k, o in self._torque_inputs:
+                torque += v[j] * k + o
+            v[FORCE], v[TORQUE] = force, torque
+            if self.torque_driven:
+                load = self._scenario_load(angle, position, velocity)
+                acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
+                                                              force + load)
+        return acceleration
+
+    def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
+        """dy/dt at (t, y): the ODE's right-hand side."""
+        self.rhs_calls += 1
+        acceleration = self.update(t, y, False)
+        dy = np.empty(self.size)
         if self.torque_driven:
-            unit = unit_kinematics(self.mech.params, np.array([angle]))
-            drive = torque + self.drive.torque_at(speed)
-            acceleration = float(self.mech.crank_acceleration(np.array([angle]), np.array([speed]),
-                                                              np.array([drive]), force + load, unit=unit)[0])
-            dy[0], dy[1] = speed, acceleration
-        return signals, acceleration, dy, recorded
+            dy[0], dy[1] = y[1], acceleration
+        for b in self._me_states:
+            dy[b.state_slice] = b.instance.derivatives()
+        return dy
+
+    def record(self, t: float, y: np.ndarray) -> tuple[float | None, np.ndarray]:
+        """At an output sample: every signal in `v` and the recorded FMU outputs (checked finite)."""
+        acceleration = self.update(t, y, True)
+        parts = []
+        for b in self.blocks:
+            if b.record_names:
+                values = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+                _check_finite(b, values, t)
+                parts.append(values)
+        return acceleration, (np.concatenate(parts) if parts else np.zeros(0))
+
+    def evaluate(self, t: float, y: np.ndarray, record: bool = False):
+        """All coupled signals at (t, y) by name: (signals, crank acceleration, state derivative, recorded)
+        (for inspection; the engine uses `update`, `derivative` and `record`)."""
+        acceleration, recorded = self.record(t, y)
+        signals = dict(zip(self.signal_names, self.v))
+        dy = self.derivative(t, y)
+        return signals, acceleration, dy, dict(zip(self.record_keys, map(float, recorded))) if record else {}
 
     def _scenario_load(self, angle: float, position: float, velocity: float) -> float:
         if self.system.load is None:
@@ -227,7 +288,7 @@ class CoupledSystem:
                 continue  # the FMU declares it does not need the call (FMI 2/3 model description)
             inst = b.instance
             inst.set_time(t)
-            if inst.nx:
+            if b.nx:
                 inst.set_states(y[b.state_slice])
             enter_event, terminate = inst.completed_step()
             if terminate:
@@ -248,13 +309,13 @@ class CoupledSystem:
     def cs_sample(self, b: _Coupled) -> np.ndarray:
         return np.concatenate([b.outputs.get(), b.recorded.get()])
 
-    def cs_macro_step(self, t: float, h: float, signals: dict[str, float], tol: float) -> tuple[float, float]:
-        """Step every CS FMU from t, inputs held at their values at t. When all of them can get and
-        set their state, h is halved until one step of h and two of h/2 agree to `tol` (relative);
+    def cs_macro_step(self, t: float, h: float, tol: float) -> tuple[float, float]:
+        """Step every CS FMU from t, inputs held at the signal values `v` of t. When all of them can get
+        and set their state, h is halved until one step of h and two of h/2 agree to `tol` (relative);
         returns the step taken and the step suggested next."""
         blocks = self.cs_blocks()
         for b in blocks:
-            b.inputs.set(b.input_values(signals))
+            b.set_inputs(self.v)
         if not all(b.instance.can_get_and_set_state for b in blocks):
             for b in blocks:
                 b.instance.do_step(t, h)
@@ -314,7 +375,7 @@ class _EventLocator:
         return min(times) if times else np.inf
 
     def _indicators(self, t: float, y: np.ndarray) -> list[np.ndarray]:
-        self.system.evaluate(t, y)  # sets time, states and inputs of every ME FMU
+        self.system.update(t, y, False)  # sets time, states and inputs of every ME FMU
         return [b.instance.indicators() for b in self.blocks]
 
     @staticmethod
@@ -353,7 +414,7 @@ class _EventLocator:
 
     def handle(self, t: float, y: np.ndarray, blocks: list[_Coupled]) -> np.ndarray:
         """Handle an event of `blocks` at time t with the continuous state y; returns the state to restart from."""
-        self.system.evaluate(t, y)
+        self.system.update(t, y, False)
         for b in blocks:
             changed = b.instance.handle_event(t)
             self.log[b.name].append(t)
@@ -443,9 +504,9 @@ class _CoSimulationClock:
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
         if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
-            signals = system.evaluate(0.0, y0)[0]
+            system.update(0.0, y0, True)
             for b in self.blocks:
-                b.inputs.set(b.input_values(signals))
+                b.set_inputs(system.v)
                 b.cs_values = [system.cs_sample(b)]
 
     def summary(self) -> dict[str, float]:
@@ -471,9 +532,8 @@ class _CoSimulationClock:
     def advance(self, until: float, state_at) -> None:
         """Step the CS FMUs until their time exceeds `until` (or the end); state_at(t) gives y(t)."""
         while self.blocks and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
-            signals = self.system.evaluate(self.t, state_at(self.t))[0]
-            taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), signals,
-                                                         self.tolerance)
+            self.system.update(self.t, state_at(self.t), True)
+            taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), self.tolerance)
             self.t += taken
             defect = self._defect(self.t)
             self.largest_defect = max(self.largest_defect, defect)
@@ -503,32 +563,60 @@ class _CoSimulationClock:
             self.smallest_step = min(self.smallest_step, h)
 
 
+class Samples:
+    """The output samples of a run in preallocated arrays (at most the run's output grid)."""
+
+    def __init__(self, capacity: int, size: int, signals: int, recorded: int):
+        self.time = np.empty(capacity)
+        self.state = np.empty((capacity, size))
+        self.accel = np.empty(capacity)
+        self.signals = np.empty((capacity, signals))
+        self.recorded = np.empty((capacity, recorded))
+        self.count = 0
+
+    def add(self, t: float, y: np.ndarray, acceleration: float | None, signals: list[float], recorded: np.ndarray) -> None:
+        i = self.count
+        self.time[i] = t
+        self.state[i] = y
+        self.accel[i] = np.nan if acceleration is None else acceleration
+        self.signals[i] = signals
+        self.recorded[i] = recorded
+        self.count = i + 1
+
+    def chunk(self, start: int, stop: int) -> tuple[np.ndarray, ...]:
+        """Copies of the samples start..stop-1 (what a watching parent process is sent)."""
+        return tuple(a[start:stop].copy() for a in (self.time, self.state, self.accel, self.signals, self.recorded))
+
+    @classmethod
+    def from_chunks(cls, chunks: list[tuple[np.ndarray, ...]]) -> "Samples":
+        samples = cls.__new__(cls)
+        samples.time, samples.state, samples.accel, samples.signals, samples.recorded = (
+            np.concatenate(parts) for parts in zip(*chunks))
+        samples.count = len(samples.time)
+        return samples
+
+
 def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> CoupledRun:
     """Run the coupled system over the scenario's duration, sampling at the output step.
 
     The continuous part (mechanism and ME FMUs) is one error-controlled solve; CS FMUs are stepped
     whenever the continuous solution reaches their communication time, with inputs from it, so the
     continuous part sees their outputs interpolated between, or extrapolated beyond, the last two
-    communication points (its steps are limited to the communication step)."""
+    communication points (its steps are limited to the communication step). `on_rows`, if given,
+    receives the samples as they are taken, in chunks (`Samples.chunk`)."""
     sim = system.simulation
     duration = sim.duration
     step = sim.output_step or 1e-3
     t_out = np.linspace(0.0, duration, integrated_sample_count(sim))
-    rows: list[tuple[float, np.ndarray, float, dict, dict]] = []
-    calls = [0]
-
-    def fun(t, y):
-        calls[0] += 1
-        return system.evaluate(t, y)[2]
-
+    samples = Samples(len(t_out), system.size, len(system.signal_names), len(system.record_keys))
     sent = [0]
 
-    def sample(t, y):
-        signals, acc, _, recorded = system.evaluate(t, y, record=True)
-        rows.append((t, np.array(y, copy=True), acc, recorded, signals))
-        if on_rows is not None and len(rows) - sent[0] >= STREAM_ROWS:  # the samples so far, to a watchdog
-            on_rows(rows[sent[0]:])
-            sent[0] = len(rows)
+    def sample(t: float, y: np.ndarray) -> None:
+        acceleration, recorded = system.record(t, y)
+        samples.add(t, y, acceleration, system.v, recorded)
+        if on_rows is not None and samples.count - sent[0] >= STREAM_ROWS:  # the samples so far, to a watchdog
+            on_rows(samples.chunk(sent[0], samples.count))
+            sent[0] = samples.count
 
     bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
                disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
@@ -547,11 +635,13 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             clock.advance(0.0, lambda _t: y0)
             max_step = min(sim.max_step or np.inf, clock.h_max)
             events = _EventLocator(system)
+            # the dense output is built only when a step has samples, event indicators or CS FMUs to serve
+            always_dense = bool(events.blocks or clock.blocks)
 
             def start(t: float, y: np.ndarray):
                 """A fresh solver from (t, y), bounded by the next time event of any ME FMU."""
-                return SOLVERS[sim.method](fun, t, y, min(duration, events.next_time_event()), rtol=sim.rtol,
-                                           atol=sim.atol, max_step=max_step)
+                return SOLVERS[sim.method](system.derivative, t, y, min(duration, events.next_time_event()),
+                                           rtol=sim.rtol, atol=sim.atol, max_step=max_step)
 
             solver = start(0.0, y0)
             sample(0.0, y0)
@@ -567,22 +657,29 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 t_old = solver.t
                 message = solver.step()
                 steps += 1
+                t_new, y_now = solver.t, solver.y
                 if solver.status == "failed":
-                    raise CouplingError(f"the ODE solver failed at t = {solver.t:.6g} s: {message}")
-                if not np.all(np.isfinite(solver.y)):
-                    raise CouplingError(_diverged(system, solver.y, solver.t))
-                if system.torque_driven and abs(solver.y[1]) > sim.max_speed:
-                    raise CouplingError(f"the solver diverged at t = {solver.t:.6g} s: the crank speed "
-                                        f"{solver.y[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
-                if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(solver.t)):
-                    raise CouplingError(f"the solver stalled at t = {solver.t:.6g} s: step size {solver.step_size:.3g} s")
-                dense = solver.dense_output()
-                crossing = events.locate(t_old, solver.t, dense)
-                t_end = solver.t if crossing is None else crossing[0]
-                while next_out < len(t_out) and t_out[next_out] <= t_end + 1e-12 and (
-                        crossing is None or t_out[next_out] < t_end):
-                    sample(float(t_out[next_out]), dense(t_out[next_out]))
-                    next_out += 1
+                    raise CouplingError(f"the ODE solver failed at t = {t_new:.6g} s: {message}")
+                if not np.isfinite(y_now).all():
+                    raise CouplingError(_diverged(system, y_now, t_new))
+                if system.torque_driven and abs(y_now[1]) > sim.max_speed:
+                    raise CouplingError(f"the solver diverged at t = {t_new:.6g} s: the crank speed "
+                                        f"{y_now[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
+                if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(t_new)):
+                    raise CouplingError(f"the solver stalled at t = {t_new:.6g} s: step size {solver.step_size:.3g} s")
+                due = next_out < len(t_out) and t_out[next_out] <= t_new + 1e-12
+                if always_dense or due:
+                    dense = solver.dense_output()
+                crossing = events.locate(t_old, t_new, dense)
+                t_end = t_new if crossing is None else crossing[0]
+                stop = next_out
+                while stop < len(t_out) and t_out[stop] <= t_end + 1e-12 and (crossing is None or t_out[stop] < t_end):
+                    stop += 1
+                if stop > next_out:  # this step's samples, from one vectorised call of the dense output
+                    states = np.atleast_2d(dense(t_out[next_out:stop]).T)
+                    for t, y in zip(t_out[next_out:stop].tolist(), states):
+                        sample(t, y)
+                    next_out = stop
                 clock.advance(t_end, dense)
                 bar.update(t_end - bar.n)
                 if crossing is not None:  # a state event: handle it and restart from the FMUs' new states
@@ -590,49 +687,49 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                     y_new = events.handle(te, np.array(dense(te)), blocks)
                     solver = start(te, y_new)
                     continue
-                step_event = system.completed_step(solver.t, solver.y)
+                step_event = system.completed_step(t_new, y_now)
                 if step_event:
-                    y_new = events.handle(solver.t, np.array(solver.y), step_event)
-                    solver = start(solver.t, y_new)
+                    y_new = events.handle(t_new, np.array(y_now), step_event)
+                    solver = start(t_new, y_new)
                 events.accept(solver.t, solver.y)
     except Terminated as stop:  # the FMU asked to stop: the run ends here, complete
         terminated = str(stop)
-        while next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
+        while dense is not None and next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
             sample(float(t_out[next_out]), dense(t_out[next_out]))
             next_out += 1
     except (FMUError, CouplingError, SimulationError) as exc:  # samples so far are kept
         error = str(exc)
     finally:
         bar.close()
-    if on_rows is not None and len(rows) > sent[0]:
-        on_rows(rows[sent[0]:])
-    if not rows:
+    if on_rows is not None and samples.count > sent[0]:
+        on_rows(samples.chunk(sent[0], samples.count))
+    if not samples.count:
         raise CouplingError(error or "nothing was simulated")
-    return assemble_run(system, rows, error, steps, calls[0], clock, terminated, events)
+    return assemble_run(system, samples, error, steps, system.rhs_calls, clock, terminated, events)
 
 
 #: samples sent at a time to a watching parent process (isolation: process)
 STREAM_ROWS = 20
 
 
-def assemble_run(system, rows: list, error: str | None, steps: int, rhs_calls: int, clock=None,
+def assemble_run(system, samples: Samples, error: str | None, steps: int, rhs_calls: int, clock=None,
                  terminated: str | None = None, events=None) -> CoupledRun:
-    """The CoupledRun of the sample rows (t, y, acceleration, recorded, signals) of a run."""
-    time = np.array([r[0] for r in rows])
-    recorded = {k: np.array([r[3].get(k, np.nan) for r in rows]) for k in rows[0][3]}
-    signals = {k: np.array([r[4].get(k, np.nan) for r in rows]) for k in rows[0][4]}
-    return CoupledRun(time, np.array([r[1] for r in rows]), np.array([np.nan if r[2] is None else r[2] for r in rows]),
-                      recorded, signals, error is None, error, steps, rhs_calls, system.units,
-                      system.parameters, clock.summary() if clock is not None else {},
+    """The CoupledRun of a run's samples; `system` gives the names (signal_names, record_keys), units and
+    parameters."""
+    n = samples.count
+    time = samples.time[:n]
+    recorded = {k: samples.recorded[:n, i].copy() for i, k in enumerate(system.record_keys)}
+    signals = {k: samples.signals[:n, i].copy() for i, k in enumerate(system.signal_names)}
+    return CoupledRun(time, samples.state[:n], samples.accel[:n], recorded, signals, error is None, error, steps,
+                      rhs_calls, system.units, system.parameters, clock.summary() if clock is not None else {},
                       terminated, _defect_at_samples(clock, time), events.summary() if events is not None else {})
 
 
-def _finite_record(b: _Coupled, values: np.ndarray, t: float) -> dict[str, float]:
-    """The recorded outputs of a block by name; a NaN or infinite one ends the run, naming it."""
-    if not np.all(np.isfinite(values)):
-        bad = next(n for n, v in zip(b.record_names, values) if not math.isfinite(v))
+def _check_finite(b: _Coupled, values: np.ndarray, t: float) -> None:
+    """A NaN or infinite recorded output ends the run, naming it."""
+    if not np.isfinite(values).all():
+        bad = next(n for n, v in zip(b.record_names, values.tolist()) if not math.isfinite(v))
         raise FMUError(b.name, f"recorded output {bad!r} is not finite at t = {t:.6g} s")
-    return {f"{b.name}.{n}": v for n, v in zip(b.record_names, values)}
 
 
 def _defect_at_samples(clock: _CoSimulationClock | None, time: np.ndarray) -> np.ndarray | None:

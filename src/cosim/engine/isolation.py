@@ -16,7 +16,7 @@ import signal
 import time
 
 from ..errors import CouplingError
-from .integrate import CoupledRun, CoupledSystem, assemble_run, integrate
+from .integrate import CoupledRun, CoupledSystem, Samples, assemble_run, integrate
 
 #: seconds between checks of the child
 POLL = 0.1
@@ -27,7 +27,8 @@ def _child(system, connection) -> None:
     faulthandler.disable()  # a crash of the FMU is reported by the parent, in one line
     try:
         with CoupledSystem(system) as coupled:
-            connection.send(("opened", (coupled.extracted, coupled.units, coupled.parameters)))
+            connection.send(("opened", (coupled.extracted, coupled.units, coupled.parameters, coupled.signal_names,
+                                        coupled.record_keys)))
             run = integrate(coupled, False, on_rows=lambda rows: connection.send(("rows", rows)))
         connection.send(("done", run))
     except Exception as exc:  # every failure is reported to the parent as text
@@ -44,10 +45,9 @@ def integrate_isolated(system, timeout: float) -> CoupledRun:
     child.start()
     sender.close()
     names = [f.name for f in system.plan.fmus]
-    rows: list = []
+    chunks: list = []
     extracted: list[str] = []
-    units: dict = {}
-    parameters: dict = {}
+    meta: tuple = ({}, {}, [], [])
     failure: str | None = None
     last = time.monotonic()
     try:
@@ -59,9 +59,9 @@ def integrate_isolated(system, timeout: float) -> CoupledRun:
                     kind, payload = "eof", None
                 last = time.monotonic()
                 if kind == "opened":
-                    extracted, units, parameters = payload
+                    extracted, *meta = payload
                 elif kind == "rows":
-                    rows += payload
+                    chunks.append(payload)
                 elif kind == "done":
                     return payload
                 elif kind == "error":
@@ -88,11 +88,11 @@ def integrate_isolated(system, timeout: float) -> CoupledRun:
         if failure is not None:
             for folder in extracted:
                 shutil.rmtree(folder, ignore_errors=True)
-    if not rows:
+    if not chunks:
         raise CouplingError(failure)
-    reached = rows[-1][0]
-    run = assemble_run(_Meta(units, parameters), rows, f"{failure} (after t = {reached:.6g} s)", 0, 0)
-    return run
+    samples = Samples.from_chunks(chunks)
+    reached = float(samples.time[-1])
+    return assemble_run(_Meta(*meta), samples, f"{failure} (after t = {reached:.6g} s)", 0, 0)
 
 
 def _death(child, names: list[str]) -> str:
@@ -109,5 +109,6 @@ def _death(child, names: list[str]) -> str:
 class _Meta:
     """What `assemble_run` needs of a CoupledSystem that lives in the (dead) child."""
 
-    def __init__(self, units: dict, parameters: dict):
+    def __init__(self, units: dict, parameters: dict, signal_names: list[str], record_keys: list[str]):
         self.units, self.parameters = units, parameters
+        self.signal_names, self.record_keys = signal_names, record_keys

@@ -13,8 +13,6 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from fmpy import read_model_description
-
 from ..errors import FMUError
 
 
@@ -52,6 +50,7 @@ class FMU:
         if not self.path.is_file():
             raise FMUError(self.name, f"file not found: {self.path}")
         try:
+            from fmpy import read_model_description  # the FMU stack loads only for scenarios with FMUs
             self.description = read_model_description(str(self.path))
         except Exception as exc:
             raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None

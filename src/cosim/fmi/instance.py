@@ -4,8 +4,9 @@ The differences between FMI 2 and FMI 3 (function names, argument lists, the ord
 initialisation calls) live in two small strategy classes, `Fmi2Calls` and `Fmi3Calls`, bound once
 per instance. Every FMI call goes through `Instance.call`, the one place where fmpy's
 FMICallException (or a crash of the binary) becomes an `FMUError` naming the FMU and the call.
-Get/set of Float64 variables uses preallocated ctypes buffers (`RealAccessor`), so the engine's
-right-hand side does no allocation.
+The calls of the engine's right-hand side (set time, states and inputs, get outputs and derivatives)
+go straight to the FMU's C functions on preallocated ctypes buffers (`RealAccessor`, `check`), so they
+cost what the C call costs; every other call goes through fmpy.
 """
 
 from __future__ import annotations
@@ -20,25 +21,29 @@ from ..errors import FMUError
 from .description import FMU
 
 
-class Fmi2Calls:
-    """FMI 2.0 calls on an fmpy FMU2 instance."""
-
-    version = "2"
+class _Calls:
+    """What the FMI 2 and 3 strategies share: the raw fmpy instance and its C functions."""
 
     def __init__(self, raw):
         self.raw = raw
-        self.get_real = lambda comp, refs, n, buf: raw.fmi2GetReal(comp, refs, n, buf)
-        self.set_real = lambda comp, refs, n, buf: raw.fmi2SetReal(comp, refs, n, buf)
+
+    def c_function(self, name: str):
+        """The C function of the FMU's binary, with the argument types fmpy declared for it."""
+        return getattr(self.raw.dll, name)
+
+
+class Fmi2Calls(_Calls):
+    """FMI 2.0 calls on an fmpy FMU2 instance."""
+
+    version = "2"
+    get_name, set_name = "fmi2GetReal", "fmi2SetReal"
+    continuous = ("fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetContinuousStates", "fmi2GetDerivatives")
 
     def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
         set_values()
         self.raw.setupExperiment(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
         self.raw.enterInitializationMode()
         self.raw.exitInitializationMode()
-
-    def model_exchange(self):
-        r = self.raw
-        return r.fmi2SetTime, r.fmi2SetContinuousStates, r.fmi2GetContinuousStates, r.fmi2GetDerivatives
 
     def event_update(self):
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
@@ -50,24 +55,18 @@ class Fmi2Calls:
     get_state, set_state, free_state = "getFMUstate", "setFMUstate", "freeFMUstate"
 
 
-class Fmi3Calls:
+class Fmi3Calls(_Calls):
     """FMI 3.0 calls on an fmpy FMU3 instance."""
 
     version = "3"
-
-    def __init__(self, raw):
-        self.raw = raw
-        self.get_real = lambda comp, refs, n, buf: raw.fmi3GetFloat64(comp, refs, n, buf, n)
-        self.set_real = lambda comp, refs, n, buf: raw.fmi3SetFloat64(comp, refs, n, buf, n)
+    get_name, set_name = "fmi3GetFloat64", "fmi3SetFloat64"
+    continuous = ("fmi3SetTime", "fmi3SetContinuousStates", "fmi3GetContinuousStates",
+                  "fmi3GetContinuousStateDerivatives")
 
     def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
         self.raw.enterInitializationMode(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
         set_values()
         self.raw.exitInitializationMode()
-
-    def model_exchange(self):
-        r = self.raw
-        return r.fmi3SetTime, r.fmi3SetContinuousStates, r.fmi3GetContinuousStates, r.fmi3GetContinuousStateDerivatives
 
     def event_update(self):
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
@@ -115,7 +114,17 @@ class Instance:
 
     def reals(self, names: list[str]) -> "RealAccessor":
         """A reusable accessor for a fixed list of variables (fast repeated get/set)."""
-        return RealAccessor(self, [self.fmu.variable(n).value_reference for n in names])
+        return RealAccessor(self, [self.fmu.variable(n).value_reference for n in names], list(names))
+
+    def check(self, function, args: tuple, what: Callable[[], str]) -> None:
+        """Call one of the FMU's C functions directly (the hot path); a status above Warning or a crash
+        becomes an FMUError naming the FMU and `what()` (built only on failure)."""
+        try:
+            status = function(*args)
+        except OSError as exc:
+            raise FMUError(self.name, f"{what()} crashed: {exc}") from None
+        if status > 1:  # fmi2/fmi3: 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal
+            raise FMUError(self.name, f"{what()} failed with status {status}")
 
     def set_reals(self, values: dict[str, float]) -> None:
         if values:
@@ -150,25 +159,41 @@ class Instance:
 
 
 class RealAccessor:
-    """get/set of a fixed list of Float64 variables through preallocated ctypes arrays."""
+    """get/set of a fixed list of Float64 variables: the FMU's C function called directly (fmpy's wrapper,
+    which checks and logs every call in Python, is bypassed) on preallocated ctypes buffers, with the
+    status checked here (Discard, Error, Fatal fail naming the variables)."""
 
-    def __init__(self, instance: Instance, refs: list[int]):
+    def __init__(self, instance: Instance, refs: list[int], names: list[str] | None = None):
         self.instance = instance
         self.n = len(refs)
+        self.names = names or [str(r) for r in refs]
         self._refs = (ctypes.c_uint32 * self.n)(*refs)
-        self._buf = (ctypes.c_double * self.n)()
-        self._get, self._set = instance.calls.get_real, instance.calls.set_real
+        self._buf = (ctypes.c_double * max(self.n, 1))()
+        #: the buffer as a numpy array: `read` fills it, `write` sends it
+        self.values = np.frombuffer(self._buf, dtype=float, count=self.n)
+        calls = instance.calls
+        extra = (self.n,) if calls.version == "3" else ()  # FMI 3 passes the number of values too
+        self._args = (instance.component, self._refs, self.n, self._buf, *extra)
+        self._get, self._set = calls.c_function(calls.get_name), calls.c_function(calls.set_name)
+
+    def read(self) -> np.ndarray:
+        """The variables' current values, in `values` (overwritten by the next read)."""
+        if self.n:
+            self.instance.check(self._get, self._args, lambda: f"{self.instance.calls.get_name} of {self.names}")
+        return self.values
 
     def get(self) -> np.ndarray:
+        return self.read().copy()
+
+    def write(self) -> None:
+        """Send `values` to the FMU."""
         if self.n:
-            self.instance.call(self._get, self.instance.component, self._refs, self.n, self._buf)
-        return np.frombuffer(self._buf, dtype=float, count=self.n).copy()
+            self.instance.check(self._set, self._args, lambda: f"{self.instance.calls.set_name} of {self.names}")
 
     def set(self, values) -> None:
-        if not self.n:
-            return
-        self._buf[:] = [float(v) for v in values]
-        self.instance.call(self._set, self.instance.component, self._refs, self.n, self._buf)
+        if self.n:
+            self.values[:] = values
+            self.write()
 
 
 class ModelExchangeInstance(Instance):
@@ -196,23 +221,33 @@ class ModelExchangeInstance(Instance):
         self.next_event_time: float | None = None
         self.event_iteration("the initial event iteration")
         self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
-        self.nx = self.fmu.state_count
-        self._x = (ctypes.c_double * max(self.nx, 1))()
-        self._dx = (ctypes.c_double * max(self.nx, 1))()
-        self._set_time, self._set_x, self._get_x, self._get_dx = self.calls.model_exchange()
+        self.nx = n = self.fmu.state_count
+        self._x = (ctypes.c_double * max(n, 1))()
+        self._dx = (ctypes.c_double * max(n, 1))()
+        self._xv = np.frombuffer(self._x, dtype=float, count=n)
+        self._dxv = np.frombuffer(self._dx, dtype=float, count=n)
+        self._names = self.calls.continuous
+        set_time, set_x, get_x, get_dx = map(self.calls.c_function, self._names)
+        self._set_time = set_time
+        self._set_x, self._get_x, self._get_dx = (set_x, (self.component, self._x, n)), (get_x, (self.component, self._x, n)), (get_dx, (self.component, self._dx, n))
 
     def states(self) -> np.ndarray:
         if self.nx:
-            self.call(self._get_x, self.component, self._x, self.nx)
-        return np.frombuffer(self._x, dtype=float, count=self.nx).copy()
+            self.check(*self._get_x, lambda: self._names[2])
+        return self._xv.copy()
 
     def set_time(self, t: float) -> None:
-        self.call(self._set_time, self.component, t)
+        try:
+            status = self._set_time(self.component, t)
+        except OSError as exc:
+            raise FMUError(self.name, f"{self._names[0]} crashed: {exc}") from None
+        if status > 1:
+            raise FMUError(self.name, f"{self._names[0]}(t = {t:.6g} s) failed with status {status}")
 
     def set_states(self, x) -> None:
         if self.nx:
-            self._x[:] = [float(v) for v in x]
-            self.call(self._set_x, self.component, self._x, self.nx)
+            self._xv[:] = x
+            self.check(*self._set_x, lambda: self._names[1])
 
     def event_iteration(self, what: str = "the event iteration") -> bool:
         """In Event Mode: update the discrete states until the FMU needs no further update (bounded);
@@ -253,9 +288,10 @@ class ModelExchangeInstance(Instance):
         return tuple(bool(x) for x in self.call(self.raw.completedIntegratorStep, what="completed integrator step"))
 
     def derivatives(self) -> np.ndarray:
+        """The state derivatives, in a buffer overwritten by the next call (copy to keep them)."""
         if self.nx:
-            self.call(self._get_dx, self.component, self._dx, self.nx)
-        return np.frombuffer(self._dx, dtype=float, count=self.nx).copy()
+            self.check(*self._get_dx, lambda: self._names[3])
+        return self._dxv
 
 
 class CoSimulationInstance(Instance):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import re
 
-import fmpy
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -149,6 +148,7 @@ def resolve_path(path: str, scenario_dir: Path) -> Path | None:
 
 
 def _platforms(path: Path) -> list[str]:
+    import fmpy
     try:
         return list(fmpy.supported_platforms(str(path)))
     except Exception:
@@ -189,6 +189,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
         if interface is Interface.CO_SIMULATION and not fmu.supports_co_simulation:
             problems.append(f"{key}.interface: {fs.path} has no Co-Simulation interface")
         platforms = _platforms(path)
+        import fmpy  # the FMU stack loads only for scenarios with FMUs (start-up time)
         if fmpy.platform not in platforms and fmpy.platform_tuple not in platforms:
             problems.append(f"{key}.path: {fs.path} has no binary for this platform ({fmpy.platform}); it has "
                             f"{sorted(p for p in platforms if p != 'c-code') or 'none'}")

@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Literal, Protocol
 
 import numpy as np
-from scipy.interpolate import Akima1DInterpolator
 
 from ..errors import InputError
 
@@ -81,6 +80,7 @@ class ForceSpline:
         # three periods so the Akima slopes at the wrap point see neighbours on both sides
         wrapped_a = np.concatenate([a - 360.0, a, a + 360.0])
         wrapped_f = np.tile(f, 3)
+        from scipy.interpolate import Akima1DInterpolator  # only for runs with a spline (start-up time)
         self._spline = Akima1DInterpolator(wrapped_a, wrapped_f)
         self._origin = a[0]
 

@@ -50,6 +50,31 @@ class ScotchYoke(MechanismKind):
         l1, l2 = p.crank.length, p.rod.length
         return l1 * math.cos(angle) + l2, -l1 * math.sin(angle) * speed
 
+    def forward_function(self, p, gravity):
+        """Frictionless `solve` at zero crank acceleration, and J(a), at one configuration in floats, in the
+        vectorised model's order of operations (the same result to the last bit; a test holds it)."""
+        l1, l2, r1, r2 = p.crank.length, p.rod.length, p.crank.com, p.rod.com
+        m1, m2, m3, gx, gy = p.crank.mass, p.rod.mass, p.slider_mass, gravity[0], gravity[1]
+        i1, i2 = p.crank.inertia, p.rod.inertia
+
+        def terms(angle: float, speed: float, slider_force) -> tuple[float, float]:
+            c, s = math.cos(angle), math.sin(angle)
+            w2 = speed * speed
+            x_1 = l1 * -s
+            x_dd = w2 * (l1 * -c)
+            applied = slider_force(l1 * c + l2, speed * x_1) + m3 * gx
+            f_dx = m3 * x_dd - applied
+            f_bx = m2 * (x_dd - gx) + f_dx
+            pin_x, pin_y, g1_x, g1_y = l1 * c, l1 * s, r1 * c, r1 * s
+            f_ax, f_ay = m1 * (w2 * (r1 * -c) - gx) + f_bx, m1 * (w2 * (r1 * -s) - gy) + 0.0
+            torque = (g1_x * f_ay - g1_y * f_ax) + ((pin_x - g1_x) * 0.0 - (pin_y - g1_y) * f_bx)
+            g1_1x, g1_1y = r1 * -s, r1 * c
+            inertia = (i1 + m1 * (g1_1x * g1_1x + g1_1y * g1_1y) + m2 * (x_1 * x_1 + 0.0 * 0.0)
+                       + i2 * 0.0 + m3 * (x_1 * x_1))
+            return torque, inertia
+
+        return terms
+
     def solve(self, mech, k, applied, mag):
         """Newton-Euler of slider, yoke and crank.
 

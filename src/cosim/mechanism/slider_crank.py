@@ -62,6 +62,49 @@ class SliderCrank(MechanismKind):
         root = math.sqrt(l2 * l2 - (l1 * s) ** 2)
         return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
 
+    def forward_function(self, p, gravity):
+        """Frictionless `solve` at zero crank acceleration, and J(a), at one configuration in floats: the
+        same operations in the same order as `unit_kinematics`, `UnitKinematics.at` and `solve`, so the
+        result is the vectorised one to the last bit (a test holds it)."""
+        l1, l2, r1, r2, e = p.crank.length, p.rod.length, p.crank.com, p.rod.com, self.slider_offset(p)
+        m1, m2, m3, gx, gy = p.crank.mass, p.rod.mass, p.slider_mass, gravity[0], gravity[1]
+        i1, i2 = p.crank.inertia, p.rod.inertia
+
+        def terms(angle: float, speed: float, slider_force) -> tuple[float, float]:
+            c, s = math.cos(angle), math.sin(angle)
+            sin_phi = (e - l1 * s) / l2 if e else -(l1 / l2) * s
+            cos_phi = math.sqrt(1.0 - sin_phi * sin_phi)
+            phi = float(np.arctan2(sin_phi, cos_phi))  # numpy's, which can differ from math.atan2 in the last bit
+            phi_1 = -l1 * c / (l2 * cos_phi)
+            phi_2 = (l2 * phi_1 * phi_1 * sin_phi + l1 * s) / (l2 * cos_phi)
+            x = l1 * c + l2 * cos_phi
+            x_1 = -l1 * s - l2 * phi_1 * sin_phi
+            x_2 = -l1 * c - l2 * (phi_2 * sin_phi + phi_1 * phi_1 * cos_phi)
+            w2 = speed * speed
+            pin_x, pin_y, g1_x, g1_y = l1 * c, l1 * s, r1 * c, r1 * s
+            g2_x, g2_y = pin_x + r2 * cos_phi, pin_y + r2 * sin_phi
+            rp = r2 * phi_1
+            g2_1x, g2_1y = l1 * -s + rp * -sin_phi, l1 * c + rp * cos_phi
+            p2 = phi_1 * phi_1
+            g2_2x = l1 * -c + r2 * (phi_2 * -sin_phi - p2 * cos_phi)
+            g2_2y = l1 * -s + r2 * (phi_2 * cos_phi - p2 * sin_phi)
+            # Newton-Euler of `solve` without friction, crank acceleration 0
+            applied = slider_force(x, speed * x_1) + m3 * gx
+            sin_r, cos_r = math.sin(phi), math.cos(phi)
+            f_cx = m3 * (w2 * x_2) - applied
+            ri_x, ri_y = m2 * (w2 * g2_2x - gx), m2 * (w2 * g2_2y - gy)
+            f_cy = (((pin_x - g2_x) * ri_y - (pin_y - g2_y) * ri_x) + l2 * sin_r * f_cx
+                    - i2 * (w2 * phi_2)) / (l2 * cos_r)
+            f_bx, f_by = ri_x + f_cx, ri_y + f_cy
+            f_ax, f_ay = m1 * (w2 * (r1 * -c) - gx) + f_bx, m1 * (w2 * (r1 * -s) - gy) + f_by
+            torque = (g1_x * f_ay - g1_y * f_ax) + ((pin_x - g1_x) * f_by - (pin_y - g1_y) * f_bx)
+            g1_1x, g1_1y = r1 * -s, r1 * c
+            inertia = (i1 + m1 * (g1_1x * g1_1x + g1_1y * g1_1y) + m2 * (g2_1x * g2_1x + g2_1y * g2_1y)
+                       + i2 * (phi_1 * phi_1) + m3 * (x_1 * x_1))
+            return torque, inertia
+
+        return terms
+
     def solve(self, mech, k, applied, mag):
         """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
         p, g = mech.params, mech.gravity_xy

@@ -1,0 +1,78 @@
+"""The mechanism at one configuration in plain floats: the hot path of every integrated run.
+
+A torque-driven or FMU-coupled run evaluates the mechanism once per right-hand side, at one crank
+angle and speed. numpy's per-call cost on one-element arrays dominates there (about 150 us against
+a few us of arithmetic), so this kernel evaluates the same equations in Python floats.
+
+The input torque is affine in the crank acceleration, tau = tau0(a, w) + J(a) a_dd (Eqs. 2.32-2.36;
+`dynamics`), so a torque drive's crank acceleration is (tau - tau0) / J. Each kind's
+`forward_function` computes tau0 and J frictionless with the same operations in the same order as the
+vectorised Newton-Euler model, so the kernel gives its result to the last bit (held by a test, which
+also checks it against an independent Lagrange form; `unit_scalars`). Joint friction depends on the
+joint forces, iterated to a fixed point: a mechanism with friction, or of a kind without a float form,
+goes through the vectorised model (`Mechanism.crank_acceleration`) on one-element arrays.
+
+Units: SI (rad, rad/s, m, N, N m, kg m^2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dynamics import Mechanism
+from .parameters import MechanismParameters
+
+
+class ScalarKernel:
+    """Slider state and crank acceleration of one mechanism at one configuration, in floats."""
+
+    def __init__(self, params: MechanismParameters):
+        self.params = params
+        self.kind = params.model
+        self._gravity = tuple(float(g) for g in params.gravity_xy)
+        self._terms = None if params.friction else self.kind.forward_function(params, self._gravity)
+        #: whether the vectorised model is evaluated instead (joint friction, or a kind without a float form)
+        self.vectorised = self._terms is None
+        self._mechanism = Mechanism(params) if self.vectorised else None
+        spring = params.spring
+        self._spring = spring is not None
+        self._k, self._preload, self._free_offset = ((spring.stiffness, spring.preload, spring.free_offset)
+                                                     if spring is not None else (0.0, 0.0, 0.0))
+        self._mid = params.mid_stroke
+        self._c = params.slider_damping
+        self._external = 0.0
+
+    def slider_state(self, angle: float, speed: float) -> tuple[float, float]:
+        """Slider position [m] and velocity [m/s]."""
+        return self.kind.slider_state(self.params, angle, speed)
+
+    def slider_force(self, position: float, velocity: float) -> float:
+        """Spring and damping force on the slider along +x [N], in `Mechanism.torque`'s order, plus the
+        external force of the current evaluation."""
+        spring = -self._k * (position - self._mid - self._free_offset) + self._preload if self._spring else 0.0
+        return spring - self._c * velocity + self._external
+
+    def crank_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
+        """Crank acceleration [rad/s^2] under the input torque [N m] and an external force on the slider
+        along +x [N] (the spring, damping and gravity of the mechanism are added here)."""
+        if self.vectorised:
+            return float(self._mechanism.crank_acceleration(np.array([angle]), np.array([speed]),
+                                                            np.array([torque]), external_force)[0])
+        self._external = external_force
+        tau0, inertia = self._terms(angle, speed, self.slider_force)
+        return (torque - tau0) / inertia
+
+    def lagrange_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
+        """The same, frictionless, from Lagrange's equation J a_dd + h w^2 = tau + Q (an independent form
+        for tests): h = m1 g1'.g1'' + m2 g2'.g2'' + I2 phi' phi'' + m3 x' x'', Q the generalised force
+        of gravity and of the slider force."""
+        p = self.params
+        g1x, g1y, g1xx, g1yy, g2x, g2y, g2xx, g2yy, f1, f2, x, x1, x2 = self.kind.unit_scalars(p, angle)
+        m1, m2, m3 = p.crank.mass, p.rod.mass, p.slider_mass
+        gx, gy = self._gravity
+        inertia = p.crank.inertia + m1 * (g1x ** 2 + g1y ** 2) + m2 * (g2x ** 2 + g2y ** 2) + p.rod.inertia * f1 ** 2 + m3 * x1 ** 2
+        h = m1 * (g1x * g1xx + g1y * g1yy) + m2 * (g2x * g2xx + g2y * g2yy) + p.rod.inertia * f1 * f2 + m3 * x1 * x2
+        self._external = external_force
+        force = self.slider_force(x, x1 * speed)
+        q = (m1 * g1x + m2 * g2x + m3 * x1) * gx + (m1 * g1y + m2 * g2y) * gy + force * x1
+        return (torque - h * speed * speed + q) / inertia

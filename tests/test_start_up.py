@@ -1,0 +1,76 @@
+"""Start-up: a mechanism-only run loads neither pint (its units come from the disk cache), scipy.integrate
+nor the FMU stack, and a gas run does not import CoolProp once its constants are cached."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+PROBE = """
+import sys, cosim
+from cosim.cli import main
+code = main(sys.argv[1:])
+print(sorted(m for m in ("pint", "scipy.integrate", "fmpy", "CoolProp", "dask", "matplotlib") if m in sys.modules))
+"""
+
+
+def probe(tmp_path, *args) -> list[str]:
+    env = {"COSIM_CACHE_DIR": str(tmp_path / "cache"), "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
+    done = subprocess.run([sys.executable, "-c", PROBE, *args], capture_output=True, text=True, cwd=ROOT, env=env)
+    assert done.returncode == 0, done.stderr
+    return eval(done.stdout.strip().splitlines()[-1])
+
+
+def test_a_mechanism_run_loads_no_pint_scipy_integrate_or_fmpy_once_its_units_are_cached(tmp_path):
+    args = ("run", "scenarios/chapter3/table-3.1-slider-crank.yaml", "--out", str(tmp_path / "out"), "-q")
+    first = probe(tmp_path, *args)
+    assert "pint" in first  # the first run converts its units with pint and caches them
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())["variants"]
+    assert probe(tmp_path, *args) == []
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["variants"] == summary
+
+
+def test_cached_unit_conversions_are_pints_to_the_last_bit(tmp_path, monkeypatch):
+    import numpy as np
+    from cosim import units
+    monkeypatch.setenv("COSIM_CACHE_DIR", str(tmp_path))
+    units._conversions.cache_clear()
+    rng = np.random.default_rng(1)
+    cases = [("mm", "length"), ("kg*mm^2", "inertia"), ("rpm", "angular_velocity"), ("bar", "pressure"),
+             ("g", "mass"), ("N*s/m", "damping"), ("cm^3", "volume"), ("kN", "force"), ("deg", "angle")]
+    for unit, dimension in cases:
+        for x in rng.uniform(-1e3, 1e3, 50).tolist():
+            text = f"{x!r} {unit}"
+            through_pint = units._pint_si(units.parse_quantity(text, ""), text, dimension, "", "")
+            assert units.to_si(text, dimension) == through_pint  # the first fills the cache
+            assert units.to_si(text, dimension) == through_pint  # later ones read it
+    stored = json.loads(next(tmp_path.glob("units-*.json")).read_text())
+    assert {k.split("|")[1] for k in stored} >= {u for u, _ in cases}
+    units._conversions.cache_clear()
+
+
+def test_a_broken_cache_is_an_empty_cache(tmp_path, monkeypatch):
+    from cosim import units
+    monkeypatch.setenv("COSIM_CACHE_DIR", str(tmp_path))
+    units._conversions.cache_clear()
+    path = tmp_path / units._conversions().path.name
+    path.write_text('{"length|mm": [1000.0, 0.0], "length|cm": "x"')  # wrong and truncated
+    units._conversions.cache_clear()
+    assert units.to_si("50 mm", "length") == pytest.approx(0.05, rel=1e-15)
+    path.write_text('{"length|mm": "nonsense"}')
+    units._conversions.cache_clear()
+    assert units.to_si("50 mm", "length") == pytest.approx(0.05, rel=1e-15)
+    units._conversions.cache_clear()
+
+
+def test_coolprop_is_imported_once_per_gas_state(tmp_path):
+    code = ("import sys; from cosim.gas import cp_coefficients, air_properties; "
+            "print(cp_coefficients(293.15, 101300.0), air_properties().gamma, 'CoolProp' in sys.modules)")
+    env = {"COSIM_CACHE_DIR": str(tmp_path), "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
+    first, second = (subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env).stdout
+                     for _ in range(2))
+    assert first.strip().endswith("True") and second.strip().endswith("False")
+    assert first.rsplit(" ", 1)[0] == second.rsplit(" ", 1)[0]  # the same numbers, to the last digit
