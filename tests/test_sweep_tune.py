@@ -144,3 +144,30 @@ def test_sweep_on_a_real_dask_cluster_equals_embedded(tmp_path):
                 p.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 p.kill()
+
+
+def test_a_coupled_sweep_keeps_its_duration_and_opens_each_fmu_once(tmp_path, monkeypatch):
+    """An FMU-coupled constant-speed scenario sweeps like any other: its points keep simulation.duration
+    (the FMU's tank must fill), the FMU file is read and extracted once for all points, and the table is
+    the same on one and on two workers; each point equals the scenario run at that speed."""
+    import shutil
+
+    import cosim
+    scenario = tmp_path / "coupled.yaml"
+    scenario.write_text((SCENARIOS / "compressor/spline-vs-coupled.yaml").read_text()
+                        .replace("fmus/CompressorStage.fmu", str(SCENARIOS.parent / "fmus/CompressorStage.fmu"))
+                        .replace("splines/relief-5bar.csv", str(SCENARIOS / "compressor/splines/relief-5bar.csv"))
+                        .replace("duration: 0.5 s, output_step: 0.05 ms", "duration: 0.3 s, output_step: 0.1 ms"))
+    extracted = []
+    unpack = shutil.unpack_archive
+    monkeypatch.setattr(shutil, "unpack_archive", lambda *a, **k: (extracted.append(a[0]), unpack(*a, **k))[1])
+    setup = SweepSetup(scenario)
+    points = setup.points({"drive.speed": parse_values("60, 70, 80 rad/s")}, ["coupled"])
+    serial = run_points(setup, points, workers=1, progress=False)
+    assert len(extracted) == 1 and all(r.error is None for r in serial)
+    parallel = run_points(setup, points, workers=2, progress=False)
+    assert [r.metrics for r in serial] == [r.metrics for r in parallel]
+    at70 = cosim.load(scenario).run("coupled", **{"drive.speed": "70 rad/s"})
+    assert at70.series["time"][-1] == pytest.approx(0.3)
+    assert serial[1].metrics == at70.metrics
+    assert serial[0].metrics["torque_rms"] != serial[2].metrics["torque_rms"]

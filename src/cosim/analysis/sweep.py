@@ -24,6 +24,7 @@ from tqdm import tqdm
 
 from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
+from ..fmi.description import extract_shared, shared_fmus
 from ..scenario.loader import deep_merge, load_scenario
 
 #: Short names accepted for the most swept keys.
@@ -119,7 +120,9 @@ class SweepSetup:
             tree = {**tree, "drive": {"type": "constant-speed", "speed": overrides["drive.speed"]}}
         for key, value in overrides.items():
             tree = set_path(tree, key, value)
-        if tree.get("drive", {}).get("type") == "constant-speed":
+        if tree.get("drive", {}).get("type") == "constant-speed" and not tree.get("fmus"):
+            # a prescribed mechanism-only point runs whole revolutions (simulation.cycles); a coupled one
+            # keeps its duration and output step, which its FMUs need to settle
             sim = dict(tree.get("simulation") or {})
             sim.pop("duration", None)
             sim.pop("output_step", None)
@@ -173,7 +176,8 @@ def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> P
 
 
 def _evaluate_batch(setup_path: str, jobs: list[tuple[int, dict[str, Any], SweepPoint]]) -> list[tuple[int, PointResult]]:
-    return [(index, evaluate_point(setup_path, raw, point)) for index, raw, point in jobs]
+    with shared_fmus():  # a worker reads and extracts each FMU once (inherited from the parent when forked)
+        return [(index, evaluate_point(setup_path, raw, point)) for index, raw, point in jobs]
 
 
 #: seconds to reach a Dask scheduler, and without any worker before a sweep is given up
@@ -242,9 +246,20 @@ def run_points(setup: SweepSetup, points: list[SweepPoint], workers: int | None 
     scheduler -- address of an existing Dask scheduler ("tcp://host:port") to run on instead.
     Points are sent in batches (a few per worker) so that short runs are not dominated by overhead.
     """
+    with shared_fmus():
+        return _run_points(setup, points, workers, scheduler, progress, on_result)
+
+
+def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[PointResult]:
+    # set-up before the workers fork: the engine imported, the scenario's FMUs read and extracted once
+    # (forked workers inherit both; a Dask worker reads its own per batch)
+    from ..engine import run  # noqa: F401
     jobs = [(i, setup.variant_raw(p), p) for i, p in enumerate(points)]
+    if jobs:
+        build_variant(points[0].variant, jobs[0][1], setup.path.parent)
+        extract_shared()
     workers = workers or default_workers()
-    n_batches = 1 if workers == 1 and scheduler is None else max(1, min(len(jobs), 4 * workers))
+    n_batches = 1 if workers == 1 and scheduler is None else max(1, min(len(jobs), 16 * workers))
     batches = [b for b in (jobs[i::n_batches] for i in range(n_batches)) if b]
     results: list[PointResult | None] = [None] * len(jobs)
     bar = tqdm(total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point", disable=not progress or None)

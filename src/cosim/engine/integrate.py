@@ -65,6 +65,10 @@ class _Coupled:
     state_names: list[str] = field(default_factory=list)
     nx: int = 0
     step: float | None = None
+    #: ME: the C setters of time, states and inputs with their buffers (CoupledSystem.update), and the
+    #: C getter of the state derivatives with its arguments and its buffer as a numpy array
+    fast: tuple = ()
+    fast_derivatives: tuple = ()
     # co-simulation: outputs at the last two communication points, for linear extrapolation
     cs_times: list[float] = field(default_factory=list)
     cs_values: list[np.ndarray] = field(default_factory=list)
@@ -139,7 +143,9 @@ class CoupledSystem:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             me = fp.interface is Interface.MODEL_EXCHANGE
             instance = model_exchange(fmu) if me else co_simulation(fmu)
-            self.extracted.append(str(fmu.unzipped()))
+            folder = str(fmu.unzipped())
+            if not fmu.kept:  # a kept FMU's folder (a sweep's) outlives this run
+                self.extracted.append(folder)
             self._stack.callback(instance.close)
             parameters = dict(fp.parameters)
             gas = {k: v for k, v in self.gas_parameters.get(fp.name, {}).items() if k in fmu.variables}
@@ -170,6 +176,10 @@ class CoupledSystem:
                 block.state_slice = slice(offset, offset + n)
                 block.state_names = fmu.state_names
                 offset += n
+                set_time, component, states, set_states, state_args = instance.fast_setters()
+                block.fast = (set_time, component, states, block.state_slice, set_states, state_args,
+                              *block.inputs.raw_setter())
+                block.fast_derivatives = instance.fast_derivatives()
                 state_starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality != "input"}
                 if state_starts:  # the plan has checked that each names a continuous state
                     x = instance.states()
@@ -185,6 +195,11 @@ class CoupledSystem:
             for target in ("slider_force", "crank_torque")}
         self._force_inputs, self._torque_inputs = self.mech_inputs["slider_force"], self.mech_inputs["crank_torque"]
         self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
+        start, self._recording = 0, []
+        for b in self.blocks:
+            if b.record_names:
+                self._recording.append((b, slice(start, start + len(b.record_names))))
+                start += len(b.record_names)
 
     def initial_state(self) -> np.ndarray:
         y = np.zeros(self.size)
@@ -210,11 +225,21 @@ class CoupledSystem:
         v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
         for b in self.blocks:
             if b.model_exchange:
-                inst = b.instance
-                inst.set_time(t)
-                if b.nx:
-                    inst.set_states(y[b.state_slice])
-                b.set_inputs(v)
+                # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
+                # (0 OK, 1 Warning pass) and a failure is repeated through the checked calls, which name it
+                set_time, component, states, state_slice, set_states, state_args, buffer, set_inputs, input_args = b.fast
+                status = set_time(component, t)
+                if states is not None:
+                    states[:] = y[state_slice]
+                    status |= set_states(*state_args)
+                if input_args is not None:
+                    for i, (j, k, o) in enumerate(b.input_sources):
+                        buffer[i] = v[j] * k + o
+                    status |= set_inputs(*input_args)
+                if status > 1:
+                    b.instance.set_time(t)
+                    b.instance.set_states(y[state_slice])
+                    b.set_inputs(v)
                 if b.output_index and (mechanism_inputs or b.outputs_in_rhs):
                     values = b.outputs.read().tolist()
                 else:
@@ -250,24 +275,26 @@ class CoupledSystem:
         if self.torque_driven:
             dy[0], dy[1] = y[1], acceleration
         for b in self._me_states:
-            dy[b.state_slice] = b.instance.derivatives()
+            get_derivatives, args, derivatives = b.fast_derivatives
+            if get_derivatives(*args) > 1:
+                b.instance.derivatives()  # repeated through the checked call, which names the failure
+            dy[b.state_slice] = derivatives
         return dy
 
-    def record(self, t: float, y: np.ndarray) -> tuple[float | None, np.ndarray]:
-        """At an output sample: every signal in `v` and the recorded FMU outputs (checked finite)."""
+    def record(self, t: float, y: np.ndarray, out: np.ndarray) -> float | None:
+        """At an output sample: every signal in `v`, and the recorded FMU outputs written into `out` (in
+        `record_keys` order; the run checks them finite, `truncate_at_non_finite`). Returns the crank
+        acceleration."""
         acceleration = self.update(t, y, True)
-        parts = []
-        for b in self.blocks:
-            if b.record_names:
-                values = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
-                _check_finite(b, values, t)
-                parts.append(values)
-        return acceleration, (np.concatenate(parts) if parts else np.zeros(0))
+        for b, where in self._recording:
+            out[where] = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+        return acceleration
 
     def evaluate(self, t: float, y: np.ndarray, record: bool = False):
         """All coupled signals at (t, y) by name: (signals, crank acceleration, state derivative, recorded)
         (for inspection; the engine uses `update`, `derivative` and `record`)."""
-        acceleration, recorded = self.record(t, y)
+        recorded = np.empty(len(self.record_keys))
+        acceleration = self.record(t, y, recorded)
         signals = dict(zip(self.signal_names, self.v))
         dy = self.derivative(t, y)
         return signals, acceleration, dy, dict(zip(self.record_keys, map(float, recorded))) if record else {}
@@ -573,14 +600,17 @@ class Samples:
         self.signals = np.empty((capacity, signals))
         self.recorded = np.empty((capacity, recorded))
         self.count = 0
+        #: why the samples end early: a non-finite recorded output (`truncate_at_non_finite`)
+        self.non_finite: str | None = None
 
-    def add(self, t: float, y: np.ndarray, acceleration: float | None, signals: list[float], recorded: np.ndarray) -> None:
+    def add(self, t: float, y: np.ndarray, system: "CoupledSystem") -> None:
+        """The sample at (t, y): the system's signals, and its recorded outputs read into their row."""
         i = self.count
+        acceleration = system.record(t, y, self.recorded[i])
         self.time[i] = t
         self.state[i] = y
         self.accel[i] = np.nan if acceleration is None else acceleration
-        self.signals[i] = signals
-        self.recorded[i] = recorded
+        self.signals[i] = system.v
         self.count = i + 1
 
     def chunk(self, start: int, stop: int) -> tuple[np.ndarray, ...]:
@@ -592,7 +622,7 @@ class Samples:
         samples = cls.__new__(cls)
         samples.time, samples.state, samples.accel, samples.signals, samples.recorded = (
             np.concatenate(parts) for parts in zip(*chunks))
-        samples.count = len(samples.time)
+        samples.count, samples.non_finite = len(samples.time), None
         return samples
 
 
@@ -612,8 +642,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     sent = [0]
 
     def sample(t: float, y: np.ndarray) -> None:
-        acceleration, recorded = system.record(t, y)
-        samples.add(t, y, acceleration, system.v, recorded)
+        samples.add(t, y, system)
         if on_rows is not None and samples.count - sent[0] >= STREAM_ROWS:  # the samples so far, to a watchdog
             on_rows(samples.chunk(sent[0], samples.count))
             sent[0] = samples.count
@@ -637,6 +666,9 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             events = _EventLocator(system)
             # the dense output is built only when a step has samples, event indicators or CS FMUs to serve
             always_dense = bool(events.blocks or clock.blocks)
+            times = t_out.tolist()  # plain floats: the sample search below runs once per step
+            stepping_fmus = bool(clock.blocks)
+            completing = any(b.model_exchange and b.instance.needs_completed_step for b in system.blocks)
 
             def start(t: float, y: np.ndarray):
                 """A fresh solver from (t, y), bounded by the next time event of any ME FMU."""
@@ -660,34 +692,37 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 t_new, y_now = solver.t, solver.y
                 if solver.status == "failed":
                     raise CouplingError(f"the ODE solver failed at t = {t_new:.6g} s: {message}")
-                if not np.isfinite(y_now).all():
+                total = float(y_now.sum())  # not finite when any state is not (or the sum overflows)
+                if total - total != 0.0 and not np.isfinite(y_now).all():
                     raise CouplingError(_diverged(system, y_now, t_new))
                 if system.torque_driven and abs(y_now[1]) > sim.max_speed:
                     raise CouplingError(f"the solver diverged at t = {t_new:.6g} s: the crank speed "
                                         f"{y_now[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
                 if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(t_new)):
                     raise CouplingError(f"the solver stalled at t = {t_new:.6g} s: step size {solver.step_size:.3g} s")
-                due = next_out < len(t_out) and t_out[next_out] <= t_new + 1e-12
+                due = next_out < len(times) and times[next_out] <= t_new + 1e-12
                 if always_dense or due:
                     dense = solver.dense_output()
-                crossing = events.locate(t_old, t_new, dense)
+                crossing = events.locate(t_old, t_new, dense) if events.blocks else None
                 t_end = t_new if crossing is None else crossing[0]
                 stop = next_out
-                while stop < len(t_out) and t_out[stop] <= t_end + 1e-12 and (crossing is None or t_out[stop] < t_end):
+                while stop < len(times) and times[stop] <= t_end + 1e-12 and (crossing is None or times[stop] < t_end):
                     stop += 1
                 if stop > next_out:  # this step's samples, from one vectorised call of the dense output
                     states = np.atleast_2d(dense(t_out[next_out:stop]).T)
                     for t, y in zip(t_out[next_out:stop].tolist(), states):
                         sample(t, y)
                     next_out = stop
-                clock.advance(t_end, dense)
-                bar.update(t_end - bar.n)
+                if stepping_fmus:
+                    clock.advance(t_end, dense)
+                if progress:
+                    bar.update(t_end - bar.n)
                 if crossing is not None:  # a state event: handle it and restart from the FMUs' new states
                     te, blocks = crossing
                     y_new = events.handle(te, np.array(dense(te)), blocks)
                     solver = start(te, y_new)
                     continue
-                step_event = system.completed_step(t_new, y_now)
+                step_event = system.completed_step(t_new, y_now) if completing else None
                 if step_event:
                     y_new = events.handle(t_new, np.array(y_now), step_event)
                     solver = start(t_new, y_new)
@@ -701,6 +736,9 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         error = str(exc)
     finally:
         bar.close()
+    if truncate_at_non_finite(system.record_keys, samples):
+        error, terminated = samples.non_finite, None
+        sent[0] = min(sent[0], samples.count)
     if on_rows is not None and samples.count > sent[0]:
         on_rows(samples.chunk(sent[0], samples.count))
     if not samples.count:
@@ -725,11 +763,18 @@ def assemble_run(system, samples: Samples, error: str | None, steps: int, rhs_ca
                       terminated, _defect_at_samples(clock, time), events.summary() if events is not None else {})
 
 
-def _check_finite(b: _Coupled, values: np.ndarray, t: float) -> None:
-    """A NaN or infinite recorded output ends the run, naming it."""
-    if not np.isfinite(values).all():
-        bad = next(n for n, v in zip(b.record_names, values.tolist()) if not math.isfinite(v))
-        raise FMUError(b.name, f"recorded output {bad!r} is not finite at t = {t:.6g} s")
+def truncate_at_non_finite(record_keys: list[str], samples: Samples) -> bool:
+    """End the samples before the first one with a NaN or infinite recorded output (the run is then
+    incomplete there; `samples.non_finite` names the FMU, the output and the time); True if it did."""
+    recorded = samples.recorded[:samples.count]
+    bad = ~np.isfinite(recorded)
+    if not bad.any():
+        return False
+    row = int(np.argmax(bad.any(axis=1)))
+    fmu, name = record_keys[int(np.argmax(bad[row]))].split(".", 1)
+    samples.non_finite = f"FMU {fmu!r}: recorded output {name!r} is not finite at t = {samples.time[row]:.6g} s"
+    samples.count = row
+    return True
 
 
 def _defect_at_samples(clock: _CoSimulationClock | None, time: np.ndarray) -> np.ndarray | None:

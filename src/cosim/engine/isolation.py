@@ -16,7 +16,7 @@ import signal
 import time
 
 from ..errors import CouplingError
-from .integrate import CoupledRun, CoupledSystem, Samples, assemble_run, integrate
+from .integrate import CoupledRun, CoupledSystem, Samples, assemble_run, integrate, truncate_at_non_finite
 
 #: seconds between checks of the child
 POLL = 0.1
@@ -91,7 +91,11 @@ def integrate_isolated(system, timeout: float) -> CoupledRun:
     if not chunks:
         raise CouplingError(failure)
     samples = Samples.from_chunks(chunks)
-    reached = float(samples.time[-1])
+    if truncate_at_non_finite(meta[3], samples):
+        failure = samples.non_finite
+    if not samples.count:
+        raise CouplingError(failure)
+    reached = float(samples.time[samples.count - 1])
     return assemble_run(_Meta(*meta), samples, f"{failure} (after t = {reached:.6g} s)", 0, 0)
 
 

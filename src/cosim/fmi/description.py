@@ -8,8 +8,10 @@ Co-Simulation) are in `cosim.fmi.instance`.
 from __future__ import annotations
 
 import hashlib
+import os
 import shutil
 import tempfile
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,10 +43,58 @@ class VariableInfo:
         return self.type in ("Real", "Float64")
 
 
+#: FMUs kept open for many runs inside `shared_fmus`, by file (path, size, modification time) and name
+_shared: dict[tuple, "FMU"] | None = None
+
+
+@contextmanager
+def shared_fmus():
+    """Within this block an FMU file is read and extracted once and kept for every run (a sweep's
+    points): `FMU(...)` returns the kept one and closing it does nothing until the block ends. A
+    process forked inside the block inherits the kept FMUs. Nested blocks share the outer one."""
+    global _shared
+    if _shared is not None:
+        yield
+        return
+    _shared = {}
+    owner = os.getpid()
+    try:
+        yield
+    finally:
+        kept, _shared = _shared, None
+        if os.getpid() == owner:  # a forked child leaves the parent's folders alone
+            for fmu in kept.values():
+                fmu.release()
+
+
+def extract_shared() -> None:
+    """Extract every FMU kept by `shared_fmus` now (before worker processes fork)."""
+    for fmu in (_shared or {}).values():
+        fmu.unzipped()
+
+
 class FMU:
     """An FMU archive: its model description and extracted binaries. Close it to clean up."""
 
+    def __new__(cls, path: str | Path, name: str | None = None):
+        if _shared is None:
+            return super().__new__(cls)
+        p = Path(path)
+        try:
+            stat = p.stat()
+            key = (str(p.resolve()), stat.st_size, stat.st_mtime_ns, name or p.stem)
+        except OSError:
+            return super().__new__(cls)  # not a file: __init__ says so
+        if key not in _shared:
+            fmu = super().__new__(cls)
+            fmu.__init__(path, name)
+            fmu._kept = True
+            _shared[key] = fmu
+        return _shared[key]
+
     def __init__(self, path: str | Path, name: str | None = None):
+        if getattr(self, "_kept", False):
+            return  # a kept FMU (shared_fmus), already read
         self.path = Path(path)
         self.name = name or self.path.stem
         if not self.path.is_file():
@@ -89,6 +139,11 @@ class FMU:
             raise FMUError(self.name, f"has no variable {name!r}") from None
 
     @property
+    def kept(self) -> bool:
+        """Whether this FMU is kept open by `shared_fmus` (its folder outlives the run)."""
+        return getattr(self, "_kept", False)
+
+    @property
     def supports_model_exchange(self) -> bool:
         return self.description.modelExchange is not None
 
@@ -107,6 +162,11 @@ class FMU:
         return self._dir
 
     def close(self) -> None:
+        if not self.kept:
+            self.release()
+
+    def release(self) -> None:
+        """Remove the extracted archive (also for a kept FMU)."""
         if self._dir is not None:
             shutil.rmtree(self._dir, ignore_errors=True)
             self._dir = None

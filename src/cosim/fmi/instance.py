@@ -116,15 +116,15 @@ class Instance:
         """A reusable accessor for a fixed list of variables (fast repeated get/set)."""
         return RealAccessor(self, [self.fmu.variable(n).value_reference for n in names], list(names))
 
-    def check(self, function, args: tuple, what: Callable[[], str]) -> None:
+    def check(self, function, args: tuple, what: str) -> None:
         """Call one of the FMU's C functions directly (the hot path); a status above Warning or a crash
-        becomes an FMUError naming the FMU and `what()` (built only on failure)."""
+        becomes an FMUError naming the FMU and `what` (the call and its variables)."""
         try:
             status = function(*args)
         except OSError as exc:
-            raise FMUError(self.name, f"{what()} crashed: {exc}") from None
+            raise FMUError(self.name, f"{what} crashed: {exc}") from None
         if status > 1:  # fmi2/fmi3: 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal
-            raise FMUError(self.name, f"{what()} failed with status {status}")
+            raise FMUError(self.name, f"{what} failed with status {status}")
 
     def set_reals(self, values: dict[str, float]) -> None:
         if values:
@@ -175,11 +175,17 @@ class RealAccessor:
         extra = (self.n,) if calls.version == "3" else ()  # FMI 3 passes the number of values too
         self._args = (instance.component, self._refs, self.n, self._buf, *extra)
         self._get, self._set = calls.c_function(calls.get_name), calls.c_function(calls.set_name)
+        self._get_what, self._set_what = f"{calls.get_name} of {self.names}", f"{calls.set_name} of {self.names}"
+
+    def raw_setter(self) -> tuple:
+        """(ctypes buffer, C setter, its arguments) to send the buffer without checks, for a caller that
+        checks the returned status itself; (None, None, None) without variables."""
+        return (self._buf, self._set, self._args) if self.n else (None, None, None)
 
     def read(self) -> np.ndarray:
         """The variables' current values, in `values` (overwritten by the next read)."""
         if self.n:
-            self.instance.check(self._get, self._args, lambda: f"{self.instance.calls.get_name} of {self.names}")
+            self.instance.check(self._get, self._args, self._get_what)
         return self.values
 
     def get(self) -> np.ndarray:
@@ -188,7 +194,7 @@ class RealAccessor:
     def write(self) -> None:
         """Send `values` to the FMU."""
         if self.n:
-            self.instance.check(self._set, self._args, lambda: f"{self.instance.calls.set_name} of {self.names}")
+            self.instance.check(self._set, self._args, self._set_what)
 
     def set(self, values) -> None:
         if self.n:
@@ -231,9 +237,18 @@ class ModelExchangeInstance(Instance):
         self._set_time = set_time
         self._set_x, self._get_x, self._get_dx = (set_x, (self.component, self._x, n)), (get_x, (self.component, self._x, n)), (get_dx, (self.component, self._dx, n))
 
+    def fast_setters(self) -> tuple:
+        """(fmi2/fmi3SetTime, the component, the states buffer as a numpy array or None without states,
+        SetContinuousStates, its arguments) for a caller that checks the returned statuses itself."""
+        return (self._set_time, self.component, self._xv if self.nx else None, *self._set_x)
+
+    def fast_derivatives(self) -> tuple:
+        """(GetDerivatives / GetContinuousStateDerivatives, its arguments, its buffer as a numpy array)."""
+        return (*self._get_dx, self._dxv)
+
     def states(self) -> np.ndarray:
         if self.nx:
-            self.check(*self._get_x, lambda: self._names[2])
+            self.check(*self._get_x, self._names[2])
         return self._xv.copy()
 
     def set_time(self, t: float) -> None:
@@ -247,7 +262,7 @@ class ModelExchangeInstance(Instance):
     def set_states(self, x) -> None:
         if self.nx:
             self._xv[:] = x
-            self.check(*self._set_x, lambda: self._names[1])
+            self.check(*self._set_x, self._names[1])
 
     def event_iteration(self, what: str = "the event iteration") -> bool:
         """In Event Mode: update the discrete states until the FMU needs no further update (bounded);
@@ -290,7 +305,7 @@ class ModelExchangeInstance(Instance):
     def derivatives(self) -> np.ndarray:
         """The state derivatives, in a buffer overwritten by the next call (copy to keep them)."""
         if self.nx:
-            self.check(*self._get_dx, lambda: self._names[3])
+            self.check(*self._get_dx, self._names[3])
         return self._dxv
 
 

@@ -41,10 +41,8 @@ class ScalarKernel:
         self._mid = params.mid_stroke
         self._c = params.slider_damping
         self._external = 0.0
-
-    def slider_state(self, angle: float, speed: float) -> tuple[float, float]:
-        """Slider position [m] and velocity [m/s]."""
-        return self.kind.slider_state(self.params, angle, speed)
+        #: slider_state(angle, speed) -> slider position [m] and velocity [m/s] (the kind's float form)
+        self.slider_state = self.kind.slider_function(params)
 
     def slider_force(self, position: float, velocity: float) -> float:
         """Spring and damping force on the slider along +x [N], in `Mechanism.torque`'s order, plus the

@@ -9,6 +9,7 @@ spring, loads, energies, forward dynamics, is the same for every kind and lives 
 
 from __future__ import annotations
 
+from functools import partial
 from typing import ClassVar
 
 import numpy as np
@@ -59,6 +60,11 @@ class MechanismKind:
         The default goes through `unit_kinematics`; kinds override it with their closed form."""
         u = self.unit_kinematics(p, np.array([angle]))
         return float(u.slider[0][0]), float(u.slider[1][0]) * speed
+
+    def slider_function(self, p: "MechanismParameters"):
+        """`slider_state` bound to the parameters: (angle, speed) -> (position [m], velocity [m/s]), the
+        engine's hot path; kinds may return a closure over their constants."""
+        return partial(self.slider_state, p)
 
     def unit_scalars(self, p: "MechanismParameters", angle: float) -> tuple[float, ...]:
         """`unit_kinematics` at one angle as floats: the first and second angle derivatives of the crank's

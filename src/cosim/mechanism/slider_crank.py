@@ -62,6 +62,20 @@ class SliderCrank(MechanismKind):
         root = math.sqrt(l2 * l2 - (l1 * s) ** 2)
         return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
 
+    def slider_function(self, p):
+        if self.slider_offset(p):
+            return super().slider_function(p)
+        l1, l2 = p.crank.length, p.rod.length
+        sin, cos, sqrt = math.sin, math.cos, math.sqrt
+
+        def state(angle: float, speed: float) -> tuple[float, float]:
+            """Eqs. 2.27-2.28, as `slider_state`."""
+            c, s = cos(angle), sin(angle)
+            root = sqrt(l2 * l2 - (l1 * s) ** 2)
+            return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
+
+        return state
+
     def forward_function(self, p, gravity):
         """Frictionless `solve` at zero crank acceleration, and J(a), at one configuration in floats: the
         same operations in the same order as `unit_kinematics`, `UnitKinematics.at` and `solve`, so the

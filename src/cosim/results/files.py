@@ -55,10 +55,9 @@ def timeseries_csv(results: Iterable[Run]) -> str:
     for r in results:
         n = len(r.series["time"])
         data = np.column_stack([r.series.get(c, np.full(n, np.nan)) for c in columns])
-        body = io.StringIO()
-        np.savetxt(body, data, fmt="%.10g", delimiter=",")
-        name = _csv_field(r.name)
-        out.write("".join(f"{name},{line}\n" for line in body.getvalue().splitlines()))
+        # one C-level % format of every value (as np.savetxt's "%.10g", without its Python loop per row)
+        row = _csv_field(r.name).replace("%", "%%") + "," + ",".join(["%.10g"] * len(columns)) + "\n"
+        out.write((row * n) % tuple(data.ravel().tolist()))
     return out.getvalue()
 
 
