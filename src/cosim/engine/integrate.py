@@ -120,6 +120,7 @@ class CoupledSystem:
         self.record_keys: list[str] = []
         self.rhs_calls = 0
         self.size = 2 if self.torque_driven else 0
+        self._no_load = system.load is None
 
     # ------------------------------------------------------------------ set-up
     def __enter__(self) -> "CoupledSystem":
@@ -262,7 +263,7 @@ class CoupledSystem:
                 torque += v[j] * k + o
             v[FORCE], v[TORQUE] = force, torque
             if self.torque_driven:
-                load = self._scenario_load(angle, position, velocity)
+                load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
                 acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
                                                               force + load)
         return acceleration

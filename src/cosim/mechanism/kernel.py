@@ -40,15 +40,19 @@ class ScalarKernel:
                                                      if spring is not None else (0.0, 0.0, 0.0))
         self._mid = params.mid_stroke
         self._c = params.slider_damping
-        self._external = 0.0
+        self._external = [0.0]  # the external force of the evaluation under way [N]
+        k, mid, offset, preload, c, external = (self._k, self._mid, self._free_offset, self._preload, self._c,
+                                                self._external)
+        if self._spring:
+            def slider_force(x: float, v: float) -> float:
+                """Spring, damping and external force on the slider along +x [N], in `Mechanism.torque`'s order."""
+                return -k * (x - mid - offset) + preload - c * v + external[0]
+        else:
+            def slider_force(x: float, v: float) -> float:
+                return 0.0 - c * v + external[0]
+        self.slider_force = slider_force
         #: slider_state(angle, speed) -> slider position [m] and velocity [m/s] (the kind's float form)
         self.slider_state = self.kind.slider_function(params)
-
-    def slider_force(self, position: float, velocity: float) -> float:
-        """Spring and damping force on the slider along +x [N], in `Mechanism.torque`'s order, plus the
-        external force of the current evaluation."""
-        spring = -self._k * (position - self._mid - self._free_offset) + self._preload if self._spring else 0.0
-        return spring - self._c * velocity + self._external
 
     def crank_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
         """Crank acceleration [rad/s^2] under the input torque [N m] and an external force on the slider
@@ -56,7 +60,7 @@ class ScalarKernel:
         if self.vectorised:
             return float(self._mechanism.crank_acceleration(np.array([angle]), np.array([speed]),
                                                             np.array([torque]), external_force)[0])
-        self._external = external_force
+        self._external[0] = external_force
         tau0, inertia = self._terms(angle, speed, self.slider_force)
         return (torque - tau0) / inertia
 
@@ -70,7 +74,7 @@ class ScalarKernel:
         gx, gy = self._gravity
         inertia = p.crank.inertia + m1 * (g1x ** 2 + g1y ** 2) + m2 * (g2x ** 2 + g2y ** 2) + p.rod.inertia * f1 ** 2 + m3 * x1 ** 2
         h = m1 * (g1x * g1xx + g1y * g1yy) + m2 * (g2x * g2xx + g2y * g2yy) + p.rod.inertia * f1 * f2 + m3 * x1 * x2
-        self._external = external_force
+        self._external[0] = external_force
         force = self.slider_force(x, x1 * speed)
         q = (m1 * g1x + m2 * g2x + m3 * x1) * gx + (m1 * g1y + m2 * g2y) * gy + force * x1
         return (torque - h * speed * speed + q) / inertia

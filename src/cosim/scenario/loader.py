@@ -110,7 +110,7 @@ def parse_variant(merged: dict[str, Any]) -> tuple[ScenarioSpec | None, list[str
 MAX_SCENARIO_BYTES = 1_000_000
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml's parser when built with it
     """PyYAML's safe loader, refusing a mapping that repeats a key (YAML says keys are unique; PyYAML
     would silently keep the last one)."""
 
