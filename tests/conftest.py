@@ -146,5 +146,10 @@ def bouncing_ball_fmu(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def relay_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("relay_me", "relay", tmp_path_factory.mktemp("relay") / "Relay.fmu")
+
+
+@pytest.fixture(scope="session")
 def counter_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("counter_me", "counter", tmp_path_factory.mktemp("counter") / "Counter.fmu")

@@ -216,9 +216,11 @@ def test_bouncing_ball_state_events_in_a_run_coupled_to_the_mechanism(tmp_path, 
 
 
 def test_time_events_step_the_counter_and_its_terminate_request_ends_the_run(tmp_path, counter_fmu):
-    """A Model Exchange FMU without states whose count steps at every whole second (nextEventTime) and
-    which asks to terminate at the third: the solver is bounded by each time event, the FMU goes through
-    Event Mode there, and the run ends at t = 3 s, complete, saying why; the validator finds nothing."""
+    """A Model Exchange FMU without states whose Integer count steps at every whole second (nextEventTime)
+    and which asks to terminate at the third: the solver is bounded by each time event, the FMU goes
+    through Event Mode there, and the run ends at t = 3 s, complete, saying why; the Integer output is
+    recorded as numbers; the validator finds nothing, and fmpy's simulate_fmu steps and stops the same."""
+    from fmpy import simulate_fmu
     from fmpy.validation import validate_fmu
 
     import cosim
@@ -234,6 +236,11 @@ def test_time_events_step_the_counter_and_its_terminate_request_ends_the_run(tmp
     assert t[-1] == pytest.approx(3.0)
     for k in (1, 2):
         assert np.all(count[(t > k + 1e-3) & (t < k + 1 - 1e-3)] == k)
+    reference = simulate_fmu(str(counter_fmu), stop_time=10.0, output=["count"])
+    assert reference["time"][-1] == pytest.approx(3.0)  # fmpy stops there too (its last row is before the event)
+    steps = [reference["time"][np.argmax(reference["count"] >= k)] for k in (1, 2)]
+    np.testing.assert_allclose(steps, [1.0, 2.0], atol=1e-9)
+    np.testing.assert_array_equal(np.interp([0.5, 1.5, 2.5], t, count), [0, 1, 2])
 
 
 @pytest.mark.parametrize("fault, message", [(1, "died of SIGSEGV"), (2, "no progress for 2 s")])

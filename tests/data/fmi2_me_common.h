@@ -1,18 +1,21 @@
-/* The FMI 2.0 functions the hand-written Model Exchange test FMUs (bouncing_ball_me, counter_me) do not
- * need, in one place: no Integer/Boolean/String variables, no FMU state, no directional derivatives,
- * no status queries. Include it after fmi2Functions.h. */
+/* The FMI 2.0 functions the hand-written Model Exchange test FMUs (bouncing_ball_me, counter_me,
+ * relay_me) do not need, in one place: Integer/Boolean/String get/set (unless COSIM_FMU_TYPED), no FMU
+ * state, no directional derivatives, no status queries. Include it after fmi2Functions.h. */
 #ifndef COSIM_FMI2_ME_COMMON_H
 #define COSIM_FMI2_ME_COMMON_H
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) { return fmi2OK; }
+/* an FMU with variables of these types defines COSIM_FMU_TYPED and its own get/set functions */
+#ifndef COSIM_FMU_TYPED
 fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) { return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) { return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) { return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) { return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) { return n ? fmi2Error : fmi2OK; }
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) { return n ? fmi2Error : fmi2OK; }
+#endif
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state) { return fmi2Error; }
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state) { return fmi2Error; }
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) { return fmi2Error; }

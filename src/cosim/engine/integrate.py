@@ -74,9 +74,9 @@ class _Coupled:
     cs_values: list[np.ndarray] = field(default_factory=list)
 
     def setup_accessors(self) -> None:
-        self.inputs = self.instance.reals(self.input_names)
-        self.outputs = self.instance.reals(self.output_names)
-        self.recorded = self.instance.reals(self.record_names)
+        self.inputs = self.instance.values(self.input_names)
+        self.outputs = self.instance.values(self.output_names)
+        self.recorded = self.instance.values(self.record_names)
         self._input_buffer = self.inputs._buf
 
     def set_inputs(self, v: list[float]) -> None:
@@ -120,6 +120,7 @@ class CoupledSystem:
         self.record_keys: list[str] = []
         self.rhs_calls = 0
         self.size = 2 if self.torque_driven else 0
+        self.placeholder_state = False
         self._no_load = system.load is None
 
     # ------------------------------------------------------------------ set-up
@@ -140,6 +141,15 @@ class CoupledSystem:
         fmu_inputs = {str(c.source) for c in plan.connections if c.destination.owner != "mechanism"}
         index = {name: i for i, name in enumerate(self.signal_names)}
         offset = self.size
+        # the signals at t = 0, so that every FMU starts from its connected inputs (set in initialisation
+        # mode, as simulate_fmu does): the mechanism's first, each FMU's outputs as it is initialised
+        self.v = [0.0] * len(self.signal_names)
+        if self.torque_driven:
+            angle, speed = self.drive.initial_angle, self.drive.initial_speed
+        else:
+            angle, speed, _ = self.drive.motion_at(0.0)
+        self.v[TIME], self.v[ANGLE], self.v[SPEED] = 0.0, angle, speed
+        self.v[POSITION], self.v[VELOCITY] = self.kernel.slider_state(angle, speed)
         for fp in plan.fmus:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             me = fp.interface is Interface.MODEL_EXCHANGE
@@ -155,19 +165,24 @@ class CoupledSystem:
             # start values are set before initialisation: every one for a CS FMU (its states are its own),
             # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)
             starts = {k: v for k, v in fp.start.items() if not me or fmu.variables[k].causality == "input"}
-            instance.initialize(0.0, {**parameters, **starts}, tolerance=sim.rtol, stop_time=sim.duration)
+            connected = {c.destination.variable: self.v[index[str(c.source)]] * c.scale + c.offset
+                         for c in inputs if str(c.source) in index}
+            instance.initialize(0.0, {**parameters, **starts, **connected}, tolerance=sim.rtol, stop_time=sim.duration)
             if me and instance.terminate_requested:
                 raise FMUError(fp.name, "asked to terminate during its initialisation")
             outputs = [v for v in fp.outputs if f"{fp.name}.{v}" in needed]
             for v in outputs:
                 index[f"{fp.name}.{v}"] = len(self.signal_names)
                 self.signal_names.append(f"{fp.name}.{v}")
+                self.v.append(0.0)
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [(index[str(c.source)], c.scale, c.offset) for c in inputs],
                              outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
                              outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
                              step=fp.step or fmu.default_step)
             block.setup_accessors()
+            for j, x in zip(block.output_index, block.outputs.read().tolist()):  # for the FMUs downstream
+                self.v[j] = x
             self.record_keys += [f"{fp.name}.{n}" for n in block.record_names]
             self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
             real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
@@ -188,8 +203,10 @@ class CoupledSystem:
                         x[block.state_names.index(name)] = value
                     instance.set_states(x)
             self.blocks.append(block)
-        self.size = offset
-        self.v = [0.0] * len(self.signal_names)
+        # ME FMUs without continuous states beside a prescribed drive: one state that stays 0 keeps them in
+        # the stepped solve, whose steps (bounded by the output step) carry their event machinery
+        self.placeholder_state = offset == 0 and any(b.model_exchange for b in self.blocks)
+        self.size = offset or int(self.placeholder_state)
         self.mech_inputs = {
             target: [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
                      if c.destination == Endpoint("mechanism", target)]
@@ -272,7 +289,7 @@ class CoupledSystem:
         """dy/dt at (t, y): the ODE's right-hand side."""
         self.rhs_calls += 1
         acceleration = self.update(t, y, False)
-        dy = np.empty(self.size)
+        dy = np.zeros(self.size) if self.placeholder_state else np.empty(self.size)
         if self.torque_driven:
             dy[0], dy[1] = y[1], acceleration
         for b in self._me_states:
@@ -663,7 +680,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 bar.update(float(t) - bar.n)
         else:
             clock.advance(0.0, lambda _t: y0)
-            max_step = min(sim.max_step or np.inf, clock.h_max)
+            max_step = min(sim.max_step or np.inf, clock.h_max, step if system.placeholder_state else np.inf)
             events = _EventLocator(system)
             # the dense output is built only when a step has samples, event indicators or CS FMUs to serve
             always_dense = bool(events.blocks or clock.blocks)

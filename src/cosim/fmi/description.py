@@ -27,6 +27,10 @@ def file_sha256(path: Path) -> str:
     return h.hexdigest()
 
 
+#: the base units of an FMI unit definition, in order
+BASE_UNITS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+
+
 @dataclass(frozen=True)
 class VariableInfo:
     name: str
@@ -37,10 +41,24 @@ class VariableInfo:
     description: str
     start: float | None
     type: str = "Real"  # FMI 2: Real, Integer, Boolean, String, Enumeration; FMI 3: Float64, Int32, ...
+    #: FMI 3 array dimensions (empty for a scalar)
+    shape: tuple = ()
+    #: an Enumeration's items, name -> value
+    items: dict | None = None
+    #: the FMU's definition of `unit` (UnitDefinitions): (factor, offset, exponents of kg, m, s, A, K,
+    #: mol, cd, rad), value in base units = factor * value + offset; None without one
+    unit_base: tuple | None = None
 
     @property
     def is_float64(self) -> bool:
-        return self.type in ("Real", "Float64")
+        return self.type in ("Real", "Float64") and not self.shape
+
+    @property
+    def kind(self) -> str | None:
+        """float, integer, boolean, string (`cosim.fmi.types`), or None for what cosim does not handle
+        (Binary, Clock, arrays)."""
+        from .types import kind
+        return None if self.shape else kind(self.type)
 
 
 #: FMUs kept open for many runs inside `shared_fmus`, by file (path, size, modification time) and name
@@ -106,6 +124,11 @@ class FMU:
             raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None
         md = self.description
         self.fmi_version = md.fmiVersion.split(".")[0]
+        definitions = {}
+        for u in getattr(md, "unitDefinitions", None) or []:
+            b = u.baseUnit
+            if b is not None:
+                definitions[u.name] = (float(b.factor), float(b.offset), *(int(getattr(b, e) or 0) for e in BASE_UNITS))
         self.variables: dict[str, VariableInfo] = {}
         for v in md.modelVariables:
             start = None
@@ -115,9 +138,12 @@ class FMU:
                 pass
             declared = getattr(v, "declaredType", None)
             unit = v.unit or (getattr(declared, "unit", None) if declared is not None else None) or ""
+            items = {i.name: int(i.value) for i in getattr(declared, "items", None) or []} or None
             self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
                                                   v.variability or "continuous", unit,
-                                                  v.description or "", start, v.type or "Real")
+                                                  v.description or "", start, v.type or "Real",
+                                                  tuple(getattr(v, "dimensions", None) or ()), items,
+                                                  definitions.get(unit))
         self.state_count = len(md.derivatives)
         #: state-event indicators of the Model Exchange interface
         self.event_indicators = int(md.numberOfEventIndicators or 0)

@@ -12,6 +12,7 @@ cost what the C call costs; every other call goes through fmpy.
 from __future__ import annotations
 
 import ctypes
+import math
 from typing import Any, Callable
 
 import numpy as np
@@ -126,9 +127,20 @@ class Instance:
         if status > 1:  # fmi2/fmi3: 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal
             raise FMUError(self.name, f"{what} failed with status {status}")
 
-    def set_reals(self, values: dict[str, float]) -> None:
+    def values(self, names: list[str]) -> "RealAccessor | ValueAccessor":
+        """An accessor for variables of any type cosim handles (`RealAccessor` when all are Float64)."""
+        infos = [self.fmu.variable(n) for n in names]
+        if all(i.is_float64 for i in infos):
+            return self.reals(names)
+        return ValueAccessor(self, infos)
+
+    def set_values(self, values: dict[str, object]) -> None:
+        """Set variables of any type from Python values (float, int, bool, str)."""
         if values:
-            self.reals(list(values)).set(list(values.values()))
+            self.values(list(values)).set(list(values.values()))
+
+    def set_reals(self, values: dict[str, float]) -> None:
+        self.set_values(values)
 
     def get_reals(self, names: list[str]) -> np.ndarray:
         return self.reals(names).get()
@@ -136,7 +148,7 @@ class Instance:
     def initialize(self, start_time: float, parameters: dict[str, float], tolerance: float | None = None,
                    stop_time: float | None = None) -> None:
         """Set parameters and start values, and run the initialisation mode."""
-        self.call(self.calls.initialize, lambda: self.set_reals(parameters), tolerance, start_time, stop_time,
+        self.call(self.calls.initialize, lambda: self.set_values(parameters), tolerance, start_time, stop_time,
                   what="initialisation failed")
 
     def close(self) -> None:
@@ -200,6 +212,70 @@ class RealAccessor:
         if self.n:
             self.values[:] = values
             self.write()
+
+
+class ValueAccessor:
+    """get/set of a fixed list of variables of mixed FMI types (Integer, Boolean, String, Enumeration,
+    FMI 3 Float32 and Int/UInt of every width, and Float64), through each type's C function on its own
+    preallocated buffer. `values` holds them as floats (what the engine records and connects); `set`
+    takes Python values (a String variable is set from a str)."""
+
+    def __init__(self, instance: Instance, infos: list):
+        from .types import STRING, c_access, kind
+        self.instance = instance
+        self.n = len(infos)
+        self.names = [i.name for i in infos]
+        self._buf = (ctypes.c_double * max(self.n, 1))()
+        self.values = np.frombuffer(self._buf, dtype=float, count=self.n)
+        version = instance.fmu.fmi_version
+        by_type: dict[str, list[int]] = {}
+        for index, info in enumerate(infos):
+            if info.kind is None:
+                raise FMUError(instance.name, f"variable {info.name!r} is a{'n' if info.type[0] in 'AEIOU' else ''} "
+                                              f"{info.type}{' array' if info.shape else ''}, which cosim does not handle")
+            by_type.setdefault(info.type, []).append(index)
+        self._groups = []
+        for type_name, indices in by_type.items():
+            get_name, set_name, ctype = c_access(version, type_name)
+            n = len(indices)
+            refs = (ctypes.c_uint32 * n)(*[infos[i].value_reference for i in indices])
+            buffer = (ctype * n)()
+            extra = (n,) if version == "3" else ()
+            names = [infos[i].name for i in indices]
+            self._groups.append((indices, buffer, kind(type_name) == STRING, ctype,
+                                 instance.calls.c_function(get_name), instance.calls.c_function(set_name),
+                                 (instance.component, refs, n, buffer, *extra), f"{get_name} of {names}",
+                                 f"{set_name} of {names}"))
+
+    def read(self) -> np.ndarray:
+        """The variables' current values as floats (a String reads as NaN)."""
+        for indices, buffer, is_string, _, get, _, args, get_what, _ in self._groups:
+            self.instance.check(get, args, get_what)
+            for i, index in enumerate(indices):
+                self.values[index] = math.nan if is_string else float(buffer[i])
+        return self.values
+
+    def get(self) -> np.ndarray:
+        return self.read().copy()
+
+    def set(self, values) -> None:
+        """Set the variables from Python values in `names` order."""
+        values = list(values)
+        for indices, buffer, is_string, ctype, _, put, args, _, set_what in self._groups:
+            for i, index in enumerate(indices):
+                v = values[index]
+                buffer[i] = v.encode() if is_string else (float(v) if ctype in (ctypes.c_double, ctypes.c_float)
+                                                          else bool(v) if ctype is ctypes.c_bool else int(v))
+            self.instance.check(put, args, set_what)
+
+    def write(self) -> int:
+        """Send `values` (floats) to the FMU; returns 0 (a failure raises, naming the call)."""
+        self.set(self.values.tolist())
+        return 0
+
+    def raw_setter(self) -> tuple:
+        """(the float buffer, a setter returning a status, its arguments), as `RealAccessor.raw_setter`."""
+        return (self._buf, self.write, ()) if self.n else (None, None, None)
 
 
 class ModelExchangeInstance(Instance):

@@ -17,6 +17,10 @@ from pathlib import Path
 from ..errors import FMUError
 from ..units import parse_quantity, registry
 from .description import FMU, file_sha256
+from .types import BOOLEAN, FLOAT, INTEGER, scenario_value
+
+#: the kinds of variables cosim records and connects (as floats)
+NUMERIC = (FLOAT, INTEGER, BOOLEAN)
 
 #: mechanism quantities that can feed FMU inputs (functions of the mechanism's states only) [SI unit]
 MECHANISM_OUTPUTS = {"time": "s", "crank_angle": "rad", "crank_speed": "rad/s",
@@ -33,52 +37,91 @@ def pint_unit(fmu_unit: str) -> str:
     return re.sub(r"([A-Za-z])(-?\d+)", r"\1**\2", u)
 
 
-def convert(value, fmu_unit: str) -> float:
-    """A scenario value (number = SI, or a quantity string) in the FMU's unit; ValueError if incompatible."""
+#: pint's base dimensions in the order of FMI's base units (the radian is dimensionless to pint)
+_PINT_DIMENSIONS = ("[mass]", "[length]", "[time]", "[current]", "[temperature]", "[substance]", "[luminosity]")
+
+
+@dataclass(frozen=True)
+class UnitMap:
+    """A unit as FMI defines one: value in SI base units = factor * value + offset, and the exponents of
+    kg, m, s, A, K, mol, cd (`dims`) and of rad."""
+
+    name: str
+    factor: float
+    offset: float
+    dims: tuple[int, ...]
+    rad: int
+
+    def same_dimension(self, other: "UnitMap") -> bool:
+        return self.dims == other.dims
+
+
+def unit_map(unit: str, definition: tuple | None = None) -> UnitMap | None:
+    """The map of a unit: from the FMU's own unit definition when it has one (FMI's factor, offset and
+    base units), else from pint for the unit's name; None for no unit or a name pint does not know."""
+    if not unit or unit == "1":
+        return None
+    if definition is not None:
+        factor, offset, *exponents = definition
+        return UnitMap(unit, factor, offset, tuple(exponents[:7]), exponents[7])
     ureg = registry()
+    try:
+        zero = ureg.Quantity(0.0, pint_unit(unit)).to_base_units()
+        one = ureg.Quantity(1.0, pint_unit(unit)).to_base_units()
+    except Exception:  # pint raises several unrelated exception types
+        return None
+    dims = tuple(int(one.dimensionality.get(d, 0)) for d in _PINT_DIMENSIONS)
+    rad = len(re.findall(r"rad(?!ian)|radian", unit)) and 1
+    return UnitMap(unit, float(one.magnitude - zero.magnitude), float(zero.magnitude), dims, rad)
+
+
+def convert(value, fmu_unit: str, definition: tuple | None = None) -> float:
+    """A scenario value in the FMU's unit: a plain number is SI (converted from the SI base unit), a
+    quantity string is converted from its unit (FMI's factor and offset when the FMU defines the unit);
+    ValueError naming both when the dimensions differ."""
     q = parse_quantity(value, "a number or a quantity", numeric_strings=False)
-    if isinstance(q, float):  # a plain number is SI
-        return q
-    target = ureg.Quantity(1.0, pint_unit(fmu_unit)) if fmu_unit else None
+    target = unit_map(fmu_unit, definition)
+    if isinstance(q, float):  # SI
+        return q if target is None else (q - target.offset) / target.factor
+    si = q.to_base_units()
     if target is None:
-        if getattr(q, "dimensionless", True):
-            return float(q.to("dimensionless").magnitude) if hasattr(q, "to") else float(q)
-        raise ValueError(f"the FMU variable has no unit; give a plain number, not {value!r}")
-    if not hasattr(q, "dimensionality") or q.dimensionality != target.dimensionality:
-        unit = getattr(q, "units", "")
-        raise ValueError(f"unit mismatch: {value!r} ({unit}) cannot be converted to the FMU's unit {fmu_unit!r}")
-    return float(q.to(pint_unit(fmu_unit)).magnitude)
+        if fmu_unit and fmu_unit != "1":
+            raise ValueError(f"the FMU's unit {fmu_unit!r} is not known; give a plain number (SI) or a value in "
+                             "a unit cosim knows")
+        if not si.dimensionless:
+            raise ValueError(f"the FMU variable has no unit; give a plain number, not {value!r}")
+        return float(si.magnitude)
+    dims = tuple(int(si.dimensionality.get(d, 0)) for d in _PINT_DIMENSIONS)
+    if dims != target.dims:
+        raise ValueError(f"unit mismatch: {value!r} ({q.units}) cannot be converted to the FMU's unit {fmu_unit!r}")
+    magnitude = float(si.magnitude)
+    if "hertz" in str(q.units) and target.rad == 1:  # pint treats the radian as dimensionless: 1 Hz = 2 pi rad/s
+        magnitude *= 2 * math.pi
+    return (magnitude - target.offset) / target.factor
 
 
-def conversion(source_unit: str, destination_unit: str) -> tuple[float, float]:
-    """(scale, offset) taking a value in `source_unit` to `destination_unit` (an affine map, for units
-    with an offset such as degC); (1, 0) when either has no unit. A frequency in Hz and an angular speed
-    in rad/s are 2 pi apart (pint treats the radian as dimensionless and would not see it)."""
-    if not source_unit or not destination_unit:
+def conversion(source_unit: str, destination_unit: str, source_definition: tuple | None = None,
+               destination_definition: tuple | None = None) -> tuple[float, float]:
+    """(scale, offset) taking a value in `source_unit` to `destination_unit` through SI (FMI's factor and
+    offset of each; an affine map for units such as degC); (1, 0) when either has no unit. A frequency in
+    Hz and an angular speed in rad/s are 2 pi apart."""
+    src, dst = unit_map(source_unit, source_definition), unit_map(destination_unit, destination_definition)
+    if src is None or dst is None:
         return 1.0, 0.0
-    ureg = registry()
-    src, dst = pint_unit(source_unit), pint_unit(destination_unit)
-    at = lambda x: float(ureg.Quantity(x, src).to(dst).magnitude)  # noqa: E731
-    offset = at(0.0)
-    scale = at(1.0) - offset
+    scale = src.factor / dst.factor
+    offset = (src.offset - dst.offset) / dst.factor
     cycles = ("Hz" in source_unit, "Hz" in destination_unit)
-    radians = ("rad" in source_unit, "rad" in destination_unit)
-    if cycles[0] and radians[1] and not radians[0]:
+    if cycles[0] and dst.rad == 1 and src.rad == 0:
         scale *= 2 * math.pi
-    elif cycles[1] and radians[0] and not radians[1]:
+    elif cycles[1] and src.rad == 1 and dst.rad == 0:
         scale /= 2 * math.pi
     return scale, offset
 
 
-def compatible(unit_a: str, unit_b: str) -> bool:
-    """Whether two unit strings have the same dimension (an empty unit is compatible with anything)."""
-    if not unit_a or not unit_b:
-        return True
-    ureg = registry()
-    try:
-        return ureg.Quantity(1, pint_unit(unit_a)).dimensionality == ureg.Quantity(1, pint_unit(unit_b)).dimensionality
-    except Exception:
-        return True
+def compatible(unit_a: str, unit_b: str, definition_a: tuple | None = None, definition_b: tuple | None = None) -> bool:
+    """Whether two units have the same dimension (a missing or unknown unit is compatible with anything)."""
+    a, b = unit_map(unit_a, definition_a), unit_map(unit_b, definition_b)
+    return a is None or b is None or a.same_dimension(b)
 
 
 class Interface(str, Enum):
@@ -205,9 +248,9 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                     problems.append(f"{key}.{group}.{var}: is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                     f"{info.causality} of the FMU, expected {' or '.join(wanted)}")
                     continue
-                if not info.is_float64:
-                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} "
-                                    "variable; cosim sets Float64 (Real) variables only, not yet other types")
+                if info.kind is None:
+                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                                    f"{' array' if info.shape else ''} variable, which cosim cannot set")
                     continue
                 if (group == "start" and info.causality != "input" and interface is Interface.MODEL_EXCHANGE
                         and var not in fmu.state_names):
@@ -215,7 +258,8 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                     f"start value is given for an input or a state ({fmu.state_names})")
                     continue
                 try:
-                    target[var] = convert(value, info.unit)
+                    target[var] = (convert(value, info.unit, info.unit_base) if info.kind == FLOAT
+                                   else scenario_value(value, info.type, info.items))
                 except ValueError as exc:
                     problems.append(f"{key}.{group}.{var}: {exc}")
         if fs.gas.startswith("coolprop"):
@@ -224,7 +268,8 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             if missing:
                 problems.append(f"{key}.gas: {fs.gas} needs parameters {list(needed)}; {fs.path} lacks {missing}"
                                 + ("; gas: coolprop-constant sets R and gamma only" if fs.gas == "coolprop" else ""))
-        outputs = [n for n in fmu.names("output") if fmu.variables[n].is_float64]
+        # every numeric output (Float, Integer, Enumeration, Boolean) is recorded and connectable as a float
+        outputs = [n for n in fmu.names("output") if fmu.variables[n].kind in NUMERIC]
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
                                  outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
         fmu.close()
@@ -266,23 +311,33 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                 f"{info.causality} of FMU {owner!r}, a {role} must be an {causality}")
                 ends.append(None)
                 continue
-            if not info.is_float64:
-                problems.append(f"{key}: {text!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} variable; "
-                                "cosim connects Float64 (Real) variables only, not yet other types")
+            if info.kind not in NUMERIC:
+                problems.append(f"{key}: {text!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                                f"{' array' if info.shape else ''} variable, which cosim cannot connect")
                 ends.append(None)
                 continue
-            ends.append((Endpoint(owner, var), info.unit))
+            ends.append((Endpoint(owner, var), info.unit, info))
         if None in ends:
             continue
-        (s_end, s_unit), (d_end, d_unit) = ends
-        if not compatible(s_unit, d_unit):
+        (s_end, s_unit, *s_info), (d_end, d_unit, *d_info) = ends
+        s_base = s_info[0].unit_base if s_info else None
+        d_base = d_info[0].unit_base if d_info else None
+        s_kind = s_info[0].kind if s_info else FLOAT  # the mechanism's signals are floats
+        d_kind = d_info[0].kind if d_info else FLOAT
+        if d_kind != FLOAT and s_kind != d_kind:
+            s_type = s_info[0].type if s_info else "Float64 (the mechanism's)"
+            problems.append(f"{key}: type mismatch, {s_end} is a{'n' if s_type[0] in 'AEIOU' else ''} {s_type} but "
+                            f"{d_end} is a{'n' if d_info[0].type[0] in 'AEIOU' else ''} {d_info[0].type} input; an "
+                            f"{d_kind} input takes an {d_kind} output only")
+            continue
+        if not compatible(s_unit, d_unit, s_base, d_base):
             problems.append(f"{key}: unit mismatch, {s_end} is in {s_unit!r} but {d_end} expects {d_unit!r}")
             continue
         if str(d_end) in destinations and d_end.owner != "mechanism":
             problems.append(f"{key}: {d_end} is already driven by connections[{destinations[str(d_end)]}]")
             continue
         destinations[str(d_end)] = index
-        plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit)))
+        plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit, s_base, d_base)))
 
     if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
         problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
@@ -321,9 +376,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             if info is None:
                 problems.append(f"record[{i}]: {item!r}: FMU {fmu_name!r} has no variable {var!r}")
                 continue
-            if not info.is_float64:
-                problems.append(f"record[{i}]: {item!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type} "
-                                "variable; cosim records Float64 (Real) variables only, not yet other types")
+            if info.kind not in NUMERIC:
+                problems.append(f"record[{i}]: {item!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                                f"{' array' if info.shape else ''} variable; cosim records numbers (Float, Integer, "
+                                "Enumeration, Boolean) as floats")
                 continue
             plan.record[fmu_name].append(var)
     if problems:
