@@ -111,7 +111,7 @@ def read_timeseries(out: Path) -> dict[str, dict[str, np.ndarray]]:
 
 
 def build_c_fmu(folder: str, identifier: str, destination: Path) -> Path:
-    """Compile a hand-written C FMU of tests/data/<folder> (FMI 2 headers of fmpy's package) into an FMU."""
+    """Compile a hand-written C FMU of tests/data/<folder> (FMI 2 or 3 headers of fmpy's package) into an FMU."""
     import shutil
     import zipfile
 
@@ -123,9 +123,10 @@ def build_c_fmu(folder: str, identifier: str, destination: Path) -> Path:
     headers = Path(fmpy.__file__).parent / "c-code"
     subprocess.run(["gcc", "-shared", "-fPIC", "-O2", f"-I{headers}", f"-I{src.parent}", str(src / f"{identifier}.c"), "-o", str(library),
                     "-lm"], check=True, capture_output=True)
+    platform = "x86_64-linux" if 'fmiVersion="3.0"' in (src / "modelDescription.xml").read_text() else "linux64"
     with zipfile.ZipFile(destination, "w") as zf:
         zf.write(src / "modelDescription.xml", "modelDescription.xml")
-        zf.write(library, f"binaries/linux64/{identifier}.so")
+        zf.write(library, f"binaries/{platform}/{identifier}.so")
     shutil.rmtree(build, ignore_errors=True)
     return destination
 
@@ -143,6 +144,11 @@ def cs_motor_fmu(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def bouncing_ball_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("bouncing_ball_me", "bouncing_ball", tmp_path_factory.mktemp("bb") / "BouncingBall.fmu")
+
+
+@pytest.fixture(scope="session")
+def bouncing_ball3_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("bouncing_ball3", "bouncing_ball3", tmp_path_factory.mktemp("bb3") / "BouncingBall3.fmu")
 
 
 @pytest.fixture(scope="session")

@@ -210,7 +210,8 @@ def test_bouncing_ball_state_events_in_a_run_coupled_to_the_mechanism(tmp_path, 
         analytic.append(analytic[-1] + 2 * 0.7 ** k * t1)
     np.testing.assert_allclose(events["state_changes"][:4], analytic, atol=1e-4)
     assert run.series["motor.h"].min() > -1e-6 and run.series["motor.bounces"][-1] >= 4
-    reference = simulate_fmu(str(bouncing_ball_fmu), stop_time=3.0, start_values={"h0": 2.0}, output=["bounces"])
+    reference = simulate_fmu(str(bouncing_ball_fmu), stop_time=3.0, fmi_type="ModelExchange", start_values={"h0": 2.0},
+                             output=["bounces"])
     first = [reference["time"][np.argmax(reference["bounces"] >= k)] for k in range(1, 5)]
     np.testing.assert_allclose(first, analytic, atol=2e-3)  # fmpy reports them on its output grid
 

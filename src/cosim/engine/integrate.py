@@ -363,19 +363,19 @@ class CoupledSystem:
             b.set_inputs(self.v)
         if not all(b.instance.can_get_and_set_state for b in blocks):
             for b in blocks:
-                b.instance.do_step(t, h)
+                _terminated(b, b.instance.do_step(t, h))
             return h, h
         while True:
             saved = [b.instance.get_state() for b in blocks]
             full = []
             for b in blocks:
-                b.instance.do_step(t, h)
+                _terminated(b, b.instance.do_step(t, h))
                 full.append(self.cs_sample(b))
             error = 0.0
             for b, state, y_full in zip(blocks, saved, full):
                 b.instance.set_state(state)
-                b.instance.do_step(t, h / 2)
-                b.instance.do_step(t + h / 2, h / 2)
+                _terminated(b, b.instance.do_step(t, h / 2))
+                _terminated(b, b.instance.do_step(t + h / 2, h / 2))
                 y_half = self.cs_sample(b)
                 if len(y_half):
                     error = max(error, float(np.max(np.abs(y_full - y_half) / np.maximum(np.abs(y_half), 1.0))))
@@ -387,6 +387,12 @@ class CoupledSystem:
                 b.instance.set_state(state)
                 b.instance.free_state(state)
             h /= 2
+
+
+def _terminated(b: _Coupled, at: float | None) -> None:
+    """A CS FMU that asked to terminate (`do_step` returned its last successful time) ends the run there."""
+    if at is not None:
+        raise Terminated(f"FMU {b.name!r} asked to terminate at t = {at:.6g} s", at)
 
 
 class _EventLocator:
@@ -566,10 +572,12 @@ class _CoSimulationClock:
         defect = 0.0
         for b in self.blocks:
             actual = self.system.cs_sample(b)
-            if len(actual):
-                self._scale[b.name] = max(self._scale[b.name], float(np.max(np.abs(actual))))
+            coupled = actual[:len(b.output_names)]  # the outputs something else uses (recorded ones couple nothing)
+            if len(coupled):
+                self._scale[b.name] = max(self._scale[b.name], float(np.max(np.abs(coupled))))
                 if len(b.cs_times) > 1:
-                    defect = max(defect, float(np.max(np.abs(actual - b.extrapolated(t1)))) / self._scale[b.name])
+                    predicted = b.extrapolated(t1)[:len(b.output_names)]
+                    defect = max(defect, float(np.max(np.abs(coupled - predicted))) / self._scale[b.name])
             b.cs_times = [b.cs_times[-1], t1]
             b.cs_values = [b.cs_values[-1], actual]
         return defect
@@ -750,6 +758,9 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         while dense is not None and next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
             sample(float(t_out[next_out]), dense(t_out[next_out]))
             next_out += 1
+        # samples taken past the stop (a CS FMU stops inside its macro step) are not the FMU's
+        samples.count = int(np.searchsorted(samples.time[:samples.count], stop.time + 1e-12, side="right"))
+        sent[0] = min(sent[0], samples.count)
     except (FMUError, CouplingError, SimulationError) as exc:  # samples so far are kept
         error = str(exc)
     finally:

@@ -400,8 +400,29 @@ class CoSimulationInstance(Instance):
         cs = self.fmu.description.coSimulation
         return bool(getattr(cs, "canGetAndSetFMUState", False) or getattr(cs, "canGetAndSetFMUstate", False))
 
-    def do_step(self, t: float, h: float) -> None:
-        self.call(self.raw.doStep, t, h, what=f"step from t = {t:.6g} s (h = {h:.3g} s) failed")
+    def do_step(self, t: float, h: float) -> float | None:
+        """One communication step from t to t + h. Returns None when the FMU completed it, or the time
+        the FMU asked to terminate at (FMI 2: fmi2DoStep's Discard with fmi2Terminated set, at
+        fmi2LastSuccessfulTime; FMI 3: terminateSimulation, at lastSuccessfulTime). A Discard for any
+        other reason, an early return (never allowed: the instance is made with earlyReturnAllowed
+        false) and every error fail, naming the FMU and the step."""
+        what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
+        if self.calls.version == "3":
+            _, terminate, early, last = self.call(self.raw.doStep, t, h, what=f"{what} failed")
+            if terminate:
+                return float(last)
+            if early:
+                raise FMUError(self.name, f"{what} returned early at t = {float(last):.6g} s although early "
+                                          "return was not allowed")
+            return None
+        status = self.calls.c_function("fmi2DoStep")(self.component, t, h, 1)
+        if status == 2:  # fmi2Discard: terminated, or the step could not be made
+            if self.call(self.raw.getBooleanStatus, 3, what="fmi2GetBooleanStatus(fmi2Terminated)"):
+                return float(self.call(self.raw.getRealStatus, 2, what="fmi2GetRealStatus(fmi2LastSuccessfulTime)"))
+            raise FMUError(self.name, f"{what} was discarded (fmi2Discard) without terminating")
+        if status > 2:
+            raise FMUError(self.name, f"{what} failed with status {status}")
+        return None
 
     def get_state(self):
         return self.call(getattr(self.raw, self.calls.get_state))
