@@ -152,6 +152,11 @@ def bouncing_ball3_fmu(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def gain_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("gain_me", "gain", tmp_path_factory.mktemp("gain") / "Gain.fmu")
+
+
+@pytest.fixture(scope="session")
 def relay_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("relay_me", "relay", tmp_path_factory.mktemp("relay") / "Relay.fmu")
 

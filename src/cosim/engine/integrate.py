@@ -121,6 +121,7 @@ class CoupledSystem:
         self.rhs_calls = 0
         self.size = 2 if self.torque_driven else 0
         self.placeholder_state = False
+        self._loop_signals: list[int] | None = None
         self._no_load = system.load is None
 
     # ------------------------------------------------------------------ set-up
@@ -150,6 +151,12 @@ class CoupledSystem:
             angle, speed, _ = self.drive.motion_at(0.0)
         self.v[TIME], self.v[ANGLE], self.v[SPEED] = 0.0, angle, speed
         self.v[POSITION], self.v[VELOCITY] = self.kernel.slider_state(angle, speed)
+        for fp in plan.fmus:  # every FMU output something uses, indexed before any FMU opens (cycles)
+            for name in (f"{fp.name}.{v}" for v in fp.outputs):
+                if name in needed:
+                    index[name] = len(self.signal_names)
+                    self.signal_names.append(name)
+                    self.v.append(0.0)
         for fp in plan.fmus:
             fmu = self._stack.enter_context(FMU(fp.path, fp.name))
             me = fp.interface is Interface.MODEL_EXCHANGE
@@ -171,10 +178,6 @@ class CoupledSystem:
             if me and instance.terminate_requested:
                 raise FMUError(fp.name, "asked to terminate during its initialisation")
             outputs = [v for v in fp.outputs if f"{fp.name}.{v}" in needed]
-            for v in outputs:
-                index[f"{fp.name}.{v}"] = len(self.signal_names)
-                self.signal_names.append(f"{fp.name}.{v}")
-                self.v.append(0.0)
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [(index[str(c.source)], c.scale, c.offset) for c in inputs],
                              outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
@@ -212,6 +215,8 @@ class CoupledSystem:
                      if c.destination == Endpoint("mechanism", target)]
             for target in ("slider_force", "crank_torque")}
         self._force_inputs, self._torque_inputs = self.mech_inputs["slider_force"], self.mech_inputs["crank_torque"]
+        #: the FMU outputs of a connection cycle (plan.cyclic), iterated to a fixed point in `update`
+        self._loop_signals = ([j for b in self.blocks for j in b.output_index] if plan.cyclic else None)
         self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
         start, self._recording = 0, []
         for b in self.blocks:
@@ -241,6 +246,26 @@ class CoupledSystem:
             angle, speed, acceleration = self.drive.motion_at(t)
         position, velocity = self.kernel.slider_state(angle, speed)
         v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
+        if self._loop_signals is None:
+            self._evaluate_blocks(t, y, v, mechanism_inputs)
+        else:
+            self._settle_loops(t, y, v, mechanism_inputs)
+        if mechanism_inputs:
+            force = 0.0
+            for j, k, o in self._force_inputs:
+                force += v[j] * k + o
+            torque = 0.0
+            for j, k, o in self._torque_inputs:
+                torque += v[j] * k + o
+            v[FORCE], v[TORQUE] = force, torque
+            if self.torque_driven:
+                load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
+                acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
+                                                              force + load)
+        return acceleration
+
+    def _evaluate_blocks(self, t: float, y: np.ndarray, v: list[float], mechanism_inputs: bool) -> None:
+        """One pass over the FMUs in evaluation order: time, states and inputs set, outputs read into `v`."""
         for b in self.blocks:
             if b.model_exchange:
                 # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
@@ -271,19 +296,30 @@ class CoupledSystem:
                     raise FMUError(b.name, f"output {self.signal_names[j].split('.', 1)[1]!r} is not finite "
                                            f"at t = {t:.6g} s")
                 v[j] = x
-        if mechanism_inputs:
-            force = 0.0
-            for j, k, o in self._force_inputs:
-                force += v[j] * k + o
-            torque = 0.0
-            for j, k, o in self._torque_inputs:
-                torque += v[j] * k + o
-            v[FORCE], v[TORQUE] = force, torque
-            if self.torque_driven:
-                load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
-                acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
-                                                              force + load)
-        return acceleration
+
+    #: fixed-point passes allowed for the FMUs of a cycle of connections at one evaluation
+    MAX_LOOP_PASSES = 200
+    #: relative change of every looped signal at which the fixed point is taken as reached
+    LOOP_TOLERANCE = 1e-13
+
+    def _settle_loops(self, t: float, y: np.ndarray, v: list[float], mechanism_inputs: bool) -> None:
+        """Passes over the FMUs until the signals of their connection cycles stop changing: a cycle without
+        feed-through settles exactly within as many passes as it has FMUs; an algebraic loop (feed-through
+        all round) is solved by fixed-point iteration, which converges when the loop contracts, and fails
+        naming its chain when it does not."""
+        loop = self._loop_signals
+        previous = [v[j] for j in loop]
+        for _ in range(self.MAX_LOOP_PASSES):
+            self._evaluate_blocks(t, y, v, mechanism_inputs)
+            current = [v[j] for j in loop]
+            change = max((abs(a - b) / max(abs(a), abs(b)) for a, b in zip(current, previous) if a != b), default=0.0)
+            if change <= self.LOOP_TOLERANCE:
+                return
+            previous = current
+        chains = "; ".join(" -> ".join(c) for c in self.plan.algebraic_loops) or "the connection cycle"
+        raise CouplingError(f"the algebraic loop {chains} did not converge at t = {t:.6g} s: after "
+                            f"{self.MAX_LOOP_PASSES} fixed-point passes its signals still change by "
+                            f"{change:.3g} (relative); the loop does not contract (its loop gain is at least 1)")
 
     def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt at (t, y): the ODE's right-hand side."""

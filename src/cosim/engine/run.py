@@ -86,4 +86,6 @@ def _integrated(system, progress: bool) -> Run:
             info["terminated"] = run.terminated
         if run.events:
             info["events"] = run.events
+        if system.plan.algebraic_loops:
+            info["algebraic_loops"] = [" -> ".join(chain) for chain in system.plan.algebraic_loops]
     return Run(system.name, series, metrics, window, info, status, message)

@@ -144,6 +144,13 @@ class FMU:
                                                   v.description or "", start, v.type or "Real",
                                                   tuple(getattr(v, "dimensions", None) or ()), items,
                                                   definitions.get(unit))
+        #: direct feed-through from the model structure: output -> the inputs it depends on directly, or
+        #: None when the FMU does not say (then every input, conservatively)
+        inputs = {n for n, v in self.variables.items() if v.causality == "input"}
+        self.feedthrough: dict[str, set[str] | None] = {}
+        for unknown in md.outputs:
+            deps = unknown.dependencies
+            self.feedthrough[unknown.variable.name] = None if deps is None else {d.name for d in deps if d.name in inputs}
         self.state_count = len(md.derivatives)
         #: state-event indicators of the Model Exchange interface
         self.event_indicators = int(md.numberOfEventIndicators or 0)

@@ -170,12 +170,53 @@ class CouplingPlan:
     fmus: list[FMUPlan] = field(default_factory=list)  # in evaluation order (upstream first)
     connections: list[Connection] = field(default_factory=list)
     record: dict[str, list[str]] = field(default_factory=dict)
+    #: whether connections form a cycle between FMU outputs and inputs (evaluated to a fixed point)
+    cyclic: bool = False
+    #: the cycles through direct feed-through (algebraic loops), each as its chain of signals
+    algebraic_loops: list[list[str]] = field(default_factory=list)
 
     def inputs_of(self, owner: str) -> list[Connection]:
         return [c for c in self.connections if c.destination.owner == owner]
 
     def by_name(self, name: str) -> FMUPlan:
         return next(f for f in self.fmus if f.name == name)
+
+
+def _self_wired(plan: CouplingPlan, name: str) -> bool:
+    return any(c.source.owner == name for c in plan.inputs_of(name))
+
+
+def _algebraic_loops(plan: CouplingPlan, loaded: dict) -> list[list[str]]:
+    """The cycles of the signal graph: a connection goes from its source to its destination, an FMU input
+    to each output that depends on it directly (the model structure's dependencies; all of them when the
+    FMU does not say). The mechanism's inputs act on its accelerations only, so it breaks every loop."""
+    edges: dict[str, set[str]] = {}
+    for c in plan.connections:
+        edges.setdefault(str(c.source), set()).add(str(c.destination))
+    for f in plan.fmus:
+        fmu = loaded.get(f.name)
+        if fmu is None:
+            continue
+        for output, deps in fmu.feedthrough.items():
+            for u in (f.inputs if deps is None else deps):
+                edges.setdefault(f"{f.name}.{u}", set()).add(f"{f.name}.{output}")
+    loops, state, stack = [], {}, []
+
+    def visit(node: str) -> None:  # depth-first search; each back edge closes one cycle
+        state[node] = 1
+        stack.append(node)
+        for nxt in sorted(edges.get(node, ())):
+            if state.get(nxt) == 1:
+                loops.append(stack[stack.index(nxt):] + [nxt])
+            elif nxt not in state:
+                visit(nxt)
+        stack.pop()
+        state[node] = 2
+
+    for node in sorted(edges):
+        if node not in state:
+            visit(node)
+    return loops
 
 
 def resolve_path(path: str, scenario_dir: Path) -> Path | None:
@@ -342,24 +383,21 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
     if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
         problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
                         f"{spec.drive.type!r}; use drive: {{type: torque}}")
-    for c in plan.connections:
-        if c.source.owner == c.destination.owner != "mechanism":
-            problems.append(f"connections: algebraic loop {c.source} -> {c.destination}: an FMU output wired to its "
-                            "own input (cosim does not solve algebraic loops)")
-    # FMU evaluation order: an FMU whose inputs come from another FMU's outputs comes after it
+    # FMU evaluation order: an FMU whose inputs come from another FMU's outputs comes after it; FMUs in a
+    # cycle of connections (an output wired back, to its own FMU or through others) are evaluated
+    # together, repeatedly, until their signals settle (CoupledSystem.update)
     order, pending = [], {f.name for f in plan.fmus}
     while pending:
-        ready = [n for n in pending if all(c.source.owner not in pending or c.source.owner == n
+        ready = [n for n in pending if all(c.source.owner not in pending or c.source.owner == n and not _self_wired(plan, n)
                                            for c in plan.inputs_of(n))]
         if not ready:
-            chain = " -> ".join(f"{c.source} -> {c.destination}" for c in plan.connections
-                                if c.source.owner in pending and c.destination.owner in pending)
-            problems.append(f"connections: algebraic loop between FMUs {sorted(pending)}: {chain} (cosim does not "
-                            "solve algebraic loops)")
+            plan.cyclic = True
+            order += sorted(pending)
             break
         order += sorted(ready)
         pending -= set(ready)
-    plan.fmus = [plan.by_name(n) for n in order] + [f for f in plan.fmus if f.name in pending]
+    plan.fmus = [plan.by_name(n) for n in order]
+    plan.algebraic_loops = _algebraic_loops(plan, loaded)
 
     record = spec.record
     for f in plan.fmus:
