@@ -74,6 +74,30 @@ def test_co_simulation_fmu_agrees_with_model_exchange(tmp_path, cs_motor_fmu):
     np.testing.assert_allclose(s_cs["motor.tau"][late], s_me["motor.tau"][late], atol=0.05)
 
 
+def test_a_co_simulation_fmu_that_cannot_change_its_step_keeps_it(tmp_path, cs_motor_fmu):
+    """canHandleVariableCommunicationStepSize false: every communication step is the FMU's (no halving,
+    no step doubling), and a duration that is not a whole number of steps is refused at load."""
+    import zipfile
+
+    import cosim
+    from cosim.errors import ScenarioError
+    fixed = tmp_path / "FixedStep.fmu"
+    with zipfile.ZipFile(cs_motor_fmu) as src, zipfile.ZipFile(fixed, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b'canHandleVariableCommunicationStepSize="true"',
+                                    b'canHandleVariableCommunicationStepSize="false"')
+            dst.writestr(item, data)
+    run = cosim.load(scenario(tmp_path, fixed, ", step: 0.1 ms", name="fixed.yaml")).run()
+    assert run.complete, run.message
+    assert run.info["communication"]["smallest_step"] == run.info["communication"]["step"] == pytest.approx(1e-4)
+    assert run.info["communication"]["halvings"] == 0
+    with pytest.raises(ScenarioError, match=r"fmus.motor.step: the FMU cannot change its communication step.*"
+                                            r"must be a whole number of its steps \(0.00035 s\)"):
+        cosim.load(scenario(tmp_path, fixed, ", step: 0.35 ms", name="odd.yaml"))
+
+
 def test_fmu_parameters_take_units(tmp_path):
     """E_s = 24 V halves the no-load speed (Eq. 3.21/3.22); the converted value reaches the FMU."""
     proc, summary = run(tmp_path, scenario(tmp_path, extra=", parameters: {E_s: 24 V}"))
@@ -251,18 +275,19 @@ def test_a_crashing_or_hanging_fmu_in_process_isolation(tmp_path, bouncing_ball_
     the samples up to the fault kept, and the folder the FMU was extracted to removed. Without isolation
     the same FMU runs normally when it does not misbehave (fault 0), with the same results."""
     import glob
-    before = set(glob.glob("/tmp/cosim-motor-*"))
+    # a name of its own, so that other tests running in parallel do not extract folders of the same name
+    before = set(glob.glob(f"/tmp/cosim-faulty{fault}-*"))
     extra = f", parameters: {{fault: {fault}, fault_time: 0.3 s}}"
     text = BASE.format(fmu=bouncing_ball_fmu, extra=extra, connections="  []", duration="1 s").replace(
         "drive: {type: torque, initial_speed: 0 rad/s}", "drive: {type: constant-speed, speed: 25 rad/s}").replace(
-        "rtol: 1e-9}", "rtol: 1e-9, isolation: process, fmu_timeout: 2 s}")
+        "rtol: 1e-9}", "rtol: 1e-9, isolation: process, fmu_timeout: 2 s}").replace("  motor: {", f"  faulty{fault}: {{")
     path = tmp_path / "faulty.yaml"
     path.write_text(text)
     proc, summary = run(tmp_path, path)
-    assert proc.returncode == 1 and message in proc.stderr and "motor" in proc.stderr, proc.stderr
+    assert proc.returncode == 1 and message in proc.stderr and f"faulty{fault}" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr
     assert summary["status"] == "incomplete" and 0.0 < summary["variants"]["base"]["reached_time"] < 0.31
-    assert set(glob.glob("/tmp/cosim-motor-*")) <= before
+    assert set(glob.glob(f"/tmp/cosim-faulty{fault}-*")) <= before
     good = tmp_path / "good.yaml"
     good.write_text(text.replace(f"fault: {fault}", "fault: 0"))
     proc, isolated = run(tmp_path, good, "good")

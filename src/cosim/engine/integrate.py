@@ -397,7 +397,7 @@ class CoupledSystem:
         blocks = self.cs_blocks()
         for b in blocks:
             b.set_inputs(self.v)
-        if not all(b.instance.can_get_and_set_state for b in blocks):
+        if not all(b.instance.can_get_and_set_state and b.instance.fmu.variable_step for b in blocks):
             for b in blocks:
                 _terminated(b, b.instance.do_step(t, h))
             return h, h
@@ -580,7 +580,10 @@ class _CoSimulationClock:
         self.duration = sim.duration
         self.tolerance = max(sim.rtol, 1e-6) ** 0.5
         self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
-        self.h_min = self.h_max / 2 ** self.MAX_REDUCTIONS
+        #: an FMU that cannot change its communication step keeps every CS FMU at that step (the plan
+        #: checked that the steps agree and that the duration is a whole number of them)
+        self.fixed = any(not b.instance.fmu.variable_step for b in self.blocks)
+        self.h_min = self.h_max if self.fixed else self.h_max / 2 ** self.MAX_REDUCTIONS
         self.h = self.h_ceiling = self.h_max
         self.t = 0.0
         self._scale = {b.name: 1e-300 for b in self.blocks}
@@ -628,7 +631,7 @@ class _CoSimulationClock:
             self.largest_defect = max(self.largest_defect, defect)
             i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
             self.defects[i] = max(self.defects[i], defect)
-            h = min(suggested, self.h)
+            h = self.h if self.fixed else min(suggested, self.h)
             # a defect that grows step after step at the same step size is the coupling diverging: a step
             # this long is never taken again (a stiff loop would diverge again); a single large defect (a
             # fast transient) only halves the next step
@@ -640,9 +643,9 @@ class _CoSimulationClock:
             if defect > self.tolerance and h > self.h_min * 1.5:
                 h /= 2
                 self.halvings += 1
-            elif defect < self.tolerance / 10:
+            elif defect < self.tolerance / 10 and not self.fixed:
                 h = min(2 * h, self.h_ceiling)
-            h = min(h, self.h_ceiling)
+            h = self.h_max if self.fixed else min(h, self.h_ceiling)
             self._unstable = self._unstable + 1 if defect > 0.5 and h <= self.h_min * 1.5 else 0
             if self._unstable >= self.UNSTABLE_STEPS:
                 raise CouplingError(f"the co-simulation is unstable at t = {self.t:.6g} s: the CS outputs jump by "

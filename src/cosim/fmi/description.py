@@ -156,7 +156,14 @@ class FMU:
         self.event_indicators = int(md.numberOfEventIndicators or 0)
         experiment = md.defaultExperiment
         #: the FMU's own communication step (defaultExperiment stepSize), if it gives one [s]
-        self.default_step = float(experiment.stepSize) if experiment is not None and experiment.stepSize else None
+        cs = md.coSimulation
+        fixed_internal = getattr(cs, "fixedInternalStepSize", None) if cs is not None else None
+        #: the FMU's own communication step: defaultExperiment stepSize, else FMI 3's fixedInternalStepSize [s]
+        self.default_step = (float(experiment.stepSize) if experiment is not None and experiment.stepSize
+                             else float(fixed_internal) if fixed_internal else None)
+        #: whether the Co-Simulation interface accepts a communication step that changes (FMI's
+        #: canHandleVariableCommunicationStepSize, false unless declared)
+        self.variable_step = bool(getattr(cs, "canHandleVariableCommunicationStepSize", False)) if cs is not None else False
         self.state_names = [d.variable.derivative.name if d.variable.derivative is not None else d.variable.name
                             for d in md.derivatives]
         self._dir: Path | None = None

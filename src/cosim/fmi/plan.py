@@ -182,6 +182,23 @@ class CouplingPlan:
         return next(f for f in self.fmus if f.name == name)
 
 
+def _fixed_step_problems(fixed_steps: dict[str, float], duration: float | None) -> list[str]:
+    """A CS FMU without canHandleVariableCommunicationStepSize is stepped at one constant step: every such
+    FMU must have the same one, and the duration must be a whole number of it."""
+    problems = []
+    if len(set(fixed_steps.values())) > 1:
+        problems.append(f"fmus: {sorted(fixed_steps)} cannot change their communication step "
+                        f"(canHandleVariableCommunicationStepSize false) and have different ones "
+                        f"{[fixed_steps[n] for n in sorted(fixed_steps)]} s; give them one fmus.<name>.step")
+    for name, step in fixed_steps.items():
+        count = duration / step if duration else 0.0
+        if duration and abs(count - round(count)) > 1e-9 * max(1.0, count):
+            problems.append(f"fmus.{name}.step: the FMU cannot change its communication step "
+                            f"(canHandleVariableCommunicationStepSize false), so simulation.duration "
+                            f"({duration:g} s) must be a whole number of its steps ({step:g} s)")
+    return problems
+
+
 def _self_wired(plan: CouplingPlan, name: str) -> bool:
     return any(c.source.owner == name for c in plan.inputs_of(name))
 
@@ -249,6 +266,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
     problems: list[str] = []
     plan = CouplingPlan()
     loaded: dict[str, FMU] = {}
+    fixed_steps: dict[str, float] = {}  # CS FMUs that cannot change their communication step
     for name, fs in spec.fmus.items():
         key = f"fmus.{name}"
         if "." in name or name == "mechanism":
@@ -313,7 +331,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
         outputs = [n for n in fmu.names("output") if fmu.variables[n].kind in NUMERIC]
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
                                  outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
+        if interface is Interface.CO_SIMULATION and not fmu.variable_step:
+            fixed_steps[name] = fs.step or fmu.default_step or spec.simulation.output_step or 1e-3
         fmu.close()
+    problems += _fixed_step_problems(fixed_steps, spec.simulation.duration)
 
     destinations: dict[str, int] = {}
     for index, (src, dst) in enumerate(spec.connections):
