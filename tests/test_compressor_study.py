@@ -154,3 +154,16 @@ def test_spline_hand_off_is_exact_only_at_the_export_speed():
     assert gap(at, "torque_rms") < 1e-3 and gap(at, "work_per_cycle") < 1e-3
     assert 2e-3 < gap(off, "torque_rms") < 2e-2
     assert 5e-3 < gap(off, "work_per_cycle") < 5e-2
+
+
+def test_smooth_and_switching_valves_give_the_same_figures():
+    """The compressor stage with its valves as switching states with hysteresis (FMI state events from the
+    Modelica `when` clauses) gives the smooth valves' figures within the tolerance fixed in advance, with
+    the events a revolution the valves' openings and closings make."""
+    from cosim.report.studies.compressor import VALVE_FORM_TOLERANCE, valve_forms
+    result = valve_forms()
+    assert result["largest"] <= VALVE_FORM_TOLERANCE
+    assert set(result["figures"]) >= {"delivered_mass_per_cycle", "indicated_work_per_cycle"}
+    # suction and discharge: an opening and a closing each, and each indicator crossing back
+    assert result["events_last_revolution"] == 8
+    assert result["events"] >= 8 * 12  # 13.5 revolutions in the second, the first ones starting up

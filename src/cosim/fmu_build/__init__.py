@@ -16,7 +16,7 @@ from .export import SOURCE_HASH_ENTRY, build_fmu, sources_hash
 from .flatten import ModelicaExportError, flatten, read_package
 
 #: models exported to fmus/<Name>.fmu (the rest of Modelica/Cosim are their building blocks)
-MODELS = ("CompressorStage", "DCShuntMotor", "InductionMotorVFD", "ServoDrive",
+MODELS = ("CompressorStage", "CompressorStageSwitching", "DCShuntMotor", "InductionMotorVFD", "ServoDrive",
           "ClosedChamber", "ValveBench", "DCShuntMotorNoLoad", "ServoDriveBench")
 
 PACKAGE = "Cosim"

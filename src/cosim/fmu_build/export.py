@@ -89,6 +89,13 @@ def _dae(model: ExplicitModel) -> ca.DaeBuilder:
     for o, rhs in zip(model.outputs, outputs):
         y = dae.add(o.name, "output", _attrs(o))
         dae.eq(y, rhs)
+    # `when` clauses: an event indicator each, and the states their transition reinitialises
+    state_names = {x.name: var.name() for x, var in zip(model.states, state_vars)}
+    for event in model.events:
+        indicator = ca.substitute([event.indicator], old, new)[0]
+        values = ca.substitute([v for _, v in event.reinit], old, new)
+        dae.when(indicator > 0 if event.rising else indicator < 0,
+                 [dae.reinit(state_names[state], value) for (state, _), value in zip(event.reinit, values)])
     return dae
 
 
@@ -150,6 +157,60 @@ def _zip(files: dict[str, str], destination: Path) -> None:
     tmp.replace(destination)
 
 
+#: casadi 3.8's fmi3EnterEventMode runs the transition of the most negative armed event indicator only (and
+#: only if it is strictly negative) and then disarms every indicator, so of two events at one instant (a
+#: valve opening as another closes) the second is lost, and one located exactly at zero is lost too; the
+#: exporter replaces that block so that every armed indicator at or below zero fires
+_CASADI_EVENT_MODE = """  // Quick return if no zero crossing
+  if (m->zeroind < 0) return fmi3OK;
+  // Call event transition function
+  if (evaluate_transition(m)) return fmi3Error;
+  // Mark as not evaluated
+  m->up_to_date = 0;
+  // Possible jump in continuous states
+  m->continuous_states_changed = 1;
+  // Reset zero crossing index
+  m->zeroind = -1;
+  for (i = 0; i < N_ZERO; ++i) m->triggerable[i] = 0;"""
+_EVERY_EVENT_MODE = """  {
+    // cosim: every armed indicator that is at or below zero (FMI's crossing z > 0 -> z <= 0) fires, each
+    // through its own transition, in order; only those are disarmed (casadi fires the most negative one
+    // only, needs it strictly negative, and disarms all)
+    int fired[N_ZERO], any = 0;
+    fmi3Float64 z[N_ZERO];
+    if (fmi3GetFloat64(instance, zero_vr, N_ZERO, z, N_ZERO) != fmi3OK) return fmi3Error;
+    for (i = 0; i < N_ZERO; ++i) {
+      fired[i] = m->triggerable[i] && z[i] <= 0;
+      any |= fired[i];
+    }
+    if (m->zeroind >= 0 && !fired[m->zeroind]) fired[m->zeroind] = any = 1;
+    if (!any) return fmi3OK;
+    for (i = 0; i < N_ZERO; ++i) {
+      if (!fired[i]) continue;
+      m->zeroind = (int)i;
+      if (evaluate_transition(m)) return fmi3Error;
+      m->triggerable[i] = 0;
+    }
+  }
+  // Mark as not evaluated
+  m->up_to_date = 0;
+  // Possible jump in continuous states
+  m->continuous_states_changed = 1;
+  // Reset zero crossing index
+  m->zeroind = -1;"""
+
+
+def _fire_every_event(wrapper: Path) -> None:
+    """Patch casadi's FMI wrapper (see _CASADI_EVENT_MODE); a wrapper without events is left alone."""
+    text = wrapper.read_text()
+    if "#if N_ZERO > 0" not in text or "evaluate_transition" not in text:
+        return
+    if _CASADI_EVENT_MODE not in text:
+        raise FMUBuildError(f"{wrapper.name}: casadi {ca.__version__}'s fmi3EnterEventMode is not the one the "
+                            "exporter knows; events of this FMU would be handled by casadi's code unchecked")
+    wrapper.write_text(text.replace(_CASADI_EVENT_MODE, _EVERY_EVENT_MODE))
+
+
 def build_fmu(model: ExplicitModel, destination: Path, source_hash: str) -> Path:
     """Write `destination` (an .fmu) for `model`; returns its path."""
     destination = Path(destination).resolve()
@@ -160,6 +221,8 @@ def build_fmu(model: ExplicitModel, destination: Path, source_hash: str) -> Path
         with _working_directory(work):
             files = dae.export_fmu({"no_warning": True, "with_serialization": False})
             _complete_model_description(work / "modelDescription.xml", model, source_hash)
+            if model.events:
+                _fire_every_event(work / f"{model.name}_wrap.c")
             log = work / "compile.log"
             try:
                 with _captured_output(log):

@@ -11,6 +11,7 @@ The result is explicit: der(x) = f(x, u, p, t) and y = g(x, u, p, t).
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,6 +41,16 @@ class Variable:
 
 
 @dataclass
+class Event:
+    """A `when` clause: when `indicator` crosses zero upwards (`rising`) or downwards, each state of
+    `reinit` takes its value (the FMU's event indicator and its transition)."""
+
+    indicator: ca.MX
+    rising: bool
+    reinit: list[tuple[str, ca.MX]]
+
+
+@dataclass
 class ExplicitModel:
     """der(states) = ode(states, inputs, parameters, time); outputs = expressions of the same."""
 
@@ -53,6 +64,7 @@ class ExplicitModel:
     ode: list[ca.MX]
     output_expressions: list[ca.MX]
     info: dict = field(default_factory=dict)
+    events: list[Event] = field(default_factory=list)
 
     def function(self) -> ca.Function:
         """CasADi function (t, x, u, p) -> (xdot, y), for checks independent of the FMU."""
@@ -73,7 +85,11 @@ def read_package(folder: Path):
     tree = None
     for f in files:
         try:
-            parsed = pymoca.parser.parse(f.read_text())
+            text = translate_when(f.read_text())
+        except ModelicaExportError as exc:
+            raise ModelicaExportError(f"{f}: {exc}") from None
+        try:
+            parsed = pymoca.parser.parse(text)
         except Exception as exc:
             raise ModelicaExportError(f"{f}: cannot parse: {exc}") from None
         if parsed is None:
@@ -83,6 +99,67 @@ def read_package(folder: Path):
         else:
             tree.extend(parsed)
     return tree
+
+
+_WHEN = re.compile(r"\bwhen\b(?P<body>.*?)\bend\s+when\s*;", re.S)
+_BRANCH = re.compile(r"(?:^|\belsewhen\b)\s*(?P<condition>.*?)\s*\bthen\b\s*(?P<actions>.*?)(?=\belsewhen\b|$)", re.S)
+_REINIT = re.compile(r"reinit\s*\(\s*(?P<state>[A-Za-z_]\w*)\s*,\s*(?P<value>[^;]*?)\)\s*;", re.S)
+_RELATION = re.compile(r"^(?P<lhs>[^<>=]+?)\s*(?P<op><=|>=|<|>)\s*(?P<rhs>[^<>=]+)$", re.S)
+#: names of the equations `translate_when` adds (their solutions are the events' expressions)
+_INDICATOR = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<direction>up|down)_z$")
+_VALUE = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<j>\d+)_reinit__(?P<state>\w+)$")
+
+
+def translate_when(text: str) -> str:
+    """Rewrite `when` clauses (pymoca 0.12's CasADi backend cannot generate them) into equations it can
+    sort: each branch `when a > b then reinit(x, e); ...` (or `elsewhen`, or `<`) becomes an algebraic
+    variable __event<k>_up_z = a - b (down for `<`) and one per reinit, __event<k>_<j>_reinit__x = e
+    (`pre(x)` read as x, its value just before the event). `flatten` turns them back into `Event`s, the
+    exporter into FMI event indicators and transitions. A branch must be one relation and reinit states
+    of its own class; anything else is refused, named."""
+    declarations, equations, count = [], [], [0]
+
+    def rewrite(match: re.Match) -> str:
+        for branch in _BRANCH.finditer(match["body"]):
+            condition, actions = " ".join(branch["condition"].split()), branch["actions"]
+            relation = _RELATION.match(condition)
+            if relation is None:
+                raise ModelicaExportError(f"when {condition!r}: the exporter handles one relation (a < b, a > b)")
+            k = count[0]
+            count[0] += 1
+            direction = "up" if relation["op"] in (">", ">=") else "down"
+            declarations.append(f"  Real __event{k}_{direction}_z;")
+            equations.append(f"  __event{k}_{direction}_z = ({relation['lhs']}) - ({relation['rhs']});")
+            reinits = list(_REINIT.finditer(actions))
+            if not reinits or _REINIT.sub("", actions).strip():
+                raise ModelicaExportError(f"when {condition!r}: the exporter handles reinit(state, value); only")
+            for j, r in enumerate(reinits):
+                value = re.sub(r"\bpre\s*\(\s*([A-Za-z_]\w*)\s*\)", r"\1", r["value"])
+                declarations.append(f"  Real __event{k}_{j}_reinit__{r['state']};")
+                equations.append(f"  __event{k}_{j}_reinit__{r['state']} = {value};")
+        return ""
+
+    rewritten = _WHEN.sub(rewrite, text)
+    if not count[0]:
+        return text
+    head, keyword, tail = rewritten.partition("\nequation")
+    if not keyword:
+        raise ModelicaExportError("a when clause outside an equation section")
+    return head + "\n" + "\n".join(declarations) + "\nequation\n" + "\n".join(equations) + tail
+
+
+def _events(by_name: dict[str, ca.MX]) -> list[Event]:
+    """The `Event`s of the equations `translate_when` added, from their solved expressions."""
+    events: dict[tuple[str, int], Event] = {}
+    for name, expression in by_name.items():
+        m = _INDICATOR.match(name)
+        if m:
+            events[(m["scope"], int(m["k"]))] = Event(expression, m["direction"] == "up", [])
+    for name, expression in sorted(by_name.items()):
+        m = _VALUE.match(name)
+        if m:
+            events[(m["scope"], int(m["k"]))].reinit.append((m["scope"] + m["state"], expression))
+    return [events[key] for key in sorted(events)]
 
 
 def _tarjan(n: int, edges: list[list[int]]) -> list[list[int]]:
@@ -210,16 +287,24 @@ def flatten(tree, model_name: str) -> ExplicitModel:
         except Exception:
             raise ModelicaExportError(f"{model_name}: parameter {s.symbol.name()} needs a value") from None
         parameters.append(Variable(s.symbol.name(), s.symbol, s.unit or "", "", value))
-    expressions = ode + [by_name[o.name] for o in outputs]
+    events = _events(by_name)
+    event_expressions = [e for ev in events for e in [ev.indicator] + [v for _, v in ev.reinit]]
+    expressions = ode + [by_name[o.name] for o in outputs] + event_expressions
     for _ in range(len(dependent)):
         if not dependent:
             break
         expressions = ca.substitute(expressions, [d for d, _ in dependent], [v for _, v in dependent])
+    resolved = iter(expressions[len(ode) + len(outputs):])
+    for ev in events:
+        ev.indicator = next(resolved)
+        ev.reinit = [(state, next(resolved)) for state, _ in ev.reinit]
+    expressions = expressions[:len(ode) + len(outputs)]
     leftover = [d.name() for d, _ in dependent if any(ca.depends_on(e, d) for e in expressions)]
     if leftover:
         raise ModelicaExportError(f"{model_name}: parameters {leftover} could not be resolved")
     described = ExplicitModel(model_name.split(".")[-1], "", model.time, states, inputs, parameters, outputs,
-                              expressions[:len(ode)], expressions[len(ode):], {"blocks": len(blocks), "equations": n})
+                              expressions[:len(ode)], expressions[len(ode):], {"blocks": len(blocks), "equations": n},
+                              events)
     _describe(tree, model_name, described)
     return described
 

@@ -65,6 +65,51 @@ def _gas_properties_section(build_up, exports) -> list[str]:
                  " (`tests/test_gas.py`); valve flows use gamma at 293 K.", ""]
 
 
+#: largest relative difference between the smooth and the switching valves' figures, fixed before running:
+#: inside the 200 Pa hysteresis band the switching valve is closed where the smooth one is open by at most
+#: 200 Pa / 1 bar (its opening band) = 0.2 % of full opening, for a fraction of the cycle
+VALVE_FORM_TOLERANCE = 1e-3
+VALVE_FIGURES = ("delivered_mass_per_cycle", "cylinder_gauge_pressure_max", "indicated_work_per_cycle",
+                 "discharge_temperature_max", "torque_rms", "work_per_cycle")
+
+
+def valve_forms(progress: bool = False) -> dict:
+    """The smooth and switching valves' runs compared: per figure (smooth, switching, relative difference),
+    the largest difference, and the state events per revolution of the switching form (over the last
+    revolution)."""
+    runs = run("valve-forms", progress)
+    smooth, switching = runs["smooth"], runs["switching"]
+    figures = {k: (smooth.metrics[k], switching.metrics[k], switching.metrics[k] / smooth.metrics[k] - 1)
+               for k in VALVE_FIGURES}
+    events = switching.info["events"]["cylinder"]
+    window = switching.window
+    last = [t for t in events["times"] if window.start_time <= t < window.end_time]
+    return {"figures": figures, "largest": max(abs(d) for _, _, d in figures.values()),
+            "events": events["count"], "events_last_revolution": len(last),
+            "state_changes_last_revolution": len([t for t in events["state_changes"] if window.start_time <= t < window.end_time])}
+
+
+def _valve_forms_section(progress: bool) -> list[str]:
+    result = valve_forms(progress)
+    md = ["## Valve forms: smooth against switching (`scenarios/compressor/valve-forms.yaml`)", "",
+          "The Modelica package has each valve twice: smooth (its static characteristic evaluated continuously,"
+          " no events) and switching (an open/closed state with a 200 Pa hysteresis band, switched at FMI state"
+          " events the exporter emits from the models' `when` clauses). The first second of the Fig. 5.3 build-up"
+          f" with both; the tolerance, {VALVE_FORM_TOLERANCE:g} relative, was fixed before running (the band is"
+          " 0.2 % of the check valves' 1 bar opening range):", "",
+          "| figure (last revolution) | smooth | switching | relative difference |", "| --- | --- | --- | --- |"]
+    for name, (a, b, d) in result["figures"].items():
+        md.append(f"| {name} | {a:.6g} | {b:.6g} | {d:+.2e} |")
+    verdict = "within" if result["largest"] <= VALVE_FORM_TOLERANCE else "NOT within"
+    md += ["", f"Largest difference {result['largest']:.2e}: {verdict} the tolerance. The switching form had"
+           f" {result['events']} events in the second, {result['events_last_revolution']} in the last revolution:"
+           " per check valve its opening and its closing, and each of those indicators crossing back up (FMI"
+           " counts crossings in both directions; these switch nothing, though the casadi-generated FMU reports"
+           f" its states as changed at every event, {result['state_changes_last_revolution']} of them, so the solver"
+           " restarts there). The relief valve does not open in the first second.", ""]
+    return md
+
+
 def build(out: Path, progress: bool = True) -> StudyReport:
     """Run the study and write out/README.md with its figures; returns it and the study's verdicts."""
     pyplot = plt()
@@ -216,6 +261,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            " gives each with its datasheet range).", ""]
 
     md += _gas_properties_section(build_up, exports)
+    md += _valve_forms_section(progress)
     md += checks.table()
     md += ["## Interpretations and deviations", "",
            "* Dead volume: Table 5.1's 0.62 L exceeds the swept volume (0.283 L); the cylinder could then reach only"
