@@ -175,6 +175,15 @@ def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> P
     return result
 
 
+def _expected_cost(job: tuple[int, dict[str, Any], SweepPoint]) -> float:
+    """A point's relative cost for ordering the work: its crank speed when the sweep varies it, else 1."""
+    speed = dict(job[2].overrides).get("drive.speed")
+    try:
+        return abs(float(str(speed).split()[0])) if speed is not None else 1.0
+    except ValueError:
+        return 1.0
+
+
 def _evaluate_batch(setup_path: str, jobs: list[tuple[int, dict[str, Any], SweepPoint]]) -> list[tuple[int, PointResult]]:
     with shared_fmus():  # a worker reads and extracts each FMU once (inherited from the parent when forked)
         return [(index, evaluate_point(setup_path, raw, point)) for index, raw, point in jobs]
@@ -260,7 +269,9 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
         extract_shared()
     workers = workers or default_workers()
     n_batches = 1 if workers == 1 and scheduler is None else max(1, min(len(jobs), 16 * workers))
-    batches = [b for b in (jobs[i::n_batches] for i in range(n_batches)) if b]
+    # the likely longest points first, so that the last to finish are short ones and no worker idles
+    # at the end: over a fixed duration a faster crank turns more revolutions (results keep the grid order)
+    batches = [b for b in (sorted(jobs, key=_expected_cost, reverse=True)[i::n_batches] for i in range(n_batches)) if b]
     results: list[PointResult | None] = [None] * len(jobs)
     bar = tqdm(total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point", disable=not progress or None)
 
