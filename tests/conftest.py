@@ -23,6 +23,39 @@ def table_2_1(kind: str, stiffness: float | None = None, gravity=(0.0, 0.0, 0.0)
                                Spring(stiffness, preload) if stiffness else None, damping, friction or {})
 
 
+#: the Table 2.1 slider-crank as a scenario's mechanism section: the running mechanism of the FMU tests
+MECHANISM_YAML = """\
+mechanism:
+  type: slider-crank
+  crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
+  rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
+  slider: {mass: 1 kg}
+"""
+
+
+def bounce_times(n: int, h0: float = 2.0, e: float = 0.7, g: float = 9.81) -> list[float]:
+    """The first n bounce times of a ball dropped from h0: t1 = sqrt(2 h0 / g), t(k+1) = t(k) + 2 e^k t1."""
+    import math
+    t1 = math.sqrt(2 * h0 / g)
+    times = [t1]
+    for k in range(1, n):
+        times.append(times[-1] + 2 * e ** k * t1)
+    return times
+
+
+def patched_fmu(fmu: Path, destination: Path, old: bytes, new: bytes) -> Path:
+    """A copy of an FMU whose modelDescription.xml has `old` replaced by `new` (to test what a description says)."""
+    import zipfile
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(destination, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                assert old in data, f"{old!r} is not in {fmu.name}'s description"
+                data = data.replace(old, new)
+            dst.writestr(item, data)
+    return destination
+
+
 def random_mechanism(rng: np.random.Generator, kind: str, friction: bool = False) -> MechanismParameters:
     l1 = rng.uniform(0.02, 0.1)
     l2 = l1 * rng.uniform(2.0, 5.0)

@@ -3,7 +3,6 @@ and Co-Simulation) beside a running mechanism: state events located to the analy
 terminate requests of both interfaces, FMI 3 Float32/Int32/Boolean variables, and fmpy's simulate_fmu on
 the same FMU."""
 
-import math
 import textwrap
 
 import numpy as np
@@ -12,28 +11,16 @@ from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 import cosim
+from conftest import MECHANISM_YAML, bounce_times
 
 SCENARIO = textwrap.dedent("""\
     name: ball
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
-    spring: {{stiffness: 1817.98 N/m, preload: auto}}
+    {mechanism}spring: {{stiffness: 1817.98 N/m, preload: auto}}
     fmus:
       ball: {{path: {fmu}, interface: {interface}, parameters: {{h0: 2 m, max_bounces: {max_bounces}}}}}
     drive: {{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}}
     simulation: {{duration: 3 s, output_step: 0.5 ms, rtol: 1e-9, atol: 1e-10}}
     """)
-
-
-def analytic(n: int, h0: float = 2.0, e: float = 0.7, g: float = 9.81) -> list[float]:
-    t1 = math.sqrt(2 * h0 / g)
-    times = [t1]
-    for k in range(1, n):
-        times.append(times[-1] + 2 * e ** k * t1)
-    return times
 
 
 @pytest.fixture(params=["2", "3"])
@@ -43,7 +30,7 @@ def ball(request, bouncing_ball_fmu, bouncing_ball3_fmu):
 
 def load(tmp_path, fmu, interface="model-exchange", max_bounces=0):
     path = tmp_path / "ball.yaml"
-    path.write_text(SCENARIO.format(fmu=fmu, interface=interface, max_bounces=max_bounces))
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=fmu, interface=interface, max_bounces=max_bounces))
     return cosim.load(path)
 
 
@@ -54,22 +41,22 @@ def test_model_exchange_bounces_beside_a_running_mechanism(tmp_path, ball):
     run = load(tmp_path, ball).run()
     assert run.complete, run.message
     assert run.series["crank_speed"][-1] > 5.0  # the mechanism was running all along
-    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:4], analytic(4), atol=1e-4)
+    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:4], bounce_times(4), atol=1e-4)
     assert run.series["ball.h"].min() > -1e-6
     reference = simulate_fmu(str(ball), stop_time=3.0, fmi_type="ModelExchange", start_values={"h0": 2.0},
                              output=["bounces"])
     first = [reference["time"][np.argmax(reference["bounces"] >= k)] for k in range(1, 5)]
-    np.testing.assert_allclose(first, analytic(4), atol=2e-3)  # fmpy reports them on its output grid
+    np.testing.assert_allclose(first, bounce_times(4), atol=2e-3)  # fmpy reports them on its output grid
 
 
 def test_fmi3_types_are_set_and_recorded(tmp_path, bouncing_ball3_fmu):
     """The FMI 3 ball's restitution is a Float32 parameter, max_bounces an Int32, bounces an Int32 output and
     rising a Boolean output: set, recorded as numbers, and a smaller e gives the shorter bounces."""
     path = tmp_path / "e.yaml"
-    path.write_text(SCENARIO.format(fmu=bouncing_ball3_fmu, interface="model-exchange", max_bounces=0)
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=bouncing_ball3_fmu, interface="model-exchange", max_bounces=0)
                     .replace("max_bounces: 0}", "max_bounces: 0, e: 0.5}"))
     run = cosim.load(path).run()
-    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:3], analytic(3, e=0.5), atol=1e-4)
+    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:3], bounce_times(3, e=0.5), atol=1e-4)
     s = run.series
     assert set(np.unique(s["ball.rising"])) == {0.0, 1.0}
     assert s["ball.bounces"][-1] == len(run.info["events"]["ball"]["state_changes"])
@@ -79,7 +66,7 @@ def test_fmi3_types_are_set_and_recorded(tmp_path, bouncing_ball3_fmu):
 def test_a_model_exchange_terminate_request_ends_the_run_complete(tmp_path, ball):
     run = load(tmp_path, ball, max_bounces=3).run()
     assert run.complete and "asked to terminate at t = 2.1583 s" in run.message
-    assert run.series["time"][-1] == pytest.approx(analytic(3)[-1], abs=5e-4)
+    assert run.series["time"][-1] == pytest.approx(bounce_times(3)[-1], abs=5e-4)
 
 
 @pytest.mark.parametrize("max_bounces", [0, 3])
@@ -93,14 +80,14 @@ def test_co_simulation_bounces_and_terminates(tmp_path, ball, max_bounces):
     shown = 2 if max_bounces else 4  # the third bounce is where the FMU stops
     steps = [t[np.argmax(bounces >= k)] for k in range(1, shown + 1)]
     # a communication step (the FMU's default 10 ms) brackets each bounce; the output shows it at the next
-    np.testing.assert_allclose(steps, analytic(shown), atol=0.0105)
-    assert np.all(np.array(steps) >= np.array(analytic(shown)) - 1e-9)
+    np.testing.assert_allclose(steps, bounce_times(shown), atol=0.0105)
+    assert np.all(np.array(steps) >= np.array(bounce_times(shown)) - 1e-9)
     reference = simulate_fmu(str(ball), stop_time=3.0, fmi_type="CoSimulation",
                              start_values={"h0": 2.0, "max_bounces": max_bounces}, output=["bounces"])
     if max_bounces:
         assert "asked to terminate at t = 2.1583 s" in run.message
-        assert reference["time"][-1] == pytest.approx(analytic(3)[-1], abs=0.0105)  # FMI 2: its step end
-        assert t[-1] <= analytic(3)[-1] + 1e-9
+        assert reference["time"][-1] == pytest.approx(bounce_times(3)[-1], abs=0.0105)  # FMI 2: its step end
+        assert t[-1] <= bounce_times(3)[-1] + 1e-9
     else:
         assert "terminate" not in run.message and t[-1] == pytest.approx(3.0)
         assert bounces[-1] == reference["bounces"][-1]

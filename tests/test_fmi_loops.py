@@ -8,16 +8,12 @@ import numpy as np
 import pytest
 
 import cosim
+from conftest import MECHANISM_YAML
 from cosim.errors import SimulationError
 
 SCENARIO = textwrap.dedent("""\
     name: loop
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
-    fmus:
+    {mechanism}fmus:
     {fmus}
     connections:
     {connections}
@@ -31,7 +27,7 @@ def load(tmp_path, gain, connections, k=0.5, second=False):
     if second:
         fmus += f"\n  b: {{path: {gain}, parameters: {{k: 0.25, b: 2}}}}"
     path = tmp_path / "loop.yaml"
-    path.write_text(SCENARIO.format(fmus=fmus, connections=connections))
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmus=fmus, connections=connections))
     return cosim.load(path)
 
 

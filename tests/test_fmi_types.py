@@ -9,17 +9,13 @@ import pytest
 from scipy.optimize import brentq
 
 import cosim
+from conftest import MECHANISM_YAML, patched_fmu
 from cosim.errors import ScenarioError
 
 L1, L2, W = 0.05, 0.15, 25.0
 SCENARIO = textwrap.dedent("""\
     name: relay
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
-    fmus:
+    {mechanism}fmus:
       relay:
         path: {fmu}
         parameters: {parameters}
@@ -34,7 +30,7 @@ PARAMETERS = "{upper: 190 mm, lower: 0.13, gain: 50, mode: inverted, enabled: tr
 
 def write(tmp_path, fmu, parameters=PARAMETERS, more="", name="relay.yaml"):
     path = tmp_path / name
-    path.write_text(SCENARIO.format(fmu=fmu, parameters=parameters, more=more))
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=fmu, parameters=parameters, more=more))
     return path
 
 
@@ -108,18 +104,10 @@ def test_typed_values_and_connections_are_checked_at_load(tmp_path, relay_fmu, p
 def test_a_real_output_into_an_integer_input_is_a_type_mismatch(tmp_path, relay_fmu):
     """The relay's `mode` is a parameter, so the check is shown on a patched description: a Real source
     into an Integer input names both ends and both types."""
-    import shutil
-    import zipfile
-    patched = tmp_path / "RelayIntInput.fmu"
-    with zipfile.ZipFile(relay_fmu) as src, zipfile.ZipFile(patched, "w") as dst:
-        for item in src.infolist():
-            data = src.read(item)
-            if item.filename == "modelDescription.xml":
-                data = data.replace(b'name="gain" valueReference="0" causality="parameter" variability="fixed"',
-                                    b'name="gain" valueReference="0" causality="input" variability="discrete"')
-            dst.writestr(item, data)
+    patched = patched_fmu(relay_fmu, tmp_path / "RelayIntInput.fmu",
+                          b'name="gain" valueReference="0" causality="parameter" variability="fixed"',
+                          b'name="gain" valueReference="0" causality="input" variability="discrete"')
     more = "  - [mechanism.crank_angle, relay.gain]"
     with pytest.raises(ScenarioError, match=r"type mismatch, mechanism.crank_angle is a Float64 \(the mechanism's\) "
                                             r"but relay.gain is an Integer input"):
         cosim.load(write(tmp_path, patched, parameters="{}", more=more))
-    shutil.rmtree(tmp_path / "out", ignore_errors=True)

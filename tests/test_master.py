@@ -1,13 +1,12 @@
 """Co-simulation master: Section 3.9 with the DC-motor FMU, ME vs CS, the monolithic reference, faults."""
 
 import json
-import shutil
 import textwrap
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_timeseries, run_cli
+from conftest import ROOT, patched_fmu, read_timeseries, run_cli
 
 BASE = textwrap.dedent("""\
     name: coupled-check
@@ -77,18 +76,10 @@ def test_co_simulation_fmu_agrees_with_model_exchange(tmp_path, cs_motor_fmu):
 def test_a_co_simulation_fmu_that_cannot_change_its_step_keeps_it(tmp_path, cs_motor_fmu):
     """canHandleVariableCommunicationStepSize false: every communication step is the FMU's (no halving,
     no step doubling), and a duration that is not a whole number of steps is refused at load."""
-    import zipfile
-
     import cosim
     from cosim.errors import ScenarioError
-    fixed = tmp_path / "FixedStep.fmu"
-    with zipfile.ZipFile(cs_motor_fmu) as src, zipfile.ZipFile(fixed, "w") as dst:
-        for item in src.infolist():
-            data = src.read(item)
-            if item.filename == "modelDescription.xml":
-                data = data.replace(b'canHandleVariableCommunicationStepSize="true"',
-                                    b'canHandleVariableCommunicationStepSize="false"')
-            dst.writestr(item, data)
+    fixed = patched_fmu(cs_motor_fmu, tmp_path / "FixedStep.fmu", b'canHandleVariableCommunicationStepSize="true"',
+                        b'canHandleVariableCommunicationStepSize="false"')
     run = cosim.load(scenario(tmp_path, fixed, ", step: 0.1 ms", name="fixed.yaml")).run()
     assert run.complete, run.message
     assert run.info["communication"]["smallest_step"] == run.info["communication"]["step"] == pytest.approx(1e-4)

@@ -1,7 +1,6 @@
 """The exporter's `when` clauses: Modelica `when ... reinit` becomes FMI 3 event indicators and
 transitions (casadi's DaeBuilder, with cosim's patch that fires every armed indicator at an event)."""
 
-import math
 import textwrap
 from pathlib import Path
 
@@ -11,6 +10,7 @@ from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 import cosim
+from conftest import MECHANISM_YAML, bounce_times
 from cosim.fmu_build.export import build_fmu
 from cosim.fmu_build.flatten import ModelicaExportError, flatten, read_package, translate_when
 
@@ -66,25 +66,11 @@ def package(tmp_path_factory):
     return {name: build_fmu(flatten(tree, f"T.{name}"), out / f"{name}.fmu", "0" * 64) for name in ("Ball", "Twins")}
 
 
-def analytic(n: int, h0: float = 2.0, e: float = 0.7, g: float = 9.81) -> list[float]:
-    t1 = math.sqrt(2 * h0 / g)
-    times = [t1]
-    for k in range(1, n):
-        times.append(times[-1] + 2 * e ** k * t1)
-    return times
-
-
 def test_a_when_clause_becomes_an_event_indicator_and_a_transition(tmp_path, package):
     fmu = package["Ball"]
     assert validate_fmu(str(fmu)) == []
     path = tmp_path / "ball.yaml"
-    path.write_text(textwrap.dedent(f"""\
-        name: exported-ball
-        mechanism:
-          type: slider-crank
-          crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-          rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-          slider: {{mass: 1 kg}}
+    path.write_text("name: exported-ball\n" + MECHANISM_YAML + textwrap.dedent(f"""\
         fmus:
           ball: {{path: {fmu}}}
         drive: {{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}}
@@ -92,10 +78,10 @@ def test_a_when_clause_becomes_an_event_indicator_and_a_transition(tmp_path, pac
         """))
     run = cosim.load(path).run()
     assert run.complete, run.message
-    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:3], analytic(3), atol=1e-4)
+    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:3], bounce_times(3), atol=1e-4)
     reference = simulate_fmu(str(fmu), stop_time=2.5, output=["height", "v"], output_interval=1e-3)
     bounces = reference["time"][1:][np.diff(reference["v"]) > 1.0]
-    np.testing.assert_allclose(bounces[:3], analytic(3), atol=2e-3)
+    np.testing.assert_allclose(bounces[:3], bounce_times(3), atol=2e-3)
 
 
 def test_events_at_the_same_instant_all_fire(tmp_path, package):
