@@ -91,3 +91,42 @@ def test_co_simulation_bounces_and_terminates(tmp_path, ball, max_bounces):
     else:
         assert "terminate" not in run.message and t[-1] == pytest.approx(3.0)
         assert bounces[-1] == reference["bounces"][-1]
+
+
+def test_fmi3_arrays_are_set_and_recorded(tmp_path, bouncing_ball3_fmu):
+    """An FMI 3 Float64 array parameter (a list of quantities, each converted), a UInt8 array parameter and
+    an array output recorded one column per element (state[1] = h, state[2] = v)."""
+    path = tmp_path / "arrays.yaml"
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=bouncing_ball3_fmu, interface="model-exchange",
+                                    max_bounces=0)
+                    .replace("max_bounces: 0}", "max_bounces: 0, weights: [1 mm, 2 mm, 0.0035], codes: [3, 4]}"))
+    run = cosim.load(path).run()
+    s = run.series
+    assert run.complete and s["ball.weighted"][-1] == pytest.approx(0.0065, rel=1e-12) and s["ball.code_sum"][-1] == 7
+    np.testing.assert_array_equal(s["ball.state[1]"], s["ball.h"])
+    np.testing.assert_array_equal(s["ball.state[2]"], s["ball.v"])
+    assert run.units["ball.state[1]"] == "" and run.units["ball.weighted"] == "m"
+
+
+@pytest.mark.parametrize("change, message", [
+    ("weights: [1, 2]", r"fmus.ball.parameters.weights: an array of shape \[3\] takes a list of 3 values"),
+    ("weights: 1", r"fmus.ball.parameters.weights: an array of shape \[3\] takes a list of 3 values"),
+    ("codes: [3, 300]", r"fmus.ball.parameters.codes: 300 is out of the range of an UInt8"),
+    ("g: [1, 2]", r"fmus.ball.parameters.g: a scalar Float64 variable takes one value, not a list"),
+])
+def test_fmi3_array_values_are_checked_at_load(tmp_path, bouncing_ball3_fmu, change, message):
+    from cosim.errors import ScenarioError
+    path = tmp_path / "bad.yaml"
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=bouncing_ball3_fmu, interface="model-exchange",
+                                    max_bounces=0).replace("max_bounces: 0}", f"max_bounces: 0, {change}}}"))
+    with pytest.raises(ScenarioError, match=message):
+        cosim.load(path)
+
+
+def test_an_array_cannot_be_connected(tmp_path, bouncing_ball3_fmu):
+    from cosim.errors import ScenarioError
+    path = tmp_path / "connected.yaml"
+    path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=bouncing_ball3_fmu, interface="model-exchange",
+                                    max_bounces=0).replace("drive:", "connections:\n  - [ball.state, mechanism.slider_force]\ndrive:"))
+    with pytest.raises(ScenarioError, match=r"'ball.state': is a Float64 array variable, which cosim cannot connect"):
+        cosim.load(path)

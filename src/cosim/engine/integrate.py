@@ -186,8 +186,10 @@ class CoupledSystem:
             block.setup_accessors()
             for j, x in zip(block.output_index, block.outputs.read().tolist()):  # for the FMUs downstream
                 self.v[j] = x
-            self.record_keys += [f"{fp.name}.{n}" for n in block.record_names]
-            self.units.update({f"{fp.name}.{n}": fmu.variables[n].unit for n in block.record_names})
+            for n in block.record_names:  # an array records one column per element
+                for element in fmu.variables[n].element_names():
+                    self.record_keys.append(f"{fp.name}.{element}")
+                    self.units[f"{fp.name}.{element}"] = fmu.variables[n].unit
             real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
             self.parameters[fp.name] = dict(zip(real_parameters, map(float, instance.get_reals(real_parameters))))
             if me:
@@ -221,8 +223,8 @@ class CoupledSystem:
         start, self._recording = 0, []
         for b in self.blocks:
             if b.record_names:
-                self._recording.append((b, slice(start, start + len(b.record_names))))
-                start += len(b.record_names)
+                self._recording.append((b, slice(start, start + b.recorded.n)))
+                start += b.recorded.n
 
     def initial_state(self) -> np.ndarray:
         y = np.zeros(self.size)

@@ -41,8 +41,8 @@ class VariableInfo:
     description: str
     start: float | None
     type: str = "Real"  # FMI 2: Real, Integer, Boolean, String, Enumeration; FMI 3: Float64, Int32, ...
-    #: FMI 3 array dimensions (empty for a scalar)
-    shape: tuple = ()
+    #: FMI 3 array dimensions (empty for a scalar; None for an array whose size cosim cannot resolve)
+    shape: tuple | None = ()
     #: an Enumeration's items, name -> value
     items: dict | None = None
     #: the FMU's definition of `unit` (UnitDefinitions): (factor, offset, exponents of kg, m, s, A, K,
@@ -56,9 +56,25 @@ class VariableInfo:
     @property
     def kind(self) -> str | None:
         """float, integer, boolean, string (`cosim.fmi.types`), or None for what cosim does not handle
-        (Binary, Clock, arrays)."""
+        (Binary, Clock, arrays of unresolved size)."""
         from .types import kind
-        return None if self.shape else kind(self.type)
+        return None if self.shape is None else kind(self.type)
+
+    @property
+    def size(self) -> int:
+        """Number of values: 1 for a scalar, the product of the dimensions for an array."""
+        n = 1
+        for d in self.shape or ():
+            n *= d
+        return n
+
+    def element_names(self) -> list[str]:
+        """The variable's name, or for an array one name per element, row-major, 1-based: x[1], x[2, 1]."""
+        if not self.shape:
+            return [self.name]
+        import itertools
+        return [f"{self.name}[{', '.join(str(i + 1) for i in index)}]"
+                for index in itertools.product(*(range(d) for d in self.shape))]
 
 
 #: FMUs kept open for many runs inside `shared_fmus`, by file (path, size, modification time) and name
@@ -89,6 +105,21 @@ def extract_shared() -> None:
     """Extract every FMU kept by `shared_fmus` now (before worker processes fork)."""
     for fmu in (_shared or {}).values():
         fmu.unzipped()
+
+
+def _shape(variable, by_reference: dict) -> tuple | None:
+    """An FMI 3 array's dimensions: each a fixed start or the start of the structural parameter it names
+    (cosim does not change structural parameters); None when one cannot be resolved."""
+    shape = []
+    for d in getattr(variable, "dimensions", None) or ():
+        size = d.start
+        if size is None and d.valueReference is not None and d.valueReference in by_reference:
+            size = by_reference[d.valueReference].start
+        try:
+            shape.append(int(size))
+        except (TypeError, ValueError):
+            return None
+    return tuple(shape)
 
 
 class FMU:
@@ -130,6 +161,7 @@ class FMU:
             if b is not None:
                 definitions[u.name] = (float(b.factor), float(b.offset), *(int(getattr(b, e) or 0) for e in BASE_UNITS))
         self.variables: dict[str, VariableInfo] = {}
+        by_reference = {v.valueReference: v for v in md.modelVariables}
         for v in md.modelVariables:
             start = None
             try:
@@ -142,8 +174,7 @@ class FMU:
             self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
                                                   v.variability or "continuous", unit,
                                                   v.description or "", start, v.type or "Real",
-                                                  tuple(getattr(v, "dimensions", None) or ()), items,
-                                                  definitions.get(unit))
+                                                  _shape(v, by_reference), items, definitions.get(unit))
         #: direct feed-through from the model structure: output -> the inputs it depends on directly, or
         #: None when the FMU does not say (then every input, conservatively)
         inputs = {n for n, v in self.variables.items() if v.causality == "input"}

@@ -216,61 +216,82 @@ class RealAccessor:
 
 class ValueAccessor:
     """get/set of a fixed list of variables of mixed FMI types (Integer, Boolean, String, Enumeration,
-    FMI 3 Float32 and Int/UInt of every width, and Float64), through each type's C function on its own
-    preallocated buffer. `values` holds them as floats (what the engine records and connects); `set`
-    takes Python values (a String variable is set from a str)."""
+    FMI 3 Float32 and Int/UInt of every width, Float64, and FMI 3 arrays of them), through each type's C
+    function on its own preallocated buffer. `values` holds them as floats, an array's elements in a row
+    (what the engine records and connects); `set` takes Python values in `names` order, a list for an
+    array (a String variable is set from a str)."""
 
     def __init__(self, instance: Instance, infos: list):
         from .types import STRING, c_access, kind
         self.instance = instance
-        self.n = len(infos)
         self.names = [i.name for i in infos]
-        self._buf = (ctypes.c_double * max(self.n, 1))()
-        self.values = np.frombuffer(self._buf, dtype=float, count=self.n)
-        version = instance.fmu.fmi_version
-        by_type: dict[str, list[int]] = {}
-        for index, info in enumerate(infos):
+        offsets, total = [], 0
+        for info in infos:
             if info.kind is None:
                 raise FMUError(instance.name, f"variable {info.name!r} is a{'n' if info.type[0] in 'AEIOU' else ''} "
                                               f"{info.type}{' array' if info.shape else ''}, which cosim does not handle")
+            offsets.append(total)
+            total += info.size
+        #: the number of values (an array counts its elements)
+        self.n = total
+        self._buf = (ctypes.c_double * max(total, 1))()
+        self.values = np.frombuffer(self._buf, dtype=float, count=total)
+        version = instance.fmu.fmi_version
+        by_type: dict[str, list[int]] = {}
+        for index, info in enumerate(infos):
             by_type.setdefault(info.type, []).append(index)
         self._groups = []
         for type_name, indices in by_type.items():
             get_name, set_name, ctype = c_access(version, type_name)
-            n = len(indices)
-            refs = (ctypes.c_uint32 * n)(*[infos[i].value_reference for i in indices])
-            buffer = (ctype * n)()
-            extra = (n,) if version == "3" else ()
+            count = sum(infos[i].size for i in indices)
+            refs = (ctypes.c_uint32 * len(indices))(*[infos[i].value_reference for i in indices])
+            buffer = (ctype * max(count, 1))()
+            extra = (count,) if version == "3" else ()  # FMI 3 passes the number of values (array elements)
+            # per variable: (its position in the group's buffer, in `values`, its size)
+            places, position = [], 0
+            for i in indices:
+                places.append((position, offsets[i], infos[i].size))
+                position += infos[i].size
             names = [infos[i].name for i in indices]
-            self._groups.append((indices, buffer, kind(type_name) == STRING, ctype,
+            self._groups.append((indices, places, buffer, kind(type_name) == STRING, ctype,
                                  instance.calls.c_function(get_name), instance.calls.c_function(set_name),
-                                 (instance.component, refs, n, buffer, *extra), f"{get_name} of {names}",
+                                 (instance.component, refs, len(indices), buffer, *extra), f"{get_name} of {names}",
                                  f"{set_name} of {names}"))
 
     def read(self) -> np.ndarray:
         """The variables' current values as floats (a String reads as NaN)."""
-        for indices, buffer, is_string, _, get, _, args, get_what, _ in self._groups:
+        for _, places, buffer, is_string, _, get, _, args, get_what, _ in self._groups:
             self.instance.check(get, args, get_what)
-            for i, index in enumerate(indices):
-                self.values[index] = math.nan if is_string else float(buffer[i])
+            for position, offset, size in places:
+                for k in range(size):
+                    self.values[offset + k] = math.nan if is_string else float(buffer[position + k])
         return self.values
 
     def get(self) -> np.ndarray:
         return self.read().copy()
 
     def set(self, values) -> None:
-        """Set the variables from Python values in `names` order."""
+        """Set the variables from Python values in `names` order (a flat list of its elements for an array)."""
         values = list(values)
-        for indices, buffer, is_string, ctype, _, put, args, _, set_what in self._groups:
-            for i, index in enumerate(indices):
-                v = values[index]
-                buffer[i] = v.encode() if is_string else (float(v) if ctype in (ctypes.c_double, ctypes.c_float)
-                                                          else bool(v) if ctype is ctypes.c_bool else int(v))
+        for indices, places, buffer, is_string, ctype, _, put, args, _, set_what in self._groups:
+            for index, (position, _, size) in zip(indices, places):
+                elements = values[index] if isinstance(values[index], (list, tuple)) else [values[index]]
+                if len(elements) != size:
+                    raise FMUError(self.instance.name, f"{set_what}: {self.names[index]!r} takes {size} values, "
+                                                       f"got {len(elements)}")
+                for k, v in enumerate(elements):
+                    buffer[position + k] = (v.encode() if is_string else float(v) if ctype in (ctypes.c_double, ctypes.c_float)
+                                            else bool(v) if ctype is ctypes.c_bool else int(v))
             self.instance.check(put, args, set_what)
 
     def write(self) -> int:
         """Send `values` (floats) to the FMU; returns 0 (a failure raises, naming the call)."""
-        self.set(self.values.tolist())
+        flat = self.values.tolist()
+        per_variable = [None] * len(self.names)
+        for indices, places, *_ in self._groups:
+            for index, (_, offset, size) in zip(indices, places):
+                per_variable[index] = flat[offset:offset + size]
+        self.set(per_variable)
         return 0
 
     def raw_setter(self) -> tuple:

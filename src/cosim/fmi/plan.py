@@ -182,6 +182,37 @@ class CouplingPlan:
         return next(f for f in self.fmus if f.name == name)
 
 
+def _typed_value(value, info):
+    """A scenario's parameter or start value in the FMU's terms: a float in its unit, an integer, a bool
+    or a string; for an FMI 3 array a (possibly nested) list of its elements, row-major, each converted."""
+    convert_one = ((lambda x: convert(x, info.unit, info.unit_base)) if info.kind == FLOAT
+                   else (lambda x: scenario_value(x, info.type, info.items)))
+    if not info.shape:
+        if isinstance(value, (list, tuple)):
+            raise ValueError(f"a scalar {info.type} variable takes one value, not a list")
+        return convert_one(value)
+    flat = _flatten(value)
+    if flat is None or len(flat) != info.size:
+        raise ValueError(f"an array of shape {list(info.shape)} takes a list of {info.size} values (row-major), "
+                         f"got {value!r}")
+    return [convert_one(x) for x in flat]
+
+
+def _flatten(value, depth: int = 0) -> list | None:
+    if not isinstance(value, (list, tuple)) or depth > 8:
+        return None
+    flat = []
+    for x in value:
+        if isinstance(x, (list, tuple)):
+            inner = _flatten(x, depth + 1)
+            if inner is None:
+                return None
+            flat += inner
+        else:
+            flat.append(x)
+    return flat
+
+
 def _fixed_step_problems(fixed_steps: dict[str, float], duration: float | None) -> list[str]:
     """A CS FMU without canHandleVariableCommunicationStepSize is stepped at one constant step: every such
     FMU must have the same one, and the duration must be a whole number of it."""
@@ -317,8 +348,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                     f"start value is given for an input or a state ({fmu.state_names})")
                     continue
                 try:
-                    target[var] = (convert(value, info.unit, info.unit_base) if info.kind == FLOAT
-                                   else scenario_value(value, info.type, info.items))
+                    target[var] = _typed_value(value, info)
                 except ValueError as exc:
                     problems.append(f"{key}.{group}.{var}: {exc}")
         if fs.gas.startswith("coolprop"):
@@ -373,9 +403,10 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                 f"{info.causality} of FMU {owner!r}, a {role} must be an {causality}")
                 ends.append(None)
                 continue
-            if info.kind not in NUMERIC:
+            if info.kind not in NUMERIC or info.shape:
                 problems.append(f"{key}: {text!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
-                                f"{' array' if info.shape else ''} variable, which cosim cannot connect")
+                                f"{' array' if info.shape else ''} variable, which cosim cannot connect"
+                                f"{' (connections are scalar; record: takes arrays)' if info.shape else ''}")
                 ends.append(None)
                 continue
             ends.append((Endpoint(owner, var), info.unit, info))

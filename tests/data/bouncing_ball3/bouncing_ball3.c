@@ -26,6 +26,8 @@
 #define COSIM_HAS_fmi3GetInt32
 #define COSIM_HAS_fmi3SetInt32
 #define COSIM_HAS_fmi3GetBoolean
+#define COSIM_HAS_fmi3GetUInt8
+#define COSIM_HAS_fmi3SetUInt8
 #define COSIM_HAS_fmi3UpdateDiscreteStates
 #define COSIM_HAS_fmi3EnterContinuousTimeMode
 #define COSIM_HAS_fmi3CompletedIntegratorStep
@@ -42,9 +44,11 @@
 #include "fmi3_common.h"
 
 /* value references: 0 time, Float64 1 h, 2 v, 3 der(v), 4 g, 5 h0; Float32 6 e; Int32 7 bounces,
- * 8 max_bounces; Boolean 9 rising */
-enum { TIME, H, V, DV, G, H0, E, BOUNCES, MAX_BOUNCES, RISING };
-typedef struct { double time, h, v, g, h0; float e; int bounces, max_bounces; int terminate; } Model;
+ * 8 max_bounces; Boolean 9 rising; arrays: Float64 10 state[2] = (h, v), 11 weights[3], 12 weighted = the
+ * weights' sum; UInt8 13 codes[2], Int32 14 code_sum */
+enum { TIME, H, V, DV, G, H0, E, BOUNCES, MAX_BOUNCES, RISING, STATE, WEIGHTS, WEIGHTED, CODES, CODE_SUM };
+typedef struct { double time, h, v, g, h0; float e; int bounces, max_bounces; int terminate; double weights[3];
+                 unsigned char codes[2]; } Model;
 
 static fmi3Instance instantiate(void) {
     Model *m = calloc(1, sizeof(Model));
@@ -75,28 +79,50 @@ fmi3Status fmi3Reset(fmi3Instance c) { Model *m = c; memset(m, 0, sizeof(*m)); m
 
 fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3Float64 values[], size_t nValues) {
     Model *m = c;
-    if (nValues != n) return fmi3Error;
+    size_t k = 0;  /* the next value: an array takes as many as it has elements */
     for (size_t i = 0; i < n; i++) {
         switch (vr[i]) {
-            case TIME: values[i] = m->time; break;
-            case H: values[i] = m->h; break;
-            case V: values[i] = m->v; break;
-            case DV: values[i] = -m->g; break;
-            case G: values[i] = m->g; break;
-            case H0: values[i] = m->h0; break;
+            case TIME: if (k + 1 > nValues) return fmi3Error; values[k++] = m->time; break;
+            case H: if (k + 1 > nValues) return fmi3Error; values[k++] = m->h; break;
+            case V: if (k + 1 > nValues) return fmi3Error; values[k++] = m->v; break;
+            case DV: if (k + 1 > nValues) return fmi3Error; values[k++] = -m->g; break;
+            case G: if (k + 1 > nValues) return fmi3Error; values[k++] = m->g; break;
+            case H0: if (k + 1 > nValues) return fmi3Error; values[k++] = m->h0; break;
+            case STATE: if (k + 2 > nValues) return fmi3Error; values[k++] = m->h; values[k++] = m->v; break;
+            case WEIGHTS:
+                if (k + 3 > nValues) return fmi3Error;
+                for (int j = 0; j < 3; j++) values[k++] = m->weights[j];
+                break;
+            case WEIGHTED:
+                if (k + 1 > nValues) return fmi3Error;
+                values[k++] = m->weights[0] + m->weights[1] + m->weights[2];
+                break;
             default: return fmi3Error;
         }
     }
-    return fmi3OK;
+    return k == nValues ? fmi3OK : fmi3Error;
 }
 fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, const fmi3Float64 values[], size_t nValues) {
     Model *m = c;
-    if (nValues != n) return fmi3Error;
+    size_t k = 0;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] == G) m->g = values[i];
-        else if (vr[i] == H0) m->h0 = values[i];
+        if (vr[i] == G && k + 1 <= nValues) m->g = values[k++];
+        else if (vr[i] == H0 && k + 1 <= nValues) m->h0 = values[k++];
+        else if (vr[i] == WEIGHTS && k + 3 <= nValues) for (int j = 0; j < 3; j++) m->weights[j] = values[k++];
         else return fmi3Error;
     }
+    return k == nValues ? fmi3OK : fmi3Error;
+}
+fmi3Status fmi3GetUInt8(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3UInt8 values[], size_t nValues) {
+    Model *m = c;
+    if (n != 1 || vr[0] != CODES || nValues != 2) return fmi3Error;
+    values[0] = m->codes[0]; values[1] = m->codes[1];
+    return fmi3OK;
+}
+fmi3Status fmi3SetUInt8(fmi3Instance c, const fmi3ValueReference vr[], size_t n, const fmi3UInt8 values[], size_t nValues) {
+    Model *m = c;
+    if (n != 1 || vr[0] != CODES || nValues != 2) return fmi3Error;
+    m->codes[0] = values[0]; m->codes[1] = values[1];
     return fmi3OK;
 }
 fmi3Status fmi3GetFloat32(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3Float32 values[], size_t nValues) {
@@ -112,6 +138,7 @@ fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
     for (size_t i = 0; i < n; i++) {
         if (vr[i] == BOUNCES) values[i] = m->bounces;
         else if (vr[i] == MAX_BOUNCES) values[i] = m->max_bounces;
+        else if (vr[i] == CODE_SUM) values[i] = m->codes[0] + m->codes[1];
         else return fmi3Error;
     }
     return fmi3OK;

@@ -26,12 +26,20 @@
     <Int32 name="bounces" valueReference="7" causality="output" variability="discrete" initial="calculated" description="bounces so far"/>
     <Int32 name="max_bounces" valueReference="8" causality="parameter" variability="fixed" start="0" description="terminate after so many bounces (0: never)"/>
     <Boolean name="rising" valueReference="9" causality="output" variability="discrete" initial="calculated" description="moving up"/>
+    <Float64 name="state" valueReference="10" causality="output" variability="continuous" initial="calculated" description="(h, v)"><Dimension start="2"/></Float64>
+    <Float64 name="weights" valueReference="11" causality="parameter" variability="fixed" start="0 0 0" unit="m" description="three weights"><Dimension start="3"/></Float64>
+    <Float64 name="weighted" valueReference="12" causality="output" variability="discrete" initial="calculated" unit="m" description="the weights' sum"/>
+    <UInt8 name="codes" valueReference="13" causality="parameter" variability="fixed" start="0 0" description="two codes"><Dimension start="2"/></UInt8>
+    <Int32 name="code_sum" valueReference="14" causality="output" variability="discrete" initial="calculated" description="the codes' sum"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1"/>
     <Output valueReference="2"/>
     <Output valueReference="7"/>
     <Output valueReference="9"/>
+    <Output valueReference="10"/>
+    <Output valueReference="12"/>
+    <Output valueReference="14"/>
     <ContinuousStateDerivative valueReference="2"/>
     <ContinuousStateDerivative valueReference="3"/>
     <InitialUnknown valueReference="1"/>
@@ -39,6 +47,9 @@
     <InitialUnknown valueReference="3"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="10"/>
+    <InitialUnknown valueReference="12"/>
+    <InitialUnknown valueReference="14"/>
     <EventIndicator valueReference="1"/>
   </ModelStructure>
 </fmiModelDescription>
