@@ -126,7 +126,7 @@ def floor() -> tuple[float, str, int]:
 
 def cosim_master() -> tuple[float, str]:
     import cosim
-    from cosim.engine.integrate import CoupledSystem
+    from cosim.engine.coupled import CoupledSystem
     from cosim.engine.run import run_system
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.yaml"

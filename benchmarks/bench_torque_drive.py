@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 import cosim
-from cosim.engine.integrate import CoupledSystem
+from cosim.engine.coupled import CoupledSystem
 from cosim.mechanism.dynamics import Mechanism
 
 SCENARIO = Path(__file__).resolve().parents[1] / "scenarios/chapter3/section-3.9-linear-motor-slider-crank.yaml"

@@ -136,7 +136,7 @@ def test_plan_checks_name_the_connection(tmp_path, connections, message):
 def test_one_evaluation_of_the_coupled_system(tmp_path):
     """At t = 0 (TDC) the FMU sees the mechanism's slider state and its piston force is the gauge
     cylinder pressure times the bore area, acting on the slider."""
-    from cosim.engine.integrate import CoupledSystem
+    from cosim.engine.coupled import CoupledSystem
     system = cosim.load(coupled(tmp_path)).system()
     with CoupledSystem(system) as cs:
         signals, _, dy, recorded = cs.evaluate(0.0, cs.initial_state(), record=True)

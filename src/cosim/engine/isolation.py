@@ -16,7 +16,9 @@ import signal
 import time
 
 from ..errors import CouplingError
-from .integrate import CoupledRun, CoupledSystem, Samples, assemble_run, integrate, truncate_at_non_finite
+from .coupled import CoupledSystem
+from .integrate import integrate
+from .samples import CoupledRun, Samples, assemble_run, truncate_at_non_finite
 
 #: seconds between checks of the child
 POLL = 0.1

@@ -1,0 +1,108 @@
+"""The Co-Simulation FMUs' communication steps beside the continuous solve, with coupling-defect control."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import CouplingError
+from .coupled import CoupledSystem
+
+class _CoSimulationClock:
+    """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals.
+
+    Between communication points the continuous part sees each CS output extrapolated linearly from
+    the last two points. After every step the output the FMU actually reached is compared with that
+    prediction: the coupling defect |y - y_predicted| / max |y| estimates the local error of the
+    coupling itself (the inputs are held over the step, an explicit scheme, so a stiff feedback such
+    as a motor's torque-speed slope against the crank's inertia makes a too-long step overshoot and
+    diverge, which the FMU's own outputs and step doubling do not show). The communication step is
+    controlled on it: halved when the defect exceeds the tolerance, doubled again (up to the step the
+    scenario gives) when it is far below. A defect that stays of order one at the smallest allowed
+    step (`MAX_REDUCTIONS` halvings) fails the run, incomplete, with the samples so far."""
+
+    MAX_REDUCTIONS = 10
+    UNSTABLE_STEPS = 20
+
+    def __init__(self, system: CoupledSystem, y0: np.ndarray, default_step: float, t_out: np.ndarray | None = None):
+        self.system = system
+        self.blocks = system.cs_blocks()
+        sim = system.simulation
+        #: the largest coupling defect between consecutive output samples (bounded by the output grid)
+        self.t_out = t_out if t_out is not None else np.array([0.0, sim.duration])
+        self.defects = np.zeros(len(self.t_out))
+        self.duration = sim.duration
+        self.tolerance = max(sim.rtol, 1e-6) ** 0.5
+        self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
+        #: an FMU that cannot change its communication step keeps every CS FMU at that step (the plan
+        #: checked that the steps agree and that the duration is a whole number of them)
+        self.fixed = any(not b.instance.fmu.variable_step for b in self.blocks)
+        self.h_min = self.h_max if self.fixed else self.h_max / 2 ** self.MAX_REDUCTIONS
+        self.h = self.h_ceiling = self.h_max
+        self.t = 0.0
+        self._scale = {b.name: 1e-300 for b in self.blocks}
+        self._unstable = self._growth = 0
+        self._last_defect, self._last_taken = 0.0, 0.0
+        #: the smallest communication step the defect control took, and how often it halved the step
+        self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
+        for b in self.blocks:
+            b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+        if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
+            system.update(0.0, y0, True)
+            for b in self.blocks:
+                b.set_inputs(system.v)
+                b.cs_values = [system.cs_sample(b)]
+
+    def summary(self) -> dict[str, float]:
+        """How the communication step was controlled (empty without CS FMUs)."""
+        if not self.blocks:
+            return {}
+        return {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
+                "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance}
+
+    def _defect(self, t1: float) -> float:
+        """The largest relative coupling defect of the step just taken, and the blocks moved on to t1."""
+        defect = 0.0
+        for b in self.blocks:
+            actual = self.system.cs_sample(b)
+            coupled = actual[:len(b.output_names)]  # the outputs something else uses (recorded ones couple nothing)
+            if len(coupled):
+                self._scale[b.name] = max(self._scale[b.name], float(np.max(np.abs(coupled))))
+                if len(b.cs_times) > 1:
+                    predicted = b.extrapolated(t1)[:len(b.output_names)]
+                    defect = max(defect, float(np.max(np.abs(coupled - predicted))) / self._scale[b.name])
+            b.cs_times = [b.cs_times[-1], t1]
+            b.cs_values = [b.cs_values[-1], actual]
+        return defect
+
+    def advance(self, until: float, state_at) -> None:
+        """Step the CS FMUs until their time exceeds `until` (or the end); state_at(t) gives y(t)."""
+        while self.blocks and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
+            self.system.update(self.t, state_at(self.t), True)
+            taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), self.tolerance)
+            self.t += taken
+            defect = self._defect(self.t)
+            self.largest_defect = max(self.largest_defect, defect)
+            i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
+            self.defects[i] = max(self.defects[i], defect)
+            h = self.h if self.fixed else min(suggested, self.h)
+            # a defect that grows step after step at the same step size is the coupling diverging: a step
+            # this long is never taken again (a stiff loop would diverge again); a single large defect (a
+            # fast transient) only halves the next step
+            self._growth = self._growth + 1 if defect > 1.5 * self._last_defect and taken == self._last_taken else 0
+            self._last_defect, self._last_taken = defect, taken
+            if self._growth >= 3 and defect > self.tolerance:
+                self.h_ceiling = min(self.h_ceiling, h / 2)
+                self._growth = 0
+            if defect > self.tolerance and h > self.h_min * 1.5:
+                h /= 2
+                self.halvings += 1
+            elif defect < self.tolerance / 10 and not self.fixed:
+                h = min(2 * h, self.h_ceiling)
+            h = self.h_max if self.fixed else min(h, self.h_ceiling)
+            self._unstable = self._unstable + 1 if defect > 0.5 and h <= self.h_min * 1.5 else 0
+            if self._unstable >= self.UNSTABLE_STEPS:
+                raise CouplingError(f"the co-simulation is unstable at t = {self.t:.6g} s: the CS outputs jump by "
+                                    f"{100 * defect:.0f} % of their range at every communication step even at "
+                                    f"h = {h:.3g} s; give the FMU a smaller step (fmus.<name>.step)")
+            self.h = h
+            self.smallest_step = min(self.smallest_step, h)

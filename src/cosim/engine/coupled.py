@@ -1,0 +1,423 @@
+"""The coupled system at one instant: the mechanism (scalar kernel) and its FMUs, signals by index.
+
+`CoupledSystem` opens the FMUs of a plan, sets them up in initialisation mode from the connected
+signals, and evaluates everything the engine's solve needs: `update` (mechanism signals, then each FMU
+in dependency order, connection cycles to a fixed point, then the mechanism's inputs and a torque
+drive's crank acceleration), `derivative` (the ODE's right-hand side), `record` (the outputs at a
+sample), completed-step calls and the Co-Simulation macro step. The hot path calls the FMUs' C
+functions straight from preallocated buffers (`cosim.fmi.instance`).
+"""
+
+from __future__ import annotations
+
+import math
+from contextlib import ExitStack
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import CouplingError, FMUError
+from ..fmi.description import FMU
+from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
+from ..fmi.plan import CouplingPlan, Endpoint, Interface
+from ..mechanism.kernel import ScalarKernel
+
+#: the mechanism's signals, first in every signal list (their indices below)
+MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
+                     "mechanism.slider_velocity", "mechanism.slider_force", "mechanism.crank_torque")
+TIME, ANGLE, SPEED, POSITION, VELOCITY, FORCE, TORQUE = range(len(MECHANISM_SIGNALS))
+
+
+@dataclass
+class _Coupled:
+    """An instantiated FMU with its accessors for the connected inputs and the needed outputs."""
+
+    name: str
+    model_exchange: bool  # else co-simulation
+    instance: ModelExchangeInstance | CoSimulationInstance
+    input_names: list[str]
+    #: per input: (index of the source signal, scale, offset): value = source * scale + offset (units)
+    input_sources: list[tuple[int, float, float]]
+    output_names: list[str]  # outputs other blocks need
+    output_index: list[int]  # their signal indices
+    record_names: list[str]
+    #: whether the outputs are needed inside the solve (an FMU input or a torque drive uses them)
+    outputs_in_rhs: bool = True
+    state_slice: slice = field(default_factory=lambda: slice(0, 0))
+    state_names: list[str] = field(default_factory=list)
+    nx: int = 0
+    step: float | None = None
+    #: ME: the C setters of time, states and inputs with their buffers (CoupledSystem.update), and the
+    #: C getter of the state derivatives with its arguments and its buffer as a numpy array
+    fast: tuple = ()
+    fast_derivatives: tuple = ()
+    # co-simulation: outputs at the last two communication points, for linear extrapolation
+    cs_times: list[float] = field(default_factory=list)
+    cs_values: list[np.ndarray] = field(default_factory=list)
+
+    def setup_accessors(self) -> None:
+        self.inputs = self.instance.values(self.input_names)
+        self.outputs = self.instance.values(self.output_names)
+        self.recorded = self.instance.values(self.record_names)
+        self._input_buffer = self.inputs._buf
+
+    def set_inputs(self, v: list[float]) -> None:
+        """Set the connected inputs from the signal values `v`, in the FMU's units."""
+        if self.inputs.n:
+            buffer = self._input_buffer
+            for i, (j, k, o) in enumerate(self.input_sources):
+                buffer[i] = v[j] * k + o
+            self.inputs.write()
+
+    def extrapolated(self, t: float) -> np.ndarray:
+        if len(self.cs_times) == 1:
+            return self.cs_values[-1]
+        (t0, t1), (y0, y1) = self.cs_times[-2:], self.cs_values[-2:]
+        return y1 + (y1 - y0) * (t - t1) / (t1 - t0)
+
+
+class CoupledSystem:
+    """Mechanism plus FMUs (possibly none); use as a context manager (FMUs are released on exit)."""
+
+    def __init__(self, system):
+        self.system = system
+        self.name = system.name
+        self.simulation = system.simulation
+        self.drive = system.drive
+        self.plan: CouplingPlan = system.plan or CouplingPlan()
+        self.kernel = ScalarKernel(system.mechanism)
+        self.torque_driven = system.drive.torque_driven
+        self.gas_parameters = system.gas_parameters or {}
+        self._stack = ExitStack()
+        self.blocks: list[_Coupled] = []
+        #: folders the FMU archives were extracted to (removed on exit; by a watchdog after a crash)
+        self.extracted: list[str] = []
+        #: unit of every recorded FMU variable, "FMU.variable" -> unit string of its description
+        self.units: dict[str, str] = {}
+        #: every Float64 parameter's value after initialisation, per FMU (SI as the FMU declares them)
+        self.parameters: dict[str, dict[str, float]] = {}
+        #: the coupled signals by index: the mechanism's, then every FMU output another block needs
+        self.signal_names: list[str] = list(MECHANISM_SIGNALS)
+        #: the recorded FMU outputs, "FMU.variable", in the order of `record`
+        self.record_keys: list[str] = []
+        self.rhs_calls = 0
+        self.size = 2 if self.torque_driven else 0
+        self.placeholder_state = False
+        self._loop_signals: list[int] | None = None
+        self._no_load = system.load is None
+
+    # ------------------------------------------------------------------ set-up
+    def __enter__(self) -> "CoupledSystem":
+        try:
+            self._open()
+        except BaseException:
+            self._stack.close()
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stack.close()
+
+    def _open(self) -> None:
+        plan, sim = self.plan, self.simulation
+        needed = {str(c.source) for c in plan.connections}
+        fmu_inputs = {str(c.source) for c in plan.connections if c.destination.owner != "mechanism"}
+        index = {name: i for i, name in enumerate(self.signal_names)}
+        offset = self.size
+        # the signals at t = 0, so that every FMU starts from its connected inputs (set in initialisation
+        # mode, as simulate_fmu does): the mechanism's first, each FMU's outputs as it is initialised
+        self.v = [0.0] * len(self.signal_names)
+        if self.torque_driven:
+            angle, speed = self.drive.initial_angle, self.drive.initial_speed
+        else:
+            angle, speed, _ = self.drive.motion_at(0.0)
+        self.v[TIME], self.v[ANGLE], self.v[SPEED] = 0.0, angle, speed
+        self.v[POSITION], self.v[VELOCITY] = self.kernel.slider_state(angle, speed)
+        for fp in plan.fmus:  # every FMU output something uses, indexed before any FMU opens (cycles)
+            for name in (f"{fp.name}.{v}" for v in fp.outputs):
+                if name in needed:
+                    index[name] = len(self.signal_names)
+                    self.signal_names.append(name)
+                    self.v.append(0.0)
+        for fp in plan.fmus:
+            fmu = self._stack.enter_context(FMU(fp.path, fp.name))
+            me = fp.interface is Interface.MODEL_EXCHANGE
+            instance = model_exchange(fmu) if me else co_simulation(fmu)
+            folder = str(fmu.unzipped())
+            if not fmu.kept:  # a kept FMU's folder (a sweep's) outlives this run
+                self.extracted.append(folder)
+            self._stack.callback(instance.close)
+            parameters = dict(fp.parameters)
+            gas = {k: v for k, v in self.gas_parameters.get(fp.name, {}).items() if k in fmu.variables}
+            parameters = {**gas, **parameters}
+            inputs = [c for c in plan.inputs_of(fp.name)]
+            # start values are set before initialisation: every one for a CS FMU (its states are its own),
+            # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)
+            starts = {k: v for k, v in fp.start.items() if not me or fmu.variables[k].causality == "input"}
+            connected = {c.destination.variable: self.v[index[str(c.source)]] * c.scale + c.offset
+                         for c in inputs if str(c.source) in index}
+            instance.initialize(0.0, {**parameters, **starts, **connected}, tolerance=sim.rtol, stop_time=sim.duration)
+            if me and instance.terminate_requested:
+                raise FMUError(fp.name, "asked to terminate during its initialisation")
+            outputs = [v for v in fp.outputs if f"{fp.name}.{v}" in needed]
+            block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
+                             [(index[str(c.source)], c.scale, c.offset) for c in inputs],
+                             outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
+                             outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
+                             step=fp.step or fmu.default_step)
+            block.setup_accessors()
+            for j, x in zip(block.output_index, block.outputs.read().tolist()):  # for the FMUs downstream
+                self.v[j] = x
+            for n in block.record_names:  # an array records one column per element
+                for element in fmu.variables[n].element_names():
+                    self.record_keys.append(f"{fp.name}.{element}")
+                    self.units[f"{fp.name}.{element}"] = fmu.variables[n].unit
+            real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
+            self.parameters[fp.name] = dict(zip(real_parameters, map(float, instance.get_reals(real_parameters))))
+            if me:
+                block.nx = n = instance.nx
+                block.state_slice = slice(offset, offset + n)
+                block.state_names = fmu.state_names
+                offset += n
+                set_time, component, states, set_states, state_args = instance.fast_setters()
+                block.fast = (set_time, component, states, block.state_slice, set_states, state_args,
+                              *block.inputs.raw_setter())
+                block.fast_derivatives = instance.fast_derivatives()
+                state_starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality != "input"}
+                if state_starts:  # the plan has checked that each names a continuous state
+                    x = instance.states()
+                    for name, value in state_starts.items():
+                        x[block.state_names.index(name)] = value
+                    instance.set_states(x)
+            self.blocks.append(block)
+        # ME FMUs without continuous states beside a prescribed drive: one state that stays 0 keeps them in
+        # the stepped solve, whose steps (bounded by the output step) carry their event machinery
+        self.placeholder_state = offset == 0 and any(b.model_exchange for b in self.blocks)
+        self.size = offset or int(self.placeholder_state)
+        self.mech_inputs = {
+            target: [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
+                     if c.destination == Endpoint("mechanism", target)]
+            for target in ("slider_force", "crank_torque")}
+        self._force_inputs, self._torque_inputs = self.mech_inputs["slider_force"], self.mech_inputs["crank_torque"]
+        #: the FMU outputs of a connection cycle (plan.cyclic), iterated to a fixed point in `update`
+        self._loop_signals = ([j for b in self.blocks for j in b.output_index] if plan.cyclic else None)
+        self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
+        start, self._recording = 0, []
+        for b in self.blocks:
+            if b.record_names:
+                self._recording.append((b, slice(start, start + b.recorded.n)))
+                start += b.recorded.n
+
+    def initial_state(self) -> np.ndarray:
+        y = np.zeros(self.size)
+        if self.torque_driven:
+            y[0], y[1] = self.drive.initial_angle, self.drive.initial_speed
+        for b in self._me_states:
+            y[b.state_slice] = b.instance.states()
+        return y
+
+    # ------------------------------------------------------------------ evaluation
+    def update(self, t: float, y: np.ndarray, mechanism_inputs: bool) -> float | None:
+        """Bring every signal in `v` and every ME FMU to (t, y): mechanism signals, then each FMU in
+        dependency order (time, states, inputs set; outputs read where needed), then, with
+        `mechanism_inputs` (always for a torque drive), the slider force and crank torque. Returns the
+        crank acceleration [rad/s^2] (a prescribed drive's, or the torque drive's when computed)."""
+        v = self.v
+        if self.torque_driven:
+            angle, speed, acceleration = float(y[0]), float(y[1]), None
+            mechanism_inputs = True
+        else:
+            angle, speed, acceleration = self.drive.motion_at(t)
+        position, velocity = self.kernel.slider_state(angle, speed)
+        v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
+        if self._loop_signals is None:
+            self._evaluate_blocks(t, y, v, mechanism_inputs)
+        else:
+            self._settle_loops(t, y, v, mechanism_inputs)
+        if mechanism_inputs:
+            force = 0.0
+            for j, k, o in self._force_inputs:
+                force += v[j] * k + o
+            torque = 0.0
+            for j, k, o in self._torque_inputs:
+                torque += v[j] * k + o
+            v[FORCE], v[TORQUE] = force, torque
+            if self.torque_driven:
+                load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
+                acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
+                                                              force + load)
+        return acceleration
+
+    def _evaluate_blocks(self, t: float, y: np.ndarray, v: list[float], mechanism_inputs: bool) -> None:
+        """One pass over the FMUs in evaluation order: time, states and inputs set, outputs read into `v`."""
+        for b in self.blocks:
+            if b.model_exchange:
+                # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
+                # (0 OK, 1 Warning pass) and a failure is repeated through the checked calls, which name it
+                set_time, component, states, state_slice, set_states, state_args, buffer, set_inputs, input_args = b.fast
+                status = set_time(component, t)
+                if states is not None:
+                    states[:] = y[state_slice]
+                    status |= set_states(*state_args)
+                if input_args is not None:
+                    for i, (j, k, o) in enumerate(b.input_sources):
+                        buffer[i] = v[j] * k + o
+                    status |= set_inputs(*input_args)
+                if status > 1:
+                    b.instance.set_time(t)
+                    b.instance.set_states(y[state_slice])
+                    b.set_inputs(v)
+                if b.output_index and (mechanism_inputs or b.outputs_in_rhs):
+                    values = b.outputs.read().tolist()
+                else:
+                    continue
+            elif b.output_index:
+                values = b.extrapolated(t)[: len(b.output_index)].tolist()
+            else:
+                continue
+            for j, x in zip(b.output_index, values):
+                if not math.isfinite(x):
+                    raise FMUError(b.name, f"output {self.signal_names[j].split('.', 1)[1]!r} is not finite "
+                                           f"at t = {t:.6g} s")
+                v[j] = x
+
+    #: fixed-point passes allowed for the FMUs of a cycle of connections at one evaluation
+    MAX_LOOP_PASSES = 200
+    #: relative change of every looped signal at which the fixed point is taken as reached
+    LOOP_TOLERANCE = 1e-13
+
+    def _settle_loops(self, t: float, y: np.ndarray, v: list[float], mechanism_inputs: bool) -> None:
+        """Passes over the FMUs until the signals of their connection cycles stop changing: a cycle without
+        feed-through settles exactly within as many passes as it has FMUs; an algebraic loop (feed-through
+        all round) is solved by fixed-point iteration, which converges when the loop contracts, and fails
+        naming its chain when it does not."""
+        loop = self._loop_signals
+        previous = [v[j] for j in loop]
+        for _ in range(self.MAX_LOOP_PASSES):
+            self._evaluate_blocks(t, y, v, mechanism_inputs)
+            current = [v[j] for j in loop]
+            change = max((abs(a - b) / max(abs(a), abs(b)) for a, b in zip(current, previous) if a != b), default=0.0)
+            if change <= self.LOOP_TOLERANCE:
+                return
+            previous = current
+        chains = "; ".join(" -> ".join(c) for c in self.plan.algebraic_loops) or "the connection cycle"
+        raise CouplingError(f"the algebraic loop {chains} did not converge at t = {t:.6g} s: after "
+                            f"{self.MAX_LOOP_PASSES} fixed-point passes its signals still change by "
+                            f"{change:.3g} (relative); the loop does not contract (its loop gain is at least 1)")
+
+    def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
+        """dy/dt at (t, y): the ODE's right-hand side."""
+        self.rhs_calls += 1
+        acceleration = self.update(t, y, False)
+        dy = np.zeros(self.size) if self.placeholder_state else np.empty(self.size)
+        if self.torque_driven:
+            dy[0], dy[1] = y[1], acceleration
+        for b in self._me_states:
+            get_derivatives, args, derivatives = b.fast_derivatives
+            if get_derivatives(*args) > 1:
+                b.instance.derivatives()  # repeated through the checked call, which names the failure
+            dy[b.state_slice] = derivatives
+        return dy
+
+    def record(self, t: float, y: np.ndarray, out: np.ndarray) -> float | None:
+        """At an output sample: every signal in `v`, and the recorded FMU outputs written into `out` (in
+        `record_keys` order; the run checks them finite, `truncate_at_non_finite`). Returns the crank
+        acceleration."""
+        acceleration = self.update(t, y, True)
+        for b, where in self._recording:
+            out[where] = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+        return acceleration
+
+    def evaluate(self, t: float, y: np.ndarray, record: bool = False):
+        """All coupled signals at (t, y) by name: (signals, crank acceleration, state derivative, recorded)
+        (for inspection; the engine uses `update`, `derivative` and `record`)."""
+        recorded = np.empty(len(self.record_keys))
+        acceleration = self.record(t, y, recorded)
+        signals = dict(zip(self.signal_names, self.v))
+        dy = self.derivative(t, y)
+        return signals, acceleration, dy, dict(zip(self.record_keys, map(float, recorded))) if record else {}
+
+    def _scenario_load(self, angle: float, position: float, velocity: float) -> float:
+        if self.system.load is None:
+            return 0.0
+        p = self.system.mechanism
+        return float(np.asarray(self.system.load(np.array([angle]), np.array([position]), np.array([velocity]),
+                                              p.mid_stroke, p.crank.length)).ravel()[0])
+
+    def completed_step(self, t: float, y: np.ndarray) -> list["_Coupled"]:
+        """After an accepted solver step, tell every ME FMU (fmi2/fmi3CompletedIntegratorStep) at the step's
+        end; returns the FMUs that ask for a step event; a request to terminate ends the run complete."""
+        asking = []
+        for b in self.blocks:
+            if not b.model_exchange or not b.instance.needs_completed_step:
+                continue  # the FMU declares it does not need the call (FMI 2/3 model description)
+            inst = b.instance
+            inst.set_time(t)
+            if b.nx:
+                inst.set_states(y[b.state_slice])
+            enter_event, terminate = inst.completed_step()
+            if terminate:
+                raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
+            if enter_event:
+                asking.append(b)
+        return asking
+
+    def time_event_blocks(self, t: float) -> list["_Coupled"]:
+        """The ME FMUs whose time event is due at t."""
+        return [b for b in self.blocks if b.model_exchange and b.instance.next_event_time is not None
+                and b.instance.next_event_time <= t + 1e-12 * max(1.0, abs(t))]
+
+    # ------------------------------------------------------------------ co-simulation FMUs
+    def cs_blocks(self) -> list[_Coupled]:
+        return [b for b in self.blocks if not b.model_exchange]
+
+    def cs_sample(self, b: _Coupled) -> np.ndarray:
+        return np.concatenate([b.outputs.get(), b.recorded.get()])
+
+    def cs_macro_step(self, t: float, h: float, tol: float) -> tuple[float, float]:
+        """Step every CS FMU from t, inputs held at the signal values `v` of t. When all of them can get
+        and set their state, h is halved until one step of h and two of h/2 agree to `tol` (relative);
+        returns the step taken and the step suggested next."""
+        blocks = self.cs_blocks()
+        for b in blocks:
+            b.set_inputs(self.v)
+        if not all(b.instance.can_get_and_set_state and b.instance.fmu.variable_step for b in blocks):
+            for b in blocks:
+                _terminated(b, b.instance.do_step(t, h))
+            return h, h
+        while True:
+            saved = [b.instance.get_state() for b in blocks]
+            full = []
+            for b in blocks:
+                _terminated(b, b.instance.do_step(t, h))
+                full.append(self.cs_sample(b))
+            error = 0.0
+            for b, state, y_full in zip(blocks, saved, full):
+                b.instance.set_state(state)
+                _terminated(b, b.instance.do_step(t, h / 2))
+                _terminated(b, b.instance.do_step(t + h / 2, h / 2))
+                y_half = self.cs_sample(b)
+                if len(y_half):
+                    error = max(error, float(np.max(np.abs(y_full - y_half) / np.maximum(np.abs(y_half), 1.0))))
+            if error <= tol or h <= 1e-9:
+                for b, state in zip(blocks, saved):
+                    b.instance.free_state(state)
+                return h, (2.0 * h if error < tol / 16 else h)
+            for b, state in zip(blocks, saved):
+                b.instance.set_state(state)
+                b.instance.free_state(state)
+            h /= 2
+
+
+def _terminated(b: _Coupled, at: float | None) -> None:
+    """A CS FMU that asked to terminate (`do_step` returned its last successful time) ends the run there."""
+    if at is not None:
+        raise Terminated(f"FMU {b.name!r} asked to terminate at t = {at:.6g} s", at)
+
+
+class Terminated(Exception):
+    """An FMU asked to end the simulation (terminateSimulation) at `time`."""
+
+    def __init__(self, message: str, time: float):
+        super().__init__(message)
+        self.time = time

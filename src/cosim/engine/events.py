@@ -1,0 +1,101 @@
+"""Events of the Model-Exchange FMUs: state events located on the solver's dense output, time events,
+step events, each handled through Event Mode (FMI 2 and 3)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import CouplingError
+from .coupled import CoupledSystem, Terminated, _Coupled
+
+class _EventLocator:
+    """State, time and step events of the ME FMUs (FMI 2 and 3 Model Exchange).
+
+    State events: after every accepted step the event indicators are evaluated at the step's end; an
+    indicator that crosses zero (FMI 2's definition: from z > 0 to z <= 0, or from z <= 0 to z > 0) is
+    located by bisection on the solver's dense output, with the inputs the mechanism gives at each
+    trial time, to the solver's time resolution; the event is handled at the first instant after the
+    crossing. Time events: the solver is bounded by the earliest `nextEventTime`. Step events: from
+    CompletedIntegratorStep. At an event the FMU enters Event Mode, updates its discrete states until
+    it needs no more, and the solve restarts from its (possibly changed) states. Event times and
+    counts are recorded per FMU."""
+
+    MAX_BISECTIONS = 200
+    MAX_EVENTS = 1_000_000
+
+    def __init__(self, system: CoupledSystem):
+        self.system = system
+        self.blocks = [b for b in system.blocks if b.model_exchange and b.instance.nz]
+        self.log: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
+        #: the events after which the FMU's continuous states changed (a bounce, a reset)
+        self.jumps: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
+        self.count = 0
+        self._pending: list[np.ndarray] | None = None  # indicators at the end of the step just taken
+        self._z = self._indicators(0.0, system.initial_state()) if self.blocks else None
+
+    def next_time_event(self) -> float:
+        times = [b.instance.next_event_time for b in self.system.blocks
+                 if b.model_exchange and b.instance.next_event_time is not None]
+        return min(times) if times else np.inf
+
+    def _indicators(self, t: float, y: np.ndarray) -> list[np.ndarray]:
+        self.system.update(t, y, False)  # sets time, states and inputs of every ME FMU
+        return [b.instance.indicators() for b in self.blocks]
+
+    @staticmethod
+    def _crossed(before: np.ndarray, after: np.ndarray) -> np.ndarray:
+        return ((before > 0) & (after <= 0)) | ((before <= 0) & (after > 0))
+
+    def locate(self, t_old: float, t_new: float, dense) -> tuple[float, list[_Coupled]] | None:
+        """The first state event in (t_old, t_new] and the FMUs it concerns, or None."""
+        if not self.blocks:
+            return None
+        before = self._z
+        after = self._indicators(t_new, dense(t_new))
+        if not any(self._crossed(a, b).any() for a, b in zip(before, after)):
+            self._pending = after
+            return None
+        lo, hi = t_old, t_new
+        resolution = 1e-12 * max(1.0, abs(t_new)) + 1e-15
+        for _ in range(self.MAX_BISECTIONS):
+            if hi - lo <= resolution:
+                break
+            mid = 0.5 * (lo + hi)
+            z_mid = self._indicators(mid, dense(mid))
+            if any(self._crossed(a, m).any() for a, m in zip(before, z_mid)):
+                hi = mid
+            else:
+                lo, before = mid, z_mid
+        z_hi = self._indicators(hi, dense(hi))
+        blocks = [b for b, a, z in zip(self.blocks, before, z_hi) if self._crossed(a, z).any()]
+        return hi, blocks
+
+    def accept(self, t: float, y: np.ndarray) -> None:
+        """The step to t had no state event: its indicators become the reference of the next step."""
+        if self.blocks:
+            self._z = self._pending if self._pending is not None else self._indicators(t, y)
+            self._pending = None
+
+    def handle(self, t: float, y: np.ndarray, blocks: list[_Coupled]) -> np.ndarray:
+        """Handle an event of `blocks` at time t with the continuous state y; returns the state to restart from."""
+        self.system.update(t, y, False)
+        for b in blocks:
+            changed = b.instance.handle_event(t)
+            self.log[b.name].append(t)
+            if changed:
+                self.jumps[b.name].append(t)
+            if b.instance.terminate_requested:
+                raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
+            if changed and b.instance.nx:
+                y[b.state_slice] = b.instance.states()
+        self.count += 1
+        if self.count > self.MAX_EVENTS:
+            raise CouplingError(f"more than {self.MAX_EVENTS} events by t = {t:.6g} s (chattering)")
+        if self.blocks:
+            self._z = self._indicators(t, y)
+            self._pending = None
+        return y
+
+    def summary(self) -> dict[str, dict]:
+        return {name: {"count": len(times), "times": times[:1000], "state_changes": self.jumps[name][:1000]}
+                for name, times in self.log.items() if times}
