@@ -36,10 +36,12 @@ equation
   tau_motor = min(max(tau_cmd, -tau_max), tau_max);
   tau = ratio*tau_motor;
   // conditional integration (anti-windup): integrate only while the command is not saturated
-  der(e_int) = if abs(tau_cmd) < tau_max or tau_cmd*(w_ref - w_motor) < 0 then w_ref - w_motor else 0;
+  // noEvent: the anti-windup switch and the bus power's sign are evaluated continuously (the committed
+  // servo runs, Table 5.9); without it each relation would be an FMI event indicator
+  der(e_int) = if noEvent(abs(tau_cmd) < tau_max or tau_cmd*(w_ref - w_motor) < 0) then w_ref - w_motor else 0;
   I_motor = tau_motor/K_t;
   P_motor = tau_motor*w_motor + R_motor*I_motor^2;
-  P_dc = if P_motor > 0 then P_motor/eta_inverter else P_motor*eta_inverter;
+  P_dc = if noEvent(P_motor > 0) then P_motor/eta_inverter else P_motor*eta_inverter;
   P_el = G_rectifier*max(V_bus_nominal - V_bus, 0)*V_bus_nominal + P_idle;
   P_brake = max(V_bus - V_brake, 0)*V_bus/R_brake;
   C_bus*V_bus*der(V_bus) = P_el - P_idle - P_dc - P_brake;

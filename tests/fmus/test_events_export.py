@@ -31,6 +31,20 @@ BALL = textwrap.dedent("""\
       end when;
     end Ball;
     """)
+#: an if-expression's relation is an event indicator unless it is inside noEvent
+STEP = textwrap.dedent("""\
+    within T;
+    model Step "an output that steps when a clock passes 1.25"
+      Real x(unit="1", start = 0, fixed = true) "clock";
+      output Real y(unit="1") "0, then 2";
+      output Real quiet(unit="1") "the same without an event";
+    equation
+      der(x) = 1;
+      y = if x > 1.25 then 2 else 0;
+      quiet = if noEvent(x > 1.25) then 2 else 0;
+      annotation(Documentation(info="<html>if x > 3 then nothing: documentation is not Modelica</html>"));
+    end Step;
+    """)
 #: two switches that must both flip at t = 1: a second event at the same instant must not be lost
 TWINS = textwrap.dedent("""\
     within T;
@@ -61,9 +75,11 @@ def package(tmp_path_factory):
     (folder / "package.mo").write_text("package T\nend T;\n")
     (folder / "Ball.mo").write_text(BALL)
     (folder / "Twins.mo").write_text(TWINS)
+    (folder / "Step.mo").write_text(STEP)
     tree = read_package(folder)
     out = folder.parent / "fmus"
-    return {name: build_fmu(flatten(tree, f"T.{name}"), out / f"{name}.fmu", "0" * 64) for name in ("Ball", "Twins")}
+    return {name: build_fmu(flatten(tree, f"T.{name}"), out / f"{name}.fmu", "0" * 64)
+            for name in ("Ball", "Twins", "Step")}
 
 
 def test_a_when_clause_becomes_an_event_indicator_and_a_transition(tmp_path, package):
@@ -88,6 +104,26 @@ def test_events_at_the_same_instant_all_fire(tmp_path, package):
     """casadi 3.8 alone fires only the most negative indicator and disarms the others: b would stay 1."""
     result = simulate_fmu(str(package["Twins"]), stop_time=2.0, output=["sum"], output_interval=0.1)
     assert result["sum"][0] == 2.0 and result["sum"][-1] == 1.0  # a: 0 -> 1, b: 1 -> 0, both at t = 1
+
+
+def test_an_if_relation_is_an_event_indicator_unless_in_no_event(tmp_path, package):
+    """One indicator (x - 1.25, from y's if; none from quiet's noEvent, none from the documentation string):
+    the run stops at the switch, t = 1.25 s exactly, where the solver would otherwise step across it."""
+    from fmpy import read_model_description
+    fmu = package["Step"]
+    assert validate_fmu(str(fmu)) == []
+    assert len(read_model_description(str(fmu)).eventIndicators) == 1
+    path = tmp_path / "step.yaml"
+    path.write_text("name: step\n" + MECHANISM_YAML + textwrap.dedent(f"""\
+        fmus:
+          s: {{path: {fmu}}}
+        drive: {{type: constant-speed, speed: 10 rad/s}}
+        simulation: {{duration: 2 s, output_step: 10 ms}}
+        """))
+    run = cosim.load(path).run()
+    assert run.complete
+    assert run.info["events"]["s"]["times"][0] == pytest.approx(1.25, abs=1e-9)
+    np.testing.assert_array_equal(run.series["s.y"], run.series["s.quiet"])
 
 
 @pytest.mark.parametrize("text, message", [

@@ -110,26 +110,76 @@ _INDICATOR = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<direction>up|down
 _VALUE = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<j>\d+)_reinit__(?P<state>\w+)$")
 
 
+_IF = re.compile(r"\b(?:else)?if\b(?P<condition>.*?)\bthen\b", re.S)
+_NO_EVENT = re.compile(r"\bnoEvent\s*\(")
+
+
+def _masked(text: str) -> str:
+    """`text` with the insides of string literals and comments blanked (same length), so that the words
+    of a documentation string are never read as Modelica."""
+    out, i, n = list(text), 0, len(text)
+    while i < n:
+        if text.startswith("//", i) or text.startswith("/*", i):
+            end = text.find("\n" if text[i + 1] == "/" else "*/", i + 2)
+            end = n if end < 0 else end + (0 if text[i + 1] == "/" else 2)
+            out[i:end] = " " * (end - i)
+            i = end
+        elif text[i] == '"':
+            j = i + 1
+            while j < n and text[j] != '"':
+                j += 2 if text[j] == "\\" else 1
+            out[i + 1:min(j, n)] = " " * (min(j, n) - i - 1)
+            i = j + 1
+        else:
+            i += 1
+    return "".join(out)
+
+
+def _without_no_event(condition: str) -> str:
+    """A condition with every noEvent(...) part removed (its relations generate no event, as in Modelica)."""
+    while (m := _NO_EVENT.search(condition)) is not None:
+        depth, j = 1, m.end()
+        while j < len(condition) and depth:
+            depth += {"(": 1, ")": -1}.get(condition[j], 0)
+            j += 1
+        condition = condition[:m.start()] + " true " + condition[j:]
+    return condition
+
+
 def translate_when(text: str) -> str:
-    """Rewrite `when` clauses (pymoca 0.12's CasADi backend cannot generate them) into equations it can
-    sort: each branch `when a > b then reinit(x, e); ...` (or `elsewhen`, or `<`) becomes an algebraic
-    variable __event<k>_up_z = a - b (down for `<`) and one per reinit, __event<k>_<j>_reinit__x = e
-    (`pre(x)` read as x, its value just before the event). `flatten` turns them back into `Event`s, the
-    exporter into FMI event indicators and transitions. A branch must be one relation and reinit states
-    of its own class; anything else is refused, named."""
+    """Rewrite a Modelica class's events into equations pymoca 0.12 can sort (its CasADi backend generates
+    neither `when` equations nor `noEvent`), for `flatten` to turn back into `Event`s and the exporter into
+    FMI event indicators:
+
+    * each branch `when a > b then reinit(x, e); ...` (or `elsewhen`, or `<`) becomes an algebraic
+      variable __event<k>_up_z = a - b (down for `<`) and one per reinit, __event<k>_<j>_reinit__x = e
+      (`pre(x)` read as x, its value just before the event); a branch must be one relation and reinit
+      states of its own class, anything else is refused, named;
+    * each relation in the condition of an `if` (expression or equation, and `elseif`) becomes an
+      indicator without a transition, __event<k>_up_z = a - b, so that an importer stops at the switch,
+      as Modelica's relations generate events; relations inside `noEvent(...)` do not (and `noEvent` is
+      dropped for pymoca), conditions that are not relations (a Boolean parameter) need none.
+
+    Strings and comments are never read. A class without events is returned unchanged."""
+    masked = _masked(text)
     declarations, equations, count = [], [], [0]
 
-    def rewrite(match: re.Match) -> str:
-        for branch in _BRANCH.finditer(match["body"]):
+    def indicator(relation: re.Match, direction: str) -> int:
+        k = count[0]
+        count[0] += 1
+        declarations.append(f"  Real __event{k}_{direction}_z;")
+        equations.append(f"  __event{k}_{direction}_z = ({relation['lhs'].strip()}) - ({relation['rhs'].strip()});")
+        return k
+
+    pieces, position = [], 0
+    for match in _WHEN.finditer(masked):
+        body = text[match.start("body"):match.end("body")]
+        for branch in _BRANCH.finditer(body):
             condition, actions = " ".join(branch["condition"].split()), branch["actions"]
             relation = _RELATION.match(condition)
             if relation is None:
                 raise ModelicaExportError(f"when {condition!r}: the exporter handles one relation (a < b, a > b)")
-            k = count[0]
-            count[0] += 1
-            direction = "up" if relation["op"] in (">", ">=") else "down"
-            declarations.append(f"  Real __event{k}_{direction}_z;")
-            equations.append(f"  __event{k}_{direction}_z = ({relation['lhs']}) - ({relation['rhs']});")
+            k = indicator(relation, "up" if relation["op"] in (">", ">=") else "down")
             reinits = list(_REINIT.finditer(actions))
             if not reinits or _REINIT.sub("", actions).strip():
                 raise ModelicaExportError(f"when {condition!r}: the exporter handles reinit(state, value); only")
@@ -137,15 +187,31 @@ def translate_when(text: str) -> str:
                 value = re.sub(r"\bpre\s*\(\s*([A-Za-z_]\w*)\s*\)", r"\1", r["value"])
                 declarations.append(f"  Real __event{k}_{j}_reinit__{r['state']};")
                 equations.append(f"  __event{k}_{j}_reinit__{r['state']} = {value};")
-        return ""
-
-    rewritten = _WHEN.sub(rewrite, text)
+        pieces.append(text[position:match.start()])
+        position = match.end()
+    pieces.append(text[position:])
+    rewritten = "".join(pieces)
+    masked = _masked(rewritten)
+    for match in _IF.finditer(masked):
+        condition = _without_no_event(" ".join(rewritten[match.start("condition"):match.end("condition")].split()))
+        for part in re.split(r"\b(?:and|or|not)\b", condition):
+            relation = _RELATION.match(part.strip().strip("()").strip())
+            if relation is not None:
+                indicator(relation, "up")
+    # pymoca does not know noEvent: keep its argument (in parentheses), outside strings and comments
+    spans = [m.span() for m in _NO_EVENT.finditer(masked)]
+    for start, end in reversed(spans):
+        rewritten = rewritten[:start] + "(" + rewritten[end:]
     if not count[0]:
-        return text
-    head, keyword, tail = rewritten.partition("\nequation")
-    if not keyword:
-        raise ModelicaExportError("a when clause outside an equation section")
-    return head + "\n" + "\n".join(declarations) + "\nequation\n" + "\n".join(equations) + tail
+        return rewritten
+    masked = _masked(rewritten)
+    header = re.search(r"\b(?:model|block|class)\s+\w+[^\n]*\n", masked)
+    section = re.search(r"^\s*equation\b", masked, re.M)
+    if header is None or section is None:
+        raise ModelicaExportError("an event outside a model's equation section")
+    # the variables right after the class header, their equations first in its equation section
+    return (rewritten[:header.end()] + "\n".join(declarations) + "\n" + rewritten[header.end():section.end()]
+            + "\n" + "\n".join(equations) + rewritten[section.end():])
 
 
 def _events(by_name: dict[str, ca.MX]) -> list[Event]:
