@@ -107,9 +107,14 @@ def extract_shared() -> None:
         fmu.unzipped()
 
 
+#: the most elements cosim accepts in one array variable (its buffers are preallocated)
+MAX_ARRAY_ELEMENTS = 100_000
+
+
 def _shape(variable, by_reference: dict) -> tuple | None:
     """An FMI 3 array's dimensions: each a fixed start or the start of the structural parameter it names
-    (cosim does not change structural parameters); None when one cannot be resolved."""
+    (cosim does not change structural parameters); None when one cannot be resolved or the array has
+    more than MAX_ARRAY_ELEMENTS elements (then the variable is refused, named, where a scenario uses it)."""
     shape = []
     for d in getattr(variable, "dimensions", None) or ():
         size = d.start
@@ -119,7 +124,12 @@ def _shape(variable, by_reference: dict) -> tuple | None:
             shape.append(int(size))
         except (TypeError, ValueError):
             return None
-    return tuple(shape)
+        if shape[-1] < 0:
+            return None
+    total = 1
+    for d in shape:
+        total *= d
+    return tuple(shape) if total <= MAX_ARRAY_ELEMENTS else None
 
 
 class FMU:
