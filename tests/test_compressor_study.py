@@ -159,11 +159,15 @@ def test_spline_hand_off_is_exact_only_at_the_export_speed():
 def test_smooth_and_switching_valves_give_the_same_figures():
     """The compressor stage with its valves as switching states with hysteresis (FMI state events from the
     Modelica `when` clauses) gives the smooth valves' figures within the tolerance fixed in advance, with
-    the events a revolution the valves' openings and closings make."""
+    the relief valve closed and open, with the events a revolution the valves' openings and closings make."""
     from cosim.report.studies.compressor import VALVE_FORM_TOLERANCE, valve_forms
-    result = valve_forms()
-    assert result["largest"] <= VALVE_FORM_TOLERANCE
-    assert set(result["figures"]) >= {"delivered_mass_per_cycle", "indicated_work_per_cycle"}
-    # suction and discharge: an opening and a closing each, and each indicator crossing back
-    assert result["events_last_revolution"] == 8
-    assert result["events"] >= 8 * 12  # 13.5 revolutions in the second, the first ones starting up
+    results = valve_forms()
+    assert len(results) == 2
+    for result in results.values():
+        assert result["largest"] <= VALVE_FORM_TOLERANCE
+        assert set(result["figures"]) >= {"delivered_mass_per_cycle", "indicated_work_per_cycle"}
+        # suction and discharge: an opening and a closing each, and each indicator crossing back
+        assert result["events_last_revolution"] == 8
+        assert result["events"] >= 8 * 12  # 13.5 revolutions in the second, the first ones starting up
+    closed, opened = results.values()
+    assert opened["events"] > closed["events"]  # the relief valve's own switching

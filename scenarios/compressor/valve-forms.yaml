@@ -4,7 +4,8 @@ description: >
   relief valves in the two forms the Modelica package has: smooth (fmus/CompressorStage.fmu, the valves'
   static characteristics evaluated continuously, no events) and switching (fmus/CompressorStageSwitching.fmu,
   each valve a discrete open/closed state with a 200 Pa hysteresis band, switched at FMI state events).
-  The first second of the pressure build-up; the compressor study compares their figures.
+  The first second of the pressure build-up, and the same with the relief valve at 2 bar so that it
+  opens and closes every revolution; the compressor study compares their figures.
 mechanism:
   type: slider-crank
   crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
@@ -25,3 +26,7 @@ variants:
   smooth: {}
   switching:
     fmus: {cylinder: {path: fmus/CompressorStageSwitching.fmu, parameters: {dp_hysteresis: 200 Pa}}}
+  smooth-relief-2bar:
+    fmus: {cylinder: {parameters: {p_crack_relief: 2 bar}}}
+  switching-relief-2bar:
+    fmus: {cylinder: {path: fmus/CompressorStageSwitching.fmu, parameters: {dp_hysteresis: 200 Pa, p_crack_relief: 2 bar}}}

@@ -73,40 +73,54 @@ VALVE_FIGURES = ("delivered_mass_per_cycle", "cylinder_gauge_pressure_max", "ind
                  "discharge_temperature_max", "torque_rms", "work_per_cycle")
 
 
-def valve_forms(progress: bool = False) -> dict:
-    """The smooth and switching valves' runs compared: per figure (smooth, switching, relative difference),
-    the largest difference, and the state events per revolution of the switching form (over the last
-    revolution)."""
+#: the valve-forms scenario's (smooth, switching) pairs of variants
+VALVE_PAIRS = {"relief 8.7 bar (closed in the first second)": ("smooth", "switching"),
+               "relief 2 bar (it opens)": ("smooth-relief-2bar", "switching-relief-2bar")}
+
+
+def valve_forms(progress: bool = False) -> dict[str, dict]:
+    """The smooth and switching valves' runs compared, per pair of variants: per figure (smooth,
+    switching, relative difference), the largest difference, and the state events of the switching
+    form (in the second, and in the last revolution)."""
     runs = run("valve-forms", progress)
-    smooth, switching = runs["smooth"], runs["switching"]
-    figures = {k: (smooth.metrics[k], switching.metrics[k], switching.metrics[k] / smooth.metrics[k] - 1)
-               for k in VALVE_FIGURES}
-    events = switching.info["events"]["cylinder"]
-    window = switching.window
-    last = [t for t in events["times"] if window.start_time <= t < window.end_time]
-    return {"figures": figures, "largest": max(abs(d) for _, _, d in figures.values()),
-            "events": events["count"], "events_last_revolution": len(last),
-            "state_changes_last_revolution": len([t for t in events["state_changes"] if window.start_time <= t < window.end_time])}
+    results = {}
+    for label, (smooth_name, switching_name) in VALVE_PAIRS.items():
+        smooth, switching = runs[smooth_name], runs[switching_name]
+        figures = {k: (smooth.metrics[k], switching.metrics[k], switching.metrics[k] / smooth.metrics[k] - 1)
+                   for k in VALVE_FIGURES}
+        events = switching.info["events"]["cylinder"]
+        window = switching.window
+        results[label] = {"figures": figures, "largest": max(abs(d) for _, _, d in figures.values()),
+                          "events": events["count"],
+                          "events_last_revolution": len([t for t in events["times"]
+                                                         if window.start_time <= t < window.end_time])}
+    return results
 
 
 def _valve_forms_section(progress: bool) -> list[str]:
-    result = valve_forms(progress)
+    results = valve_forms(progress)
     md = ["## Valve forms: smooth against switching (`scenarios/compressor/valve-forms.yaml`)", "",
           "The Modelica package has each valve twice: smooth (its static characteristic evaluated continuously,"
           " no events) and switching (an open/closed state with a 200 Pa hysteresis band, switched at FMI state"
           " events the exporter emits from the models' `when` clauses). The first second of the Fig. 5.3 build-up"
-          f" with both; the tolerance, {VALVE_FORM_TOLERANCE:g} relative, was fixed before running (the band is"
-          " 0.2 % of the check valves' 1 bar opening range):", "",
-          "| figure (last revolution) | smooth | switching | relative difference |", "| --- | --- | --- | --- |"]
-    for name, (a, b, d) in result["figures"].items():
-        md.append(f"| {name} | {a:.6g} | {b:.6g} | {d:+.2e} |")
-    verdict = "within" if result["largest"] <= VALVE_FORM_TOLERANCE else "NOT within"
-    md += ["", f"Largest difference {result['largest']:.2e}: {verdict} the tolerance. The switching form had"
-           f" {result['events']} events in the second, {result['events_last_revolution']} in the last revolution:"
-           " per check valve its opening and its closing, and each of those indicators crossing back up (FMI"
-           " counts crossings in both directions; these switch nothing, though the casadi-generated FMU reports"
-           f" its states as changed at every event, {result['state_changes_last_revolution']} of them, so the solver"
-           " restarts there). The relief valve does not open in the first second.", ""]
+          " with both, and the same with the relief valve at 2 bar; the tolerance,"
+          f" {VALVE_FORM_TOLERANCE:g} relative, was fixed before running (the band is 0.2 % of the check valves'"
+          " 1 bar opening range):", "",
+          "| figure (last revolution) | " + " | ".join(f"{label}: smooth | switching | difference" for label in results)
+          + " |", "| --- |" + " --- | --- | --- |" * len(results)]
+    for name in VALVE_FIGURES:
+        cells = [f"{r['figures'][name][0]:.6g} | {r['figures'][name][1]:.6g} | {r['figures'][name][2]:+.2e}"
+                 for r in results.values()]
+        md.append(f"| {name} | " + " | ".join(cells) + " |")
+    md.append("")
+    for label, r in results.items():
+        verdict = "within" if r["largest"] <= VALVE_FORM_TOLERANCE else "NOT within"
+        md.append(f"* {label}: largest difference {r['largest']:.2e}, {verdict} the tolerance; {r['events']} events"
+                  f" in the second, {r['events_last_revolution']} in the last revolution.")
+    md += ["", "Per revolution each check valve opens and closes once, and each of those indicators crosses back up"
+           " (FMI counts crossings in both directions; these switch nothing, though the casadi-generated FMU reports"
+           " its states as changed at every event, so the solver restarts there). At 2 bar the relief valve opens"
+           " once the tank reaches it and then stays open.", ""]
     return md
 
 
