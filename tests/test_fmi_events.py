@@ -130,3 +130,14 @@ def test_an_array_cannot_be_connected(tmp_path, bouncing_ball3_fmu):
                                     max_bounces=0).replace("drive:", "connections:\n  - [ball.state, mechanism.slider_force]\ndrive:"))
     with pytest.raises(ScenarioError, match=r"'ball.state': is a Float64 array variable, which cosim cannot connect"):
         cosim.load(path)
+
+
+def test_events_piling_up_end_the_run_as_chattering(tmp_path, bouncing_ball_fmu, monkeypatch):
+    """The bound on a Zeno phase: so many events within so short a span fail the run, named, with the
+    samples so far (shown with the span widened so that the ball's first bounces count as chattering)."""
+    from cosim.engine.events import _EventLocator
+    monkeypatch.setattr(_EventLocator, "ZENO_EVENTS", 2)
+    monkeypatch.setattr(_EventLocator, "ZENO_SPAN", 10.0)
+    run = load(tmp_path, bouncing_ball_fmu).run()
+    assert run.status == -1 and "FMU ball: 2 events within" in run.message and "chattering" in run.message
+    assert run.series["time"][-1] <= bounce_times(3)[-1]  # it ends at an early bounce, not at 3 s

@@ -22,6 +22,10 @@ class _EventLocator:
 
     MAX_BISECTIONS = 200
     MAX_EVENTS = 1_000_000
+    #: this many events within ZENO_SPAN (relative to the time) is chattering (a Zeno phase, or an
+    #: indicator that flips at every restart): the run fails there instead of crawling on
+    ZENO_EVENTS = 1000
+    ZENO_SPAN = 1e-9
 
     def __init__(self, system: CoupledSystem):
         self.system = system
@@ -30,6 +34,7 @@ class _EventLocator:
         #: the events after which the FMU's continuous states changed (a bounce, a reset)
         self.jumps: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
         self.count = 0
+        self._recent: list[float] = []  # the times of the last ZENO_EVENTS events
         self._pending: list[np.ndarray] | None = None  # indicators at the end of the step just taken
         self._z = self._indicators(0.0, system.initial_state()) if self.blocks else None
 
@@ -91,6 +96,13 @@ class _EventLocator:
         self.count += 1
         if self.count > self.MAX_EVENTS:
             raise CouplingError(f"more than {self.MAX_EVENTS} events by t = {t:.6g} s (chattering)")
+        self._recent.append(t)
+        if len(self._recent) > self.ZENO_EVENTS:
+            first = self._recent.pop(0)
+            if t - first <= self.ZENO_SPAN * max(1.0, abs(t)):
+                names = ", ".join(b.name for b in blocks)
+                raise CouplingError(f"FMU {names}: {self.ZENO_EVENTS} events within {t - first:.3g} s at t = {t:.6g} s "
+                                    "(chattering: a Zeno phase, or an event indicator that flips at every restart)")
         if self.blocks:
             self._z = self._indicators(t, y)
             self._pending = None
