@@ -107,6 +107,24 @@ def extract_shared() -> None:
         fmu.unzipped()
 
 
+#: model descriptions read in this process, by file (path, size, modification time): the plan and the
+#: run read the same FMU, and a sweep or `reproduce` reads it once (at most this many are kept)
+_DESCRIPTIONS: dict[tuple, object] = {}
+MAX_DESCRIPTIONS = 32
+
+
+def _model_description(path: Path):
+    """fmpy's model description of an FMU file, parsed once per file version (it is not modified)."""
+    from fmpy import read_model_description  # the FMU stack loads only for scenarios with FMUs
+    stat = path.stat()
+    key = (str(path.resolve()), stat.st_size, stat.st_mtime_ns)
+    if key not in _DESCRIPTIONS:
+        if len(_DESCRIPTIONS) >= MAX_DESCRIPTIONS:
+            _DESCRIPTIONS.pop(next(iter(_DESCRIPTIONS)))
+        _DESCRIPTIONS[key] = read_model_description(str(path))
+    return _DESCRIPTIONS[key]
+
+
 #: the most elements cosim accepts in one array variable (its buffers are preallocated)
 MAX_ARRAY_ELEMENTS = 100_000
 
@@ -159,8 +177,7 @@ class FMU:
         if not self.path.is_file():
             raise FMUError(self.name, f"file not found: {self.path}")
         try:
-            from fmpy import read_model_description  # the FMU stack loads only for scenarios with FMUs
-            self.description = read_model_description(str(self.path))
+            self.description = _model_description(self.path)
         except Exception as exc:
             raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None
         md = self.description
