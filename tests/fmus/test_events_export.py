@@ -12,7 +12,7 @@ from fmpy.validation import validate_fmu
 import cosim
 from conftest import MECHANISM_YAML, bounce_times
 from cosim.fmu_build.export import build_fmu
-from cosim.fmu_build.flatten import ModelicaExportError, flatten, read_package, translate_when
+from cosim.fmu_build.flatten import ModelicaExportError, flatten, read_package, translate_events
 
 BALL = textwrap.dedent("""\
     within T;
@@ -132,9 +132,9 @@ def test_an_if_relation_is_an_event_indicator_unless_in_no_event(tmp_path, packa
 ])
 def test_unsupported_when_clauses_are_refused(text, message):
     with pytest.raises(ModelicaExportError, match=message):
-        translate_when("model M\n  Real x;\n" + text + "end M;\n")
+        translate_events("model M\n  Real x;\n" + text + "end M;\n")
 
 
 def test_models_without_when_are_left_alone():
     text = Path(__file__).resolve().parents[2].joinpath("Modelica/Cosim/CheckValve.mo").read_text()
-    assert translate_when(text) == text
+    assert translate_events(text) == text

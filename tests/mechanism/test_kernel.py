@@ -12,6 +12,25 @@ from cosim.mechanism.kernel import ScalarKernel
 from cosim.mechanism.kinematics import unit_kinematics
 
 
+def lagrange_acceleration(p, angle: float, speed: float, torque: float, external_force: float) -> float:
+    """The frictionless crank acceleration from Lagrange's equation J a_dd + h w^2 = tau + Q, an independent
+    form: h = m1 g1'.g1'' + m2 g2'.g2'' + I2 phi' phi'' + m3 x' x'', Q the generalised force of gravity
+    and of the slider force (spring, damping, external)."""
+    u = unit_kinematics(p, np.array([angle]))
+    (g1x, g1y), (g1xx, g1yy) = u.crank_com[1][0], u.crank_com[2][0]
+    (g2x, g2y), (g2xx, g2yy) = u.rod_com[1][0], u.rod_com[2][0]
+    f1, f2 = u.rod_angle[1][0], u.rod_angle[2][0]
+    x, x1, x2 = u.slider[0][0], u.slider[1][0], u.slider[2][0]
+    m1, m2, m3 = p.crank.mass, p.rod.mass, p.slider_mass
+    gx, gy = p.gravity_xy
+    inertia = p.crank.inertia + m1 * (g1x ** 2 + g1y ** 2) + m2 * (g2x ** 2 + g2y ** 2) + p.rod.inertia * f1 ** 2 + m3 * x1 ** 2
+    h = m1 * (g1x * g1xx + g1y * g1yy) + m2 * (g2x * g2xx + g2y * g2yy) + p.rod.inertia * f1 * f2 + m3 * x1 * x2
+    spring = (-p.spring.stiffness * (x - p.mid_stroke - p.spring.free_offset) + p.spring.preload) if p.spring else 0.0
+    force = spring - p.slider_damping * x1 * speed + external_force
+    q = (m1 * g1x + m2 * g2x + m3 * x1) * gx + (m1 * g1y + m2 * g2y) * gy + force * x1
+    return (torque - h * speed * speed + q) / inertia
+
+
 def mechanisms():
     rng = np.random.default_rng(15)
     for kind in ("slider-crank", "scotch-yoke"):
@@ -43,7 +62,7 @@ def test_scalar_kernel_equals_the_vectorised_model(p):
     else:
         # the same operations as the vectorised model: the same numbers (integrated runs keep their metrics)
         np.testing.assert_array_equal(scalar, mech.crank_acceleration(angles, speeds, torques, forces))
-        lagrange = np.array([kernel.lagrange_acceleration(float(a), float(w), float(t), float(f))
+        lagrange = np.array([lagrange_acceleration(p, float(a), float(w), float(t), float(f))
                              for a, w, t, f in zip(angles, speeds, torques, forces)])
         assert np.max(np.abs(lagrange - scalar) / np.maximum(np.abs(scalar), 1.0)) <= 1e-12
     state = np.array([kernel.slider_state(float(a), float(w)) for a, w in zip(angles, speeds)])

@@ -271,7 +271,8 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
     n_batches = 1 if workers == 1 and scheduler is None else max(1, min(len(jobs), 16 * workers))
     # the likely longest points first, so that the last to finish are short ones and no worker idles
     # at the end: over a fixed duration a faster crank turns more revolutions (results keep the grid order)
-    batches = [b for b in (sorted(jobs, key=_expected_cost, reverse=True)[i::n_batches] for i in range(n_batches)) if b]
+    by_cost = sorted(jobs, key=_expected_cost, reverse=True)
+    batches = [b for b in (by_cost[i::n_batches] for i in range(n_batches)) if b]
     results: list[PointResult | None] = [None] * len(jobs)
     bar = tqdm(total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point", disable=not progress or None)
 

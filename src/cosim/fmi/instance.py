@@ -139,9 +139,6 @@ class Instance:
         if values:
             self.values(list(values)).set(list(values.values()))
 
-    def set_reals(self, values: dict[str, float]) -> None:
-        self.set_values(values)
-
     def get_reals(self, names: list[str]) -> np.ndarray:
         return self.reals(names).get()
 
@@ -349,12 +346,7 @@ class ModelExchangeInstance(Instance):
         return self._xv.copy()
 
     def set_time(self, t: float) -> None:
-        try:
-            status = self._set_time(self.component, t)
-        except OSError as exc:
-            raise FMUError(self.name, f"{self._names[0]} crashed: {exc}") from None
-        if status > 1:
-            raise FMUError(self.name, f"{self._names[0]}(t = {t:.6g} s) failed with status {status}")
+        self.check(self._set_time, (self.component, t), f"{self._names[0]}(t = {t:.6g} s)")
 
     def set_states(self, x) -> None:
         if self.nx:

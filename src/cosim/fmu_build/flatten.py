@@ -85,7 +85,7 @@ def read_package(folder: Path):
     tree = None
     for f in files:
         try:
-            text = translate_when(f.read_text())
+            text = translate_events(f.read_text())
         except ModelicaExportError as exc:
             raise ModelicaExportError(f"{f}: {exc}") from None
         try:
@@ -105,7 +105,7 @@ _WHEN = re.compile(r"\bwhen\b(?P<body>.*?)\bend\s+when\s*;", re.S)
 _BRANCH = re.compile(r"(?:^|\belsewhen\b)\s*(?P<condition>.*?)\s*\bthen\b\s*(?P<actions>.*?)(?=\belsewhen\b|$)", re.S)
 _REINIT = re.compile(r"reinit\s*\(\s*(?P<state>[A-Za-z_]\w*)\s*,\s*(?P<value>[^;]*?)\)\s*;", re.S)
 _RELATION = re.compile(r"^(?P<lhs>[^<>=]+?)\s*(?P<op><=|>=|<|>)\s*(?P<rhs>[^<>=]+)$", re.S)
-#: names of the equations `translate_when` adds (their solutions are the events' expressions)
+#: names of the equations `translate_events` adds (their solutions are the events' expressions)
 _INDICATOR = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<direction>up|down)_z$")
 _VALUE = re.compile(r"^(?P<scope>.*?)__event(?P<k>\d+)_(?P<j>\d+)_reinit__(?P<state>\w+)$")
 
@@ -146,7 +146,7 @@ def _without_no_event(condition: str) -> str:
     return condition
 
 
-def translate_when(text: str) -> str:
+def translate_events(text: str) -> str:
     """Rewrite a Modelica class's events into equations pymoca 0.12 can sort (its CasADi backend generates
     neither `when` equations nor `noEvent`), for `flatten` to turn back into `Event`s and the exporter into
     FMI event indicators:
@@ -215,7 +215,7 @@ def translate_when(text: str) -> str:
 
 
 def _events(by_name: dict[str, ca.MX]) -> list[Event]:
-    """The `Event`s of the equations `translate_when` added, from their solved expressions."""
+    """The `Event`s of the equations `translate_events` added, from their solved expressions."""
     events: dict[tuple[str, int], Event] = {}
     for name, expression in by_name.items():
         m = _INDICATOR.match(name)

@@ -8,7 +8,7 @@ The input torque is affine in the crank acceleration, tau = tau0(a, w) + J(a) a_
 `dynamics`), so a torque drive's crank acceleration is (tau - tau0) / J. Each kind's
 `forward_function` computes tau0 and J frictionless with the same operations in the same order as the
 vectorised Newton-Euler model, so the kernel gives its result to the last bit (held by a test, which
-also checks it against an independent Lagrange form; `unit_scalars`). Joint friction depends on the
+also checks it against an independent Lagrange form). Joint friction depends on the
 joint forces, iterated to a fixed point: a mechanism with friction, or of a kind without a float form,
 goes through the vectorised model (`Mechanism.crank_acceleration`) on one-element arrays.
 
@@ -63,18 +63,3 @@ class ScalarKernel:
         self._external[0] = external_force
         tau0, inertia = self._terms(angle, speed, self.slider_force)
         return (torque - tau0) / inertia
-
-    def lagrange_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
-        """The same, frictionless, from Lagrange's equation J a_dd + h w^2 = tau + Q (an independent form
-        for tests): h = m1 g1'.g1'' + m2 g2'.g2'' + I2 phi' phi'' + m3 x' x'', Q the generalised force
-        of gravity and of the slider force."""
-        p = self.params
-        g1x, g1y, g1xx, g1yy, g2x, g2y, g2xx, g2yy, f1, f2, x, x1, x2 = self.kind.unit_scalars(p, angle)
-        m1, m2, m3 = p.crank.mass, p.rod.mass, p.slider_mass
-        gx, gy = self._gravity
-        inertia = p.crank.inertia + m1 * (g1x ** 2 + g1y ** 2) + m2 * (g2x ** 2 + g2y ** 2) + p.rod.inertia * f1 ** 2 + m3 * x1 ** 2
-        h = m1 * (g1x * g1xx + g1y * g1yy) + m2 * (g2x * g2xx + g2y * g2yy) + p.rod.inertia * f1 * f2 + m3 * x1 * x2
-        self._external[0] = external_force
-        force = self.slider_force(x, x1 * speed)
-        q = (m1 * g1x + m2 * g2x + m3 * x1) * gx + (m1 * g1y + m2 * g2y) * gy + force * x1
-        return (torque - h * speed * speed + q) / inertia

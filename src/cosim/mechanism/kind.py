@@ -66,16 +66,6 @@ class MechanismKind:
         engine's hot path; kinds may return a closure over their constants."""
         return partial(self.slider_state, p)
 
-    def unit_scalars(self, p: "MechanismParameters", angle: float) -> tuple[float, ...]:
-        """`unit_kinematics` at one angle as floats: the first and second angle derivatives of the crank's
-        and the rod's centres of mass (x, y each), of the rod angle, and the slider position with its two
-        derivatives: (g1x', g1y', g1x'', g1y'', g2x', g2y', g2x'', g2y'', phi', phi'', x, x', x'')."""
-        u = self.unit_kinematics(p, np.array([angle]))
-        g1, g2 = u.crank_com, u.rod_com
-        return tuple(map(float, (g1[1][0, 0], g1[1][0, 1], g1[2][0, 0], g1[2][0, 1], g2[1][0, 0], g2[1][0, 1],
-                                 g2[2][0, 0], g2[2][0, 1], u.rod_angle[1][0], u.rod_angle[2][0],
-                                 u.slider[0][0], u.slider[1][0], u.slider[2][0])))
-
     def forward_function(self, p: "MechanismParameters", gravity: tuple[float, float]):
         """The frictionless forward-dynamics terms at one configuration in plain floats, for the scalar
         kernel (the hot path of integrated runs): a function (angle, speed, slider_force) -> (tau0, J),
