@@ -87,6 +87,36 @@ def test_results_round_trip_and_comparison(tmp_path):
     assert len(differences) == 1 and "torque_rms" in differences[0]
 
 
+def test_timeseries_csv_reads_back_every_value_exactly():
+    """Each value is written as the shortest decimal of its float: read back, it is the same float.
+    A column a variant lacks is nan; a variant holding an infinity (JSON has none) goes through repr."""
+    from cosim.results.files import timeseries_csv
+    from cosim.results.metrics import Window
+    from cosim.results.run import Run
+    rng = np.random.default_rng(7)
+    bits = rng.integers(0, 2 ** 62, 4000, dtype=np.int64)
+    wild = bits.view(np.float64) * rng.choice([-1.0, 1.0], 4000)
+    wild = np.where(np.isfinite(wild), wild, 1.5)
+    edge = np.array([0.0, -0.0, 0.1, 25.0, 1e-5, 1e16, 1e22, 5e-324, 1.7976931348623157e308, -1e-300, 2.0 ** 53 + 2])
+    n = 1000
+    window = Window(0, n - 1, 0.0, 1.0, 0.0, 1.0, True)
+    a = Run("a", {"time": np.arange(n) / n, "x": wild[:n], "y": wild[n:2 * n]}, {}, window)
+    b = Run("b", {"time": np.arange(edge.size) * 1.0, "z": edge}, {}, window)
+    c = Run("c", {"time": np.array([0.0, 1.0]), "x": np.array([np.inf, -np.inf]), "z": np.array([np.nan, 3.0])}, {}, window)
+    text = timeseries_csv([a, b, c]).decode()
+    lines = text.splitlines()
+    assert lines[0] == "variant,time,x,y,z" and text.endswith("\n") and len(lines) == 1 + n + edge.size + 2
+    rows = [line.split(",") for line in lines[1:]]
+    assert {r[0] for r in rows} == {"a", "b", "c"} and all(len(r) == 5 for r in rows)
+    values = np.array([[float(x) for x in r[1:]] for r in rows])
+    expected = np.full_like(values, np.nan)
+    expected[:n, :3] = np.column_stack([a.series["time"], a.series["x"], a.series["y"]])
+    expected[n:n + edge.size, 0], expected[n:n + edge.size, 3] = b.series["time"], edge
+    expected[-2:, 0], expected[-2:, 1], expected[-2:, 3] = [0.0, 1.0], [np.inf, -np.inf], [np.nan, 3.0]
+    np.testing.assert_array_equal(values, expected)  # bit for bit, nan where nan
+    assert np.array_equal(np.signbit(values[n:n + 2, 3]), [False, True])  # -0.0 stays -0.0
+
+
 def test_metrics_of_an_analytic_cycle():
     from cosim.results.metrics import _Averages, last_cycle
     t = np.linspace(0.0, 2.0, 2001)

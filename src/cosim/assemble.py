@@ -10,16 +10,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .drives import Drive, drive_from_spec, integrated_sample_count
 from .errors import ScenarioError
-from .fmi.plan import CouplingPlan, build_plan
 from .mechanism.loads import ConstantForce, ForceSpline, LoadFileError, SliderLoad, StrokeProfile
 from .mechanism.parameters import JointFriction, Link, MechanismParameters, Spring, auto_preload
 from .mechanism.registry import JOINTS, kind_of
 from .scenario.loader import Scenario, VariantSpec, deep_merge, parse_variant
 from .scenario.schema import ScenarioSpec, SimulationSpec
+
+if TYPE_CHECKING:  # the FMU stack is imported only by a scenario with FMUs
+    from .fmi.plan import CouplingPlan
 
 
 @dataclass(frozen=True)
@@ -128,6 +130,7 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         return None, problems + [f"load.file: {exc}"]
     plan = None
     if spec.fmus or spec.connections:
+        from .fmi.plan import build_plan
         plan, found = build_plan(spec, base_dir)
         problems += found
     drive = drive_from_spec(spec.drive)

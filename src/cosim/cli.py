@@ -31,20 +31,24 @@ def _load(path: str):
 
 
 def _run_all(scenario, systems, progress: bool):
-    """Run every variant; a solver failure names the scenario file."""
-    from tqdm import tqdm
-
+    """Run every variant; a solver failure names the scenario file. A progress bar (tqdm, imported
+    only then) unless quiet."""
     from .engine.run import run_system
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(systems, desc=scenario.name, unit="variant", disable=None, leave=False)
     results = []
-    bar = tqdm(systems, desc=scenario.name, unit="variant", disable=not progress or None, leave=False)
     try:
-        for system in bar:
-            bar.set_postfix_str(system.name)
+        for system in bar if bar is not None else systems:
+            if bar is not None:
+                bar.set_postfix_str(system.name)
             results.append(run_system(system, progress=progress))
     except SimulationError as exc:
         raise SimulationError(f"{scenario.path}: {exc}") from None
     finally:
-        bar.close()
+        if bar is not None:
+            bar.close()
     return results
 
 

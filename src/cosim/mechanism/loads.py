@@ -6,7 +6,6 @@ returning the force on the slider along +x [N] (positive pushes the slider away 
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal, Protocol
@@ -31,6 +30,8 @@ class LoadFileError(InputError):
 
 def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Read a two-column CSV of crank angle [deg] and force [N]; a header row is allowed."""
+    import csv
+
     if not path.is_file():
         raise LoadFileError(f"{path}: file not found")
     if path.stat().st_size > MAX_SPLINE_BYTES:
