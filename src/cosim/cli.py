@@ -8,8 +8,10 @@ file, arguments). Errors are one line each on stderr, never a traceback.
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import CosimError, InputError, SimulationError
@@ -17,17 +19,40 @@ from .results.files import check_out_dir, exclusive, safe_file_name
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
+#: set by `entry`: this process ends when the command does (the console script, python -m cosim.cli)
+_ONE_SHOT = False
+
 
 def _error(message: str) -> None:
     print(f"cosim: error: {message}", file=sys.stderr)
 
 
+@contextmanager
+def _start_up():
+    """In a one-shot process: the cyclic garbage collector paused while the heavy modules are imported
+    and the scenario is parsed (they allocate long-lived objects only: 20-35 ms of collector passes
+    over them here), and what they built frozen out of every later pass (gc.freeze; also the pass at
+    exit). Once per process; in-process callers (tests, notebooks) keep the collector as it is."""
+    global _ONE_SHOT
+    if not _ONE_SHOT or not gc.isenabled():
+        yield
+        return
+    _ONE_SHOT = False
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
+
+
 def _load(path: str):
     """Parse and assemble a scenario file: every problem is found before any work starts."""
-    from .assemble import assemble_scenario
-    from .scenario.loader import load_scenario
-    scenario = load_scenario(path)
-    return scenario, assemble_scenario(scenario)
+    with _start_up():
+        from .assemble import assemble_scenario
+        from .scenario.loader import load_scenario
+        scenario = load_scenario(path)
+        return scenario, assemble_scenario(scenario)
 
 
 def _run_all(scenario, systems, progress: bool):
@@ -408,5 +433,18 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILED
 
 
+def entry() -> None:
+    """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
+    Everything still alive is frozen before exit, so the interpreter's final garbage-collector pass
+    does not walk every object (50-200 ms here); files are closed and flushed by then."""
+    global _ONE_SHOT
+    _ONE_SHOT = True
+    code = main()
+    _ONE_SHOT = False
+    sys.stdout.flush()
+    gc.freeze()
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()
