@@ -18,7 +18,7 @@ import tempfile
 from contextlib import contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -44,7 +44,13 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 def timeseries_csv(results: Iterable[Run]) -> bytes:
-    """All variants in one long-format CSV: a `variant` column, then SI-unit columns.
+    """All variants in one long-format CSV (see `timeseries_csv_blocks`)."""
+    return b"".join(timeseries_csv_blocks(results))
+
+
+def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
+    """The long-format CSV of all variants, block by block: the header, then each variant's rows
+    (a `variant` column, then SI-unit columns).
 
     Every value is written in full: the shortest decimal that reads back as the same float
     (0.1, 25.0, 6.981317007977319e-05 as 0.00006981317007977319), `nan` where a variant lacks a
@@ -57,22 +63,23 @@ def timeseries_csv(results: Iterable[Run]) -> bytes:
     columns = list(results[0].series)
     for r in results[1:]:
         columns += [c for c in r.series if c not in columns]
-    parts = [("variant," + ",".join(columns) + "\n").encode()]
+    yield ("variant," + ",".join(columns) + "\n").encode()
     for r in results:
         n = len(r.series["time"])
+        if n == 0:
+            continue
         data = np.empty((n, len(columns)))
         for j, c in enumerate(columns):
             data[:, j] = r.series.get(c, np.nan)
         prefix = (_csv_field(r.name) + ",").encode()
-        if n == 0:
-            continue
         if np.isinf(data).any():
-            parts.append(b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist()))
+            yield b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist())
             continue
         # [[a,b],[c,d]] -> a,b\nc,d; JSON's null is a NaN (an infinity was excluded above)
         text = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2]
-        parts.append(prefix + text.replace(b"null", b"nan").replace(b"],[", b"\n" + prefix) + b"\n")
-    return b"".join(parts)
+        if np.isnan(data).any():
+            text = text.replace(b"null", b"nan")
+        yield prefix + text.replace(b"],[", b"\n" + prefix) + b"\n"
 
 
 def _csv_field(text: str) -> str:
@@ -202,14 +209,18 @@ def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
     _clean_stale(out_dir)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{os.getpid()}-", suffix=".tmp", dir=out_dir.parent))
     try:
-        csv_bytes = timeseries_csv(results)
-        summary = {**summary, "timeseries_sha256": hashlib.sha256(csv_bytes).hexdigest()}
-        for name, content in (("timeseries.csv", csv_bytes),
-                              ("summary.json", (json.dumps(summary, indent=2, allow_nan=False) + "\n").encode())):
-            with open(tmp / name, "wb") as fh:
-                fh.write(content)
-                fh.flush()
-                os.fsync(fh.fileno())
+        digest = hashlib.sha256()
+        with open(tmp / "timeseries.csv", "wb") as fh:
+            for block in timeseries_csv_blocks(results):
+                digest.update(block)
+                fh.write(block)
+            fh.flush()
+            os.fsync(fh.fileno())
+        summary = {**summary, "timeseries_sha256": digest.hexdigest()}
+        with open(tmp / "summary.json", "w") as fh:
+            fh.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
         _swap_in(tmp, out_dir)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
