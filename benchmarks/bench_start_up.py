@@ -1,6 +1,6 @@
 """Start-up: `cosim run` of Table 3.1 as a process against `python -c pass`, timed in the same run.
 
-Both are run 7 times (after one warm-up run that fills the unit cache); the medians are compared.
+Both are run in turn 15 times (after one warm-up run that fills the unit cache); the medians are compared.
 Also shows which heavy libraries a run imports: none of pint, scipy.integrate, fmpy, CoolProp for the
 mechanism run, no CoolProp for a `gas: coolprop` compressor run once its air constants are cached.
 Run: python benchmarks/bench_start_up.py
@@ -21,13 +21,16 @@ PROBE = ("import sys; from cosim.cli import main; main(sys.argv[1:]); "
          "print('imports:', sorted(m for m in ('pint', 'scipy.integrate', 'fmpy', 'CoolProp', 'dask') if m in sys.modules))")
 
 
-def median_seconds(args: list[str], runs: int = 7) -> float:
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        subprocess.run(args, check=True, capture_output=True)
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+def median_seconds(commands: list[list[str]], rounds: int = 15) -> list[float]:
+    """Median wall time of each command, the commands run in turn in every round (so a drift in the
+    machine's load affects them alike)."""
+    times: list[list[float]] = [[] for _ in commands]
+    for _ in range(rounds):
+        for i, args in enumerate(commands):
+            t0 = time.perf_counter()
+            subprocess.run(args, check=True, capture_output=True)
+            times[i].append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times]
 
 
 def imports(*args: str) -> str:
@@ -39,8 +42,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as out:
         run = [sys.executable, "-m", "cosim.cli", "run", str(TABLE_3_1), "--out", out, "-q"]
         subprocess.run(run, check=True, capture_output=True)  # warm-up: fills the unit cache
-        bare = median_seconds([sys.executable, "-c", "pass"])
-        cosim = median_seconds(run)
+        bare, cosim = median_seconds([[sys.executable, "-c", "pass"], run])
         print(f"python -c pass: {1e3 * bare:.0f} ms;  cosim run Table 3.1: {1e3 * cosim:.0f} ms;  "
               f"ratio {cosim / bare:.0f}x (target <= 25x)")
         print("Table 3.1 run", imports("run", str(TABLE_3_1), "--out", out, "-q"))

@@ -11,11 +11,9 @@ import argparse
 import gc
 import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import CosimError, InputError, SimulationError
-from .results.files import check_out_dir, exclusive, safe_file_name
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -27,32 +25,27 @@ def _error(message: str) -> None:
     print(f"cosim: error: {message}", file=sys.stderr)
 
 
-@contextmanager
-def _start_up():
-    """In a one-shot process: the cyclic garbage collector paused while the heavy modules are imported
-    and the scenario is parsed (they allocate long-lived objects only: 20-35 ms of collector passes
-    over them here), and what they built frozen out of every later pass (gc.freeze; also the pass at
-    exit). Once per process; in-process callers (tests, notebooks) keep the collector as it is."""
+def _start_up_done() -> None:
+    """The end of a one-shot process's start-up (see `entry`): what the imports and the scenario
+    parsing built is long-lived, so it is frozen out of every later garbage-collector pass
+    (gc.freeze), and the collector, paused until now, runs again. Once per process; a no-op for
+    in-process callers of `main` (tests, notebooks)."""
     global _ONE_SHOT
-    if not _ONE_SHOT or not gc.isenabled():
-        yield
-        return
-    _ONE_SHOT = False
-    gc.disable()
-    try:
-        yield
-    finally:
+    if _ONE_SHOT:
+        _ONE_SHOT = False
         gc.freeze()
         gc.enable()
 
 
 def _load(path: str):
     """Parse and assemble a scenario file: every problem is found before any work starts."""
-    with _start_up():
-        from .assemble import assemble_scenario
-        from .scenario.loader import load_scenario
+    from .assemble import assemble_scenario
+    from .scenario.loader import load_scenario
+    try:
         scenario = load_scenario(path)
         return scenario, assemble_scenario(scenario)
+    finally:
+        _start_up_done()
 
 
 def _run_all(scenario, systems, progress: bool):
@@ -78,7 +71,7 @@ def _run_all(scenario, systems, progress: bool):
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .results.files import summary_dict, write_results
+    from .results.files import check_out_dir, exclusive, safe_file_name, summary_dict, write_results
     scenario, systems = _load(args.scenario)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
     started = time.perf_counter()
@@ -134,6 +127,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
     from .analysis.sweep_output import write_sweep
+    from .results.files import check_out_dir, exclusive, safe_file_name
     from .assemble import assemble_scenario
     from .analysis.sweep import check_workers
     from .results.catalogue import known_metrics
@@ -203,6 +197,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
     from .analysis.splines import cycle_force, no_delivery, write_force_spline
+    from .results.files import check_out_dir
     from .engine.run import run_system
     scenario, systems = _load(args.scenario)
     selected = [s for s in systems if not args.variant or s.name in args.variant]
@@ -239,6 +234,7 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
+    from .results.files import check_out_dir
     out = check_out_dir(Path(args.out) if args.out else Path("reports") / args.study)
     print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
@@ -246,6 +242,7 @@ def cmd_study(args: argparse.Namespace) -> int:
 
 def cmd_report(args: argparse.Namespace) -> int:
     from .report.html import build_report
+    from .results.files import check_out_dir
     print(f"report: {build_report([Path(f) for f in args.results], check_out_dir(Path(args.out)))}")
     return EXIT_OK
 
@@ -259,7 +256,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     from .assemble import assemble_scenario
     from .report.html import build_report
     from .report.studies import STUDIES, study_builder
-    from .results.files import summary_dict, write_results
+    from .results.files import check_out_dir, summary_dict, write_results
     from .scenario.loader import load_scenario
     out = check_out_dir(Path(args.out))
     files = sorted(Path(args.scenarios).rglob("*.yaml"))
@@ -353,7 +350,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", help="scenario YAML file")
     run.add_argument("--out", help="output directory (default: out/<scenario name>)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
-    run.set_defaults(func=cmd_run)
+    run.set_defaults(func=cmd_run, loads_scenario=True)
 
     sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")
     sweep.add_argument("scenario")
@@ -385,7 +382,7 @@ def build_parser() -> argparse.ArgumentParser:
     spline.add_argument("--allow-no-delivery", action="store_true",
                         help="export an operating point where the compressor stage delivers (almost) no air")
     spline.add_argument("-q", "--quiet", action="store_true")
-    spline.set_defaults(func=cmd_force_spline)
+    spline.set_defaults(func=cmd_force_spline, loads_scenario=True)
 
     study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
     study.add_argument("study", choices=list(STUDIES))
@@ -417,6 +414,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     import os
     args = build_parser().parse_args(argv)
+    if not getattr(args, "loads_scenario", False):
+        _start_up_done()  # the others' start-up ends here; these end it once their scenario is parsed
     try:
         return args.func(args)
     except CosimError as exc:  # bad input (exit 2) or a failed run (exit 1): one line per problem
@@ -435,12 +434,16 @@ def main(argv: list[str] | None = None) -> int:
 
 def entry() -> None:
     """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
-    Everything still alive is frozen before exit, so the interpreter's final garbage-collector pass
-    does not walk every object (50-200 ms here); files are closed and flushed by then."""
+
+    Start-up (imports, parsing) allocates long-lived objects only, so the cyclic garbage collector
+    is paused until it ends (`_start_up_done`: 20-35 ms of collector passes over them here), and
+    everything still alive is frozen before exit, so the interpreter's final pass does not walk
+    every object (50-200 ms here); files are closed and flushed by then."""
     global _ONE_SHOT
     _ONE_SHOT = True
+    gc.disable()
     code = main()
-    _ONE_SHOT = False
+    _start_up_done()
     sys.stdout.flush()
     gc.freeze()
     sys.exit(code)
