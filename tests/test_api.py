@@ -87,10 +87,10 @@ def test_results_round_trip_and_comparison(tmp_path):
     assert len(differences) == 1 and "torque_rms" in differences[0]
 
 
-def test_timeseries_csv_reads_back_every_value_exactly():
+def test_timeseries_csv_reads_back_every_value_exactly(monkeypatch):
     """Each value is written as the shortest decimal of its float: read back, it is the same float.
     A column a variant lacks is nan; a variant holding an infinity (JSON has none) goes through repr."""
-    from cosim.results.files import timeseries_csv
+    from cosim.results import files
     from cosim.results.metrics import Window
     from cosim.results.run import Run
     rng = np.random.default_rng(7)
@@ -103,7 +103,8 @@ def test_timeseries_csv_reads_back_every_value_exactly():
     a = Run("a", {"time": np.arange(n) / n, "x": wild[:n], "y": wild[n:2 * n]}, {}, window)
     b = Run("b", {"time": np.arange(edge.size) * 1.0, "z": edge}, {}, window)
     c = Run("c", {"time": np.array([0.0, 1.0]), "x": np.array([np.inf, -np.inf]), "z": np.array([np.nan, 3.0])}, {}, window)
-    text = timeseries_csv([a, b, c]).decode()
+    monkeypatch.setattr(files, "CSV_BLOCK_ROWS", 300)  # several blocks a variant
+    text = b"".join(files.timeseries_csv_blocks([a, b, c])).decode()
     lines = text.splitlines()
     assert lines[0] == "variant,time,x,y,z" and text.endswith("\n") and len(lines) == 1 + n + edge.size + 2
     rows = [line.split(",") for line in lines[1:]]

@@ -43,9 +43,8 @@ def atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-def timeseries_csv(results: Iterable[Run]) -> bytes:
-    """All variants in one long-format CSV (see `timeseries_csv_blocks`)."""
-    return b"".join(timeseries_csv_blocks(results))
+#: rows of timeseries.csv formatted at a time (about 10 MB of text for 30 columns)
+CSV_BLOCK_ROWS = 20_000
 
 
 def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
@@ -55,7 +54,7 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
     Every value is written in full: the shortest decimal that reads back as the same float
     (0.1, 25.0, 6.981317007977319e-05 as 0.00006981317007977319), `nan` where a variant lacks a
     column. orjson formats the numbers (Ryu, in C: 560,000 values in ~15 ms, where Python's
-    own formatting takes ~150 ms); a variant holding an infinity, which JSON cannot write, is
+    own formatting takes ~150 ms); a block holding an infinity, which JSON cannot write, is
     formatted with Python's repr, giving the same digits."""
     import orjson
 
@@ -65,21 +64,21 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
         columns += [c for c in r.series if c not in columns]
     yield ("variant," + ",".join(columns) + "\n").encode()
     for r in results:
-        n = len(r.series["time"])
-        if n == 0:
-            continue
-        data = np.empty((n, len(columns)))
-        for j, c in enumerate(columns):
-            data[:, j] = r.series.get(c, np.nan)
         prefix = (_csv_field(r.name) + ",").encode()
-        if np.isinf(data).any():
-            yield b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist())
-            continue
-        # [[a,b],[c,d]] -> a,b\nc,d; JSON's null is a NaN (an infinity was excluded above)
-        text = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2]
-        if np.isnan(data).any():
-            text = text.replace(b"null", b"nan")
-        yield prefix + text.replace(b"],[", b"\n" + prefix) + b"\n"
+        n = len(r.series["time"])
+        for start in range(0, n, CSV_BLOCK_ROWS):  # a bounded block at a time, whatever the run's length
+            stop = min(n, start + CSV_BLOCK_ROWS)
+            data = np.empty((stop - start, len(columns)))
+            for j, c in enumerate(columns):
+                data[:, j] = r.series[c][start:stop] if c in r.series else np.nan
+            if np.isinf(data).any():
+                yield b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist())
+                continue
+            # [[a,b],[c,d]] -> a,b\nc,d; JSON's null is a NaN (an infinity was excluded above)
+            text = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2]
+            if np.isnan(data).any():
+                text = text.replace(b"null", b"nan")
+            yield prefix + text.replace(b"],[", b"\n" + prefix) + b"\n"
 
 
 def _csv_field(text: str) -> str:
