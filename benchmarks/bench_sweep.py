@@ -29,33 +29,43 @@ def busy(n: int) -> int:
     return total
 
 
-def parallel_floor(n: int = 15_000_000) -> float:
-    """Speed-up of two independent busy loops on two processes over the same two in one."""
+def parallel_floor(n: int = 15_000_000, repeats: int = 3) -> float:
+    """Speed-up of two independent busy loops on two processes over the same two in one (best of
+    `repeats` of each)."""
+    ones, twos = [], []
     with ProcessPoolExecutor(2) as pool:
         list(pool.map(busy, [10, 10]))  # workers started
-        t0 = time.perf_counter()
-        list(pool.map(busy, [n, n]))
-        two = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    busy(n)
-    busy(n)
-    return (time.perf_counter() - t0) / two
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            list(pool.map(busy, [n, n]))
+            twos.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            busy(n)
+            busy(n)
+            ones.append(time.perf_counter() - t0)
+    return min(ones) / min(twos)
 
 
-def sweep_speed_up(path: Path, grid: str, variants: list[str], expected: int) -> tuple[float, float, float]:
+def sweep_speed_up(path: Path, grid: str, variants: list[str], expected: int,
+                   repeats: int = 3) -> tuple[float, float, float]:
+    """Best of `repeats` times on 1 and on 2 workers, taken in turn (1, 2, 1, 2, ...) so that a drift
+    in the machine's load affects both alike; and their ratio."""
     setup = SweepSetup(path)
     points = setup.points({"drive.speed": parse_values(grid)}, variants)
     assert len(points) == expected
     run_points(setup, points[:1], workers=1, progress=False)  # warm-up: imports and caches, as in both timings
-    times, tables = {}, {}
-    for workers in (1, 2):
-        t0 = time.perf_counter()
-        results = run_points(setup, points, workers=workers, progress=False)
-        times[workers] = time.perf_counter() - t0
-        assert all(r.error is None for r in results), [r.error for r in results if r.error][:1]
-        tables[workers] = [r.metrics for r in results]
+    times: dict[int, list[float]] = {1: [], 2: []}
+    tables = {}
+    for _ in range(repeats):
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            results = run_points(setup, points, workers=workers, progress=False)
+            times[workers].append(time.perf_counter() - t0)
+            assert all(r.error is None for r in results), [r.error for r in results if r.error][:1]
+            tables[workers] = [r.metrics for r in results]
     assert tables[1] == tables[2]  # the same numbers whichever ran them
-    return times[1], times[2], times[1] / times[2]
+    one, two = min(times[1]), min(times[2])
+    return one, two, one / two
 
 
 def main() -> None:
