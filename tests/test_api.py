@@ -87,20 +87,20 @@ def test_results_round_trip_and_comparison(tmp_path):
     assert len(differences) == 1 and "torque_rms" in differences[0]
 
 
-def test_timeseries_csv_reads_back_every_value_exactly(monkeypatch):
-    """Each value is written as the shortest decimal of its float: read back, it is the same float.
-    A column a variant lacks is nan; a variant holding an infinity (JSON has none) goes through repr."""
+def test_timeseries_csv_holds_every_value_to_10_significant_digits(monkeypatch):
+    """Each value reads back as Python's own '%.10g' of it would (magnitudes from 1e-13 to 1e32;
+    smaller ones, zeros and -0.0 exactly). A column a variant lacks is nan; a block holding an
+    infinity (JSON has none) goes through repr."""
     from cosim.results import files
     from cosim.results.metrics import Window
     from cosim.results.run import Run
     rng = np.random.default_rng(7)
-    bits = rng.integers(0, 2 ** 62, 4000, dtype=np.int64)
-    wild = bits.view(np.float64) * rng.choice([-1.0, 1.0], 4000)
-    wild = np.where(np.isfinite(wild), wild, 1.5)
-    edge = np.array([0.0, -0.0, 0.1, 25.0, 1e-5, 1e16, 1e22, 5e-324, 1.7976931348623157e308, -1e-300, 2.0 ** 53 + 2])
     n = 1000
+    wide = rng.standard_normal(2 * n) * 10.0 ** rng.integers(-16, 34, 2 * n)
+    edge = np.array([0.0, -0.0, 0.1, 25.0, 1e-5, 1e16, 1e22, 5e-324, 1.7976931348623157e308, -1e-300,
+                     2.0 ** 53 + 2, 0.5, 9.9999999995, 9999999999.5, 1.00000000005, 123456789012345.0])
     window = Window(0, n - 1, 0.0, 1.0, 0.0, 1.0, True)
-    a = Run("a", {"time": np.arange(n) / n, "x": wild[:n], "y": wild[n:2 * n]}, {}, window)
+    a = Run("a", {"time": np.arange(n) / n, "x": wide[:n], "y": wide[n:]}, {}, window)
     b = Run("b", {"time": np.arange(edge.size) * 1.0, "z": edge}, {}, window)
     c = Run("c", {"time": np.array([0.0, 1.0]), "x": np.array([np.inf, -np.inf]), "z": np.array([np.nan, 3.0])}, {}, window)
     monkeypatch.setattr(files, "CSV_BLOCK_ROWS", 300)  # several blocks a variant
@@ -108,14 +108,18 @@ def test_timeseries_csv_reads_back_every_value_exactly(monkeypatch):
     lines = text.splitlines()
     assert lines[0] == "variant,time,x,y,z" and text.endswith("\n") and len(lines) == 1 + n + edge.size + 2
     rows = [line.split(",") for line in lines[1:]]
-    assert {r[0] for r in rows} == {"a", "b", "c"} and all(len(r) == 5 for r in rows)
+    assert [r[0] for r in rows] == ["a"] * n + ["b"] * edge.size + ["c"] * 2 and all(len(r) == 5 for r in rows)
     values = np.array([[float(x) for x in r[1:]] for r in rows])
-    expected = np.full_like(values, np.nan)
-    expected[:n, :3] = np.column_stack([a.series["time"], a.series["x"], a.series["y"]])
-    expected[n:n + edge.size, 0], expected[n:n + edge.size, 3] = b.series["time"], edge
-    expected[-2:, 0], expected[-2:, 1], expected[-2:, 3] = [0.0, 1.0], [np.inf, -np.inf], [np.nan, 3.0]
-    np.testing.assert_array_equal(values, expected)  # bit for bit, nan where nan
+    exact = np.full_like(values, np.nan)
+    exact[:n, :3] = np.column_stack([a.series["time"], a.series["x"], a.series["y"]])
+    exact[n:n + edge.size, 0], exact[n:n + edge.size, 3] = b.series["time"], edge
+    exact[-2:, 0], exact[-2:, 1], exact[-2:, 3] = [0.0, 1.0], [np.inf, -np.inf], [np.nan, 3.0]
+    rounded = np.array([v if not 1e-13 <= abs(v) < 1e32 else float("%.10g" % v)
+                        for v in exact.ravel().tolist()]).reshape(exact.shape)
+    np.testing.assert_array_equal(values, rounded)  # nan where nan
+    assert (np.abs(wide) < 1e-13).any() and (np.abs(wide) >= 1e32).any()  # both ends covered
     assert np.array_equal(np.signbit(values[n:n + 2, 3]), [False, True])  # -0.0 stays -0.0
+    assert max(len(x) for r in rows[:n] for x in r[2:]) <= 24  # short: 10 digits, not 17
 
 
 def test_metrics_of_an_analytic_cycle():

@@ -43,19 +43,57 @@ def atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-#: rows of timeseries.csv formatted at a time (about 10 MB of text for 30 columns)
+#: rows of timeseries.csv formatted at a time (about 7 MB of text for 30 columns)
 CSV_BLOCK_ROWS = 20_000
+#: significant digits of the values in timeseries.csv
+CSV_DIGITS = 10
+#: the powers of ten a float holds exactly
+_EXACT_POWERS_OF_TEN = np.array([float(10 ** k) for k in range(23)])
+
+
+def round_significant(x: np.ndarray, digits: int) -> np.ndarray:
+    """`x` rounded to `digits` significant digits, the same floats as Python's f"{v:.{digits}g}" read
+    back (whose shortest repr is that decimal). Zeros, non-finite values and magnitudes whose scaling
+    power of ten is not an exact float (below about 1e-13 or from 1e32 for 10 digits) are returned as
+    they are."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        magnitude = np.abs(x)
+        usable = np.isfinite(magnitude)
+        usable &= magnitude > 0
+        magnitude[~usable] = 1.0
+        shift = (digits - 1) - np.floor(np.log10(magnitude, out=magnitude)).astype(np.int64)
+        usable &= np.abs(shift) < _EXACT_POWERS_OF_TEN.size
+        shift[~usable] = 0
+        up = shift >= 0
+        if up.all():  # the usual case: no magnitude from 10**digits
+            scale = _EXACT_POWERS_OF_TEN[shift]
+            scaled = x * scale  # one rounding: within 1e-6 of the exact value
+            whole = np.rint(scaled)
+            rounded = whole / scale
+        else:
+            scale = _EXACT_POWERS_OF_TEN[np.abs(shift)]
+            scaled = np.where(up, x * scale, x / scale)
+            whole = np.rint(scaled)
+            rounded = np.where(up, whole / scale, whole * scale)
+        np.copyto(rounded, x, where=~usable)
+        # within that error of a half the product may round either way: those few go through Python
+        off_half = np.abs(scaled - whole)
+        off_half -= 0.5
+        near_half = np.flatnonzero(usable & (np.abs(off_half) < 4e-6))
+    for i in near_half.tolist():
+        rounded.flat[i] = float(f"{x.flat[i]:.{digits}g}")
+    return rounded
 
 
 def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
     """The long-format CSV of all variants, block by block: the header, then each variant's rows
     (a `variant` column, then SI-unit columns).
 
-    Every value is written in full: the shortest decimal that reads back as the same float
-    (0.1, 25.0, 6.981317007977319e-05 as 0.00006981317007977319), `nan` where a variant lacks a
-    column. orjson formats the numbers (Ryu, in C: 560,000 values in ~15 ms, where Python's
-    own formatting takes ~150 ms); a block holding an infinity, which JSON cannot write, is
-    formatted with Python's repr, giving the same digits."""
+    Every value is rounded to 10 significant digits (as `%.10g`; below 1e-13 in magnitude, written
+    in full) and written as the shortest decimal of that float (25.0, 0.00006981317008), `nan` where
+    a variant lacks a column. orjson formats the numbers (Ryu, in C: Table 3.1's 560,000 values in
+    ~15 ms, where Python's own formatting takes ~150 ms); a block holding an infinity, which JSON
+    cannot write, is formatted with Python's repr."""
     import orjson
 
     results = list(results)
@@ -71,6 +109,7 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
             data = np.empty((stop - start, len(columns)))
             for j, c in enumerate(columns):
                 data[:, j] = r.series[c][start:stop] if c in r.series else np.nan
+            data = round_significant(data, CSV_DIGITS)
             if np.isinf(data).any():
                 yield b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist())
                 continue
