@@ -43,8 +43,8 @@ def atomic_write_text(path: Path, text: str) -> None:
         raise
 
 
-#: rows of timeseries.csv formatted at a time (about 7 MB of text for 30 columns)
-CSV_BLOCK_ROWS = 20_000
+#: rows of timeseries.csv formatted at a time (about 200 KB of text for 30 columns: stays in cache)
+CSV_BLOCK_ROWS = 500
 #: significant digits of the values in timeseries.csv
 CSV_DIGITS = 10
 #: the powers of ten a float holds exactly
