@@ -13,7 +13,7 @@ PROBE = """
 import sys, cosim
 from cosim.cli import main
 code = main(sys.argv[1:])
-print(sorted(m for m in ("pint", "scipy.integrate", "fmpy", "CoolProp", "dask", "matplotlib") if m in sys.modules))
+print(sorted(m for m in ("pint", "scipy.integrate", "fmpy", "CoolProp", "dask", "matplotlib", "tqdm") if m in sys.modules))
 """
 
 
@@ -31,6 +31,23 @@ def test_a_mechanism_run_loads_no_pint_scipy_integrate_or_fmpy_once_its_units_ar
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())["variants"]
     assert probe(tmp_path, *args) == []
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["variants"] == summary
+    assert probe(tmp_path, *args[:-1]) == []  # without -q: no terminal, so no progress bar and no tqdm
+
+
+def test_progress_bars_only_on_a_terminal(monkeypatch, capsys):
+    from cosim.progress import progress_bar
+    monkeypatch.setattr("sys.stderr.isatty", lambda: False)
+    bar = progress_bar([1, 2, 3], show=True, desc="x")
+    assert list(bar) == [1, 2, 3] and type(bar).__name__ == "_Silent"
+    bar.update(2.5)
+    bar.set_postfix_str("y")
+    bar.close()
+    assert bar.n == 2.5 and capsys.readouterr().err == ""
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True)
+    shown = progress_bar([1, 2], show=True, desc="x", leave=False)
+    assert type(shown).__name__ == "tqdm" and list(shown) == [1, 2]
+    shown.close()
+    assert type(progress_bar([1], show=False)).__name__ == "_Silent"
 
 
 def test_cached_unit_conversions_are_pints_to_the_last_bit(tmp_path, monkeypatch):

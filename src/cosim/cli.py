@@ -49,24 +49,19 @@ def _load(path: str):
 
 
 def _run_all(scenario, systems, progress: bool):
-    """Run every variant; a solver failure names the scenario file. A progress bar (tqdm, imported
-    only then) unless quiet."""
+    """Run every variant; a solver failure names the scenario file."""
     from .engine.run import run_system
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(systems, desc=scenario.name, unit="variant", disable=None, leave=False)
+    from .progress import progress_bar
+    bar = progress_bar(systems, show=progress, desc=scenario.name, unit="variant", leave=False)
     results = []
     try:
-        for system in bar if bar is not None else systems:
-            if bar is not None:
-                bar.set_postfix_str(system.name)
+        for system in bar:
+            bar.set_postfix_str(system.name)
             results.append(run_system(system, progress=progress))
     except SimulationError as exc:
         raise SimulationError(f"{scenario.path}: {exc}") from None
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return results
 
 
@@ -250,11 +245,10 @@ def cmd_report(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """Run every committed scenario and every registered study, then build the report (the README's
     main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
-    from tqdm import tqdm
-
     from .api import run_scenario
     from .assemble import assemble_scenario
     from .report.html import build_report
+    from .progress import progress_bar
     from .report.studies import STUDIES, study_builder
     from .results.files import check_out_dir, summary_dict, write_results
     from .scenario.loader import load_scenario
@@ -264,7 +258,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         raise InputError(f"{args.scenarios}: no scenario files")
     started = time.perf_counter()
     run_dirs, failed = [], []
-    bar = tqdm(files, desc="reproduce", unit="scenario", disable=args.quiet or None)
+    bar = progress_bar(files, show=not args.quiet, desc="reproduce", unit="scenario")
     for f in bar:
         bar.set_postfix_str(f.stem)
         try:

@@ -20,11 +20,11 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 import numpy as np
-from tqdm import tqdm
 
 from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
+from ..progress import progress_bar
 from ..scenario.loader import deep_merge, load_scenario
 
 #: Short names accepted for the most swept keys.
@@ -274,7 +274,7 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
     by_cost = sorted(jobs, key=_expected_cost, reverse=True)
     batches = [b for b in (by_cost[i::n_batches] for i in range(n_batches)) if b]
     results: list[PointResult | None] = [None] * len(jobs)
-    bar = tqdm(total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point", disable=not progress or None)
+    bar = progress_bar(show=progress, total=len(jobs), desc=f"sweep {setup.path.stem}", unit="point")
 
     def collect(batch_results: list[tuple[int, PointResult]]) -> None:
         for index, r in batch_results:

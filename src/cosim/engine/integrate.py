@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
-from tqdm import tqdm
 
 from ..drives import integrated_sample_count
 from ..errors import CouplingError, FMUError, SimulationError
+from ..progress import progress_bar
 from .clock import _CoSimulationClock
 from .coupled import CoupledSystem, Terminated
 from .events import _EventLocator
@@ -60,8 +60,9 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             on_rows(samples.chunk(sent[0], samples.count))
             sent[0] = samples.count
 
-    bar = tqdm(total=duration, desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}", unit="s", leave=False,
-               disable=not progress or None, bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
+    bar = progress_bar(show=progress, total=duration, unit="s", leave=False,
+                       desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}",
+                       bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
     y0 = system.initial_state()
     next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
     try:
