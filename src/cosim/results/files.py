@@ -58,12 +58,13 @@ def round_significant(x: np.ndarray, digits: int) -> np.ndarray:
     they are."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         magnitude = np.abs(x)
-        usable = np.isfinite(magnitude)
+        usable = magnitude < np.inf
         usable &= magnitude > 0
         magnitude[~usable] = 1.0
         shift = (digits - 1) - np.floor(np.log10(magnitude, out=magnitude)).astype(np.int64)
         usable &= np.abs(shift) < _EXACT_POWERS_OF_TEN.size
-        shift[~usable] = 0
+        unusable = ~usable
+        shift[unusable] = 0
         up = shift >= 0
         if up.all():  # the usual case: no magnitude from 10**digits
             scale = _EXACT_POWERS_OF_TEN[shift]
@@ -75,11 +76,10 @@ def round_significant(x: np.ndarray, digits: int) -> np.ndarray:
             scaled = np.where(up, x * scale, x / scale)
             whole = np.rint(scaled)
             rounded = np.where(up, whole / scale, whole * scale)
-        np.copyto(rounded, x, where=~usable)
+        np.copyto(rounded, x, where=unusable)
         # within that error of a half the product may round either way: those few go through Python
-        off_half = np.abs(scaled - whole)
-        off_half -= 0.5
-        near_half = np.flatnonzero(usable & (np.abs(off_half) < 4e-6))
+        whole -= scaled
+        near_half = np.flatnonzero((np.abs(whole, out=whole) > 0.5 - 4e-6) & usable)
     for i in near_half.tolist():
         rounded.flat[i] = float(f"{x.flat[i]:.{digits}g}")
     return rounded
