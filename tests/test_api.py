@@ -122,6 +122,24 @@ def test_timeseries_csv_holds_every_value_to_10_significant_digits(monkeypatch):
     assert max(len(x) for r in rows[:n] for x in r[2:]) <= 24  # short: 10 digits, not 17
 
 
+def test_timeseries_csv_quotes_column_names_with_commas(tmp_path):
+    """FMU variable names may hold commas (an FMI 3 array element m[1, 2], FMI 2 T[1,2]) or quotes:
+    the header quotes them (RFC 4180), so every row has as many fields as the header."""
+    import csv
+    from cosim.results import files
+    from cosim.results.metrics import Window
+    from cosim.results.run import Run
+    window = Window(0, 1, 0.0, 1.0, 0.0, 1.0, True)
+    names = ["time", "fmu.m[1, 2]", 'fmu.say"hi"', "fmu.T[1,2]"]
+    run = Run("base", {n: np.array([0.0, 1.5]) for n in names}, {}, window)
+    path = tmp_path / "t.csv"
+    path.write_bytes(b"".join(files.timeseries_csv_blocks([run])))
+    with path.open() as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["variant", *names] and all(len(r) == 5 for r in rows)
+    assert rows[2] == ["base", "1.5", "1.5", "1.5", "1.5"]
+
+
 def test_metrics_of_an_analytic_cycle():
     from cosim.results.metrics import _Averages, last_cycle
     t = np.linspace(0.0, 2.0, 2001)

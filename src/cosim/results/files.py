@@ -100,7 +100,8 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
     columns = list(results[0].series)
     for r in results[1:]:
         columns += [c for c in r.series if c not in columns]
-    yield ("variant," + ",".join(columns) + "\n").encode()
+    # a column named by an FMU may hold a comma (an FMI 3 array element "m[1, 2]", FMI 2 "T[1,2]")
+    yield ("variant," + ",".join(map(_csv_field, columns)) + "\n").encode()
     for r in results:
         prefix = (_csv_field(r.name) + ",").encode()
         n = len(r.series["time"])
