@@ -202,6 +202,10 @@ class CoupledSystem:
         #: the FMU outputs of a connection cycle (plan.cyclic), iterated to a fixed point in `update`
         self._loop_signals = ([j for b in self.blocks for j in b.output_index] if plan.cyclic else None)
         self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
+        #: the one ME FMU whose states are the whole state vector (a prescribed drive), if so: its
+        #: derivatives buffer is the right-hand side, copied
+        self._sole_states = (self._me_states[0] if not self.torque_driven and len(self._me_states) == 1
+                             and self._me_states[0].state_slice == slice(0, self.size) else None)
         start, self._recording = 0, []
         for b in self.blocks:
             if b.record_names:
@@ -309,6 +313,11 @@ class CoupledSystem:
         """dy/dt at (t, y): the ODE's right-hand side."""
         self.rhs_calls += 1
         acceleration = self.update(t, y, False)
+        if self._sole_states is not None:
+            get_derivatives, args, derivatives = self._sole_states.fast_derivatives
+            if get_derivatives(*args) > 1:
+                self._sole_states.instance.derivatives()  # repeated through the checked call, which names it
+            return derivatives.copy()
         dy = np.zeros(self.size) if self.placeholder_state else np.empty(self.size)
         if self.torque_driven:
             dy[0], dy[1] = y[1], acceleration
