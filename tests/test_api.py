@@ -91,7 +91,7 @@ def test_timeseries_csv_holds_every_value_to_10_significant_digits(monkeypatch):
     """Each value reads back as Python's own '%.10g' of it would (magnitudes from 1e-13 to 1e32;
     smaller ones, zeros and -0.0 exactly). A column a variant lacks is nan; a block holding an
     infinity (JSON has none) goes through repr."""
-    from cosim.results import files
+    from cosim.results import timeseries
     from cosim.results.metrics import Window
     from cosim.results.run import Run
     rng = np.random.default_rng(7)
@@ -103,8 +103,8 @@ def test_timeseries_csv_holds_every_value_to_10_significant_digits(monkeypatch):
     a = Run("a", {"time": np.arange(n) / n, "x": wide[:n], "y": wide[n:]}, {}, window)
     b = Run("b", {"time": np.arange(edge.size) * 1.0, "z": edge}, {}, window)
     c = Run("c", {"time": np.array([0.0, 1.0]), "x": np.array([np.inf, -np.inf]), "z": np.array([np.nan, 3.0])}, {}, window)
-    monkeypatch.setattr(files, "CSV_BLOCK_ROWS", 300)  # several blocks a variant
-    text = b"".join(files.timeseries_csv_blocks([a, b, c])).decode()
+    monkeypatch.setattr(timeseries, "CSV_BLOCK_ROWS", 300)  # several blocks a variant
+    text = b"".join(timeseries.timeseries_csv_blocks([a, b, c])).decode()
     lines = text.splitlines()
     assert lines[0] == "variant,time,x,y,z" and text.endswith("\n") and len(lines) == 1 + n + edge.size + 2
     rows = [line.split(",") for line in lines[1:]]
@@ -126,14 +126,14 @@ def test_timeseries_csv_quotes_column_names_with_commas(tmp_path):
     """FMU variable names may hold commas (an FMI 3 array element m[1, 2], FMI 2 T[1,2]) or quotes:
     the header quotes them (RFC 4180), so every row has as many fields as the header."""
     import csv
-    from cosim.results import files
+    from cosim.results import timeseries
     from cosim.results.metrics import Window
     from cosim.results.run import Run
     window = Window(0, 1, 0.0, 1.0, 0.0, 1.0, True)
     names = ["time", "fmu.m[1, 2]", 'fmu.say"hi"', "fmu.T[1,2]"]
     run = Run("base", {n: np.array([0.0, 1.5]) for n in names}, {}, window)
     path = tmp_path / "t.csv"
-    path.write_bytes(b"".join(files.timeseries_csv_blocks([run])))
+    path.write_bytes(b"".join(timeseries.timeseries_csv_blocks([run])))
     with path.open() as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["variant", *names] and all(len(r) == 5 for r in rows)

@@ -247,8 +247,8 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
     from .api import run_scenario
     from .assemble import assemble_scenario
-    from .report.html import build_report
     from .progress import progress_bar
+    from .report.html import build_report
     from .report.studies import STUDIES, study_builder
     from .results.files import check_out_dir, summary_dict, write_results
     from .scenario.loader import load_scenario
