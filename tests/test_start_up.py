@@ -91,3 +91,31 @@ def test_coolprop_is_imported_once_per_gas_state(tmp_path):
                      for _ in range(2))
     assert first.strip().endswith("True") and second.strip().endswith("False")
     assert first.rsplit(" ", 1)[0] == second.rsplit(" ", 1)[0]  # the same numbers, to the last digit
+
+
+GC_PROBE = """
+import gc, sys
+import cosim.cli as cli
+import cosim.engine.run as engine_run
+seen = []
+original = engine_run.run_system
+def run_system(*args, **kwargs):
+    seen.append((gc.isenabled(), gc.get_freeze_count() > 0))
+    return original(*args, **kwargs)
+engine_run.run_system = run_system
+import atexit
+atexit.register(lambda: print("while running:", sorted(set(seen))))
+cli.entry()
+"""
+
+
+def test_a_one_shot_process_collects_garbage_again_once_started(tmp_path):
+    """`cosim` pauses the garbage collector only while it imports and parses: every run starts with
+    the collector enabled and the start-up objects frozen out of its passes."""
+    args = ["run", "scenarios/chapter3/table-3.1-slider-crank.yaml", "--out", str(tmp_path / "o"), "-q"]
+    done = subprocess.run([sys.executable, "-c", GC_PROBE, *args], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "while running: [(True, True)]"
+    bad = subprocess.run([sys.executable, "-c", GC_PROBE, "run", str(tmp_path / "missing.yaml")],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "missing.yaml" in bad.stderr
