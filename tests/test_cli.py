@@ -6,16 +6,9 @@ import textwrap
 import numpy as np
 import pytest
 
-from conftest import SCENARIOS, read_timeseries, run_cli, run_cli_process
+from conftest import MECHANISM_YAML, SCENARIOS, read_timeseries, run_cli, run_cli_process
 
-GOOD = textwrap.dedent("""\
-    name: cli-check
-    mechanism:
-      type: slider-crank
-      crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
-      rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
-      slider: {mass: 1 kg}
-      gravity: [0, 0, 0]
+GOOD = "name: cli-check\n" + MECHANISM_YAML + textwrap.dedent("""\
     spring: {stiffness: 1250 N/m, preload: auto}
     drive: {type: constant-speed, speed: 25 rad/s}
     simulation: {cycles: 2}

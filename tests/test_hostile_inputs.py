@@ -10,15 +10,9 @@ import zipfile
 
 import pytest
 
-from conftest import ROOT, SCENARIOS, run_cli
+from conftest import MECHANISM_YAML, ROOT, SCENARIOS, run_cli
 
-GOOD = textwrap.dedent("""\
-    name: hostile
-    mechanism:
-      type: slider-crank
-      crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
-      rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
-      slider: {mass: 1 kg}
+GOOD = "name: hostile\n" + MECHANISM_YAML + textwrap.dedent("""\
     spring: {stiffness: 1250 N/m, preload: auto}
     drive: {type: constant-speed, speed: 25 rad/s}
     simulation: {cycles: 2}
@@ -26,13 +20,7 @@ GOOD = textwrap.dedent("""\
       conventional: {spring: null}
       resonance: {}
     """)
-MOTOR = textwrap.dedent(f"""\
-    name: hostile-motor
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
+MOTOR = "name: hostile-motor\n" + MECHANISM_YAML + textwrap.dedent(f"""\
     fmus:
       motor: {{path: {ROOT / "fmus/DCShuntMotor.fmu"}}}
     connections:

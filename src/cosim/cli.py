@@ -436,9 +436,7 @@ def entry() -> None:
     global _ONE_SHOT
     _ONE_SHOT = True
     gc.disable()
-    code = main()
-    _start_up_done()
-    sys.stdout.flush()
+    code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
     gc.freeze()
     sys.exit(code)
 
