@@ -197,3 +197,8 @@ def relay_fmu(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def counter_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("counter_me", "counter", tmp_path_factory.mktemp("counter") / "Counter.fmu")
+
+
+@pytest.fixture(scope="session")
+def switch_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("switch_me", "switch", tmp_path_factory.mktemp("switch") / "Switch.fmu")

@@ -11,6 +11,7 @@ import pytest
 from conftest import ROOT, SCENARIOS, run_cli
 from cosim.analysis.sweep import SweepSetup, parse_values, run_points
 from cosim.analysis.tune import tune
+from cosim.scenario import load_scenario
 
 BAR = 1e5
 P_AMB = 1.013e5
@@ -54,7 +55,12 @@ def test_committed_force_splines_are_what_the_fmu_gives(tmp_path):
     assert proc.returncode == 0, proc.stderr
     new = read_spline(out / "relief-5bar.csv")
     old = read_spline(SCENARIOS / "compressor/splines/relief-5bar.csv")
-    np.testing.assert_allclose(new, old, rtol=1e-6, atol=1e-6)
+    # an adaptive solve reproduces to its tolerance, not to the last bit, on another CPU and libm: the
+    # angles exactly, the forces to 100 times the scenario's rtol (1e-8) of their range (the committed
+    # file came from an Intel machine; on an AMD EPYC the largest difference is 7.7e-5 N of 1550 N)
+    np.testing.assert_array_equal(new[0], old[0])
+    rtol = load_scenario(SCENARIOS / "compressor/force-splines.yaml").variants[0].spec.simulation.rtol
+    np.testing.assert_allclose(new[1], old[1], rtol=0, atol=100 * rtol * np.abs(old[1]).max())
     # the peak grows with the relief setting (gauge pressure times piston area plus the valve drop)
     peaks = {p: -read_spline(SCENARIOS / f"compressor/splines/relief-{p}bar.csv")[1].min() for p in ("2.5", "5", "7.5", "10")}
     area = np.pi / 4 * 0.06 ** 2

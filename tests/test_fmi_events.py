@@ -56,11 +56,18 @@ def test_fmi3_types_are_set_and_recorded(tmp_path, bouncing_ball3_fmu):
     path.write_text(SCENARIO.format(mechanism=MECHANISM_YAML, fmu=bouncing_ball3_fmu, interface="model-exchange", max_bounces=0)
                     .replace("max_bounces: 0}", "max_bounces: 0, e: 0.5}"))
     run = cosim.load(path).run()
-    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"][:3], bounce_times(3, e=0.5), atol=1e-4)
+    changes = run.info["events"]["ball"]["state_changes"]
+    np.testing.assert_allclose(changes[:3], bounce_times(3, e=0.5), atol=1e-4)
     s = run.series
     assert set(np.unique(s["ball.rising"])) == {0.0, 1.0}
-    assert s["ball.bounces"][-1] == len(run.info["events"]["ball"]["state_changes"])
+    assert s["ball.bounces"][-1] == sum(t <= s["time"][-1] for t in changes)
     np.testing.assert_array_equal(s["ball.rising"], (s["ball.v"] > 0).astype(float))
+    # with e = 0.5 the bounces accumulate at the Zeno time t1 (1 + 2 e / (1 - e)) = 3 t1, inside the 3 s:
+    # the run stops there, incomplete and named, instead of letting the ball fall through the floor
+    zeno = 3 * bounce_times(1)[0]
+    assert not run.complete and "chattering" in run.message
+    assert float(run.message.rsplit("t = ", 1)[1].split()[0]) == pytest.approx(zeno, abs=1e-4)
+    assert s["ball.h"].min() > -1e-6
 
 
 def test_a_model_exchange_terminate_request_ends_the_run_complete(tmp_path, ball):

@@ -309,6 +309,10 @@ class CoupledSystem:
                             f"{self.MAX_LOOP_PASSES} fixed-point passes its signals still change by "
                             f"{change:.3g} (relative); the loop does not contract (its loop gain is at least 1)")
 
+    def crank_speed(self, t: float, y: np.ndarray) -> float:
+        """The crank speed [rad/s] at (t, y): the torque drive's state, or the prescribed motion's."""
+        return float(y[1]) if self.torque_driven else self.drive.motion_at(t)[1]
+
     def derivative(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt at (t, y): the ODE's right-hand side."""
         self.rhs_calls += 1

@@ -30,6 +30,8 @@ class _EventLocator:
     def __init__(self, system: CoupledSystem):
         self.system = system
         self.blocks = [b for b in system.blocks if b.model_exchange and b.instance.nz]
+        #: whether an FMU with indicators has inputs (then they are watched within each step)
+        self._watched = any(b.input_names for b in self.blocks)
         self.log: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
         #: the events after which the FMU's continuous states changed (a bounce, a reset)
         self.jumps: dict[str, list[float]] = {b.name: [] for b in system.blocks if b.model_exchange}
@@ -51,16 +53,39 @@ class _EventLocator:
     def _crossed(before: np.ndarray, after: np.ndarray) -> np.ndarray:
         return ((before > 0) & (after <= 0)) | ((before <= 0) & (after > 0))
 
+    #: the crank angle [rad] after which the indicators of an FMU with inputs are read again within a
+    #: solver step (5 degrees): an input the mechanism drives can cross a threshold and come back within
+    #: one step while the FMU's own states stand still, and the solver's error control sees nothing of it
+    WATCH_ANGLE = 2 * np.pi / 72
+
+    def _watch_times(self, t_old: float, t_new: float, dense) -> list[float]:
+        """Where the indicators are read in (t_old, t_new]: the step's end, and, when an ME FMU with
+        indicators has inputs, enough points that the crank turns at most WATCH_ANGLE between two (at the
+        larger crank speed of the step's ends; a coupled CS output changes at most once per
+        communication step, and the steps are bounded by it)."""
+        if not self._watched:
+            return [t_new]
+        speed = max(abs(self.system.crank_speed(t_old, dense(t_old))), abs(self.system.crank_speed(t_new, dense(t_new))))
+        n = min(int(np.ceil((t_new - t_old) * speed / self.WATCH_ANGLE)), self.MAX_WATCH_POINTS) if speed > 0 else 1
+        return [t_old + (t_new - t_old) * k / n for k in range(1, n)] + [t_new] if n > 1 else [t_new]
+
+    #: the most points one step's indicators are read at (a bound on the watch)
+    MAX_WATCH_POINTS = 100_000
+
     def locate(self, t_old: float, t_new: float, dense) -> tuple[float, list[_Coupled]] | None:
         """The first state event in (t_old, t_new] and the FMUs it concerns, or None."""
         if not self.blocks:
             return None
-        before = self._z
-        after = self._indicators(t_new, dense(t_new))
-        if not any(self._crossed(a, b).any() for a, b in zip(before, after)):
+        before, lo = self._z, t_old
+        for t in self._watch_times(t_old, t_new, dense):
+            after = self._indicators(t, dense(t))
+            if any(self._crossed(a, b).any() for a, b in zip(before, after)):
+                break
+            before, lo = after, t
+        else:
             self._pending = after
             return None
-        lo, hi = t_old, t_new
+        hi = t
         resolution = 1e-12 * max(1.0, abs(t_new)) + 1e-15
         for _ in range(self.MAX_BISECTIONS):
             if hi - lo <= resolution:
@@ -104,9 +129,23 @@ class _EventLocator:
                 raise CouplingError(f"FMU {names}: {self.ZENO_EVENTS} events within {t - first:.3g} s at t = {t:.6g} s "
                                     "(chattering: a Zeno phase, or an event indicator that flips at every restart)")
         if self.blocks:
-            self._z = self._indicators(t, y)
+            self._z = self._reference_after_event(t, y)
             self._pending = None
         return y
+
+    #: how far past an event the indicators' signs are read for the restart (relative to max(1, |t|))
+    SIDE_SPAN = 1e-9
+
+    def _reference_after_event(self, t: float, y: np.ndarray) -> list[np.ndarray]:
+        """The indicators' signs the restart from an event at t compares with: those at t + delta on the
+        tangent y + delta dy/dt, delta = SIDE_SPAN max(1, |t|). An indicator the event left at or next to
+        zero (a ball's height, not reinitialised) would otherwise keep whatever sign the last bit of the
+        located instant gave it, and a step leaving zero would count as a second crossing on one CPU and
+        not on another. Delta is 1000 times the location's resolution (1e-12 relative), so a side read so
+        does not hang on round-off; two crossings of one indicator closer than delta are one."""
+        delta = self.SIDE_SPAN * max(1.0, abs(t))
+        slope = np.array(self.system.derivative(t, y), dtype=float)
+        return self._indicators(t + delta, y + delta * slope)
 
     def summary(self) -> dict[str, dict]:
         return {name: {"count": len(times), "times": times[:1000], "state_changes": self.jumps[name][:1000]}
