@@ -202,3 +202,13 @@ def counter_fmu(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def switch_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("switch_me", "switch", tmp_path_factory.mktemp("switch") / "Switch.fmu")
+
+
+@pytest.fixture(scope="session")
+def counter_cs_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("counter_cs", "counter_cs", tmp_path_factory.mktemp("counter_cs") / "CounterCS.fmu")
+
+
+@pytest.fixture(scope="session")
+def feedthrough_cs_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("feedthrough_cs", "feedthrough_cs", tmp_path_factory.mktemp("feedthrough_cs") / "FeedThroughCS.fmu")

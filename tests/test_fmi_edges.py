@@ -63,3 +63,112 @@ def test_a_crossing_of_a_mechanism_driven_input_is_never_stepped_over(tmp_path, 
     assert s["sw.first_open"][-1] == pytest.approx(opening[0], abs=1e-9)
     assert s["sw.openings"][-1] == len(opening)
     assert s["sw.y"].max() > 0.5  # the lag followed the switch
+
+
+def ball_height(t, h0: float = 2.0, e: float = 0.7, g: float = 9.81) -> np.ndarray:
+    """The bouncing ball's height in closed form: a parabola between the analytic bounces (bounce_times)."""
+    t = np.asarray(t, dtype=float)
+    t1 = np.sqrt(2 * h0 / g)
+    h = np.where(t < t1, h0 - 0.5 * g * t ** 2, 0.0)
+    start, speed = t1, e * g * t1
+    for _ in range(60):
+        end = start + 2 * speed / g
+        inside = (t >= start) & (t < end)
+        h = np.where(inside, speed * (t - start) - 0.5 * g * (t - start) ** 2, h)
+        start, speed = end, e * speed
+    return h
+
+
+def write(tmp_path, name: str, body: str, drive: str = "{type: constant-speed, speed: 10 rad/s}") -> "cosim.api.LoadedScenario":
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(f"name: {name}\n" + MECHANISM_YAML + textwrap.dedent(body) + f"drive: {drive}\n")
+    return cosim.load(path)
+
+
+@pytest.fixture
+def ball3_slow_internal_step(tmp_path, bouncing_ball3_fmu):
+    """The FMI 3 ball with fixedInternalStepSize 0.1 s and no default stepSize."""
+    from conftest import patched_fmu
+    first = patched_fmu(bouncing_ball3_fmu, tmp_path / "b1.fmu", b'fixedInternalStepSize="0.01"', b'fixedInternalStepSize="0.1"')
+    return patched_fmu(first, tmp_path / "Ball3Slow.fmu", b'stopTime="3" stepSize="0.01"', b'stopTime="3"')
+
+
+@pytest.mark.parametrize("drive", ["{type: constant-speed, speed: 10 rad/s}",
+                                   "{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"])
+def test_a_communication_step_never_exceeds_the_output_step_unless_asked(tmp_path, ball3_slow_internal_step,
+                                                                         feedthrough_cs_fmu, drive):
+    """An FMI 3 CS ball whose only step hint is its 0.1 s fixedInternalStepSize, fed one way through a CS
+    feed-through: the communication step is the 10 ms output step, every sample is a communication point
+    and the feed-through gives the ball's analytic height there (its input set from the ball's new output
+    at the point). A one-way chain is never 'not converged', however its outputs jump at the bounces."""
+    body = f"""\
+        fmus:
+          ball: {{path: {ball3_slow_internal_step}, interface: co-simulation, parameters: {{h0: 2 m}}}}
+          f: {{path: {feedthrough_cs_fmu}}}
+        connections:
+          - [ball.h, f.u]
+        simulation: {{duration: 2.5 s, output_step: 10 ms}}
+        """
+    run = write(tmp_path, "chain", body, drive).run()
+    assert run.complete, run.message
+    com = run.info["communication"]
+    assert com["step"] == 0.01 and com["halvings"] == 0 and com["feedback"] == []
+    assert com["samples_between_communication_points"] == 0
+    exact = ball_height(run.series["time"], e=float(np.float32(0.7)))  # the FMU's restitution is a Float32
+    np.testing.assert_allclose(run.series["ball.h"], exact, atol=1e-9)
+    np.testing.assert_allclose(run.series["f.y"], exact, atol=1e-9)
+    # asked for: the FMU's own 0.1 s step under the 10 ms output; the samples between are said to be so
+    asked = write(tmp_path, "asked", body.replace("interface: co-simulation,", "interface: co-simulation, step: 0.1 s,")
+                  .replace(f"{feedthrough_cs_fmu}}}", f"{feedthrough_cs_fmu}, step: 0.1 s}}"), drive).run()
+    com = asked.info["communication"]
+    assert com["step"] == 0.1 and com["samples_between_communication_points"] == 225  # 250 samples, 25 points
+    assert "interpolated" in com["note"]
+
+
+def test_discrete_outputs_hold_between_communication_points(tmp_path, counter_cs_fmu):
+    """A CS counter (Integer count, discrete Real level, Boolean odd) stepped every 0.5 s under a 0.1 s
+    output: each discrete output holds its value from the last communication point, floor(t) exactly, never
+    an interpolated 7.2 (the continuous clock output is interpolated, exactly so, being linear)."""
+    run = write(tmp_path, "counter", f"""\
+        fmus:
+          c: {{path: {counter_cs_fmu}, step: 0.5 s}}
+        simulation: {{duration: 10 s, output_step: 0.1 s}}
+        """).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    count = np.floor(t + 1e-9)
+    np.testing.assert_array_equal(run.series["c.count"], count)
+    np.testing.assert_array_equal(run.series["c.level"], count)
+    np.testing.assert_array_equal(run.series["c.odd"], count % 2)
+    np.testing.assert_allclose(run.series["c.clock"], t, atol=1e-12)
+
+
+@pytest.mark.parametrize("drive", ["{type: constant-speed, speed: 10 rad/s}",
+                                   "{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"])
+def test_a_co_simulation_terminate_keeps_every_sample_up_to_the_stop(tmp_path, counter_cs_fmu, drive):
+    """The CS counter asks to terminate when it reaches 9 (its 0.5 s default step under a 0.1 s output):
+    the run is complete, its samples reach 9 s, the last one holds the count there."""
+    run = write(tmp_path, "stop", f"""\
+        fmus:
+          c: {{path: {counter_cs_fmu}, parameters: {{stop_at: 9}}}}
+        simulation: {{duration: 10 s, output_step: 0.1 s}}
+        """, drive).run()
+    assert run.complete and "asked to terminate at t = 9 s" in run.message
+    t = run.series["time"]
+    assert t[-1] == pytest.approx(9.0) and len(t) == 91
+    np.testing.assert_array_equal(run.series["c.count"], np.floor(t + 1e-9))
+
+
+@pytest.mark.parametrize("drive", ["{type: constant-speed, speed: 10 rad/s}",
+                                   "{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"])
+def test_a_sample_at_a_time_event_holds_the_value_after_it(tmp_path, counter_fmu, drive):
+    """The ME counter steps at every whole second (time events): the sample at t = k holds k, the right
+    limit, as simulate_fmu records it after the event."""
+    run = write(tmp_path, "events", f"""\
+        fmus:
+          c: {{path: {counter_fmu}, parameters: {{stop_at: 100}}}}
+        simulation: {{duration: 5 s, output_step: 0.5 s}}
+        """, drive).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    np.testing.assert_array_equal(run.series["c.count"], np.floor(t))

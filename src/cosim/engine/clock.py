@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import CouplingError
-from .coupled import CoupledSystem
+from .coupled import CoupledSystem, Terminated
 
 class _CoSimulationClock:
     """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals.
@@ -39,6 +39,8 @@ class _CoSimulationClock:
         self.h_min = self.h_max if self.fixed else self.h_max / 2 ** self.MAX_REDUCTIONS
         self.h = self.h_ceiling = self.h_max
         self.t = 0.0
+        #: a CS FMU's terminate request (the run ends complete at its time)
+        self.stop: Terminated | None = None
         self._scale = {b.name: 1e-300 for b in self.blocks}
         self._unstable = self._growth = 0
         self._last_defect, self._last_taken = 0.0, 0.0
@@ -56,16 +58,25 @@ class _CoSimulationClock:
         """How the communication step was controlled (empty without CS FMUs)."""
         if not self.blocks:
             return {}
-        return {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
-                "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance}
+        summary = {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
+                   "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance,
+                   "feedback": sorted(b.name for b in self.blocks if b.in_loop),
+                   "samples_between_communication_points": self.system.samples_between_communication_points}
+        if summary["samples_between_communication_points"]:
+            summary["note"] = ("the CS outputs at the samples between communication points are not the FMUs' own "
+                               "values: continuous ones are interpolated linearly through the last two communication "
+                               "points (extrapolated beyond the last), discrete ones are held from the last point")
+        return summary
 
     def _defect(self, t1: float) -> float:
         """The largest relative coupling defect of the step just taken, and the blocks moved on to t1."""
         defect = 0.0
-        for b in self.blocks:
-            actual = self.system.cs_sample(b)
+        for b in self.blocks:  # in evaluation order: an FMU's CS sources have their new values already
+            actual = self.system.cs_sample_at_point(b)
             coupled = actual[:len(b.output_names)]  # the outputs something else uses (recorded ones couple nothing)
-            if len(coupled):
+            # only an output that comes back to the FMU's own inputs can make the coupling diverge: a one-way
+            # chain passes on exactly what the FMU gave, and a jump there (a bounce) is no defect
+            if len(coupled) and b.in_loop:
                 self._scale[b.name] = max(self._scale[b.name], float(np.max(np.abs(coupled))))
                 if len(b.cs_times) > 1:
                     predicted = b.extrapolated(t1)[:len(b.output_names)]
@@ -74,11 +85,27 @@ class _CoSimulationClock:
             b.cs_values = [b.cs_values[-1], actual]
         return defect
 
+    def _stop(self, stop: Terminated) -> None:
+        """A CS FMU asked to terminate at stop.time: no more communication steps; its outputs there (read
+        after the terminating step, as FMI 2's step-failed and FMI 3's step mode allow) become its last
+        communication point, so that every sample up to the stop is its own."""
+        self.stop = stop
+        b = stop.block
+        if b is not None and stop.time > b.cs_times[-1] + 1e-12 * max(1.0, abs(stop.time)):
+            b.cs_times = [b.cs_times[-1], stop.time]
+            b.cs_values = [b.cs_values[-1], self.system.cs_sample(b)]
+
     def advance(self, until: float, state_at) -> None:
-        """Step the CS FMUs until their time exceeds `until` (or the end); state_at(t) gives y(t)."""
-        while self.blocks and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
+        """Step the CS FMUs until their time exceeds `until` (or the end, or an FMU's terminate request,
+        `stop`); state_at(t) gives y(t)."""
+        while self.blocks and self.stop is None and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
             self.system.update(self.t, state_at(self.t), True)
-            taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t), self.tolerance)
+            try:
+                taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t),
+                                                             self.tolerance)
+            except Terminated as stop:
+                self._stop(stop)
+                return
             self.t += taken
             defect = self._defect(self.t)
             self.largest_defect = max(self.largest_defect, defect)

@@ -54,6 +54,15 @@ class _Coupled:
     # co-simulation: outputs at the last two communication points, for linear extrapolation
     cs_times: list[float] = field(default_factory=list)
     cs_values: list[np.ndarray] = field(default_factory=list)
+    #: co-simulation: the inputs fed by other CS FMUs' outputs (CoupledSystem.cs_sample_at_point)
+    cs_fed: list[tuple] = field(default_factory=list)
+    #: co-simulation: which of the outputs then recorded values (elements) are discrete (variability
+    #: discrete, or an Integer, Boolean or Enumeration): held from the last communication point at or
+    #: before the time, never interpolated; None when none is
+    hold: np.ndarray | None = None
+    #: whether this FMU's outputs can come back to its own inputs (through FMUs or a torque-driven
+    #: mechanism): only then is its coupling defect a measure of the coupling's convergence
+    in_loop: bool = True
 
     def setup_accessors(self) -> None:
         self.inputs = self.instance.values(self.input_names)
@@ -70,10 +79,21 @@ class _Coupled:
             self.inputs.write()
 
     def extrapolated(self, t: float) -> np.ndarray:
+        """The CS outputs, then the recorded values, at t: linear through the last two communication points
+        (interpolated between them, extrapolated beyond), discrete ones held from the last point at or
+        before t."""
         if len(self.cs_times) == 1:
             return self.cs_values[-1]
         (t0, t1), (y0, y1) = self.cs_times[-2:], self.cs_values[-2:]
-        return y1 + (y1 - y0) * (t - t1) / (t1 - t0)
+        y = y1 + (y1 - y0) * (t - t1) / (t1 - t0)
+        if self.hold is not None:
+            y = np.where(self.hold, y1 if t >= t1 - 1e-12 * max(1.0, abs(t1)) else y0, y)
+        return y
+
+    def at_communication_point(self, t: float) -> bool:
+        """Whether t is one of the last two communication points (its outputs there are the FMU's own)."""
+        eps = 1e-12 * max(1.0, abs(t))
+        return any(abs(t - tc) <= eps for tc in self.cs_times[-2:])
 
 
 class CoupledSystem:
@@ -101,6 +121,8 @@ class CoupledSystem:
         #: the recorded FMU outputs, "FMU.variable", in the order of `record`
         self.record_keys: list[str] = []
         self.rhs_calls = 0
+        #: output samples at which some CS FMU's outputs are interpolated (not at its communication point)
+        self.samples_between_communication_points = 0
         self.size = 2 if self.torque_driven else 0
         self.placeholder_state = False
         self._loop_signals: list[int] | None = None
@@ -164,8 +186,12 @@ class CoupledSystem:
                              [(index[str(c.source)], c.scale, c.offset) for c in inputs],
                              outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
                              outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
-                             step=fp.step or fmu.default_step)
+                             step=fp.step)
             block.setup_accessors()
+            if not me:
+                hold = [_discrete(fmu.variables[n]) for n in outputs]
+                hold += [_discrete(fmu.variables[n]) for n in block.record_names for _ in range(fmu.variables[n].size)]
+                block.hold = np.array(hold, dtype=bool) if any(hold) else None
             for j, x in zip(block.output_index, block.outputs.read().tolist()):  # for the FMUs downstream
                 self.v[j] = x
             for n in block.record_names:  # an array records one column per element
@@ -206,11 +232,41 @@ class CoupledSystem:
         #: derivatives buffer is the right-hand side, copied
         self._sole_states = (self._me_states[0] if not self.torque_driven and len(self._me_states) == 1
                              and self._me_states[0].state_slice == slice(0, self.size) else None)
+        self._cs_blocks = self.cs_blocks()
+        self._mark_loops()
+        # a CS input fed by another CS FMU's output: (input position, source block, output position, scale,
+        # offset), so that at a communication point it is set from the source's new value (feed-through)
+        source_of = {j: (b, k) for b in self._cs_blocks for k, j in enumerate(b.output_index)}
+        for b in self._cs_blocks:
+            b.cs_fed = [(i, *source_of[j], k, o) for i, (j, k, o) in enumerate(b.input_sources) if j in source_of]
         start, self._recording = 0, []
         for b in self.blocks:
             if b.record_names:
                 self._recording.append((b, slice(start, start + b.recorded.n)))
                 start += b.recorded.n
+
+    def _mark_loops(self) -> None:
+        """Mark each FMU whose outputs can reach its own inputs (`_Coupled.in_loop`): along the connections,
+        through FMUs, and through the mechanism from its inputs (slider force, crank torque) to its motion
+        signals only when the drive is torque-driven (a prescribed motion ignores the loads)."""
+        motion = {"mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
+                  "mechanism.slider_velocity"}
+        edges: dict[str, set[str]] = {}
+        for c in self.plan.connections:
+            source = ("mechanism.motion" if str(c.source) in motion else "mechanism.loads") \
+                if c.source.owner == "mechanism" else c.source.owner
+            target = "mechanism.loads" if c.destination.owner == "mechanism" else c.destination.owner
+            edges.setdefault(source, set()).add(target)
+        if self.torque_driven:
+            edges.setdefault("mechanism.loads", set()).add("mechanism.motion")
+        for b in self.blocks:
+            seen, stack = set(), list(edges.get(b.name, ()))
+            while stack:  # depth-first over at most every node once
+                node = stack.pop()
+                if node not in seen:
+                    seen.add(node)
+                    stack.extend(edges.get(node, ()))
+            b.in_loop = b.name in seen
 
     def initial_state(self) -> np.ndarray:
         y = np.zeros(self.size)
@@ -335,8 +391,10 @@ class CoupledSystem:
     def record(self, t: float, y: np.ndarray, out: np.ndarray) -> float | None:
         """At an output sample: every signal in `v`, and the recorded FMU outputs written into `out` (in
         `record_keys` order; the run checks them finite, `truncate_at_non_finite`). Returns the crank
-        acceleration."""
+        acceleration. Counts the samples that lie between communication points of a CS FMU."""
         acceleration = self.update(t, y, True)
+        if self._cs_blocks and not all(b.at_communication_point(t) for b in self._cs_blocks):
+            self.samples_between_communication_points += 1
         for b, where in self._recording:
             out[where] = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
         return acceleration
@@ -387,6 +445,19 @@ class CoupledSystem:
     def cs_sample(self, b: _Coupled) -> np.ndarray:
         return np.concatenate([b.outputs.get(), b.recorded.get()])
 
+    def cs_sample_at_point(self, b: _Coupled) -> np.ndarray:
+        """A CS FMU's outputs at the communication point it has just stepped to. Its inputs fed by other CS
+        FMUs (stepped there before it, in evaluation order) are first set to their new values, so that an
+        output with direct feed-through is that of the inputs at the point (a CS feed-through of a CS
+        output is exact there, not one step late); inputs from the mechanism and ME FMUs keep the values
+        held over the step (the continuous part has not reached the point yet)."""
+        if b.cs_fed:
+            buffer = b._input_buffer
+            for i, source, k, scale, offset in b.cs_fed:
+                buffer[i] = source.cs_values[-1][k] * scale + offset
+            b.inputs.write()
+        return self.cs_sample(b)
+
     def cs_macro_step(self, t: float, h: float, tol: float) -> tuple[float, float]:
         """Step every CS FMU from t, inputs held at the signal values `v` of t. When all of them can get
         and set their state, h is halved until one step of h and two of h/2 agree to `tol` (relative);
@@ -422,15 +493,23 @@ class CoupledSystem:
             h /= 2
 
 
+def _discrete(info) -> bool:
+    """Whether a variable changes only at events or communication points: variability discrete (or
+    slower), or an Integer, Boolean or Enumeration."""
+    return info.variability != "continuous" or info.kind != "float"
+
+
 def _terminated(b: _Coupled, at: float | None) -> None:
     """A CS FMU that asked to terminate (`do_step` returned its last successful time) ends the run there."""
     if at is not None:
-        raise Terminated(f"FMU {b.name!r} asked to terminate at t = {at:.6g} s", at)
+        raise Terminated(f"FMU {b.name!r} asked to terminate at t = {at:.6g} s", at, b)
 
 
 class Terminated(Exception):
-    """An FMU asked to end the simulation (terminateSimulation) at `time`."""
+    """An FMU asked to end the simulation (terminateSimulation) at `time`; `block` is the CS FMU that did
+    (its outputs there are its last ones), None for Model Exchange."""
 
-    def __init__(self, message: str, time: float):
+    def __init__(self, message: str, time: float, block: _Coupled | None = None):
         super().__init__(message)
         self.time = time
+        self.block = block

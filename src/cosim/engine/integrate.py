@@ -63,31 +63,49 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     bar = progress_bar(show=progress, total=duration, unit="s", leave=False,
                        desc=f"{system.name}: {'co-simulation' if system.blocks else 'simulating'}",
                        bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s [{elapsed}<{remaining}]")
+    def take_samples(dense, first: int, until: float, strictly: bool = False) -> int:
+        """The samples from index `first` with times up to `until` (below it when `strictly`), from one
+        vectorised call of the dense output; returns the index of the next sample."""
+        stop = first
+        while stop < len(times) and (times[stop] < until if strictly else times[stop] <= until):
+            stop += 1
+        if stop > first:
+            states = np.atleast_2d(dense(t_out[first:stop]).T)
+            for t, y in zip(t_out[first:stop].tolist(), states):
+                sample(t, y)
+        return stop
+
+    times = t_out.tolist()  # plain floats: the sample search runs once per step
     y0 = system.initial_state()
     next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
     try:
         clock = _CoSimulationClock(system, y0, step, t_out)
         if system.size == 0:
             # no continuous states: the CS FMUs step, algebraic ME FMUs are evaluated at the samples
-            for t in t_out:
-                clock.advance(float(t), lambda _t: y0)
-                sample(float(t), y0)
+            for t in t_out.tolist():
+                clock.advance(t, lambda _t: y0)
+                if clock.stop is not None and t > clock.stop.time + 1e-12 * max(1.0, t):
+                    raise clock.stop
+                sample(t, y0)
                 next_out += 1
-                bar.update(float(t) - bar.n)
+                bar.update(t - bar.n)
+            if clock.stop is not None:
+                raise clock.stop
         else:
             clock.advance(0.0, lambda _t: y0)
             max_step = min(sim.max_step or np.inf, clock.h_max, step if system.placeholder_state else np.inf)
             events = _EventLocator(system)
             # the dense output is built only when a step has samples, event indicators or CS FMUs to serve
             always_dense = bool(events.blocks or clock.blocks)
-            times = t_out.tolist()  # plain floats: the sample search below runs once per step
             stepping_fmus = bool(clock.blocks)
             completing = any(b.model_exchange and b.instance.needs_completed_step for b in system.blocks)
 
             def start(t: float, y: np.ndarray):
-                """A fresh solver from (t, y), bounded by the next time event of any ME FMU."""
-                return SOLVERS[sim.method](system.derivative, t, y, min(duration, events.next_time_event()),
-                                           rtol=sim.rtol, atol=sim.atol, max_step=max_step)
+                """A fresh solver from (t, y), bounded by the next time event of any ME FMU and a CS FMU's
+                terminate request."""
+                bound = min(duration, events.next_time_event(), clock.stop.time if clock.stop else np.inf)
+                return SOLVERS[sim.method](system.derivative, t, y, bound, rtol=sim.rtol, atol=sim.atol,
+                                           max_step=max_step)
 
             solver = start(0.0, y0)
             sample(0.0, y0)
@@ -95,7 +113,14 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             while True:
                 if solver.status != "running":
                     if solver.t >= duration - 1e-12 * max(1.0, duration):
+                        due = system.time_event_blocks(solver.t)
+                        if due:  # a time event at the end: the last sample holds the values after it
+                            y_new = events.handle(solver.t, np.array(solver.y), due)
+                            next_out = take_samples(lambda ts: np.repeat(y_new[:, None], np.size(ts), axis=1),
+                                                    next_out, np.inf)
                         break
+                    if clock.stop is not None and solver.t >= clock.stop.time - 1e-12 * max(1.0, solver.t):
+                        raise clock.stop
                     # a time event: the solver stopped at it
                     y_new = events.handle(solver.t, np.array(solver.y), system.time_event_blocks(solver.t))
                     solver = start(solver.t, y_new)
@@ -119,14 +144,16 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                     dense = solver.dense_output()
                 crossing = events.locate(t_old, t_new, dense) if events.blocks else None
                 t_end = t_new if crossing is None else crossing[0]
-                stop = next_out
-                while stop < len(times) and times[stop] <= t_end + 1e-12 and (crossing is None or times[stop] < t_end):
-                    stop += 1
-                if stop > next_out:  # this step's samples, from one vectorised call of the dense output
-                    states = np.atleast_2d(dense(t_out[next_out:stop]).T)
-                    for t, y in zip(t_out[next_out:stop].tolist(), states):
-                        sample(t, y)
-                    next_out = stop
+                eps = 1e-12 * max(1.0, abs(t_end))
+                # this step's samples before its end, from one vectorised call of the dense output
+                next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
+                step_event = system.completed_step(t_new, y_now) if completing and crossing is None else None
+                # a sample at the step's end holds the values after an event there (the right limit, as
+                # simulate_fmu records them): it is taken after the event, from the restarted solve
+                at_bound = solver.status == "finished" and (t_new < duration - 1e-12 * max(1.0, duration)
+                                                            or bool(system.time_event_blocks(t_new)))
+                if crossing is None and not step_event and not at_bound:
+                    next_out = take_samples(dense, next_out, t_end + eps)
                 if stepping_fmus:
                     clock.advance(t_end, dense)
                 if progress:
@@ -136,16 +163,16 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                     y_new = events.handle(te, np.array(dense(te)), blocks)
                     solver = start(te, y_new)
                     continue
-                step_event = system.completed_step(t_new, y_now) if completing else None
                 if step_event:
                     y_new = events.handle(t_new, np.array(y_now), step_event)
                     solver = start(t_new, y_new)
+                elif clock.stop is not None and solver.status == "running":  # bound the solve by the stop
+                    solver = start(t_new, np.array(y_now))
                 events.accept(solver.t, solver.y)
-    except Terminated as stop:  # the FMU asked to stop: the run ends here, complete
+    except Terminated as stop:  # the FMU asked to stop: the run ends here, complete, with every sample up to it
         terminated = str(stop)
-        while dense is not None and next_out < len(t_out) and t_out[next_out] <= stop.time + 1e-12:
-            sample(float(t_out[next_out]), dense(t_out[next_out]))
-            next_out += 1
+        if dense is not None:
+            next_out = take_samples(dense, next_out, stop.time + 1e-12 * max(1.0, stop.time))
         # samples taken past the stop (a CS FMU stops inside its macro step) are not the FMU's
         samples.count = int(np.searchsorted(samples.time[:samples.count], stop.time + 1e-12, side="right"))
         sent[0] = min(sent[0], samples.count)

@@ -138,12 +138,26 @@ class FMUPlan:
     interface: Interface
     parameters: dict[str, float]
     start: dict[str, float]
+    #: a CS FMU's communication step [s] (`communication_step`); None for Model Exchange
     step: float | None
     gas: str
     outputs: list[str]
     inputs: list[str]
     fmi_version: str
     sha256: str = ""
+    #: whether the scenario set the step (fmus.<name>.step), so that it may exceed the output step
+    step_given: bool = False
+
+
+def communication_step(given: float | None, fmu_default: float | None, output_step: float | None) -> float:
+    """A CS FMU's communication step [s]: the scenario's `fmus.<name>.step` when it gives one (it may then
+    exceed the output step: the samples between communication points are then said to be interpolated);
+    else the FMU's own (defaultExperiment stepSize, else FMI 3 fixedInternalStepSize), but never more
+    than the output step (default 1 ms), so that every sample is a communication point."""
+    output = output_step or 1e-3
+    if given:
+        return float(given)
+    return min(float(fmu_default), output) if fmu_default else output
 
 
 @dataclass(frozen=True)
@@ -359,10 +373,12 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                 + ("; gas: coolprop-constant sets R and gamma only" if fs.gas == "coolprop" else ""))
         # every numeric output (Float, Integer, Enumeration, Boolean) is recorded and connectable as a float
         outputs = [n for n in fmu.names("output") if fmu.variables[n].kind in NUMERIC]
-        plan.fmus.append(FMUPlan(name, path, interface, params, starts, fs.step, fs.gas,
-                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
+        step = (communication_step(fs.step, fmu.default_step, spec.simulation.output_step)
+                if interface is Interface.CO_SIMULATION else None)
+        plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
+                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path), fs.step is not None))
         if interface is Interface.CO_SIMULATION and not fmu.variable_step:
-            fixed_steps[name] = fs.step or fmu.default_step or spec.simulation.output_step or 1e-3
+            fixed_steps[name] = step
         fmu.close()
     problems += _fixed_step_problems(fixed_steps, spec.simulation.duration)
 
