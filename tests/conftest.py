@@ -212,3 +212,13 @@ def counter_cs_fmu(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def feedthrough_cs_fmu(tmp_path_factory) -> Path:
     return build_c_fmu("feedthrough_cs", "feedthrough_cs", tmp_path_factory.mktemp("feedthrough_cs") / "FeedThroughCS.fmu")
+
+
+@pytest.fixture(scope="session")
+def discrete_in_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("discrete_in_me", "discrete_in", tmp_path_factory.mktemp("discrete_in") / "DiscreteIn.fmu")
+
+
+@pytest.fixture(scope="session")
+def decay3_fmu(tmp_path_factory) -> Path:
+    return build_c_fmu("decay3", "decay3", tmp_path_factory.mktemp("decay3") / "Decay3.fmu")

@@ -172,3 +172,88 @@ def test_a_sample_at_a_time_event_holds_the_value_after_it(tmp_path, counter_fmu
     assert run.complete, run.message
     t = run.series["time"]
     np.testing.assert_array_equal(run.series["c.count"], np.floor(t))
+
+
+def counter_integral(t: np.ndarray) -> np.ndarray:
+    """The integral of 2 floor(s) + (floor(s) odd) from 0 to t: what the discrete-input FMU's x becomes when
+    fed the CS counter's level, count and odd outputs."""
+    whole = np.floor(t + 1e-9)
+    done = np.array([sum(2 * i + i % 2 for i in range(int(k))) for k in whole])
+    return done + (2 * whole + whole % 2) * (t - whole)
+
+
+@pytest.mark.parametrize("drive", ["{type: constant-speed, speed: 10 rad/s}",
+                                   "{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"])
+def test_discrete_inputs_are_set_in_event_mode_only(tmp_path, discrete_in_fmu, counter_cs_fmu, drive):
+    """A strict ME FMU refuses its discrete Real, Integer and Boolean inputs outside Initialization and Event
+    Mode. Fed by the CS counter, each change at a communication point is an event where they are set: the
+    run completes, the rate is 2 floor(t) + odd at every sample (the value after the change at t = k), and x
+    its exact integral."""
+    assert validate_fmu(str(discrete_in_fmu)) == []
+    run = write(tmp_path, "discrete", f"""\
+        fmus:
+          c: {{path: {counter_cs_fmu}}}
+          d: {{path: {discrete_in_fmu}}}
+        connections:
+          - [c.level, d.level]
+          - [c.count, d.n]
+          - [c.odd, d.flag]
+        simulation: {{duration: 4 s, output_step: 0.1 s}}
+        """, drive).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    whole = np.floor(t + 1e-9)
+    np.testing.assert_array_equal(run.series["d.rate"], 2 * whole + whole % 2)
+    np.testing.assert_allclose(run.series["d.x_out"], counter_integral(t), atol=1e-9)
+    np.testing.assert_allclose(run.info["events"]["d"]["times"], [1, 2, 3, 4], atol=1e-12)
+
+
+def test_a_discrete_input_from_an_me_event_or_a_continuous_signal(tmp_path, discrete_in_fmu, counter_fmu):
+    """The ME counter's Integer count changes at its time events: the discrete input follows at the same
+    instant. The crank angle (continuous) into the discrete Real input is sampled and held at the output
+    samples, each change an event there."""
+    run = write(tmp_path, "mixed", f"""\
+        fmus:
+          c: {{path: {counter_fmu}, parameters: {{stop_at: 100}}}}
+          d: {{path: {discrete_in_fmu}}}
+        connections:
+          - [c.count, d.n]
+          - [mechanism.crank_angle, d.level]
+        simulation: {{duration: 2 s, output_step: 0.1 s}}
+        """).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    np.testing.assert_allclose(run.series["d.rate"], np.floor(t + 1e-9) + 10.0 * t, atol=1e-9)
+    held = np.floor(t[:-1] * 10 + 1e-9) / 10  # the angle held from the last sample: 10 rad/s times it
+    x = np.concatenate([[0.0], np.cumsum((np.floor(t[:-1] + 1e-9) + 10.0 * held) * 0.1)])
+    np.testing.assert_allclose(run.series["d.x_out"], x, atol=1e-9)
+
+
+def test_an_array_state_counts_by_its_dimensions(tmp_path, decay3_fmu):
+    """An FMI 3 ME FMU whose continuous state is one Float64 array x[3] (der x_i = -rate_i x_i): three states,
+    recorded per element, x_i(t) = x0_i exp(-rate_i t) to the solver's tolerance; a start for the array
+    sets its three elements after initialisation."""
+    assert validate_fmu(str(decay3_fmu)) == []
+    run = write(tmp_path, "decay", f"""\
+        fmus:
+          d: {{path: {decay3_fmu}, parameters: {{rates: [1, 2, 3], x0: [1, 2, 3]}}, start: {{x: [1, 5, 3]}}}}
+        simulation: {{duration: 1 s, output_step: 10 ms, rtol: 1e-9, atol: 1e-12}}
+        """).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    for i, (x0, rate) in enumerate(zip([1, 5, 3], [1, 2, 3]), start=1):
+        np.testing.assert_allclose(run.series[f"d.x[{i}]"], x0 * np.exp(-rate * t), rtol=1e-7, atol=1e-10)
+    np.testing.assert_allclose(run.series["d.total"], sum(run.series[f"d.x[{i}]"] for i in (1, 2, 3)), rtol=1e-12)
+
+
+def test_a_start_on_a_discrete_state_of_a_model_exchange_fmu(tmp_path, counter_fmu):
+    """The ME counter's `count` is a discrete state: a start of 2 is set before initialisation, so it counts on
+    from there (3 at t = 3, 4 at t = 4)."""
+    run = write(tmp_path, "count", f"""\
+        fmus:
+          c: {{path: {counter_fmu}, parameters: {{stop_at: 100}}, start: {{count: 2}}}}
+        simulation: {{duration: 4 s, output_step: 0.5 s}}
+        """).run()
+    assert run.complete, run.message
+    t = run.series["time"]
+    np.testing.assert_array_equal(run.series["c.count"], np.maximum(2, np.floor(t)))

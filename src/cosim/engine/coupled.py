@@ -54,6 +54,11 @@ class _Coupled:
     # co-simulation: outputs at the last two communication points, for linear extrapolation
     cs_times: list[float] = field(default_factory=list)
     cs_values: list[np.ndarray] = field(default_factory=list)
+    #: model exchange: the discrete inputs (set in Event Mode only), their sources as `input_sources`, and
+    #: the values last set
+    discrete_names: list[str] = field(default_factory=list)
+    discrete_sources: list[tuple[int, float, float]] = field(default_factory=list)
+    discrete_set: list[float] = field(default_factory=list)
     #: co-simulation: the inputs fed by other CS FMUs' outputs (CoupledSystem.cs_sample_at_point)
     cs_fed: list[tuple] = field(default_factory=list)
     #: co-simulation: which of the outputs then recorded values (elements) are discrete (variability
@@ -66,6 +71,7 @@ class _Coupled:
 
     def setup_accessors(self) -> None:
         self.inputs = self.instance.values(self.input_names)
+        self.discrete_inputs = self.instance.values(self.discrete_names)
         self.outputs = self.instance.values(self.output_names)
         self.recorded = self.instance.values(self.record_names)
         self._input_buffer = self.inputs._buf
@@ -149,6 +155,7 @@ class CoupledSystem:
         # the signals at t = 0, so that every FMU starts from its connected inputs (set in initialisation
         # mode, as simulate_fmu does): the mechanism's first, each FMU's outputs as it is initialised
         self.v = [0.0] * len(self.signal_names)
+        self._discrete_me_signals: set[int] = set()
         if self.torque_driven:
             angle, speed = self.drive.initial_angle, self.drive.initial_speed
         else:
@@ -175,18 +182,29 @@ class CoupledSystem:
             inputs = [c for c in plan.inputs_of(fp.name)]
             # start values are set before initialisation: every one for a CS FMU (its states are its own),
             # the inputs for an ME FMU (whose states are set through fmi2/fmi3SetContinuousStates below)
-            starts = {k: v for k, v in fp.start.items() if not me or fmu.variables[k].causality == "input"}
+            continuous_states = {k for k in fp.start if me and fmu.variables[k].causality != "input"
+                                 and fmu.variables[k].variability == "continuous"}
+            starts = {k: v for k, v in fp.start.items() if k not in continuous_states}
             connected = {c.destination.variable: self.v[index[str(c.source)]] * c.scale + c.offset
                          for c in inputs if str(c.source) in index}
             instance.initialize(0.0, {**parameters, **starts, **connected}, tolerance=sim.rtol, stop_time=sim.duration)
             if me and instance.terminate_requested:
                 raise FMUError(fp.name, "asked to terminate during its initialisation")
             outputs = [v for v in fp.outputs if f"{fp.name}.{v}" in needed]
+            # an ME FMU's discrete inputs (variability discrete, Integer, Boolean, Enumeration) may be set in
+            # initialisation and Event Mode only: they are kept apart from the inputs set in the right-hand side
+            discrete = [c for c in inputs if me and _discrete(fmu.variables[c.destination.variable])]
+            inputs = [c for c in inputs if c not in discrete]
             block = _Coupled(fp.name, me, instance, [c.destination.variable for c in inputs],
                              [(index[str(c.source)], c.scale, c.offset) for c in inputs],
                              outputs, [index[f"{fp.name}.{v}"] for v in outputs], plan.record.get(fp.name, []),
                              outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
                              step=fp.step)
+            if me:  # the discrete outputs of an ME FMU change at its events only
+                self._discrete_me_signals |= {index[f"{fp.name}.{n}"] for n in outputs if _discrete(fmu.variables[n])}
+            block.discrete_names = [c.destination.variable for c in discrete]
+            block.discrete_sources = [(index[str(c.source)], c.scale, c.offset) for c in discrete]
+            block.discrete_set = [connected[n] for n in block.discrete_names]
             block.setup_accessors()
             if not me:
                 hold = [_discrete(fmu.variables[n]) for n in outputs]
@@ -209,11 +227,13 @@ class CoupledSystem:
                 block.fast = (set_time, component, states, block.state_slice, set_states, state_args,
                               *block.inputs.raw_setter())
                 block.fast_derivatives = instance.fast_derivatives()
-                state_starts = {k: v for k, v in fp.start.items() if fmu.variables[k].causality != "input"}
-                if state_starts:  # the plan has checked that each names a continuous state
+                if continuous_states:  # the plan has checked that each names a continuous state (its elements)
                     x = instance.states()
-                    for name, value in state_starts.items():
-                        x[block.state_names.index(name)] = value
+                    for name in continuous_states:
+                        values = fp.start[name]
+                        for element, value in zip(fmu.variables[name].element_names(),
+                                                  values if isinstance(values, list) else [values]):
+                            x[block.state_names.index(element)] = value
                     instance.set_states(x)
             self.blocks.append(block)
         # ME FMUs without continuous states beside a prescribed drive: one state that stays 0 keeps them in
@@ -233,6 +253,15 @@ class CoupledSystem:
         self._sole_states = (self._me_states[0] if not self.torque_driven and len(self._me_states) == 1
                              and self._me_states[0].state_slice == slice(0, self.size) else None)
         self._cs_blocks = self.cs_blocks()
+        #: ME FMUs with discrete inputs, and whether a CS output feeds one (then the solve stops at every
+        #: communication point, where such a source changes)
+        self._discretely_fed = [b for b in self.blocks if b.discrete_sources]
+        cs_signals = {j for b in self._cs_blocks for j in b.output_index}
+        sources = {j for b in self._discretely_fed for j, _, _ in b.discrete_sources}
+        self.discrete_from_cs = bool(sources & cs_signals)
+        #: whether a continuous signal (the mechanism's, an ME FMU's continuous output) feeds a discrete input:
+        #: it is then sampled and held at the output samples, where the solve stops
+        self.discrete_from_continuous = any(j not in cs_signals and j not in self._discrete_me_signals for j in sources)
         self._mark_loops()
         # a CS input fed by another CS FMU's output: (input position, source block, output position, scale,
         # offset), so that at a communication point it is set from the source's new value (feed-through)
@@ -364,6 +393,24 @@ class CoupledSystem:
         raise CouplingError(f"the algebraic loop {chains} did not converge at t = {t:.6g} s: after "
                             f"{self.MAX_LOOP_PASSES} fixed-point passes its signals still change by "
                             f"{change:.3g} (relative); the loop does not contract (its loop gain is at least 1)")
+
+    @property
+    def has_discrete_inputs(self) -> bool:
+        """Whether an ME FMU has connected discrete inputs (set in Event Mode only)."""
+        return bool(self._discretely_fed)
+
+    def discrete_input_changes(self) -> list[_Coupled]:
+        """The ME FMUs whose discrete inputs' sources (in `v`, as the last `update` left them) differ from
+        the values last set: each such change is an event of that FMU."""
+        v = self.v
+        return [b for b in self._discretely_fed
+                if [v[j] * k + o for j, k, o in b.discrete_sources] != b.discrete_set]
+
+    def set_discrete_inputs(self, b: _Coupled) -> None:
+        """In Event Mode: set an ME FMU's discrete inputs from their sources in `v`."""
+        values = [self.v[j] * k + o for j, k, o in b.discrete_sources]
+        b.discrete_inputs.set(values)
+        b.discrete_set = values
 
     def crank_speed(self, t: float, y: np.ndarray) -> float:
         """The crank speed [rad/s] at (t, y): the torque drive's state, or the prescribed motion's."""

@@ -106,18 +106,39 @@ class _EventLocator:
             self._z = self._pending if self._pending is not None else self._indicators(t, y)
             self._pending = None
 
+    #: rounds of events at one instant passed on through discrete inputs (an FMU's event changes a discrete
+    #: output that is another's discrete input, whose event ...)
+    MAX_INPUT_ROUNDS = 100
+
     def handle(self, t: float, y: np.ndarray, blocks: list[_Coupled]) -> np.ndarray:
-        """Handle an event of `blocks` at time t with the continuous state y; returns the state to restart from."""
-        self.system.update(t, y, False)
-        for b in blocks:
-            changed = b.instance.handle_event(t)
-            self.log[b.name].append(t)
-            if changed:
-                self.jumps[b.name].append(t)
-            if b.instance.terminate_requested:
-                raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
-            if changed and b.instance.nx:
-                y[b.state_slice] = b.instance.states()
+        """Handle an event of `blocks` at time t with the continuous state y, and of every ME FMU whose
+        discrete inputs change there (an input change is an event: they are set in Event Mode), passed on
+        until no discrete input changes; returns the state to restart from."""
+        system = self.system
+        system.update(t, y, False)
+        pending, handled = list(blocks), False
+        for _ in range(self.MAX_INPUT_ROUNDS):
+            pending += [b for b in system.discrete_input_changes() if b not in pending]
+            if not pending:
+                break
+            handled = True
+            for b in pending:
+                fed = b.discrete_sources and (lambda b=b: system.set_discrete_inputs(b))
+                changed = b.instance.handle_event(t, fed or None)
+                self.log[b.name].append(t)
+                if changed:
+                    self.jumps[b.name].append(t)
+                if b.instance.terminate_requested:
+                    raise Terminated(f"FMU {b.name!r} asked to terminate at t = {t:.6g} s", t)
+                if changed and b.instance.nx:
+                    y[b.state_slice] = b.instance.states()
+            system.update(t, y, False)  # the outputs after the events, for the discrete inputs downstream
+            pending = []
+        else:
+            raise CouplingError(f"discrete inputs still change after {self.MAX_INPUT_ROUNDS} rounds of events at "
+                                f"t = {t:.6g} s (a loop of discrete signals that does not settle)")
+        if not handled:
+            return y
         self.count += 1
         if self.count > self.MAX_EVENTS:
             raise CouplingError(f"more than {self.MAX_EVENTS} events by t = {t:.6g} s (chattering)")

@@ -76,6 +76,11 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         return stop
 
     times = t_out.tolist()  # plain floats: the sample search runs once per step
+
+    def next_sample_after(t: float) -> float:
+        """The first output sample time after t (inf past the last)."""
+        i = int(np.searchsorted(t_out, t + 1e-12 * max(1.0, abs(t)), side="right"))
+        return times[i] if i < len(times) else np.inf
     y0 = system.initial_state()
     next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
     try:
@@ -100,10 +105,23 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
             stepping_fmus = bool(clock.blocks)
             completing = any(b.model_exchange and b.instance.needs_completed_step for b in system.blocks)
 
+            def events_at_end(t: float, y: np.ndarray) -> bool:
+                """Whether a time event or a discrete input's change falls on the run's end time t."""
+                if system.time_event_blocks(t):
+                    return True
+                if not system.has_discrete_inputs:
+                    return False
+                system.update(t, y, False)
+                return bool(system.discrete_input_changes())
+
             def start(t: float, y: np.ndarray):
                 """A fresh solver from (t, y), bounded by the next time event of any ME FMU and a CS FMU's
                 terminate request."""
-                bound = min(duration, events.next_time_event(), clock.stop.time if clock.stop else np.inf)
+                bound = min(duration, events.next_time_event(), clock.stop.time if clock.stop else np.inf,
+                            # a CS output feeding a discrete input changes at the next communication point
+                            clock.t if system.discrete_from_cs and clock.t > t + 1e-12 * max(1.0, t) else np.inf,
+                            # a continuous signal feeding a discrete input is sampled at the output samples
+                            next_sample_after(t) if system.discrete_from_continuous else np.inf)
                 return SOLVERS[sim.method](system.derivative, t, y, bound, rtol=sim.rtol, atol=sim.atol,
                                            max_step=max_step)
 
@@ -114,14 +132,15 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 if solver.status != "running":
                     if solver.t >= duration - 1e-12 * max(1.0, duration):
                         due = system.time_event_blocks(solver.t)
-                        if due:  # a time event at the end: the last sample holds the values after it
+                        if events_at_end(solver.t, solver.y):  # the last sample holds the values after them
                             y_new = events.handle(solver.t, np.array(solver.y), due)
                             next_out = take_samples(lambda ts: np.repeat(y_new[:, None], np.size(ts), axis=1),
                                                     next_out, np.inf)
                         break
                     if clock.stop is not None and solver.t >= clock.stop.time - 1e-12 * max(1.0, solver.t):
                         raise clock.stop
-                    # a time event: the solver stopped at it
+                    # a time event, or a communication point where a discrete input may change: the solver
+                    # stopped at it
                     y_new = events.handle(solver.t, np.array(solver.y), system.time_event_blocks(solver.t))
                     solver = start(solver.t, y_new)
                     continue
@@ -137,7 +156,8 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 if system.torque_driven and abs(y_now[1]) > sim.max_speed:
                     raise CouplingError(f"the solver diverged at t = {t_new:.6g} s: the crank speed "
                                         f"{y_now[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
-                if solver.step_size is not None and solver.step_size < 1e-13 * max(1.0, abs(t_new)):
+                if (solver.status == "running" and solver.step_size is not None
+                        and solver.step_size < 1e-13 * max(1.0, abs(t_new))):
                     raise CouplingError(f"the solver stalled at t = {t_new:.6g} s: step size {solver.step_size:.3g} s")
                 due = next_out < len(times) and times[next_out] <= t_new + 1e-12
                 if always_dense or due:
@@ -151,7 +171,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 # a sample at the step's end holds the values after an event there (the right limit, as
                 # simulate_fmu records them): it is taken after the event, from the restarted solve
                 at_bound = solver.status == "finished" and (t_new < duration - 1e-12 * max(1.0, duration)
-                                                            or bool(system.time_event_blocks(t_new)))
+                                                            or events_at_end(t_new, y_now))
                 if crossing is None and not step_event and not at_bound:
                     next_out = take_samples(dense, next_out, t_end + eps)
                 if stepping_fmus:

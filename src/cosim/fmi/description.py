@@ -209,7 +209,16 @@ class FMU:
         for unknown in md.outputs:
             deps = unknown.dependencies
             self.feedthrough[unknown.variable.name] = None if deps is None else {d.name for d in deps if d.name in inputs}
-        self.state_count = len(md.derivatives)
+        # the continuous states, counted by their dimensions (an FMI 3 array state x[3] is three states),
+        # named per element (x[1], x[2], x[3])
+        self.state_names = []
+        for d in md.derivatives:
+            state = d.variable.derivative if d.variable.derivative is not None else d.variable
+            info = self.variables.get(state.name)
+            if info is None or info.shape is None:
+                raise FMUError(self.name, f"state {state.name!r} has dimensions cosim cannot resolve")
+            self.state_names += info.element_names()
+        self.state_count = len(self.state_names)
         #: state-event indicators of the Model Exchange interface
         self.event_indicators = int(md.numberOfEventIndicators or 0)
         experiment = md.defaultExperiment
@@ -222,8 +231,6 @@ class FMU:
         #: whether the Co-Simulation interface accepts a communication step that changes (FMI's
         #: canHandleVariableCommunicationStepSize, false unless declared)
         self.variable_step = bool(getattr(cs, "canHandleVariableCommunicationStepSize", False)) if cs is not None else False
-        self.state_names = [d.variable.derivative.name if d.variable.derivative is not None else d.variable.name
-                            for d in md.derivatives]
         self._dir: Path | None = None
 
     # ----------------------------------------------------------------- variables

@@ -372,11 +372,13 @@ class ModelExchangeInstance(Instance):
         self.next_event_time = float(next_time) if next_defined else None
         return changed
 
-    def handle_event(self, t: float) -> bool:
-        """The event at time t: Event Mode, the event iteration, back to Continuous-Time Mode; returns
-        whether the continuous states changed."""
+    def handle_event(self, t: float, in_event_mode: Callable[[], None] | None = None) -> bool:
+        """The event at time t: Event Mode (where `in_event_mode`, if given, sets the discrete inputs), the
+        event iteration, back to Continuous-Time Mode; returns whether the continuous states changed."""
         self.set_time(t)
         self.call(self.raw.enterEventMode, what=f"cannot enter event mode at t = {t:.6g} s")
+        if in_event_mode is not None:
+            in_event_mode()
         changed = self.event_iteration(f"the event iteration at t = {t:.6g} s")
         self.call(self.raw.enterContinuousTimeMode, what="cannot enter continuous-time mode")
         return changed

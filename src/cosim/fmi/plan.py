@@ -357,9 +357,11 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                     f"{' array' if info.shape else ''} variable, which cosim cannot set")
                     continue
                 if (group == "start" and info.causality != "input" and interface is Interface.MODEL_EXCHANGE
-                        and var not in fmu.state_names):
-                    problems.append(f"{key}.start.{var}: not a continuous state of the FMU; a Model Exchange "
-                                    f"start value is given for an input or a state ({fmu.state_names})")
+                        and info.variability == "continuous"
+                        and not set(info.element_names()) <= set(fmu.state_names)):
+                    problems.append(f"{key}.start.{var}: not a state of the FMU; a Model Exchange start value is "
+                                    f"given for an input, a continuous state ({fmu.state_names}) or a discrete "
+                                    "variable")
                     continue
                 try:
                     target[var] = _typed_value(value, info)

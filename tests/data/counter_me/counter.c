@@ -1,7 +1,8 @@
 /* A time-event counter as a minimal FMI 2.0 Model Exchange FMU without continuous states: the Integer
  * output `count` steps by one at every whole second (time events through nextEventTime) and the FMU asks
  * to terminate once it reaches the Integer parameter `stop_at`. Built by the tests to exercise cosim's
- * time events, terminate requests and Integer variables. */
+ * time events, terminate requests and Integer variables; `count` is a discrete state with a start value
+ * (counting starts there, the next step at the next whole second above it). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +34,7 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 }
 fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer value[]) {
     Model *m = c;
-    for (size_t i = 0; i < n; i++) { if (vr[i] != STOP_AT) return fmi2Error; m->v[vr[i]] = value[i]; }
+    for (size_t i = 0; i < n; i++) { if (vr[i] >= NVARS) return fmi2Error; m->v[vr[i]] = value[i]; }
     return fmi2OK;
 }
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) { return n ? fmi2Error : fmi2OK; }

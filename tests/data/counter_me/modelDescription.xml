@@ -5,11 +5,11 @@
   <ModelExchange modelIdentifier="counter" canNotUseMemoryManagementFunctions="true"/>
   <DefaultExperiment startTime="0" stopTime="10"/>
   <ModelVariables>
-    <ScalarVariable name="count" valueReference="0" causality="output" variability="discrete" initial="calculated" description="whole seconds counted"><Integer/></ScalarVariable>
+    <ScalarVariable name="count" valueReference="0" causality="output" variability="discrete" initial="exact" description="whole seconds counted"><Integer start="0"/></ScalarVariable>
     <ScalarVariable name="stop_at" valueReference="1" causality="parameter" variability="fixed" description="count at which the FMU asks to terminate"><Integer start="3"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1"/></Outputs>
-    <InitialUnknowns><Unknown index="1"/></InitialUnknowns>
+    
   </ModelStructure>
 </fmiModelDescription>
