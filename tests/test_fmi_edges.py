@@ -257,3 +257,47 @@ def test_a_start_on_a_discrete_state_of_a_model_exchange_fmu(tmp_path, counter_f
     assert run.complete, run.message
     t = run.series["time"]
     np.testing.assert_array_equal(run.series["c.count"], np.maximum(2, np.floor(t)))
+
+
+def test_values_the_full_integer_range_numeric_strings_one_array_element_and_the_start_time(tmp_path, decay3_fmu):
+    """Int64/UInt64 parameters beyond 2^53 arrive exactly (their remainders modulo 1000003 come back); "1e0"
+    (a string to YAML) is a plain number, SI; record: takes one element of an array; the FMU's default
+    experiment starts at 0.5 s, so its own time is the run's plus 0.5 (its clock output)."""
+    run = write(tmp_path, "values", f"""\
+        fmus:
+          d: {{path: {decay3_fmu}, parameters: {{rates: ["1e0", 2, 3], big: 9007199254740993, ubig: "18446744073709551615"}}}}
+        record: ["d.x[2]", d.big_mod, d.ubig_mod, d.clock]
+        simulation: {{duration: 1 s, output_step: 0.1 s}}
+        """).run()
+    assert run.complete, run.message
+    assert sorted(k for k in run.series if k.startswith("d.")) == ["d.big_mod", "d.clock", "d.ubig_mod", "d.x[2]"]
+    assert run.series["d.big_mod"][-1] == 9007199254740993 % 1000003
+    assert run.series["d.ubig_mod"][-1] == 18446744073709551615 % 1000003
+    np.testing.assert_allclose(run.series["d.clock"], run.series["time"] + 0.5, atol=1e-12)
+    np.testing.assert_allclose(run.series["d.x[2]"], np.exp(-2 * run.series["time"]), rtol=1e-4)
+
+
+@pytest.mark.parametrize("parameters, message", [
+    ("{rates: [-1, 2, 3]}", "fmus.d.parameters.rates: -1 1/s is outside the variable's range [0, 100] 1/s"),
+    ("{big: 9223372036854775808}", "fmus.d.parameters.big: 9223372036854775808 is out of the range of an Int64"),
+    ("{ubig: -1}", "fmus.d.parameters.ubig: -1 is out of the range of an UInt64"),
+])
+def test_values_outside_a_variables_range_are_refused(tmp_path, decay3_fmu, parameters, message):
+    from conftest import run_cli
+    path = tmp_path / "range.yaml"
+    path.write_text("name: range\n" + MECHANISM_YAML + f"fmus:\n  d: {{path: {decay3_fmu}, parameters: {parameters}}}\n"
+                    "drive: {type: constant-speed, speed: 10 rad/s}\nsimulation: {duration: 1 s}\n")
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and message in proc.stderr and len(proc.stderr.splitlines()) == 1, proc.stderr
+
+
+def test_an_fmu_with_scheduled_execution_only_is_named_so(tmp_path, decay3_fmu):
+    from conftest import patched_fmu, run_cli
+    fmu = patched_fmu(decay3_fmu, tmp_path / "Scheduled.fmu",
+                      b'<ModelExchange modelIdentifier="decay3" canGetAndSetFMUState="false" needsCompletedIntegratorStep="false"/>',
+                      b'<ScheduledExecution modelIdentifier="decay3"/>')
+    path = tmp_path / "scheduled.yaml"
+    path.write_text("name: scheduled\n" + MECHANISM_YAML + f"fmus:\n  d: {{path: {fmu}}}\n"
+                    "drive: {type: constant-speed, speed: 10 rad/s}\nsimulation: {duration: 1 s}\n")
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and "only FMI 3 Scheduled Execution" in proc.stderr, proc.stderr

@@ -59,6 +59,10 @@ class _Coupled:
     discrete_names: list[str] = field(default_factory=list)
     discrete_sources: list[tuple[int, float, float]] = field(default_factory=list)
     discrete_set: list[float] = field(default_factory=list)
+    #: the FMU's time at the run's t = 0 (its default experiment's startTime)
+    time_offset: float = 0.0
+    #: positions of the recorded values that are kept (single elements of an array), None for all
+    record_keep: np.ndarray | None = None
     #: co-simulation: the inputs fed by other CS FMUs' outputs (CoupledSystem.cs_sample_at_point)
     cs_fed: list[tuple] = field(default_factory=list)
     #: co-simulation: which of the outputs then recorded values (elements) are discrete (variability
@@ -202,6 +206,7 @@ class CoupledSystem:
                              step=fp.step)
             if me:  # the discrete outputs of an ME FMU change at its events only
                 self._discrete_me_signals |= {index[f"{fp.name}.{n}"] for n in outputs if _discrete(fmu.variables[n])}
+            block.time_offset = instance.time_offset
             block.discrete_names = [c.destination.variable for c in discrete]
             block.discrete_sources = [(index[str(c.source)], c.scale, c.offset) for c in discrete]
             block.discrete_set = [connected[n] for n in block.discrete_names]
@@ -212,10 +217,15 @@ class CoupledSystem:
                 block.hold = np.array(hold, dtype=bool) if any(hold) else None
             for j, x in zip(block.output_index, block.outputs.read().tolist()):  # for the FMUs downstream
                 self.v[j] = x
-            for n in block.record_names:  # an array records one column per element
-                for element in fmu.variables[n].element_names():
-                    self.record_keys.append(f"{fp.name}.{element}")
-                    self.units[f"{fp.name}.{element}"] = fmu.variables[n].unit
+            keep, position = [], 0  # an array records one column per element (or the elements record: names)
+            for n in block.record_names:
+                elements = fmu.variables[n].element_names()
+                for k in plan.recorded_elements(fp.name, n, elements):
+                    self.record_keys.append(f"{fp.name}.{elements[k]}")
+                    self.units[f"{fp.name}.{elements[k]}"] = fmu.variables[n].unit
+                    keep.append(position + k)
+                position += len(elements)
+            block.record_keep = None if len(keep) == position else np.array(keep, dtype=int)
             real_parameters = [n for n, v in fmu.variables.items() if v.causality == "parameter" and v.is_float64]
             self.parameters[fp.name] = dict(zip(real_parameters, map(float, instance.get_reals(real_parameters))))
             if me:
@@ -271,8 +281,9 @@ class CoupledSystem:
         start, self._recording = 0, []
         for b in self.blocks:
             if b.record_names:
-                self._recording.append((b, slice(start, start + b.recorded.n)))
-                start += b.recorded.n
+                n = b.recorded.n if b.record_keep is None else len(b.record_keep)
+                self._recording.append((b, slice(start, start + n), b.record_keep))
+                start += n
 
     def _mark_loops(self) -> None:
         """Mark each FMU whose outputs can reach its own inputs (`_Coupled.in_loop`): along the connections,
@@ -344,7 +355,7 @@ class CoupledSystem:
                 # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
                 # (0 OK, 1 Warning pass) and a failure is repeated through the checked calls, which name it
                 set_time, component, states, state_slice, set_states, state_args, buffer, set_inputs, input_args = b.fast
-                status = set_time(component, t)
+                status = set_time(component, t + b.time_offset)  # the FMU's time (its startTime at the run's 0)
                 if states is not None:
                     states[:] = y[state_slice]
                     status |= set_states(*state_args)
@@ -442,8 +453,9 @@ class CoupledSystem:
         acceleration = self.update(t, y, True)
         if self._cs_blocks and not all(b.at_communication_point(t) for b in self._cs_blocks):
             self.samples_between_communication_points += 1
-        for b, where in self._recording:
-            out[where] = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+        for b, where, keep in self._recording:
+            values = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+            out[where] = values if keep is None else values[keep]
         return acceleration
 
     def evaluate(self, t: float, y: np.ndarray, record: bool = False):

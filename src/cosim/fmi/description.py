@@ -48,6 +48,9 @@ class VariableInfo:
     #: the FMU's definition of `unit` (UnitDefinitions): (factor, offset, exponents of kg, m, s, A, K,
     #: mol, cd, rad), value in base units = factor * value + offset; None without one
     unit_base: tuple | None = None
+    #: the variable's range (its own min/max, else its declared type's), in the FMU's unit; None if open
+    min: float | None = None
+    max: float | None = None
 
     @property
     def is_float64(self) -> bool:
@@ -150,6 +153,18 @@ def _shape(variable, by_reference: dict) -> tuple | None:
     return tuple(shape) if total <= MAX_ARRAY_ELEMENTS else None
 
 
+def _bound(variable, declared, side: str) -> float | None:
+    """A variable's min or max (its own, else its declared type's) as a number; None when it has none."""
+    for source in (variable, declared):
+        text = getattr(source, side, None) if source is not None else None
+        if text is not None:
+            try:
+                return int(text) if str(text).lstrip("+-").isdigit() else float(text)
+            except (TypeError, ValueError):
+                return None
+    return None
+
+
 class FMU:
     """An FMU archive: its model description and extracted binaries. Close it to clean up."""
 
@@ -201,7 +216,8 @@ class FMU:
             self.variables[v.name] = VariableInfo(v.name, v.valueReference, v.causality or "local",
                                                   v.variability or "continuous", unit,
                                                   v.description or "", start, v.type or "Real",
-                                                  _shape(v, by_reference), items, definitions.get(unit))
+                                                  _shape(v, by_reference), items, definitions.get(unit),
+                                                  *(_bound(v, declared, side) for side in ("min", "max")))
         #: direct feed-through from the model structure: output -> the inputs it depends on directly, or
         #: None when the FMU does not say (then every input, conservatively)
         inputs = {n for n, v in self.variables.items() if v.causality == "input"}
@@ -222,6 +238,8 @@ class FMU:
         #: state-event indicators of the Model Exchange interface
         self.event_indicators = int(md.numberOfEventIndicators or 0)
         experiment = md.defaultExperiment
+        #: where the FMU's default experiment starts [s]: the FMU's time is the run's time plus this
+        self.start_time = float(experiment.startTime) if experiment is not None and experiment.startTime else 0.0
         #: the FMU's own communication step (defaultExperiment stepSize), if it gives one [s]
         cs = md.coSimulation
         fixed_internal = getattr(cs, "fixedInternalStepSize", None) if cs is not None else None

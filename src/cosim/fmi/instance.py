@@ -98,6 +98,8 @@ class Instance:
         except Exception as exc:
             raise FMUError(self.name, f"cannot instantiate: {exc}") from None
         self.component = self.raw.component
+        #: the FMU's time at the run's t = 0: its default experiment's startTime (FMU time = run time + this)
+        self.time_offset = fmu.start_time
         self.calls: Fmi2Calls | Fmi3Calls = Fmi3Calls(self.raw) if fmu.fmi_version == "3" else Fmi2Calls(self.raw)
         self.terminated = False
 
@@ -145,8 +147,8 @@ class Instance:
     def initialize(self, start_time: float, parameters: dict[str, float], tolerance: float | None = None,
                    stop_time: float | None = None) -> None:
         """Set parameters and start values, and run the initialisation mode."""
-        self.call(self.calls.initialize, lambda: self.set_values(parameters), tolerance, start_time, stop_time,
-                  what="initialisation failed")
+        self.call(self.calls.initialize, lambda: self.set_values(parameters), tolerance, start_time + self.time_offset,
+                  None if stop_time is None else stop_time + self.time_offset, what="initialisation failed")
 
     def close(self) -> None:
         try:
@@ -346,7 +348,8 @@ class ModelExchangeInstance(Instance):
         return self._xv.copy()
 
     def set_time(self, t: float) -> None:
-        self.check(self._set_time, (self.component, t), f"{self._names[0]}(t = {t:.6g} s)")
+        """The run's time t [s] (the FMU's is t + time_offset)."""
+        self.check(self._set_time, (self.component, t + self.time_offset), f"{self._names[0]}(t = {t:.6g} s)")
 
     def set_states(self, x) -> None:
         if self.nx:
@@ -369,7 +372,7 @@ class ModelExchangeInstance(Instance):
                 break
         else:
             raise FMUError(self.name, f"{what} did not settle in {self.MAX_EVENT_ITERATIONS} updates")
-        self.next_event_time = float(next_time) if next_defined else None
+        self.next_event_time = float(next_time) - self.time_offset if next_defined else None  # the run's time
         return changed
 
     def handle_event(self, t: float, in_event_mode: Callable[[], None] | None = None) -> bool:
@@ -422,18 +425,20 @@ class CoSimulationInstance(Instance):
         other reason, an early return (never allowed: the instance is made with earlyReturnAllowed
         false) and every error fail, naming the FMU and the step."""
         what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
+        offset = self.time_offset  # t is the run's time; the FMU's is t + offset
         if self.calls.version == "3":
-            _, terminate, early, last = self.call(self.raw.doStep, t, h, what=f"{what} failed")
+            _, terminate, early, last = self.call(self.raw.doStep, t + offset, h, what=f"{what} failed")
             if terminate:
-                return float(last)
+                return float(last) - offset
             if early:
-                raise FMUError(self.name, f"{what} returned early at t = {float(last):.6g} s although early "
+                raise FMUError(self.name, f"{what} returned early at t = {float(last) - offset:.6g} s although early "
                                           "return was not allowed")
             return None
-        status = self.calls.c_function("fmi2DoStep")(self.component, t, h, 1)
+        status = self.calls.c_function("fmi2DoStep")(self.component, t + offset, h, 1)
         if status == 2:  # fmi2Discard: terminated, or the step could not be made
             if self.call(self.raw.getBooleanStatus, 3, what="fmi2GetBooleanStatus(fmi2Terminated)"):
-                return float(self.call(self.raw.getRealStatus, 2, what="fmi2GetRealStatus(fmi2LastSuccessfulTime)"))
+                return float(self.call(self.raw.getRealStatus, 2,
+                                       what="fmi2GetRealStatus(fmi2LastSuccessfulTime)")) - offset
             raise FMUError(self.name, f"{what} was discarded (fmi2Discard) without terminating")
         if status > 2:
             raise FMUError(self.name, f"{what} failed with status {status}")

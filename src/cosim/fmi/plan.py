@@ -79,7 +79,7 @@ def convert(value, fmu_unit: str, definition: tuple | None = None) -> float:
     """A scenario value in the FMU's unit: a plain number is SI (converted from the SI base unit), a
     quantity string is converted from its unit (FMI's factor and offset when the FMU defines the unit);
     ValueError naming both when the dimensions differ."""
-    q = parse_quantity(value, "a number or a quantity", numeric_strings=False)
+    q = parse_quantity(value, "a number or a quantity")  # "1e3" (YAML reads it as a string) is a plain number, SI
     target = unit_map(fmu_unit, definition)
     if isinstance(q, float):  # SI
         return q if target is None else (q - target.offset) / target.factor
@@ -189,6 +189,15 @@ class CouplingPlan:
     #: the cycles through direct feed-through (algebraic loops), each as its chain of signals
     algebraic_loops: list[list[str]] = field(default_factory=list)
 
+    #: per FMU and recorded array variable, the elements to record (None: all of them)
+    record_elements: dict[str, dict[str, set[str] | None]] = field(default_factory=dict)
+
+    def recorded_elements(self, fmu: str, variable: str, elements: list[str]) -> list[int]:
+        """The positions of the elements of a recorded variable that are kept (all, unless `record:` named
+        single elements of an array)."""
+        chosen = self.record_elements.get(fmu, {}).get(variable)
+        return [k for k, e in enumerate(elements) if chosen is None or e in chosen]
+
     def inputs_of(self, owner: str) -> list[Connection]:
         return [c for c in self.connections if c.destination.owner == owner]
 
@@ -199,8 +208,11 @@ class CouplingPlan:
 def _typed_value(value, info):
     """A scenario's parameter or start value in the FMU's terms: a float in its unit, an integer, a bool
     or a string; for an FMI 3 array a (possibly nested) list of its elements, row-major, each converted."""
-    convert_one = ((lambda x: convert(x, info.unit, info.unit_base)) if info.kind == FLOAT
-                   else (lambda x: scenario_value(x, info.type, info.items)))
+    def convert_one(x):
+        number = convert(x, info.unit, info.unit_base) if info.kind == FLOAT else scenario_value(x, info.type, info.items)
+        _check_range(number, info)
+        return number
+
     if not info.shape:
         if isinstance(value, (list, tuple)):
             raise ValueError(f"a scalar {info.type} variable takes one value, not a list")
@@ -210,6 +222,24 @@ def _typed_value(value, info):
         raise ValueError(f"an array of shape {list(info.shape)} takes a list of {info.size} values (row-major), "
                          f"got {value!r}")
     return [convert_one(x) for x in flat]
+
+
+def _element_name(text: str) -> str:
+    """An array element's name in cosim's form: y[2], m[1, 2] (spaces after commas, as recorded)."""
+    base, _, rest = text.partition("[")
+    return f"{base}[{', '.join(i.strip() for i in rest.rstrip(']').split(','))}]"
+
+
+def _check_range(number, info) -> None:
+    """ValueError when a value (in the FMU's unit) lies outside the variable's min/max."""
+    if isinstance(number, bool) or not isinstance(number, (int, float)):
+        return
+    low, high = info.min, info.max
+    if (low is not None and number < low) or (high is not None and number > high):
+        unit = f" {info.unit}" if info.unit else ""
+        show = lambda x: f"{x:.10g}" if isinstance(x, float) else str(x)
+        raise ValueError(f"{show(number)}{unit} is outside the variable's range [{'-inf' if low is None else show(low)}, "
+                         f"{'inf' if high is None else show(high)}]{unit}")
 
 
 def _flatten(value, depth: int = 0) -> list | None:
@@ -327,6 +357,11 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             problems.append(f"{key}.path: {exc}")
             continue
         loaded[name] = fmu
+        if not fmu.supports_model_exchange and not fmu.supports_co_simulation:
+            only = ("only FMI 3 Scheduled Execution, which cosim does not run"
+                    if getattr(fmu.description, "scheduledExecution", None) is not None else "no interface cosim runs")
+            problems.append(f"{key}.path: {fs.path} has {only}; cosim needs Model Exchange or Co-Simulation")
+            continue
         if fs.interface == "auto":
             interface = Interface.MODEL_EXCHANGE if fmu.supports_model_exchange else Interface.CO_SIMULATION
         else:
@@ -480,7 +515,13 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                 problems.append(f"record[{i}]: {item!r}: expected FMU.VARIABLE of a declared FMU")
                 continue
             fmu_name, var = parts
-            info = loaded[fmu_name].variables.get(var) if fmu_name in loaded else None
+            variables = loaded[fmu_name].variables if fmu_name in loaded else {}
+            info, element = variables.get(var), None
+            if info is None:  # one element of an FMI 3 array, y[2] or m[1, 2]
+                base = var.split("[", 1)[0]
+                array = variables.get(base)
+                if array is not None and array.shape and _element_name(var) in array.element_names():
+                    info, element, var = array, _element_name(var), base
             if info is None:
                 problems.append(f"record[{i}]: {item!r}: FMU {fmu_name!r} has no variable {var!r}")
                 continue
@@ -489,7 +530,13 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                 f"{' array' if info.shape else ''} variable; cosim records numbers (Float, Integer, "
                                 "Enumeration, Boolean) as floats")
                 continue
-            plan.record[fmu_name].append(var)
+            if var not in plan.record[fmu_name]:
+                plan.record[fmu_name].append(var)
+            chosen = plan.record_elements.setdefault(fmu_name, {})
+            if element is None:
+                chosen[var] = None  # every element
+            elif chosen.get(var, set()) is not None:
+                chosen.setdefault(var, set()).add(element)
     if problems:
         return None, problems
     return plan, []

@@ -56,14 +56,33 @@ def scenario_value(value, type_name: str, items: dict[str, int] | None = None):
     if k == INTEGER:
         if type_name == "Enumeration" and isinstance(value, str) and items and value in items:
             return items[value]  # an enumeration item by name
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                or float(value) != int(value):
+        number = _integer(value)
+        if number is None:
             expect = f"an integer or one of {sorted(items)}" if items else "an integer"
             raise ValueError(f"expected {expect} for an {type_name} variable, got {value!r}")
-        number = int(value)
         signed, bits = _BITS.get(type_name, ("", 32))
         low, high = (0, 2 ** bits - 1) if signed == "U" else (-2 ** (bits - 1), 2 ** (bits - 1) - 1)
         if not low <= number <= high:
             raise ValueError(f"{number} is out of the range of an {type_name} variable [{low}, {high}]")
         return number
     raise ValueError(f"cosim cannot set a {type_name} variable")
+
+
+def _integer(value) -> int | None:
+    """An integer from a scenario value: an int as it is (Int64/UInt64 over 2^53 too), a whole float, or a
+    numeric string such as "1e3" or "9007199254740993" (YAML reads 1e3 as a string); None otherwise."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int):
+        return value
+    if isinstance(value, str):
+        text = value.strip().replace("_", "")
+        if text.lstrip("+-").isdigit():
+            return int(text)
+        try:
+            value = float(text)
+        except ValueError:
+            return None
+    if isinstance(value, float) and math.isfinite(value) and value == int(value):
+        return int(value)
+    return None

@@ -1,7 +1,9 @@
 /* Three decays in one array state as an FMI 3.0 Model Exchange FMU: the continuous state is the Float64
  * array x[3], der(x[i]) = -rates[i] x[i], x(0) = x0 (arrays of 3 parameters each), so x[i](t) =
- * x0[i] exp(-rates[i] t); the output `total` is x[1] + x[2] + x[3]. Built by the tests: states are
- * counted by their dimensions (3 states, one variable). */
+ * x0[i] exp(-rates[i] t); the output `total` is x[1] + x[2] + x[3], `clock` is the FMU's own time. The
+ * Int64 `big` and UInt64 `ubig` parameters come back as their remainders modulo 1000003 (Int32 outputs),
+ * to show that values beyond 2^53 arrive exactly. Built by the tests: states are counted by their
+ * dimensions (3 states, one variable); the default experiment starts at 0.5 s. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +19,11 @@
 #define COSIM_HAS_fmi3SetDebugLogging
 #define COSIM_HAS_fmi3GetFloat64
 #define COSIM_HAS_fmi3SetFloat64
+#define COSIM_HAS_fmi3GetInt64
+#define COSIM_HAS_fmi3SetInt64
+#define COSIM_HAS_fmi3GetUInt64
+#define COSIM_HAS_fmi3SetUInt64
+#define COSIM_HAS_fmi3GetInt32
 #define COSIM_HAS_fmi3UpdateDiscreteStates
 #define COSIM_HAS_fmi3EnterContinuousTimeMode
 #define COSIM_HAS_fmi3CompletedIntegratorStep
@@ -30,9 +37,10 @@
 #define COSIM_HAS_fmi3GetNumberOfContinuousStates
 #include "fmi3_common.h"
 
-/* value references: 0 time, 1 x[3], 2 der(x)[3], 3 rates[3], 4 x0[3], 5 total */
-enum { TIME, X, DX, RATES, X0, TOTAL };
-typedef struct { double time, x[3], rates[3], x0[3]; } Model;
+/* value references: 0 time, 1 x[3], 2 der(x)[3], 3 rates[3], 4 x0[3], 5 total, 6 big (Int64), 7 ubig
+ * (UInt64), 8 big_mod, 9 ubig_mod (Int32), 10 clock */
+enum { TIME, X, DX, RATES, X0, TOTAL, BIG, UBIG, BIG_MOD, UBIG_MOD, CLOCK };
+typedef struct { double time, x[3], rates[3], x0[3]; long long big; unsigned long long ubig; } Model;
 
 fmi3Instance fmi3InstantiateModelExchange(fmi3String name, fmi3String token, fmi3String resources, fmi3Boolean visible,
                                           fmi3Boolean logging, fmi3InstanceEnvironment env, fmi3LogMessageCallback log) {
@@ -74,6 +82,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t 
             case RATES: ok = put(values, &k, nValues, m->rates, 3); break;
             case X0: ok = put(values, &k, nValues, m->x0, 3); break;
             case TOTAL: ok = put(values, &k, nValues, &total, 1); break;
+            case CLOCK: ok = put(values, &k, nValues, &m->time, 1); break;
             default: ok = 0;
         }
         if (!ok) return fmi3Error;
@@ -125,3 +134,28 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 x[], si
 }
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n) { *n = 0; return fmi3OK; }
 fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n) { *n = 3; return fmi3OK; }
+fmi3Status fmi3GetInt64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3Int64 values[], size_t nValues) {
+    for (size_t i = 0; i < n; i++) { if (vr[i] != BIG) return fmi3Error; values[i] = ((Model *)c)->big; }
+    return fmi3OK;
+}
+fmi3Status fmi3SetInt64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, const fmi3Int64 values[], size_t nValues) {
+    for (size_t i = 0; i < n; i++) { if (vr[i] != BIG) return fmi3Error; ((Model *)c)->big = values[i]; }
+    return fmi3OK;
+}
+fmi3Status fmi3GetUInt64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3UInt64 values[], size_t nValues) {
+    for (size_t i = 0; i < n; i++) { if (vr[i] != UBIG) return fmi3Error; values[i] = ((Model *)c)->ubig; }
+    return fmi3OK;
+}
+fmi3Status fmi3SetUInt64(fmi3Instance c, const fmi3ValueReference vr[], size_t n, const fmi3UInt64 values[], size_t nValues) {
+    for (size_t i = 0; i < n; i++) { if (vr[i] != UBIG) return fmi3Error; ((Model *)c)->ubig = values[i]; }
+    return fmi3OK;
+}
+fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3Int32 values[], size_t nValues) {
+    Model *m = c;
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] == BIG_MOD) values[i] = (fmi3Int32)(m->big % 1000003);
+        else if (vr[i] == UBIG_MOD) values[i] = (fmi3Int32)(m->ubig % 1000003u);
+        else return fmi3Error;
+    }
+    return fmi3OK;
+}
