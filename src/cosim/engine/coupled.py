@@ -234,7 +234,7 @@ class CoupledSystem:
                 block.state_names = fmu.state_names
                 offset += n
                 set_time, component, states, set_states, state_args = instance.fast_setters()
-                block.fast = (set_time, component, states, block.state_slice, set_states, state_args,
+                block.fast = (set_time, component, instance.time_offset, states, block.state_slice, set_states, state_args,
                               *block.inputs.raw_setter())
                 block.fast_derivatives = instance.fast_derivatives()
                 if continuous_states:  # the plan has checked that each names a continuous state (its elements)
@@ -354,8 +354,9 @@ class CoupledSystem:
             if b.model_exchange:
                 # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
                 # (0 OK, 1 Warning pass) and a failure is repeated through the checked calls, which name it
-                set_time, component, states, state_slice, set_states, state_args, buffer, set_inputs, input_args = b.fast
-                status = set_time(component, t + b.time_offset)  # the FMU's time (its startTime at the run's 0)
+                (set_time, component, offset, states, state_slice, set_states, state_args, buffer, set_inputs,
+                 input_args) = b.fast
+                status = set_time(component, t + offset)  # the FMU's time (its startTime at the run's 0)
                 if states is not None:
                     states[:] = y[state_slice]
                     status |= set_states(*state_args)

@@ -66,9 +66,13 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     def take_samples(dense, first: int, until: float, strictly: bool = False) -> int:
         """The samples from index `first` with times up to `until` (below it when `strictly`), from one
         vectorised call of the dense output; returns the index of the next sample."""
-        stop = first
-        while stop < len(times) and (times[stop] < until if strictly else times[stop] <= until):
-            stop += 1
+        stop, n = first, len(times)
+        if strictly:
+            while stop < n and times[stop] < until:
+                stop += 1
+        else:
+            while stop < n and times[stop] <= until:
+                stop += 1
         if stop > first:
             states = np.atleast_2d(dense(t_out[first:stop]).T)
             for t, y in zip(t_out[first:stop].tolist(), states):
@@ -76,6 +80,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         return stop
 
     times = t_out.tolist()  # plain floats: the sample search runs once per step
+    n_times = len(times)
 
     def next_sample_after(t: float) -> float:
         """The first output sample time after t (inf past the last)."""
@@ -165,15 +170,21 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 crossing = events.locate(t_old, t_new, dense) if events.blocks else None
                 t_end = t_new if crossing is None else crossing[0]
                 eps = 1e-12 * max(1.0, abs(t_end))
-                # this step's samples before its end, from one vectorised call of the dense output
-                next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
-                step_event = system.completed_step(t_new, y_now) if completing and crossing is None else None
                 # a sample at the step's end holds the values after an event there (the right limit, as
                 # simulate_fmu records them): it is taken after the event, from the restarted solve
-                at_bound = solver.status == "finished" and (t_new < duration - 1e-12 * max(1.0, duration)
-                                                            or events_at_end(t_new, y_now))
-                if crossing is None and not step_event and not at_bound:
-                    next_out = take_samples(dense, next_out, t_end + eps)
+                at_bound = solver.status != "running" and (t_new < duration - 1e-12 * max(1.0, duration)
+                                                           or events_at_end(t_new, y_now))
+                step_event = None
+                if completing and crossing is None:
+                    # the samples before the step's end first: CompletedIntegratorStep comes after them
+                    next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
+                    step_event = system.completed_step(t_new, y_now)
+                # this step's samples, from one vectorised call of the dense output
+                if next_out < n_times and times[next_out] <= t_end + eps:
+                    if crossing is None and not step_event and not at_bound:
+                        next_out = take_samples(dense, next_out, t_end + eps)
+                    else:
+                        next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
                 if stepping_fmus:
                     clock.advance(t_end, dense)
                 if progress:
