@@ -138,3 +138,23 @@ def test_unsupported_when_clauses_are_refused(text, message):
 def test_models_without_when_are_left_alone():
     text = Path(__file__).resolve().parents[2].joinpath("Modelica/Cosim/CheckValve.mo").read_text()
     assert translate_events(text) == text
+
+
+@pytest.mark.parametrize("speed", [10, 30, 60])
+@pytest.mark.parametrize("tolerances", ["rtol: 1e-6, atol: 1e-8", "rtol: 1e-9, atol: 1e-10"])
+def test_the_ball_never_fires_twice_at_a_bounce(tmp_path, package, speed, tolerances):
+    """After a bounce the ball's height (not reinitialised) sits at or just below zero: whether the next step
+    counts a second crossing must not hang on the last bit (it did on AMD EPYC, and the ball fell through
+    the floor). Three bounces at the analytic times, the ball above the floor, with each drive speed and
+    tolerance."""
+    path = tmp_path / "ball.yaml"
+    path.write_text("name: exported-ball\n" + MECHANISM_YAML + textwrap.dedent(f"""\
+        fmus:
+          ball: {{path: {package["Ball"]}}}
+        drive: {{type: torque, stall_torque: 0.5 N*m, no_load_speed: {speed} rad/s}}
+        simulation: {{duration: 2.5 s, output_step: 0.5 ms, {tolerances}}}
+        """))
+    run = cosim.load(path).run()
+    assert run.complete, run.message
+    np.testing.assert_allclose(run.info["events"]["ball"]["state_changes"], bounce_times(3), atol=1e-6)
+    assert run.series["ball.height"].min() > -1e-6
