@@ -135,7 +135,8 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         problems += found
     drive = drive_from_spec(spec.drive)
     # an FMU-coupled run samples on the integrator's grid whatever its drive
-    samples = integrated_sample_count(spec.simulation) if plan is not None else drive.sample_count(spec.simulation)
+    samples = (integrated_sample_count(spec.simulation, drive) if plan is not None
+               else drive.sample_count(spec.simulation))
     if samples > spec.simulation.max_samples:
         problems.append(f"simulation: {samples:.3g} output samples (about {samples * 45 * 8 / 2 ** 30:.3g} GiB of "
                         f"series) exceed simulation.max_samples ({spec.simulation.max_samples}); lengthen output_step, "

@@ -65,28 +65,48 @@ def _run_all(scenario, systems, progress: bool):
     return results
 
 
+def _inputs(scenario, systems) -> list[Path]:
+    """The files a scenario's runs read: the scenario, its force-spline CSVs, its FMUs."""
+    files = [Path(scenario.path)]
+    for system in systems:
+        source = getattr(system.load, "source", None)
+        if source is not None:
+            files.append(source)
+        if system.plan is not None:
+            files += [f.path for f in system.plan.fmus]
+    return files
+
+
 def cmd_run(args: argparse.Namespace) -> int:
-    from .results.files import check_out_dir, exclusive, safe_file_name, summary_dict, write_results
+    from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
+                                safe_file_name, summary_dict, write_results)
     scenario, systems = _load(args.scenario)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
-    started = time.perf_counter()
-    results = _run_all(scenario, systems, not args.quiet)
-    summary = summary_dict(scenario, results, time.perf_counter() - started)
-    try:
-        with exclusive(out_dir):
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], _inputs(scenario, systems))
+    with exclusive(out_dir):  # held from before the run until its files are in place
+        started = time.perf_counter()
+        results = _run_all(scenario, systems, not args.quiet)
+        summary = summary_dict(scenario, results, time.perf_counter() - started)
+        try:
             write_results(out_dir, summary, results)
-    except OSError as exc:
-        _error(f"{out_dir}: cannot write results ({exc.strerror or exc})")
-        return EXIT_FAILED
+        except OSError as exc:
+            _error(f"{out_dir}: cannot write results ({exc.strerror or exc})")
+            return EXIT_FAILED
     failed = [r for r in results if not r.complete]
     for r in failed:
         _error(f"{scenario.path}: variant {r.name!r} stopped at t = {r.series['time'][-1]:.6g} s: {r.error}; "
                f"the partial time series is in {out_dir}/ (summary.json says incomplete)")
     if failed:
         return EXIT_FAILED
+    for r in results:  # never a silently missing metric: said even with -q
+        if "cycle_metrics" in r.info:
+            print(f"cosim: warning: {scenario.path}: variant {r.name!r}: cycle metrics {r.info['cycle_metrics']}",
+                  file=sys.stderr)
     if not args.quiet:
         for r in results:
             m = r.metrics
+            if "cycle_metrics" in r.info:
+                continue
             if not r.window.complete:
                 print(f"{scenario.name} [{r.name}]: no full monotonic crank revolution, so no cycle metrics")
                 continue
@@ -122,7 +142,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
     from .analysis.sweep_output import write_sweep
-    from .results.files import check_out_dir, exclusive, safe_file_name
+    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, safe_file_name
     from .assemble import assemble_scenario
     from .analysis.sweep import check_workers
     from .results.catalogue import known_metrics
@@ -131,7 +151,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         setup.max_points = 10 ** 9
     systems = assemble_scenario(setup.scenario)  # the scenario itself must be valid
     workers = 1 if args.scheduler else check_workers(args.workers, args.force)
+    if args.scheduler:
+        from .analysis.sweep import check_scheduler
+        check_scheduler(args.scheduler)
     grid, metrics, variants = _grid(args, setup)
+    setup.check_paths(grid)
     names = known_metrics(systems)
     unknown = [m for m in metrics if m not in names]
     if unknown:
@@ -140,6 +164,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     points = setup.points(grid, variants)
     setup.check_any_valid(points)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],
+                              _inputs(setup.scenario, systems))
     started = time.perf_counter()
     with exclusive(out_dir):
         results = run_points(setup, points, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -163,7 +189,11 @@ def cmd_tune(args: argparse.Namespace) -> int:
     from .analysis.tune import tune
     from .assemble import assemble_scenario
     setup = SweepSetup(args.scenario)
-    assemble_scenario(setup.scenario)
+    systems = assemble_scenario(setup.scenario)
+    if args.out:  # before any work: a folder that can be written, and not over an input
+        from .results.files import check_out_dir, refuse_overwriting_inputs, results_folder
+        check_out_dir(Path(args.out))
+        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"], _inputs(setup.scenario, systems))
     section = setup.scenario.spec.tune
     vary = args.vary or (section.vary if section else None)
     bounds = args.bounds or (section.bounds if section else None)
@@ -191,14 +221,20 @@ def cmd_tune(args: argparse.Namespace) -> int:
 
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
-    from .analysis.splines import cycle_force, no_delivery, write_force_spline
-    from .results.files import check_out_dir
-    from .engine.run import run_system
+    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
     scenario, systems = _load(args.scenario)
     selected = [s for s in systems if not args.variant or s.name in args.variant]
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = check_out_dir(Path(args.out))
+    refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected], _inputs(scenario, systems))
+    with exclusive(out_dir):
+        return _force_splines(args, scenario, selected, out_dir)
+
+
+def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) -> int:
+    from .analysis.splines import cycle_force, no_delivery, write_force_spline
+    from .engine.run import run_system
     tables = []  # every variant runs before any file is written: all the splines appear, or none
     for system in selected:
         try:
@@ -297,6 +333,9 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     modelica, fmus = Path(args.modelica), Path(args.fmus)
     if not (modelica / "Cosim" / "package.mo").is_file():
         raise InputError(f"{modelica}: no Modelica package Cosim/package.mo here")
+    if not args.check:
+        from .results.files import check_out_dir
+        check_out_dir(fmus, "--fmus")
     models = tuple(args.model) if args.model else MODELS
     unknown = [m for m in models if m not in MODELS]
     if unknown:
@@ -419,6 +458,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         _error("interrupted")
         return 130
+    except OSError as exc:  # the machine refused (a full disk, a folder gone): one line naming the file
+        if os.environ.get("COSIM_DEBUG"):
+            raise
+        where = f"{exc.filename}: " if exc.filename else ""
+        _error(f"{where}{exc.strerror or exc}; the results already in place are left as they were")
+        return EXIT_FAILED
     except Exception as exc:  # a bug in cosim, not bad input: one line, traceback on request
         if os.environ.get("COSIM_DEBUG"):
             raise

@@ -29,6 +29,10 @@ class ConstantSpeed:
         """Angle, speed and acceleration at one time, in plain floats (the engine's right-hand side)."""
         return self.initial_angle + self.speed * t, self.speed, 0.0
 
+    @property
+    def top_speed(self) -> float:
+        return abs(self.speed)
+
     def sample_count(self, sim) -> int:
         if sim.duration is not None:
             step = sim.output_step or 2 * np.pi / (self.speed * sim.samples_per_cycle)
@@ -62,6 +66,10 @@ class Ramp:
         return (self.initial_angle + self.initial_speed * t + 0.5 * self.acceleration * t * t,
                 self.initial_speed + self.acceleration * t, self.acceleration)
 
+    @property
+    def top_speed(self) -> float:
+        return max(abs(self.initial_speed), abs(self.final_speed))
+
     def sample_count(self, sim) -> int:
         duration = sim.duration or (self.final_speed - self.initial_speed) / self.acceleration
         step = sim.output_step or min(1e-3, 2 * np.pi / (self.final_speed * 64))
@@ -84,7 +92,13 @@ class TorqueLine:
     torque_driven = True
 
     def sample_count(self, sim) -> int:
-        return integrated_sample_count(sim)
+        return integrated_sample_count(sim, self)
+
+    @property
+    def top_speed(self) -> float | None:
+        """The speed the drive is expected to reach at most [rad/s]: its no-load speed (or its start), None
+        for a constant torque (no bound is known before the run)."""
+        return max(abs(self.no_load_speed), abs(self.initial_speed)) if self.no_load_speed else None
 
     def torque(self, speed):
         """Drive torque [N m] at crank speed(s) [rad/s], same shape as `speed`."""
@@ -101,10 +115,25 @@ class TorqueLine:
 Drive = ConstantSpeed | Ramp | TorqueLine
 
 
-def integrated_sample_count(sim) -> int:
-    """Samples of a run through the stepped integrator (torque drive or FMUs): every `output_step`
-    (default 1 ms) over `duration`, both ends included."""
-    return int(min(round(sim.duration / (sim.output_step or 1e-3)), 2 ** 62)) + 1
+#: the fewest output samples a crank revolution needs for cycle metrics (peak, RMS, work over it): the
+#: window runs between the samples nearest the revolution's ends, so it is one revolution to within a
+#: sample (1.6 % at 64), and a peak between samples is missed (a 2nd-order torque's by at most 0.5 %)
+MIN_CYCLE_SAMPLES = 64
+
+
+def integrated_output_step(sim, drive=None) -> float:
+    """The output step [s] of a run through the stepped integrator: `output_step`, else 1 ms, or finer
+    where the drive's top speed would leave fewer than MIN_CYCLE_SAMPLES samples a revolution."""
+    if sim.output_step:
+        return sim.output_step
+    top = getattr(drive, "top_speed", None)
+    return min(1e-3, 2 * np.pi / (MIN_CYCLE_SAMPLES * top)) if top else 1e-3
+
+
+def integrated_sample_count(sim, drive=None) -> int:
+    """Samples of a run through the stepped integrator (torque drive or FMUs): every output step
+    (`integrated_output_step`) over `duration`, both ends included."""
+    return int(min(round(sim.duration / integrated_output_step(sim, drive)), 2 ** 62)) + 1
 
 
 def drive_from_spec(spec) -> Drive:

@@ -64,6 +64,10 @@ def parse_values(text: str, limit: int | None = None) -> list[str]:
     parts = [p.strip() for p in text.split(",") if p.strip()]
     if not parts:
         raise ValueError(f"{text!r}: expected start:stop:step[unit] or a comma-separated list")
+    for part in parts:
+        number = re.match(r"^\s*([-+]?(?:nan|inf|infinity))\b", part, re.IGNORECASE)
+        if number:
+            raise ValueError(f"{part!r} is not a finite number; every grid value must be one")
     number, unit = re.match(r"^([-+0-9.eE]*)\s*(.*)$", parts[-1]).groups()
     if unit and number:
         parts[-1] = number
@@ -129,17 +133,32 @@ class SweepSetup:
             tree["simulation"] = sim
         return tree
 
+    def check_paths(self, grid: dict[str, list[Any]]) -> None:
+        """InputError for a swept key that passes through a value instead of a section (name.x): it cannot
+        name anything in a scenario."""
+        for key in grid:
+            node: Any = self.scenario.raw
+            parts = key.split(".")
+            for depth, part in enumerate(parts[:-1]):
+                node = node.get(part) if isinstance(node, dict) else None
+                if node is not None and not isinstance(node, dict):
+                    raise ScenarioError([f"{self.path}: --param {key}: {'.'.join(parts[:depth + 1])} is a value "
+                                         f"({node!r}), not a section, so it has no key {parts[depth + 1]!r}"])
+
     def check_any_valid(self, points: Iterable[SweepPoint]) -> None:
-        """Raise ScenarioError when no point is valid (a misspelt key, a wrong unit); points that are
-        invalid among valid ones are reported as failed points when the sweep runs."""
-        problems = []
+        """Raise ScenarioError when no point is valid (a misspelt key, a wrong unit), one line per distinct
+        problem with an example point; points that are invalid among valid ones are reported as failed
+        points when the sweep runs."""
+        problems: dict[str, str] = {}
         for point in points:
             _, _, found = build_variant(point.variant, self.variant_raw(point), self.path.parent)
             if not found:
                 return
             label = ", ".join(f"{k}={v}" for k, v in point.overrides)
-            problems += [f"{self.path}: variants.{point.variant} with {label}: {m}" for m in found]
-        raise ScenarioError(list(dict.fromkeys(problems))[:10] or [f"{self.path}: no points to run"])
+            for m in found:
+                problems.setdefault(m, label)
+        lines = [f"{self.path}: {m} (every point of the grid fails so; e.g. {label})" for m, label in problems.items()]
+        raise ScenarioError(lines[:10] or [f"{self.path}: no points to run"])
 
     def points(self, grid: dict[str, list[Any]], variants: Iterable[str] | None = None) -> list[SweepPoint]:
         names = list(variants) if variants else list(self.variants)
@@ -307,3 +326,12 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
     finally:
         bar.close()
     return [r for r in results if r is not None]
+
+
+def check_scheduler(address: str) -> None:
+    """InputError (exit 2, before any work) unless `address` reads as a Dask scheduler address,
+    PROTOCOL://HOST:PORT or HOST:PORT."""
+    match = re.fullmatch(r"(?:(tcp|tls|ws|wss|ucx|inproc)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]+):(\d{1,5})", address)
+    if match is None or not 0 < int(match[3]) < 65536:
+        raise InputError(f"--scheduler {address!r}: expected a Dask scheduler address such as tcp://HOST:PORT "
+                         "(e.g. tcp://127.0.0.1:8786)")

@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
-from ..drives import integrated_sample_count
+from ..drives import integrated_output_step, integrated_sample_count
 from ..errors import CouplingError, FMUError, SimulationError
 from ..progress import progress_bar
 from .clock import _CoSimulationClock
@@ -49,8 +49,8 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     receives the samples as they are taken, in chunks (`Samples.chunk`)."""
     sim = system.simulation
     duration = sim.duration
-    step = sim.output_step or 1e-3
-    t_out = np.linspace(0.0, duration, integrated_sample_count(sim))
+    step = integrated_output_step(sim, system.drive)
+    t_out = np.linspace(0.0, duration, integrated_sample_count(sim, system.drive))
     samples = Samples(len(t_out), system.size, len(system.signal_names), len(system.record_keys))
     sent = [0]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..drives import MIN_CYCLE_SAMPLES
 from ..errors import CouplingError, FMUError, SimulationError
 from ..mechanism.dynamics import Mechanism
 from ..results.compressor import compressor_metrics
@@ -28,8 +29,23 @@ def run_system(system, progress: bool = True) -> Run:
         raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
     series = series_from(t, dyn, mech.kind)
     window = last_cycle(t, angle)
-    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete else {}
-    return Run(system.name, series, metrics, window, system.info())
+    too_few = _too_few_samples(window)
+    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete and not too_few else {}
+    info = system.info()
+    if too_few:
+        info["cycle_metrics"] = too_few
+    return Run(system.name, series, metrics, window, info)
+
+
+def _too_few_samples(window) -> str | None:
+    """Why the last revolution cannot give cycle metrics: fewer than MIN_CYCLE_SAMPLES output samples
+    (their window runs between the samples nearest its ends, so it is not one revolution); None if fine."""
+    count = window.stop - window.start  # sample intervals
+    if not window.complete or count >= MIN_CYCLE_SAMPLES:
+        return None
+    return (f"omitted: the last crank revolution has only {count + 1} output samples (t = {window.start_time:.6g}-"
+            f"{window.end_time:.6g} s), and cycle metrics need at least {MIN_CYCLE_SAMPLES}; give "
+            f"simulation.output_step at most {(window.end_time - window.start_time) / MIN_CYCLE_SAMPLES:.3g} s")
 
 
 def _integrated(system, progress: bool) -> Run:
@@ -53,8 +69,9 @@ def _integrated(system, progress: bool) -> Run:
         series["drive_torque"] = sig["mechanism.crank_torque"]
         series.update(run.recorded)
     window = last_cycle(run.time, angle)
-    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete else {}
-    if system.coupled and window.complete:
+    too_few = _too_few_samples(window)
+    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete and not too_few else {}
+    if system.coupled and window.complete and not too_few:
         metrics |= fmu_metrics(series, window)
         for fmu in system.plan.fmus:  # the compressor figures of the first compressor-stage FMU
             figures = compressor_metrics(series, window, fmu.name, run.parameters.get(fmu.name, {}),
@@ -76,6 +93,8 @@ def _integrated(system, progress: bool) -> Run:
                 f"{run.time[worst]:.6g} s, so the coupled signals there are not trustworthy; give the FMU a smaller "
                 f"communication step (fmus.<name>.step, now {run.communication['step']:.3g} s)")
     info = system.info()
+    if too_few:
+        info["cycle_metrics"] = too_few
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units

@@ -37,18 +37,24 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     if path.stat().st_size > MAX_SPLINE_BYTES:
         raise LoadFileError(f"{path}: {path.stat().st_size} bytes; a force spline is at most {MAX_SPLINE_BYTES} bytes")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheet exports) is read away
     except UnicodeDecodeError as exc:
         raise LoadFileError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     angles, forces = [], []
+    header_seen = False
     for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
         if not row or row[0].strip().startswith("#"):
             continue
         try:
             angle, force = float(row[0]), float(row[1])
         except (ValueError, IndexError):
-            if angles:  # a header row is allowed before the data
-                raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N', got {row!r}")
+            # one header row of names is allowed before the data (angle_deg,force_N); any other row that is
+            # not two numbers is an error, never a dropped point
+            if angles or header_seen or not _is_header(row):
+                raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N'"
+                                    f"{'' if angles or header_seen else ' or one header row of column names'}, "
+                                    f"got {row!r}") from None
+            header_seen = True
             continue
         if not (np.isfinite(angle) and np.isfinite(force)):
             raise LoadFileError(f"{path}:{lineno}: expected finite numbers, got {row!r}")
@@ -60,6 +66,22 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     if np.any(np.diff(a) <= 0) or a[-1] - a[0] > 360.0:
         raise LoadFileError(f"{path}: angles must increase strictly and span at most 360 deg")
     return a, f
+
+
+def _is_header(row: list[str]) -> bool:
+    """Whether a CSV row is a header: two or more names, each starting with a letter (or quoted), none a number."""
+    if len(row) < 2:
+        return False
+    for field in row:
+        name = field.strip().strip('"').strip()
+        if not name or not (name[0].isalpha() or name[0] == "_"):
+            return False
+        try:
+            float(name)
+            return False
+        except ValueError:
+            pass
+    return True
 
 
 @dataclass
@@ -88,7 +110,9 @@ class ForceSpline:
     @classmethod
     def from_csv(cls, path: Path, scale: float = 1.0) -> "ForceSpline":
         a, f = read_force_csv(path)
-        return cls(a, f, scale)
+        spline = cls(a, f, scale)
+        spline.source = Path(path)  # the file it came from (a run must never write over it)
+        return spline
 
     def __call__(self, angle, position=None, velocity=None, mid_stroke=0.0, half_stroke=1.0) -> np.ndarray:
         deg = np.mod(np.degrees(np.asarray(angle, float)) - self._origin, 360.0) + self._origin

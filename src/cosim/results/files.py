@@ -1,18 +1,18 @@
 """Run folders: write DIR/timeseries.csv and DIR/summary.json atomically, and read them back.
 
 Each file is written to a temporary file in DIR and moved into place with os.replace, so a
-reader never sees a half-written file; summary.json is written last and says "complete", so
-a run that fails leaves no summary that looks finished.
+reader never sees a half-written file; summary.json is written last and records the time series'
+SHA-256, so a mix is noticed. Nothing in DIR that cosim did not write is moved, replaced or
+deleted, and a symlink DIR is followed, never replaced. One cosim at a time writes into a folder
+(`exclusive`, a kernel lock held from before the run until the files are in place).
 """
 
 from __future__ import annotations
 
-import glob
 import hashlib
 import json
 import os
 import re
-import shutil
 import platform
 import tempfile
 from contextlib import contextmanager
@@ -79,8 +79,10 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
 
 
 def safe_file_name(name: str) -> str:
-    """A name (read from a scenario or a results file, never trusted) as one safe file-name component."""
-    cleaned = re.sub(r"[^A-Za-z0-9_.+-]", "_", str(name))[:100].lstrip(".")
+    """A name (read from a scenario or a results file, never trusted) as one safe file-name component:
+    letters and digits of any script (NFC), '_', '.', '+', '-'; anything else becomes '_'."""
+    import unicodedata
+    cleaned = re.sub(r"[^\w.+-]", "_", unicodedata.normalize("NFC", str(name)))[:100].lstrip(".")
     return cleaned or "unnamed"
 
 
@@ -101,16 +103,23 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
     writable_parent = out_dir.parent if out_dir.exists() else ancestor
     if not os.access(target, os.W_OK | os.X_OK) or not os.access(writable_parent, os.W_OK | os.X_OK):
         raise InputError(f"{what} {out_dir}: not writable")
+    try:  # access() says yes to root everywhere, and /proc or a read-only mount still refuse: try it
+        fd, probe = tempfile.mkstemp(prefix=".cosim-probe-", dir=target)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"{what} {out_dir}: cannot be written ({exc.strerror or exc})") from None
     return out_dir
 
 
-def _clean_stale(out_dir: Path) -> None:
-    """Remove temporaries of earlier runs into `out_dir` that were interrupted (their process is gone)."""
-    for stale in out_dir.parent.glob(f".{glob.escape(out_dir.name)}.*.tmp"):
-        pid = stale.name.rsplit(".", 2)[-2].split("-")[0]
+def _clean_stale(folder: Path) -> None:
+    """Remove cosim's own temporaries in `folder` left by interrupted runs (their process is gone)."""
+    for stale in folder.glob(".*.cosim-*.tmp"):
+        pid = stale.name.rsplit(".cosim-", 1)[1].split("-")[0]
         if pid.isdigit() and _alive(int(pid)):
             continue
-        shutil.rmtree(stale, ignore_errors=True)
+        if stale.is_file() and not stale.is_symlink():
+            stale.unlink(missing_ok=True)
 
 
 def _alive(pid: int) -> bool:
@@ -123,77 +132,115 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def results_folder(out_dir: Path) -> Path:
+    """The folder results go into: `out_dir`, or the folder a symlink `out_dir` points to (the link itself is
+    left as it is: cosim writes inside the folder, never replaces it)."""
+    return Path(os.path.realpath(out_dir))
+
+
+#: how long a second cosim waits for another one writing into the same folder [s] before it is refused
+LOCK_WAIT = 0.0
+
+
 @contextmanager
-def exclusive(out_dir: Path):
-    """Hold the output folder for this process: a second cosim writing there is refused with a clear
-    message (a lock file beside the folder; one left by a process that is gone is taken over)."""
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    lock = out_dir.parent / f".{out_dir.name}.lock"
-    for _ in range(2):
-        try:
-            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            try:
-                pid = int(lock.read_text().strip() or 0)
-            except (OSError, ValueError):
-                pid = 0
-            if pid and _alive(pid):
-                raise InputError(f"{out_dir}: another cosim (process {pid}) is writing there; wait for it or "
-                                 "choose another --out") from None
-            lock.unlink(missing_ok=True)  # left by a process that is gone
-            continue
-        with os.fdopen(fd, "w") as fh:
-            fh.write(str(os.getpid()))
-        break
+def exclusive(out_dir: Path, wait: float = LOCK_WAIT):
+    """Hold the output folder for this process, from before the run until its files are in place: a second
+    cosim writing there (another scenario, another process) is refused with one line naming the holder.
+    The lock is the kernel's (fcntl.flock on a lock file beside the folder): it is released when the
+    process ends, however it ends, so no stale lock is ever taken over by guesswork."""
+    import fcntl
+    import time
+    folder = results_folder(out_dir)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    lock = folder.parent / f".{folder.name}.cosim-lock"
+    fd = os.open(lock, os.O_CREAT | os.O_RDWR | getattr(os, "O_NOFOLLOW", 0), 0o644)
     try:
+        deadline = time.monotonic() + wait
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() >= deadline:
+                    holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+                    raise InputError(f"{out_dir}: another cosim (process {holder}) is writing there; wait for "
+                                     "it or choose another --out") from None
+                time.sleep(0.05)
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
         yield out_dir
     finally:
-        lock.unlink(missing_ok=True)
+        os.close(fd)  # releases the lock
+
+
+#: the files a run folder holds; nothing else in the folder is touched
+RUN_FILES = ("timeseries.csv", "summary.json")
+
+
+def refuse_overwriting_inputs(outputs: Iterable[Path], inputs: Iterable[Path]) -> None:
+    """InputError (exit 2, before any work) when a file the command would write is one of its inputs (the
+    scenario, a force-spline CSV, an FMU), by path or as the same file through a link."""
+    inputs = [Path(i) for i in inputs if i is not None]
+    for out in outputs:
+        out = Path(out)
+        for source in inputs:
+            same = os.path.realpath(out) == os.path.realpath(source)
+            if not same and out.exists() and source.exists():
+                try:
+                    same = os.path.samefile(out, source)
+                except OSError:
+                    same = False
+            if same:
+                raise InputError(f"{out}: the run would write over its input {source}; choose another --out")
 
 
 def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
-    """Write timeseries.csv and summary.json into `out_dir`, all together or not at all.
+    """Write timeseries.csv and summary.json into `out_dir` (a symlink is followed, never replaced).
 
-    Both files are written into a temporary sibling folder, which then replaces `out_dir`: a reader
-    (or a crash, Ctrl-C, a full disk) sees the old results or the new ones, never a mix, and a failed
-    rerun leaves the previous results in place. summary.json records the time series' SHA-256, so a
-    truncated or edited timeseries.csv is noticed when it is read back."""
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    _clean_stale(out_dir)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{os.getpid()}-", suffix=".tmp", dir=out_dir.parent))
+    Both files are written in full to temporaries inside the folder and fsynced, then moved into place
+    with os.replace, timeseries.csv first and summary.json last: a failed or interrupted run leaves the
+    previous results as they were, and nothing else in the folder (the user's notes, figures) is moved,
+    replaced or deleted. summary.json records the time series' SHA-256, so the one instant between the
+    two renames (a crash there) is noticed: `read_run` refuses a time series its summary does not match."""
+    folder = results_folder(out_dir)
+    folder.mkdir(parents=True, exist_ok=True)
+    _clean_stale(folder)
+    tag = f"cosim-{os.getpid()}-{os.urandom(4).hex()}.tmp"
+    series_tmp, summary_tmp = folder / f".timeseries.csv.{tag}", folder / f".summary.json.{tag}"
     try:
         digest = hashlib.sha256()
-        with open(tmp / "timeseries.csv", "wb") as fh:
+        with open(series_tmp, "xb") as fh:
             for block in timeseries_csv_blocks(results):
                 digest.update(block)
                 fh.write(block)
             fh.flush()
             os.fsync(fh.fileno())
         summary = {**summary, "timeseries_sha256": digest.hexdigest()}
-        with open(tmp / "summary.json", "w") as fh:
+        with open(summary_tmp, "x") as fh:
             fh.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
-        _swap_in(tmp, out_dir)
+        os.replace(series_tmp, folder / "timeseries.csv")
+        os.replace(summary_tmp, folder / "summary.json")
+        _fsync_folder(folder)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        series_tmp.unlink(missing_ok=True)
+        summary_tmp.unlink(missing_ok=True)
         raise
 
 
-def _swap_in(tmp: Path, out_dir: Path) -> None:
-    """Replace `out_dir` by the folder `tmp`, keeping any other files the old folder had (figures)."""
-    if out_dir.is_dir():
-        for item in out_dir.iterdir():
-            if item.name not in ("timeseries.csv", "summary.json") and not (tmp / item.name).exists():
-                os.replace(item, tmp / item.name)
-        old = out_dir.with_name(f".{out_dir.name}.{os.getpid()}-old.tmp")
-        os.replace(out_dir, old)
-        os.replace(tmp, out_dir)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.replace(tmp, out_dir)
+def _fsync_folder(folder: Path) -> None:
+    """Make the renames in `folder` durable (a no-op where folders cannot be opened)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def read_run(folder: Path) -> dict:

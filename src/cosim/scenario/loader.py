@@ -61,6 +61,11 @@ def deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any
     return merged
 
 
+#: the names pydantic gives the members of a union in an error location
+_TYPE_TAGS = {"str", "float", "int", "bool", "dict", "list", "none"}
+_TYPE_TAG_PREFIXES = ("list[", "dict[", "union[", "tuple[", "constrained-", "json-or-python[")
+
+
 def _location(raw: Any, loc: tuple[Any, ...]) -> str:
     """Dotted YAML key of a pydantic error location, without the union tags pydantic inserts."""
     parts: list[str] = []
@@ -74,6 +79,9 @@ def _location(raw: Any, loc: tuple[Any, ...]) -> str:
             continue
         if item in ("function-after", "function-before") or str(item).startswith(("function-", "literal[")):
             continue
+        if isinstance(item, str) and (item in _TYPE_TAGS or item.startswith(_TYPE_TAG_PREFIXES)) and not (
+                isinstance(node, dict) and item in node):
+            continue  # a union member pydantic tried (str, float, list[...]), not a YAML key
         parts.append(str(item))
         node = node.get(item) if isinstance(node, dict) else None
     return ".".join(parts) or "(top level)"
@@ -94,8 +102,14 @@ def _messages(error: ValidationError, raw: Any, prefix: str) -> list[str]:
             msg = f"expected {e['ctx']['expected']}, got {e.get('input')!r}"
         if e["type"] != "missing" and key != "(top level)" and "input" in e and e["type"] in ("model_type", "dict_type"):
             msg = f"expected a mapping, got {e['input']!r}"
-        problems.append(f"{prefix}{key}: {msg}")
-    return problems
+        problems.append((key, f"{prefix}{key}: {msg}"))
+    # one line per key: a union's members each fail (a string, a number, a list), and an element of a list
+    # that fails is the list's problem; the first message names what was expected
+    first: dict[str, str] = {}
+    for key, line in problems:
+        section = key.split("[", 1)[0]
+        first.setdefault(section, line)
+    return list(first.values())
 
 
 def parse_variant(merged: dict[str, Any]) -> tuple[ScenarioSpec | None, list[str]]:
@@ -153,7 +167,33 @@ def read_yaml(path: Path) -> tuple[str, dict[str, Any]]:
         raise ScenarioError([f"{path}:{line}: not valid YAML ({getattr(exc, 'problem', exc)})"]) from None
     if not isinstance(raw, dict):
         raise ScenarioError([f"{path}: (top level): expected a mapping of scenario keys"])
+    key = _oversized(raw, MAX_VALUES)
+    if key is not None:
+        raise ScenarioError([f"{path}: {key}: the scenario expands to more than {MAX_VALUES} values (YAML anchors "
+                             "and aliases repeating each other?); a scenario is a few hundred"])
     return text, raw
+
+
+#: the most values (mapping entries and list items, counted through YAML aliases) a scenario may expand to
+MAX_VALUES = 100_000
+
+
+def _oversized(raw: dict, limit: int) -> str | None:
+    """The top-level key under which the scenario passes `limit` values when its aliases are expanded
+    (an anchor bomb makes billions of a few lines), or None; stops counting at the limit."""
+    count = 0
+    for top, value in raw.items():
+        stack = [value]
+        while stack:
+            node = stack.pop()
+            count += 1
+            if count > limit:
+                return str(top)
+            if isinstance(node, dict):
+                stack.extend(node.values())
+            elif isinstance(node, list):
+                stack.extend(node)
+    return None
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -49,10 +49,16 @@ Coefficient = _quantity("dimensionless", 0.0)
 
 #: names that become file names and CSV fields (scenario, variant and FMU names): no path separators,
 #: no leading dot, no comma, quote or newline
-SAFE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,99}")
+#: a scenario or variant name: letters and digits of any script (a name such as 'Düsenströmung' is fine),
+#: '_', '.', '+', '-', starting with a letter or digit, at most 100 characters; in NFC form it names the
+#: default output folder as it is (no path separator, no control or formatting character can be in it)
+SAFE_NAME = re.compile(r"[^\W_][\w.+-]{0,99}")
 
 
 def _safe_name(value: str) -> str:
+    import unicodedata
+    if isinstance(value, str):
+        value = unicodedata.normalize("NFC", value)
     if not isinstance(value, str) or not SAFE_NAME.fullmatch(value):
         raise ValueError(f"expected a name of letters, digits and '_', '-', '.', '+' starting with a letter or "
                          f"digit (it names files), got {value!r}")
@@ -221,7 +227,7 @@ class GasSpec(Strict):
 
 class SimulationSpec(Strict):
     cycles: int = Field(2, ge=1, le=10_000, description="crank revolutions of a constant-speed run")
-    samples_per_cycle: int = Field(1440, ge=16, le=1_000_000)
+    samples_per_cycle: int = Field(1440, ge=64, le=1_000_000)  # cycle metrics need 64 (drives.MIN_CYCLE_SAMPLES)
     duration: PositiveTime | None = None
     output_step: PositiveTime | None = None
     rtol: float = Field(1e-8, gt=0, lt=1)
