@@ -226,3 +226,272 @@ def test_connections_convert_units_of_the_same_dimension(tmp_path):
     assert runs["rpm"].complete
     ratio = runs["rpm"].metrics["speed_mean"] / runs["rad/s"].metrics["speed_mean"]
     assert ratio == pytest.approx(2 * math.pi / 60, rel=2e-3)
+
+
+# ---------------------------------------------------------------- data loss: never touch what is not ours
+def test_a_symlinked_out_keeps_the_users_files_and_stays_a_link(tmp_path):
+    """--out a symlink to a folder of the user's own files: the results go into that folder beside them;
+    the link stays a link, and the user's files stay, unchanged, through a rerun (class: no loss)."""
+    mine = tmp_path / "drawings"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my notes")
+    (mine / "part.dxf").write_bytes(b"\x00\x01drawing")
+    link = tmp_path / "link"
+    link.symlink_to(mine, target_is_directory=True)
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    for _ in range(2):
+        assert run_cli("run", str(path), "--out", str(link), "-q").returncode == 0
+        assert link.is_symlink() and link.resolve() == mine.resolve()
+        assert (mine / "notes.txt").read_text() == "my notes" and (mine / "part.dxf").read_bytes() == b"\x00\x01drawing"
+        assert sorted(p.name for p in mine.iterdir()) == ["notes.txt", "part.dxf", "summary.json", "timeseries.csv"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".") and "lock" not in p.name]
+
+
+def test_a_users_files_in_a_plain_out_folder_are_never_moved(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    inode = (out / "notes.txt").stat().st_ino
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    assert run_cli("run", str(path), "--out", str(out), "-q").returncode == 0
+    assert (out / "notes.txt").stat().st_ino == inode and (out / "notes.txt").read_text() == "mine"
+
+
+def test_a_run_never_writes_over_its_own_scenario(tmp_path):
+    folder = tmp_path / "job"
+    folder.mkdir()
+    scenario = folder / "summary.json"
+    scenario.write_text(GOOD)
+    proc = run_cli("run", str(scenario), "--out", str(folder), "-q")
+    check_one_line(proc, 2, "would write over its input")
+    assert str(scenario) in proc.stderr and scenario.read_text() == GOOD
+
+
+def test_a_run_never_writes_over_its_force_spline(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    spline = out / "timeseries.csv"
+    spline.write_text("angle_deg,force_N\n0,1\n90,2\n180,1\n270,0\n")
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD + f"load: {{type: spline, file: {spline}}}\n")
+    proc = run_cli("run", str(path), "--out", str(out), "-q")
+    check_one_line(proc, 2, "would write over its input")
+    assert "angle_deg" in spline.read_text()
+
+
+def test_force_spline_never_writes_over_the_spline_its_scenario_reads(tmp_path):
+    spline = tmp_path / "resonance.csv"
+    spline.write_text("angle_deg,force_N\n0,1\n90,2\n180,1\n270,0\n")
+    before = spline.read_text()
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD + "load: {type: spline, file: resonance.csv}\n")
+    proc = run_cli("force-spline", str(path), "--out", str(tmp_path), "-q")
+    check_one_line(proc, 2, "would write over its input")
+    assert spline.read_text() == before
+
+
+def test_two_scenarios_into_one_out_at_once_leave_one_whole_run(tmp_path):
+    """Two different scenarios started together into one --out, twice: one writes its results whole, the
+    other is refused with one line (the lock is held from before the run until the files are in place);
+    the folder never mixes the two nor keeps temporaries (class: no loss)."""
+    import subprocess
+    import sys
+    from cosim.results.files import read_run
+    slow = GOOD.replace("simulation: {cycles: 2}", "simulation: {cycles: 2, samples_per_cycle: 150000}")
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text(slow.replace("name: hostile", "name: first"))
+    b.write_text(slow.replace("name: hostile", "name: second").replace("speed: 25 rad/s", "speed: 30 rad/s"))
+    out = tmp_path / "out"
+    for _ in range(2):
+        procs = [subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(p), "--out", str(out), "-q"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for p in (a, b)]
+        results = [(p.wait(timeout=120), p.stderr.read()) for p in procs]
+        codes = sorted(code for code, _ in results)
+        assert codes == [0, 2], results
+        refused = next(err for code, err in results if code == 2)
+        assert "another cosim" in refused and len(refused.strip().splitlines()) == 1
+        winner = "first" if results[0][0] == 0 else "second"
+        assert read_run(out)["summary"]["scenario"] == winner  # the SHA-256 of its time series matches too
+        assert sorted(p.name for p in out.iterdir()) == ["summary.json", "timeseries.csv"]
+
+
+# ---------------------------------------------------------------- wrong numbers: never
+def test_a_coarse_output_step_gives_no_cycle_metrics_rather_than_wrong_ones(tmp_path):
+    """A torque-driven run of 2 s sampled every 0.25 s has 9 samples, its 'last revolution' a sample or two:
+    the cycle metrics are left out and said so (summary.json and one warning line), never reported."""
+    path = tmp_path / "s.yaml"
+    path.write_text("name: coarse\n" + MECHANISM_YAML +
+                    "drive: {type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}\n"
+                    "simulation: {duration: 2 s, output_step: 0.25 s}\n")
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "out"), "-q")
+    assert proc.returncode == 0 and "cycle metrics omitted" in proc.stderr and len(proc.stderr.splitlines()) == 1
+    variant = json.loads((tmp_path / "out/summary.json").read_text())["variants"]["base"]
+    assert "torque_rms" not in variant["metrics"] and "at least 64" in variant["cycle_metrics"]
+
+
+def test_a_force_spline_with_a_byte_order_mark_keeps_its_first_point(tmp_path):
+    rows = "".join(f"{a},{100 if a == 0 else 1}\n" for a in range(0, 360, 30))  # the first point stands out
+    (tmp_path / "plain.csv").write_text(rows)
+    (tmp_path / "bom.csv").write_bytes(b"\xef\xbb\xbf" + rows.encode())
+    peaks = []
+    for name in ("plain", "bom"):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(GOOD + f"load: {{type: spline, file: {name}.csv}}\n")
+        assert run_cli("run", str(path), "--out", str(tmp_path / name), "-q").returncode == 0
+        summary = json.loads((tmp_path / name / "summary.json").read_text())
+        peaks.append(summary["variants"]["resonance"]["metrics"]["joint_B_peak"])
+    assert peaks[0] == peaks[1]
+
+
+@pytest.mark.parametrize("first", ["0x,5", "0,", "angle"])
+def test_a_malformed_first_spline_row_is_an_error_not_a_dropped_point(tmp_path, first):
+    (tmp_path / "f.csv").write_text(first + "\n" + "".join(f"{a},1\n" for a in range(30, 360, 30)))
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD + "load: {type: spline, file: f.csv}\n")
+    check_one_line(run_cli("run", str(path), "-q", cwd=tmp_path), 2, "f.csv:1: expected two numbers")
+
+
+# ---------------------------------------------------------------- one clean line, exit 2
+@pytest.mark.parametrize("drive", ["{type: constant-speed, speed: 25 rad/s}",
+                                   "{type: ramp, acceleration: 10 rad/s^2, final_speed: 30 rad/s}",
+                                   "{type: torque, stall_torque: 0.5 N*m, no_load_speed: 30 rad/s}"])
+def test_an_output_step_of_a_picosecond_is_refused(tmp_path, drive):
+    path = tmp_path / "s.yaml"
+    path.write_text("name: tiny\n" + MECHANISM_YAML + f"drive: {drive}\nsimulation: {{duration: 10 s, output_step: 1e-12 s}}\n")
+    check_one_line(run_cli("run", str(path), "--out", str(tmp_path / "o"), "-q"), 2, "max_samples", path)
+
+
+@pytest.mark.parametrize("command", [["run", "SCENARIO", "--out", "/proc/cosim-out"],
+                                     ["reproduce", "--out", "/proc/cosim-out"],
+                                     ["build-fmus", "--fmus", "/proc/cosim-out"]])
+def test_an_out_folder_under_proc_is_refused(tmp_path, command):
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    proc = run_cli(*[str(path) if c == "SCENARIO" else c for c in command], "-q" if command[0] != "build-fmus" else "--quiet")
+    check_one_line(proc, 2, "cannot be written")
+
+
+@pytest.mark.parametrize("param, fragment", [
+    ("drive.sped=1,2", "drive.sped: unknown key"),
+    ("name.x=1,2", "--param name.x: name is a value"),
+    ("drive.speed=20,nan,30", "'nan' is not a finite number"),
+    ("drive.speed=inf", "'inf' is not a finite number"),
+])
+def test_bad_sweep_grids(tmp_path, param, fragment):
+    proc = run_cli("sweep", SWEEP, "--param", param, "--out", str(tmp_path / "o"), "-q")
+    check_one_line(proc, 2, fragment)
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("address", ["not-a-url", "tcp://", "tcp://host:99999", "http//x:1"])
+def test_a_scheduler_that_is_not_an_address(tmp_path, address):
+    proc = run_cli("sweep", SWEEP, "--param", "drive.speed=20,30", "--scheduler", address, "--out", str(tmp_path / "o"), "-q")
+    check_one_line(proc, 2, "--scheduler")
+
+
+def test_tune_out_an_existing_file(tmp_path):
+    (tmp_path / "afile").write_text("x")
+    proc = run_cli("tune", str(SCENARIOS / "chapter2/table-2.3-optimal-speed-slider-crank.yaml"), "--out",
+                   str(tmp_path / "afile"))
+    check_one_line(proc, 2, "exists and is not a folder")
+    assert (tmp_path / "afile").read_text() == "x"
+
+
+def test_an_anchor_bomb_in_the_sweep_section(tmp_path):
+    levels = ['a: &a ["1", "1", "1", "1", "1", "1", "1", "1", "1"]']
+    for prev, name in zip("abcdef", "bcdefg"):
+        levels.append(f"{name}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
+    path = tmp_path / "bomb.yaml"
+    path.write_text(GOOD + "sweep:\n  parameters:\n" + "".join(f"    {line}\n" for line in levels))
+    started = time.monotonic()
+    check_one_line(run_cli("sweep", str(path), "--out", str(tmp_path / "o"), "-q"), 2, "expands to more than", path)
+    assert time.monotonic() - started < 10
+
+
+def test_a_non_ascii_name_names_its_default_folder(tmp_path):
+    """Decided: a scenario's name may hold letters of any script; without --out it runs into out/<name>."""
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD.replace("name: hostile", "name: Düsenströmung"))
+    proc = run_cli("run", str(path), "-q", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "out" / "Düsenströmung" / "summary.json").is_file()
+
+
+def test_a_full_disk_while_writing_is_one_line(tmp_path, monkeypatch):
+    """ENOSPC while a sweep writes its table: one line naming the file, exit 1, the folder as it was."""
+    import errno
+    import cosim.analysis.sweep_output as output
+
+    def full(path, text):
+        raise OSError(errno.ENOSPC, "No space left on device", str(path))
+    monkeypatch.setattr(output, "atomic_write_text", full)
+    proc = run_cli("sweep", SWEEP, "--param", "drive.speed=20,30", "--out", str(tmp_path / "o"), "-q", "--workers", "1")
+    check_one_line(proc, 1, "No space left on device")
+    assert "sweep.csv" in proc.stderr
+
+
+def _free_port() -> int:
+    import socket
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_sweep_whose_last_dask_worker_dies_keeps_what_finished(tmp_path, monkeypatch):
+    """The only Dask worker is killed once the first batch is back: the sweep does not wait for ever. With
+    no live worker for NO_WORKER_TIMEOUT (3 s here, 60 s by default) the points still out fail, named with
+    their count in one line, the finished ones are written to sweep.csv, and the exit code is 1 (class: no
+    hang)."""
+    pytest.importorskip("distributed")
+    import csv
+    import os
+    import signal
+    import subprocess
+    import sys
+    import threading
+    import cosim.analysis.sweep as sweep
+    monkeypatch.setattr(sweep, "NO_WORKER_TIMEOUT", 3.0)
+    monkeypatch.setattr(sweep, "GATHER_TIMEOUT", 2.0)
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    bin_dir = os.path.dirname(sys.executable)
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    scheduler = subprocess.Popen([os.path.join(bin_dir, "dask"), "scheduler", "--port", str(port), "--no-dashboard"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path, env=env)
+    worker = subprocess.Popen([os.path.join(bin_dir, "dask"), "worker", address, "--no-nanny", "--nthreads", "1",
+                               "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path,
+                              env=env)
+    try:
+        from dask.distributed import Client
+        with Client(address, timeout="20s") as watcher:
+            watcher.wait_for_workers(1, timeout=30)
+
+            def kill_after_the_first_batch():
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline:
+                    done = watcher.run_on_scheduler(
+                        lambda dask_scheduler: sum(ts.state == "memory" for ts in dask_scheduler.tasks.values()))
+                    if done:  # a batch is back: cosim fetches it at once (a second is plenty), then the kill
+                        time.sleep(1.0)
+                        worker.send_signal(signal.SIGKILL)
+                        return
+                    time.sleep(0.05)
+            killer = threading.Thread(target=kill_after_the_first_batch, daemon=True)
+            killer.start()
+            started = time.monotonic()
+            proc = run_cli("sweep", SWEEP, "--param", "drive.speed=10:50:0.01rad/s", "--scheduler", address,
+                           "--out", str(tmp_path / "o"), "-q")
+            killer.join(timeout=5)
+        assert time.monotonic() - started < 60
+        assert proc.returncode == 1, proc.stderr
+        lines = [line for line in proc.stderr.splitlines() if "error" in line]
+        assert len(lines) == 1 and "point(s) failed" in lines[0] and "no live worker for 3 s" in lines[0], proc.stderr
+        with open(tmp_path / "o" / "sweep.csv") as fh:
+            rows = list(csv.reader(line for line in fh if not line.startswith("#")))
+        assert 1 < len(rows) < 8002  # the finished points (and the header), not all 8002
+    finally:
+        for p in (worker, scheduler):
+            p.kill()
+            p.wait(timeout=10)

@@ -170,9 +170,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with exclusive(out_dir):
         results = run_points(setup, points, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
         failed = [r for r in results if r.error is not None]
-        for r in failed:
-            _error(f"{setup.path}: point {r.point.variant} " + ", ".join(f"{k}={v}" for k, v in r.point.overrides)
-                   + f" failed: {r.error}")
+        by_reason: dict[str, list] = {}
+        for r in failed:  # one line per reason, naming its points (the first few) and how many
+            by_reason.setdefault(r.error, []).append(r.point)
+        for reason, lost in by_reason.items():
+            named = "; ".join(f"{p.variant} " + ", ".join(f"{k}={v}" for k, v in p.overrides) for p in lost[:5])
+            more = f" and {len(lost) - 5} more" if len(lost) > 5 else ""
+            _error(f"{setup.path}: {len(lost)} point(s) failed ({named}{more}): {reason}")
         if len(failed) == len(results):
             _error(f"{setup.path}: every point failed; {out_dir}/ is left as it was")
             return EXIT_FAILED
@@ -180,7 +184,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"{len(results) - len(failed)} of {len(results)} points in {time.perf_counter() - started:.2f} s; "
               f"wrote {', '.join(str(f) for f in files)}")
-    return EXIT_OK if len(failed) < len(results) else EXIT_FAILED
+    return EXIT_FAILED if len(failed) == len(results) or any(r.lost for r in failed) else EXIT_OK
 
 
 def cmd_tune(args: argparse.Namespace) -> int:

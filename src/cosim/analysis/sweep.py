@@ -15,6 +15,7 @@ import re
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -103,6 +104,8 @@ class PointResult:
     parameters: dict[str, float] = field(default_factory=dict)  # SI values as validated
     metrics: dict[str, float] = field(default_factory=dict)
     error: str | None = None
+    #: the point did not run at all (its worker or cluster was lost): the sweep is then incomplete
+    lost: bool = False
 
 
 class SweepSetup:
@@ -225,26 +228,72 @@ def _die_with_parent() -> None:
         pass
 
 
-def _collect_dask(client, futures, collect) -> None:
-    """Collect futures as they finish; say when workers are lost, and give up when none is left."""
+#: a Dask worker whose last heartbeat is older than this [s] is taken as gone (killed, its host down)
+HEARTBEAT_TIMEOUT = 30.0
+#: the longest wait [s] for the result of a finished batch (its worker may die before it is fetched)
+GATHER_TIMEOUT = 10.0
+
+
+@contextmanager
+def _quiet_dask_logs():
+    """Dask's own log lines about a lost worker (and asyncio's about the fetch it abandons) stay out of the
+    output while cosim collects: cosim says what was lost itself, in one line."""
+    import logging
+    loggers = [logging.getLogger(name) for name in ("distributed", "distributed.client", "asyncio")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels):
+            lg.setLevel(level)
+
+
+def _live_workers(client) -> int:
+    """The workers of the cluster that have been heard from within HEARTBEAT_TIMEOUT."""
+    now = time.time()
+    workers = client.scheduler_info().get("workers", {})
+    return sum(1 for w in workers.values() if now - float(w.get("last_seen", now)) <= HEARTBEAT_TIMEOUT)
+
+
+def _collect_dask(client, submitted: dict, collect, lose) -> None:
+    """Collect the batches `submitted` ({future: batch}) as they finish. When the cluster has had no live
+    worker for NO_WORKER_TIMEOUT seconds (killed, or silent for HEARTBEAT_TIMEOUT: so at most
+    NO_WORKER_TIMEOUT + HEARTBEAT_TIMEOUT after the last one died), the batches still out are given up:
+    `lose(batch, why)` marks their points failed, and what was finished is kept. A batch whose task
+    failed (a worker lost too often) is lost the same way."""
     from dask.distributed import wait
-    pending, known, alone_since = set(futures), None, None
+    pending, known, alone_since = set(submitted), None, None
     while pending:
         try:
             done, pending = wait(list(pending), timeout=2.0, return_when="FIRST_COMPLETED")
         except TimeoutError:
             done = set()
         for fut in done:
-            collect(fut.result())
-        workers = len(client.scheduler_info().get("workers", {}))
+            try:  # bounded: a result held by a worker that just died is rescheduled, and would be waited for
+                result = fut.result(timeout=GATHER_TIMEOUT)
+            except TimeoutError:
+                pending.add(fut)
+                continue
+            except Exception as exc:  # KilledWorker and the like: the batch did not run
+                lose(submitted[fut], f"lost on the Dask cluster ({type(exc).__name__}: {str(exc)[:200]})")
+                continue
+            collect(result)
+        workers = _live_workers(client)
         if known is not None and workers < known:
             print(f"cosim: warning: the Dask cluster lost {known - workers} worker(s); {workers} left", file=sys.stderr)
         known = workers
         if workers == 0 and pending:
             alone_since = alone_since or time.monotonic()
             if time.monotonic() - alone_since > NO_WORKER_TIMEOUT:
-                raise RunError(f"the Dask cluster has had no worker for {NO_WORKER_TIMEOUT:g} s; "
-                               f"{len(pending)} batch(es) of points did not run")
+                why = f"not run: the Dask cluster had no live worker for {NO_WORKER_TIMEOUT:g} s"
+                lost = 0
+                for fut in pending:
+                    fut.cancel()
+                    lost += lose(submitted[fut], why)
+                print(f"cosim: warning: {lost} point(s) {why}; the finished ones are kept", file=sys.stderr)
+                return
         else:
             alone_since = None
 
@@ -303,6 +352,13 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
                 on_result(r)
         bar.update(len(batch_results))
 
+    def lose(batch, why: str) -> int:
+        """Mark the points of a batch that did not run as failed (once); returns how many."""
+        lost = [(index, PointResult(point, error=why, lost=True)) for index, _, point in batch
+                if results[index] is None]
+        collect(lost)
+        return len(lost)
+
     try:
         if scheduler is not None:
             try:
@@ -313,9 +369,9 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
                 client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT}s")
             except (OSError, TimeoutError) as exc:
                 raise RunError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
-            with client:
-                futures = [client.submit(_evaluate_batch, str(setup.path), b, pure=False) for b in batches]
-                _collect_dask(client, futures, collect)
+            with client, _quiet_dask_logs():
+                submitted = {client.submit(_evaluate_batch, str(setup.path), b, pure=False): b for b in batches}
+                _collect_dask(client, submitted, collect, lose)
         elif workers == 1:
             for b in batches:
                 collect(_evaluate_batch(str(setup.path), b))
