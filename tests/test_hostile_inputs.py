@@ -52,6 +52,7 @@ SCENARIO_CASES = [
      "fmus.motor.start.tau"),
     ("unit mismatch", MOTOR.replace("[mechanism.crank_speed, motor.w]", "[mechanism.slider_position, motor.w]"),
      2, "unit mismatch"),
+    ("step of an ME FMU", MOTOR.replace("DCShuntMotor.fmu}", "DCShuntMotor.fmu, step: 0.1 ms}"), 2, "fmus.motor.step"),
     ("offset too large", GOOD.replace("type: slider-crank", "type: offset-slider-crank\n  geometry: {offset: 1 m}"),
      2, "offset"),
 ]

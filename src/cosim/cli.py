@@ -269,33 +269,42 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
-    from .results.files import check_out_dir
+    from .results.files import check_out_dir, exclusive
     out = check_out_dir(Path(args.out) if args.out else Path("reports") / args.study)
-    print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
+    with exclusive(out):
+        print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
 
 
 def cmd_report(args: argparse.Namespace) -> int:
     from .report.html import build_report
-    from .results.files import check_out_dir
-    print(f"report: {build_report([Path(f) for f in args.results], check_out_dir(Path(args.out)))}")
+    from .results.files import check_out_dir, exclusive
+    out = check_out_dir(Path(args.out))
+    with exclusive(out):
+        print(f"report: {build_report([Path(f) for f in args.results], out)}")
     return EXIT_OK
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """Run every committed scenario and every registered study, then build the report (the README's
     main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
+    from .results.files import check_out_dir, exclusive
+    out = check_out_dir(Path(args.out))
+    files = sorted(Path(args.scenarios).rglob("*.yaml"))
+    if not files:
+        raise InputError(f"{args.scenarios}: no scenario files")
+    with exclusive(out):
+        return _reproduce(args, out, files)
+
+
+def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
     from .api import run_scenario
     from .assemble import assemble_scenario
     from .progress import progress_bar
     from .report.html import build_report
     from .report.studies import STUDIES, study_builder
-    from .results.files import check_out_dir, summary_dict, write_results
+    from .results.files import summary_dict, write_results
     from .scenario.loader import load_scenario
-    out = check_out_dir(Path(args.out))
-    files = sorted(Path(args.scenarios).rglob("*.yaml"))
-    if not files:
-        raise InputError(f"{args.scenarios}: no scenario files")
     started = time.perf_counter()
     run_dirs, failed = [], []
     bar = progress_bar(files, show=not args.quiet, desc="reproduce", unit="scenario")

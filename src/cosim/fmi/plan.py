@@ -410,6 +410,9 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                                 + ("; gas: coolprop-constant sets R and gamma only" if fs.gas == "coolprop" else ""))
         # every numeric output (Float, Integer, Enumeration, Boolean) is recorded and connectable as a float
         outputs = [n for n in fmu.names("output") if fmu.variables[n].kind in NUMERIC]
+        if fs.step is not None and interface is Interface.MODEL_EXCHANGE:
+            problems.append(f"{key}.step: the FMU runs as Model Exchange, in the solve, with no communication "
+                            "step; remove step or give interface: co-simulation")
         step = (communication_step(fs.step, fmu.default_step, spec.simulation.output_step)
                 if interface is Interface.CO_SIMULATION else None)
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
