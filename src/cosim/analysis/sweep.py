@@ -142,6 +142,15 @@ class SweepSetup:
         for key in grid:
             node: Any = self.scenario.raw
             parts = key.split(".")
+            if parts[0] in ("variants", "sweep", "tune", "published", "name"):
+                raise ScenarioError([f"{self.path}: --param {key}: a sweep varies the scenario's values, not its "
+                                     f"{parts[0]} (each point runs every selected variant)"])
+            target = self.scenario.raw
+            for part in parts:
+                target = target.get(part) if isinstance(target, dict) else None
+            if isinstance(target, dict):
+                raise ScenarioError([f"{self.path}: --param {key}: {key} is a section, not a value; sweep a value "
+                                     f"inside it ({key}.{next(iter(target), 'KEY')})"])
             for depth, part in enumerate(parts[:-1]):
                 node = node.get(part) if isinstance(node, dict) else None
                 if node is not None and not isinstance(node, dict):
@@ -152,15 +161,18 @@ class SweepSetup:
         """Raise ScenarioError when no point is valid (a misspelt key, a wrong unit), one line per distinct
         problem with an example point; points that are invalid among valid ones are reported as failed
         points when the sweep runs."""
-        problems: dict[str, str] = {}
+        problems: dict[str, tuple[str, str, int]] = {}  # key -> (first message, its point, how many points)
         for point in points:
             _, _, found = build_variant(point.variant, self.variant_raw(point), self.path.parent)
             if not found:
                 return
             label = ", ".join(f"{k}={v}" for k, v in point.overrides)
             for m in found:
-                problems.setdefault(m, label)
-        lines = [f"{self.path}: {m} (every point of the grid fails so; e.g. {label})" for m, label in problems.items()]
+                key = m.split(":", 1)[0]
+                first, where, count = problems.get(key, (m, label, 0))
+                problems[key] = (first, where, count + 1)
+        lines = [f"{self.path}: {m} (every point of the grid fails; e.g. {label}{f', and {n - 1} more' if n > 1 else ''})"
+                 for m, label, n in problems.values()]
         raise ScenarioError(lines[:10] or [f"{self.path}: no points to run"])
 
     def points(self, grid: dict[str, list[Any]], variants: Iterable[str] | None = None) -> list[SweepPoint]:
