@@ -137,25 +137,24 @@ class SweepSetup:
         return tree
 
     def check_paths(self, grid: dict[str, list[Any]]) -> None:
-        """InputError for a swept key that passes through a value instead of a section (name.x): it cannot
-        name anything in a scenario."""
+        """ScenarioError for a swept key that cannot name a value of the scenario: one through a value
+        (name.x), one naming a whole section (drive), or one in the variants, sweep, tune, published or
+        name sections."""
         for key in grid:
-            node: Any = self.scenario.raw
             parts = key.split(".")
-            if parts[0] in ("variants", "sweep", "tune", "published", "name"):
-                raise ScenarioError([f"{self.path}: --param {key}: a sweep varies the scenario's values, not its "
-                                     f"{parts[0]} (each point runs every selected variant)"])
-            target = self.scenario.raw
-            for part in parts:
-                target = target.get(part) if isinstance(target, dict) else None
-            if isinstance(target, dict):
-                raise ScenarioError([f"{self.path}: --param {key}: {key} is a section, not a value; sweep a value "
-                                     f"inside it ({key}.{next(iter(target), 'KEY')})"])
+            node: Any = self.scenario.raw
             for depth, part in enumerate(parts[:-1]):
                 node = node.get(part) if isinstance(node, dict) else None
                 if node is not None and not isinstance(node, dict):
                     raise ScenarioError([f"{self.path}: --param {key}: {'.'.join(parts[:depth + 1])} is a value "
                                          f"({node!r}), not a section, so it has no key {parts[depth + 1]!r}"])
+            if parts[0] in ("variants", "sweep", "tune", "published", "name"):
+                raise ScenarioError([f"{self.path}: --param {key}: a sweep varies the scenario's values, not its "
+                                     f"{parts[0]} (each point runs every selected variant)"])
+            target = node.get(parts[-1]) if isinstance(node, dict) else None
+            if isinstance(target, dict):
+                raise ScenarioError([f"{self.path}: --param {key}: {key} is a section, not a value; sweep a value "
+                                     f"inside it ({key}.{next(iter(target), 'KEY')})"])
 
     def check_any_valid(self, points: Iterable[SweepPoint]) -> None:
         """Raise ScenarioError when no point is valid (a misspelt key, a wrong unit), one line per distinct
