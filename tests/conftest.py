@@ -174,51 +174,22 @@ def cs_motor_fmu(tmp_path_factory) -> Path:
     return build_cs_fmu(tmp_path_factory.mktemp("cs") / "DCShuntMotorCS.fmu")
 
 
-@pytest.fixture(scope="session")
-def bouncing_ball_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("bouncing_ball_me", "bouncing_ball", tmp_path_factory.mktemp("bb") / "BouncingBall.fmu")
+def _c_fmu_fixture(folder: str, identifier: str, file_name: str):
+    """A session fixture that builds the hand-written C FMU of tests/data/<folder> once."""
+    @pytest.fixture(scope="session")
+    def fixture(tmp_path_factory) -> Path:
+        return build_c_fmu(folder, identifier, tmp_path_factory.mktemp(identifier) / file_name)
+    return fixture
 
 
-@pytest.fixture(scope="session")
-def bouncing_ball3_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("bouncing_ball3", "bouncing_ball3", tmp_path_factory.mktemp("bb3") / "BouncingBall3.fmu")
-
-
-@pytest.fixture(scope="session")
-def gain_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("gain_me", "gain", tmp_path_factory.mktemp("gain") / "Gain.fmu")
-
-
-@pytest.fixture(scope="session")
-def relay_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("relay_me", "relay", tmp_path_factory.mktemp("relay") / "Relay.fmu")
-
-
-@pytest.fixture(scope="session")
-def counter_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("counter_me", "counter", tmp_path_factory.mktemp("counter") / "Counter.fmu")
-
-
-@pytest.fixture(scope="session")
-def switch_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("switch_me", "switch", tmp_path_factory.mktemp("switch") / "Switch.fmu")
-
-
-@pytest.fixture(scope="session")
-def counter_cs_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("counter_cs", "counter_cs", tmp_path_factory.mktemp("counter_cs") / "CounterCS.fmu")
-
-
-@pytest.fixture(scope="session")
-def feedthrough_cs_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("feedthrough_cs", "feedthrough_cs", tmp_path_factory.mktemp("feedthrough_cs") / "FeedThroughCS.fmu")
-
-
-@pytest.fixture(scope="session")
-def discrete_in_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("discrete_in_me", "discrete_in", tmp_path_factory.mktemp("discrete_in") / "DiscreteIn.fmu")
-
-
-@pytest.fixture(scope="session")
-def decay3_fmu(tmp_path_factory) -> Path:
-    return build_c_fmu("decay3", "decay3", tmp_path_factory.mktemp("decay3") / "Decay3.fmu")
+#: the hand-written test FMUs (tests/data/<folder>: C source and modelDescription.xml), built at test time
+bouncing_ball_fmu = _c_fmu_fixture("bouncing_ball_me", "bouncing_ball", "BouncingBall.fmu")
+bouncing_ball3_fmu = _c_fmu_fixture("bouncing_ball3", "bouncing_ball3", "BouncingBall3.fmu")
+gain_fmu = _c_fmu_fixture("gain_me", "gain", "Gain.fmu")
+relay_fmu = _c_fmu_fixture("relay_me", "relay", "Relay.fmu")
+counter_fmu = _c_fmu_fixture("counter_me", "counter", "Counter.fmu")
+switch_fmu = _c_fmu_fixture("switch_me", "switch", "Switch.fmu")
+counter_cs_fmu = _c_fmu_fixture("counter_cs", "counter_cs", "CounterCS.fmu")
+feedthrough_cs_fmu = _c_fmu_fixture("feedthrough_cs", "feedthrough_cs", "FeedThroughCS.fmu")
+discrete_in_fmu = _c_fmu_fixture("discrete_in_me", "discrete_in", "DiscreteIn.fmu")
+decay3_fmu = _c_fmu_fixture("decay3", "decay3", "Decay3.fmu")

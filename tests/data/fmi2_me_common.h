@@ -50,5 +50,14 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size
 fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
 fmi2Status fmi2Reset(fmi2Component c) { return fmi2OK; }
 void fmi2FreeInstance(fmi2Component c) { free(c); }
+/* a Co-Simulation-only FMU defines COSIM_FMU_CS_ONLY: the Model Exchange functions fail */
+#ifdef COSIM_FMU_CS_ONLY
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) { return fmi2Error; }
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { return fmi2Error; }
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) { return fmi2Error; }
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) { return fmi2Error; }
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) { return fmi2Error; }
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) { return fmi2Error; }
+#endif
 
 #endif

@@ -10,6 +10,7 @@
 #include "fmi2Functions.h"
 #define COSIM_FMU_TYPED
 #define COSIM_FMU_STATUS
+#define COSIM_FMU_CS_ONLY
 #include "fmi2_me_common.h"
 
 enum { LEVEL, CLOCK, NREALS };        /* Real value references */
@@ -84,10 +85,3 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
     return fmi2OK;
 }
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) { return fmi2Error; }
-/* Model Exchange functions the shared header does not give (not used: this FMU is Co-Simulation only) */
-fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) { return fmi2Error; }
-fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { return fmi2Error; }
-fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) { return fmi2Error; }
-fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) { return fmi2Error; }
-fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) { return fmi2Error; }
-fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) { return fmi2Error; }

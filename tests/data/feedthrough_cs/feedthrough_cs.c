@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "fmi2Functions.h"
+#define COSIM_FMU_CS_ONLY
 #include "fmi2_me_common.h"
 
 enum { U, Y, NREALS };
@@ -34,9 +35,3 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], fmi2Real v[]) { return fmi2Error; }
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) { ((Model *)c)->time = t + h; return fmi2OK; }
 fmi2Status fmi2CancelStep(fmi2Component c) { return fmi2Error; }
-fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) { return fmi2Error; }
-fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { return fmi2Error; }
-fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) { return fmi2Error; }
-fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) { return fmi2Error; }
-fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) { return fmi2Error; }
-fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) { return fmi2Error; }
