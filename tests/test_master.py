@@ -6,7 +6,8 @@ import textwrap
 import numpy as np
 import pytest
 
-from conftest import ROOT, patched_fmu, read_timeseries, run_cli
+import cosim
+from conftest import MECHANISM_YAML, ROOT, patched_fmu, read_timeseries, run_cli
 
 BASE = textwrap.dedent("""\
     name: coupled-check
@@ -287,3 +288,21 @@ def test_a_crashing_or_hanging_fmu_in_process_isolation(tmp_path, bouncing_ball_
     direct.write_text(good.read_text().replace(", isolation: process, fmu_timeout: 2 s", ""))
     proc, plain = run(tmp_path, direct, "direct")
     assert plain["variants"]["base"]["metrics"] == isolated["variants"]["base"]["metrics"]
+
+
+def test_the_coupled_system_keeps_to_thirty_attributes(tmp_path):
+    """CPython shares an object's attribute key table only up to 30 keys; beyond, every attribute read of
+    the right-hand side is slower (measured: 2-3 % of the compressor's right-hand side)."""
+    from cosim.engine.coupled import CoupledSystem
+    path = tmp_path / "m.yaml"
+    path.write_text("name: m\n" + MECHANISM_YAML + textwrap.dedent(f"""\
+        fmus:
+          motor: {{path: {ROOT / "fmus/DCShuntMotor.fmu"}}}
+        connections:
+          - [mechanism.crank_speed, motor.w]
+          - [motor.tau, mechanism.crank_torque]
+        drive: {{type: torque}}
+        simulation: {{duration: 0.1 s}}
+        """))
+    with CoupledSystem(cosim.load(path).system()) as coupled:
+        assert len(vars(coupled)) <= 30, sorted(vars(coupled))

@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from contextlib import ExitStack
 from dataclasses import dataclass, field
+from functools import partial
+from typing import Any
 
 import numpy as np
 
@@ -28,9 +30,10 @@ MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank
 TIME, ANGLE, SPEED, POSITION, VELOCITY, FORCE, TORQUE = range(len(MECHANISM_SIGNALS))
 
 
-@dataclass
+@dataclass(slots=True)
 class _Coupled:
-    """An instantiated FMU with its accessors for the connected inputs and the needed outputs."""
+    """An instantiated FMU with its accessors for the connected inputs and the needed outputs (slots: the
+    right-hand side reads its fields at every evaluation)."""
 
     name: str
     model_exchange: bool  # else co-simulation
@@ -72,6 +75,13 @@ class _Coupled:
     #: whether this FMU's outputs can come back to its own inputs (through FMUs or a torque-driven
     #: mechanism): only then is its coupling defect a measure of the coupling's convergence
     in_loop: bool = True
+    #: the accessors (`setup_accessors`) of the inputs set in the right-hand side, the discrete inputs, the
+    #: outputs something needs and the recorded ones, and the inputs' buffer
+    inputs: Any = None
+    discrete_inputs: Any = None
+    outputs: Any = None
+    recorded: Any = None
+    _input_buffer: Any = None
 
     def setup_accessors(self) -> None:
         self.inputs = self.instance.values(self.input_names)
@@ -106,8 +116,23 @@ class _Coupled:
         return any(abs(t - tc) <= eps for tc in self.cs_times[-2:])
 
 
+@dataclass(frozen=True)
+class _DiscreteWiring:
+    """The ME FMUs with connected discrete inputs (`fed`), and whether a CS output feeds one (the solve then
+    stops at every communication point, where such a source changes) or a continuous signal does (the
+    mechanism's, an ME FMU's continuous output: it is sampled and held at the output samples, where the
+    solve stops)."""
+
+    fed: list
+    from_cs: bool = False
+    from_continuous: bool = False
+
+
 class CoupledSystem:
-    """Mechanism plus FMUs (possibly none); use as a context manager (FMUs are released on exit)."""
+    """Mechanism plus FMUs (possibly none); use as a context manager (FMUs are released on exit).
+
+    Its attributes stay at most 30: CPython shares one key table among an object's attribute dicts only up
+    to 30 keys, and the right-hand side's attribute reads are measurably slower beyond (2-3 %)."""
 
     def __init__(self, system):
         self.system = system
@@ -159,7 +184,7 @@ class CoupledSystem:
         # the signals at t = 0, so that every FMU starts from its connected inputs (set in initialisation
         # mode, as simulate_fmu does): the mechanism's first, each FMU's outputs as it is initialised
         self.v = [0.0] * len(self.signal_names)
-        self._discrete_me_signals: set[int] = set()
+        discrete_me_signals: set[int] = set()  # the discrete outputs of ME FMUs (they change at events only)
         if self.torque_driven:
             angle, speed = self.drive.initial_angle, self.drive.initial_speed
         else:
@@ -205,7 +230,7 @@ class CoupledSystem:
                              outputs_in_rhs=self.torque_driven or any(f"{fp.name}.{v}" in fmu_inputs for v in outputs),
                              step=fp.step)
             if me:  # the discrete outputs of an ME FMU change at its events only
-                self._discrete_me_signals |= {index[f"{fp.name}.{n}"] for n in outputs if _discrete(fmu.variables[n])}
+                discrete_me_signals |= {index[f"{fp.name}.{n}"] for n in outputs if _discrete(fmu.variables[n])}
             block.time_offset = instance.time_offset
             block.discrete_names = [c.destination.variable for c in discrete]
             block.discrete_sources = [(index[str(c.source)], c.scale, c.offset) for c in discrete]
@@ -234,7 +259,9 @@ class CoupledSystem:
                 block.state_names = fmu.state_names
                 offset += n
                 set_time, component, states, set_states, state_args = instance.fast_setters()
-                block.fast = (set_time, component, instance.time_offset, states, block.state_slice, set_states, state_args,
+                if instance.time_offset:  # the FMU's time is the run's plus its startTime (rare: a wrapper)
+                    set_time = partial(_shifted_set_time, set_time, instance.time_offset)
+                block.fast = (set_time, component, states, block.state_slice, set_states, state_args,
                               *block.inputs.raw_setter())
                 block.fast_derivatives = instance.fast_derivatives()
                 if continuous_states:  # the plan has checked that each names a continuous state (its elements)
@@ -250,11 +277,9 @@ class CoupledSystem:
         # the stepped solve, whose steps (bounded by the output step) carry their event machinery
         self.placeholder_state = offset == 0 and any(b.model_exchange for b in self.blocks)
         self.size = offset or int(self.placeholder_state)
-        self.mech_inputs = {
-            target: [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
-                     if c.destination == Endpoint("mechanism", target)]
-            for target in ("slider_force", "crank_torque")}
-        self._force_inputs, self._torque_inputs = self.mech_inputs["slider_force"], self.mech_inputs["crank_torque"]
+        self._force_inputs, self._torque_inputs = (
+            [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
+             if c.destination == Endpoint("mechanism", target)] for target in ("slider_force", "crank_torque"))
         #: the FMU outputs of a connection cycle (plan.cyclic), iterated to a fixed point in `update`
         self._loop_signals = ([j for b in self.blocks for j in b.output_index] if plan.cyclic else None)
         self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
@@ -263,15 +288,11 @@ class CoupledSystem:
         self._sole_states = (self._me_states[0] if not self.torque_driven and len(self._me_states) == 1
                              and self._me_states[0].state_slice == slice(0, self.size) else None)
         self._cs_blocks = self.cs_blocks()
-        #: ME FMUs with discrete inputs, and whether a CS output feeds one (then the solve stops at every
-        #: communication point, where such a source changes)
-        self._discretely_fed = [b for b in self.blocks if b.discrete_sources]
+        fed = [b for b in self.blocks if b.discrete_sources]
         cs_signals = {j for b in self._cs_blocks for j in b.output_index}
-        sources = {j for b in self._discretely_fed for j, _, _ in b.discrete_sources}
-        self.discrete_from_cs = bool(sources & cs_signals)
-        #: whether a continuous signal (the mechanism's, an ME FMU's continuous output) feeds a discrete input:
-        #: it is then sampled and held at the output samples, where the solve stops
-        self.discrete_from_continuous = any(j not in cs_signals and j not in self._discrete_me_signals for j in sources)
+        sources = {j for b in fed for j, _, _ in b.discrete_sources}
+        self.discrete = _DiscreteWiring(fed, bool(sources & cs_signals),
+                                        any(j not in cs_signals and j not in discrete_me_signals for j in sources))
         self._mark_loops()
         # a CS input fed by another CS FMU's output: (input position, source block, output position, scale,
         # offset), so that at a communication point it is set from the source's new value (feed-through)
@@ -354,9 +375,8 @@ class CoupledSystem:
             if b.model_exchange:
                 # the FMU's C functions straight from preallocated buffers; the statuses are or-ed
                 # (0 OK, 1 Warning pass) and a failure is repeated through the checked calls, which name it
-                (set_time, component, offset, states, state_slice, set_states, state_args, buffer, set_inputs,
-                 input_args) = b.fast
-                status = set_time(component, t + offset)  # the FMU's time (its startTime at the run's 0)
+                set_time, component, states, state_slice, set_states, state_args, buffer, set_inputs, input_args = b.fast
+                status = set_time(component, t)
                 if states is not None:
                     states[:] = y[state_slice]
                     status |= set_states(*state_args)
@@ -409,13 +429,13 @@ class CoupledSystem:
     @property
     def has_discrete_inputs(self) -> bool:
         """Whether an ME FMU has connected discrete inputs (set in Event Mode only)."""
-        return bool(self._discretely_fed)
+        return bool(self.discrete.fed)
 
     def discrete_input_changes(self) -> list[_Coupled]:
         """The ME FMUs whose discrete inputs' sources (in `v`, as the last `update` left them) differ from
         the values last set: each such change is an event of that FMU."""
         v = self.v
-        return [b for b in self._discretely_fed
+        return [b for b in self.discrete.fed
                 if [v[j] * k + o for j, k, o in b.discrete_sources] != b.discrete_set]
 
     def set_discrete_inputs(self, b: _Coupled) -> None:
@@ -551,6 +571,11 @@ class CoupledSystem:
                 b.instance.set_state(state)
                 b.instance.free_state(state)
             h /= 2
+
+
+def _shifted_set_time(set_time, shift: float, component, t: float) -> int:
+    """fmi2/fmi3SetTime at the FMU's own time, the run's t plus its default experiment's startTime."""
+    return set_time(component, t + shift)
 
 
 def _discrete(info) -> bool:

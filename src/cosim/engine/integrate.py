@@ -124,9 +124,9 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 terminate request."""
                 bound = min(duration, events.next_time_event(), clock.stop.time if clock.stop else np.inf,
                             # a CS output feeding a discrete input changes at the next communication point
-                            clock.t if system.discrete_from_cs and clock.t > t + 1e-12 * max(1.0, t) else np.inf,
+                            clock.t if system.discrete.from_cs and clock.t > t + 1e-12 * max(1.0, t) else np.inf,
                             # a continuous signal feeding a discrete input is sampled at the output samples
-                            next_sample_after(t) if system.discrete_from_continuous else np.inf)
+                            next_sample_after(t) if system.discrete.from_continuous else np.inf)
                 return SOLVERS[sim.method](system.derivative, t, y, bound, rtol=sim.rtol, atol=sim.atol,
                                            max_step=max_step)
 
