@@ -15,7 +15,8 @@ FILES = [f for f in sorted(SCENARIOS.rglob("*.yaml")) if load_scenario(f).spec.p
 CHECKED_ELSEWHERE = {"chapter3/section-3.9-dc-motor-slider-crank.yaml": "tests/test_master.py",
                      "chapter3/section-3.9-dc-motor-scotch-yoke.yaml": "tests/test_master.py",
                      "punch_press/table-5.9-servo.yaml": "tests/test_punch_press_study.py",
-                     "compressor/fig-5.3-pressure-build-up.yaml": "tests/test_compressor_study.py"}
+                     "compressor/fig-5.3-pressure-build-up.yaml": "tests/test_compressor_study.py",
+                     "punch_press/fig-5.12-5.13-ramp.yaml": "tests/test_punch_press_study.py"}
 
 
 def rows_of(relative: str) -> list[Row]:

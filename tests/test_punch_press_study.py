@@ -125,7 +125,7 @@ def test_study_report_is_complete(tmp_path):
     import re
 
     from cosim.report.studies import study_builder
-    study_builder("punch_press")(tmp_path / "report", progress=False)
+    study = study_builder("punch_press")(tmp_path / "report", progress=False)
     text = (tmp_path / "report" / "README.md").read_text()
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert len(images) == 4 and all((tmp_path / "report" / i).stat().st_size > 10_000 for i in images)
@@ -136,3 +136,11 @@ def test_study_report_is_complete(tmp_path):
     verdicts = [line.split(" | ")[7] for line in rows]
     assert len(rows) >= MIN_ROWS and set(verdicts) <= {"reproduced", "fitted", "deviates", "not reproducible"}
     assert "UNEXPLAINED" not in table
+    # the rows of the quantities the study computes, as check_verdicts does for run metrics (the study is
+    # where "punch_press/fig-5.12-5.13-ramp.yaml" is checked: its narrow region's speed)
+    computed = study.rows
+    assert {r.metric for r in computed} >= {"narrow_region_speed"}
+    assert all(r.consistent and r.explanation != "UNEXPLAINED" for r in computed), [
+        (r.metric, r.simulated, r.verdict) for r in computed if not r.consistent]
+    narrow = next(r for r in computed if r.metric == "narrow_region_speed")
+    assert f"{narrow.simulated:.2f} rad/s" in text  # the report's text is the computed number, not a fixed one

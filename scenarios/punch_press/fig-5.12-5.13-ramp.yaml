@@ -19,3 +19,8 @@ variants:
   gravity-conventional: {spring: null, mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
   gravity-without-preload: {spring: {preload: 0 N}, mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
   gravity-with-preload: {mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
+published:   # Fig. 5.12, text: "a narrow region near 17.1 rad/s"
+  resonance:
+    narrow_region_speed: {value: 17.1, rounding: 0.05, computed_by: punch_press, source: "Fig. 5.12, text",
+                          expect: deviates,
+                          cause: "the narrowest per-revolution torque range of the ramp lies below sqrt(k / m) = 17.1 rad/s, at 15.65 rad/s: the slider-crank's resonance lies below the Eq. 2.3 estimate (the rod's inertia and the second harmonic, as Table 2.3's optimum 47.67 < 50 rad/s); 17.1 rad/s is the tuning speed the text names, the plot is not read finer (one revolution spans 0.4 rad/s of the ramp)"}

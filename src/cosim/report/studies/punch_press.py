@@ -27,6 +27,13 @@ def _envelope(r):
     speed, low = per_revolution(r.series, "torque", np.min)
     return speed, low, per_revolution(r.series, "torque", np.max)[1]
 
+def narrowest_speed(r) -> float:
+    """The crank speed [rad/s] of the revolution whose input-torque range (max - min) is the smallest in a
+    ramp run: where the spring cancels the reciprocating inertia best (Fig. 5.12's 'narrow region')."""
+    speed, low, high = _envelope(r)
+    return float(speed[int(np.argmin(high - low))])
+
+
 def build(out: Path, progress: bool = True) -> StudyReport:
     pyplot = plt()
     out.mkdir(parents=True, exist_ok=True)
@@ -48,9 +55,18 @@ def build(out: Path, progress: bool = True) -> StudyReport:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     axes[0].set_ylabel("input torque range per revolution [N m]")
+    narrow = {v: narrowest_speed(ramp[v]) for v in ("resonance", "gravity-with-preload", "gravity-without-preload")}
+    range_of = {}
+    for v in narrow:
+        _, low, high = _envelope(ramp[v])
+        range_of[v] = float(np.min(high - low))
     md += ["## Speed ramp (Figs. 5.12-5.13)", "", f"![Figs. 5.12-5.13]({save(fig, out / 'fig-5.12-5.13.png')})", "",
-           "Ramp of 1 rad/s^2. The spring setup's narrow region lies near 17.1 rad/s; under gravity it needs the"
-           " Eq. 2.61 preload.", ""]
+           f"Ramp of 1 rad/s^2. The spring setup's torque range is narrowest in the revolution at "
+           f"{narrow['resonance']:.2f} rad/s ({range_of['resonance']:.3g} N m; the text: near 17.1 rad/s, the tuning "
+           f"speed sqrt(k / m)); under gravity with the Eq. 2.61 preload at {narrow['gravity-with-preload']:.2f} rad/s "
+           f"({range_of['gravity-with-preload']:.3g} N m), without it the narrowest range is "
+           f"{range_of['gravity-without-preload']:.3g} N m.", ""]
+    checks.add("fig-5.12-5.13-ramp", ramp, {"resonance": {"narrow_region_speed": narrow["resonance"]}})
 
     const = run("table-5.5-5.6-constant-speed", progress)
     fig, axes = pyplot.subplots(1, 3, figsize=(14, 3.8))
