@@ -72,3 +72,26 @@ def test_report_tables_agree_with_summaries(report):
 def test_report_of_a_folder_without_results_is_an_input_error(tmp_path):
     proc = run_cli("report", str(tmp_path), "--out", str(tmp_path / "r"))
     assert proc.returncode == 2 and "no summary.json" in proc.stderr
+
+
+def test_a_run_records_its_verdicts_and_says_them_per_variant(tmp_path):
+    """`cosim run` of a scenario with published values ends with one line of verdict counts per variant;
+    summary.json records each row's verdict, deviation and allowance, and the report reads those rows."""
+    from conftest import SCENARIOS, run_cli
+    from cosim.report.published import counts, published_rows
+    from cosim.results.files import read_run
+    out = tmp_path / "run"
+    proc = run_cli("run", str(SCENARIOS / "chapter3/table-3.1-slider-crank.yaml"), "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    recorded = summary["published_rows"]
+    assert recorded and all({"verdict", "deviation", "allowance"} <= set(r) for r in recorded)
+    rows = published_rows(read_run(out))
+    assert [r.verdict for r in rows] == [r["verdict"] for r in recorded]
+    for variant in summary["variants"]:
+        mine = [r for r in rows if r.variant == variant]
+        if mine:
+            tally = ", ".join(f"{n} {v}" for v, n in counts(mine).items())
+            assert f"table-3.1-slider-crank [{variant}]: published values: {tally}" in proc.stdout
+    for r in recorded:
+        assert r["deviation"] == (r["simulated"] - r["published"]) / r["published"]

@@ -78,6 +78,7 @@ def _inputs(scenario, systems) -> list[Path]:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)
     scenario, systems = _load(args.scenario)
@@ -87,6 +88,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         started = time.perf_counter()
         results = _run_all(scenario, systems, not args.quiet)
         summary = summary_dict(scenario, results, time.perf_counter() - started)
+        rows = _record_verdicts(summary, scenario, {r.name: r for r in results})
         try:
             write_results(out_dir, summary, results)
         except OSError as exc:
@@ -112,8 +114,20 @@ def cmd_run(args: argparse.Namespace) -> int:
                 continue
             print(f"{scenario.name} [{r.name}]: torque peak {m['torque_peak']:.4g} N*m, "
                   f"rms {m['torque_rms']:.4g} N*m, work/cycle {m['work_per_cycle']:.4g} J")
+        for line in verdict_lines(scenario.name, rows):
+            print(line)
         print(f"results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
+
+
+def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
+    """The published-vs-simulated rows of a scenario's run metrics, recorded in its summary with their
+    verdicts and deviations (`published_rows`); returns the rows."""
+    from .report.published import row_record, scenario_rows
+    rows = scenario_rows(scenario, runs)
+    if rows:
+        summary["published_rows"] = [row_record(r) for r in rows]
+    return rows
 
 
 def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], list[str] | None]:
@@ -319,7 +333,9 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
             failed.append(f)
             continue
         target = out / "runs" / f.parent.name / f.stem
-        write_results(target, summary_dict(scenario, runs.values(), wall), list(runs.values()))
+        summary = summary_dict(scenario, runs.values(), wall)
+        _record_verdicts(summary, scenario, runs)
+        write_results(target, summary, list(runs.values()))
         run_dirs.append(target)
     bar.close()
     studies, study_rows = {}, []

@@ -111,11 +111,37 @@ def scenario_rows(scenario, runs: dict, study: str = "", extra: dict[str, dict[s
     return rows_for(scenario.name, published, scenario.spec.published_tolerance, metrics, study)
 
 
+#: the fields of a Row as summary.json records them (`row_record`), besides its computed verdict
+_ROW_FIELDS = ("source", "variant", "metric", "published", "simulated", "rounding", "tolerance", "expect", "cause",
+               "fitted", "where", "computed_by")
+
+
+def row_record(r: Row) -> dict[str, Any]:
+    """A row as summary.json records it: its fields, and the verdict, deviation and allowance computed
+    from them (what `cosim run` counts, the report shows and a user reads are this one computation)."""
+    return {**{f: getattr(r, f) for f in _ROW_FIELDS}, "verdict": r.verdict, "deviation": r.deviation,
+            "allowance": r.allowance, "explanation": r.explanation}
+
+
 def published_rows(run: dict) -> list[Row]:
-    """The rows of a run folder read by results.files.read_run (the run recorded its published values)."""
+    """The rows of a run folder read by results.files.read_run: the rows the run recorded
+    (`published_rows`, with their verdicts), else those of its recorded published values and metrics."""
     s = run["summary"]
+    recorded = s.get("published_rows")
+    if isinstance(recorded, list):
+        return [Row(**{f: entry.get(f) if f in ("simulated", "fitted") else entry.get(f, "") for f in _ROW_FIELDS})
+                for entry in recorded if isinstance(entry, dict)]
     return rows_for(s["scenario"], s.get("published") or {}, float(s.get("published_tolerance", 0.015)),
                     {v: d.get("metrics", {}) for v, d in s["variants"].items()})
+
+
+def verdict_lines(scenario_name: str, rows: list[Row]) -> list[str]:
+    """One line per variant with published values: its verdict counts."""
+    lines = []
+    for variant in dict.fromkeys(r.variant for r in rows):
+        tally = ", ".join(f"{n} {v}" for v, n in counts([r for r in rows if r.variant == variant]).items())
+        lines.append(f"{scenario_name} [{variant}]: published values: {tally}")
+    return lines
 
 
 HEAD = ["source", "variant", "metric", "published", "cosim", "deviation", "allowance", "verdict", "cause / fitted"]
