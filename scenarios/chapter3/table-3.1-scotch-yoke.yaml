@@ -23,7 +23,12 @@ published:   # Table 3.1, Table 3.2, Section 3.3 (ADAMS' residuals of exact zero
                  joint_A_peak: 78.13, joint_B_peak: 62.50, joint_C_peak: 20.83, joint_D_peak: 32.55, joint_E_peak: 20.83,
                  joint_A_rms: 56.40, joint_B_rms: 44.25, joint_C_rms: 14.71, joint_D_rms: 26.57, joint_E_rms: 14.71,
                  shaking_moment_rms: {value: 2.27, rounding: 0.005}}
-  resonance: {joint_A_peak: 15.63, joint_B_peak: {value: 0.020, rounding: 0.03}, joint_D_peak: 31.25,
-              joint_A_rms: 15.62, joint_D_rms: 22.11, shaking_moment_rms: {value: 0.0013, rounding: 0.002}}
+  resonance: {joint_A_peak: 15.63, joint_D_peak: 31.25, joint_A_rms: 15.62, joint_D_rms: 22.11,
+              # exact zeros at resonance (Eq. 3.9: the spring carries the slider's whole inertia force), where
+              # ADAMS printed its integrator's residue; rounding is half a unit of the printed last digit
+              joint_B_peak: {value: 0.020, rounding: 0.0005, expect: deviates,
+                             cause: "numerical residue: the harmonic motion at resonance leaves joint B force-free (Eq. 3.9), cosim gives 0 to round-off (1e-14 N); ADAMS' 0.020 N is its integrator's residue"},
+              shaking_moment_rms: {value: 0.0013, rounding: 0.00005, expect: deviates,
+                                   cause: "numerical residue: with joint B force-free the guide carries no normal force at resonance, so the shaking moment is 0 to round-off; ADAMS' 0.0013 N m is its integrator's residue"}}
   resonance-case2: {joint_A_peak: 46.88, joint_B_peak: 31.25, joint_C_peak: 10.40, joint_D_peak: 10.40,
                     joint_A_rms: 34.95, joint_B_rms: 22.11, joint_C_rms: 7.34, shaking_moment_rms: {value: 1.13, rounding: 0.005}}
