@@ -57,6 +57,8 @@ def test_the_verdict_rules():
     assert fitted.verdict == "fitted" and "spring.preload" in fitted.explanation
     stale = Row("s", "v", "m", 1.0, 1.001, 0.005, 0.015, "deviates", cause="was off once")
     assert stale.verdict == "reproduced" and not stale.consistent  # a stale deviation note is noticed
+    healed = Row("s", "v", "m", 1.0, 1.001, 0.005, 0.015, "not reproducible", cause="contradicted once")
+    assert not healed.consistent  # a 'not reproducible' value the model now reproduces is noticed too
 
 
 def test_default_rounding_is_half_a_unit_of_the_last_printed_digit():

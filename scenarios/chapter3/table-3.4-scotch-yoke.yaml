@@ -32,7 +32,7 @@ published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J],
   c-conventional: {torque_peak: {value: 1.73, rounding: 0.005}, torque_rms: {value: 1.12, rounding: 0.005},
                    work_per_cycle: {value: 1.01, expect: deviates, cause: "exact viscous dissipation c w l1^2 pi = 0.982 J; 1.01 repeats the slider-crank value"}}
   c-resonance: {torque_peak: {value: 0.31, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005},
-                work_per_cycle: {value: 1.01, expect: deviates, cause: "exact viscous dissipation c w l1^2 pi = 0.982 J"}}
+                work_per_cycle: {value: 1.01, expect: not reproducible, cause: "the row contradicts itself: at resonance the harmonic motion leaves the damping torque c w^2 l1^2 sin^2 alpha alone, so the work is its peak times pi, 0.31 pi = 0.97 J (0.99 J at the rounding's edge 0.315 N m), never 1.01 J; the exact dissipation is c w l1^2 pi = 0.982 J"}}
   d-conventional: {torque_peak: {value: 2.99, expect: deviates, cause: "slot joint model, as case b"}, torque_rms: {value: 1.58, expect: deviates, cause: "slot joint model"},
                    work_per_cycle: {value: 5.78, expect: deviates, cause: "slot joint model"}}
   d-resonance: {torque_peak: {value: 0.48, expect: deviates, cause: "slot joint model"}, torque_rms: {value: 0.30, expect: deviates, cause: "slot joint model"},

@@ -80,6 +80,8 @@ class Row:
             return self.within
         if self.expect == "deviates":
             return not self.within and bool(self.cause)
+        if self.expect == "not reproducible":  # one that the model now reproduces is noticed
+            return not self.within and bool(self.cause)
         return True
 
 
