@@ -26,8 +26,10 @@ published:   # Table 5.5, Table 5.6 (published x = cosim y, across the slider ax
                  joint_A_y_rms: 143.61, joint_A_x_rms: 680.06, joint_B_y_peak: 238.0, joint_B_x_peak: 902.11,
                  joint_C_y_peak: 224.71, joint_C_x_peak: 863.89, joint_D_y_peak: 224.78,
                  joint_B_y_rms: 139.76, joint_B_x_rms: 647.81, joint_C_y_rms: 131.22, joint_C_x_rms: 622.67}
-  resonance: {torque_peak: {value: 12.21, expect: not reproducible, cause: "the documented parameters with the Eq. 2.61 preload give 5.15 N m; the published resonance values need 70 % of that preload, which the text does not state"},
-              torque_rms: {value: 6.59, expect: not reproducible, cause: "as the peak: the Eq. 2.61 preload gives 2.77 N m"}}
+  # the text's data do not contradict each other here: the model with the documented Eq. 2.61 preload
+  # simply gives less (so 'deviates', by the project's definitions; the 70 % preload fit is its own variant)
+  resonance: {torque_peak: {value: 12.21, expect: deviates, cause: "the documented parameters with the Eq. 2.61 preload give 5.15 N m; the published resonance values need 70 % of that preload (variant resonance-published, fitted), which the text does not state"},
+              torque_rms: {value: 6.59, expect: deviates, cause: "as the peak: the Eq. 2.61 preload gives 2.77 N m"}}
   resonance-published:
     torque_peak: {value: 12.21, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
     torque_rms: {value: 6.59, expect: fitted, fitted: "spring.preload = 305.65 N, 70 % of Eq. 2.61"}
