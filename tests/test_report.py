@@ -95,3 +95,52 @@ def test_a_run_records_its_verdicts_and_says_them_per_variant(tmp_path):
             assert f"table-3.1-slider-crank [{variant}]: published values: {tally}" in proc.stdout
     for r in recorded:
         assert r["deviation"] == (r["simulated"] - r["published"]) / r["published"]
+
+
+def test_the_report_reads_at_a_glance(tmp_path, scenario_output):
+    """index.html as a reader sees it (parsed): a scoreboard row per table or figure whose badge counts add
+    up to its rows below, every in-page link lands on an id, every image exists."""
+    from html.parser import HTMLParser
+    from cosim.report.html import build_report
+
+    class Page(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.ids, self.links, self.images, self.tables, self.cell, self.row = set(), [], [], [], None, None
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            if "id" in a:
+                self.ids.add(a["id"])
+            if tag == "a" and a.get("href", "").startswith("#"):
+                self.links.append(a["href"][1:])
+            if tag == "img":
+                self.images.append(a["src"])
+            if tag == "table":
+                self.tables.append([])
+            if tag == "tr":
+                self.row = []
+                self.tables[-1].append(self.row)
+            if tag in ("td", "th"):
+                self.cell = ""
+
+        def handle_data(self, data):
+            if self.cell is not None:
+                self.cell += data
+
+        def handle_endtag(self, tag):
+            if tag in ("td", "th") and self.cell is not None:
+                self.row.append(self.cell.strip())
+                self.cell = None
+
+    folders = [scenario_output(s) for s in ("chapter3/table-3.1-slider-crank.yaml", "chapter3/table-3.4-scotch-yoke.yaml")]
+    page = Page()
+    page.feed(build_report(folders, tmp_path / "report").read_text())
+    assert page.links and all(link in page.ids for link in page.links)
+    assert all((tmp_path / "report" / src).is_file() for src in page.images)
+    scoreboard = page.tables[0]
+    assert scoreboard[0] == ["table or figure", "reproduced", "fitted", "deviates", "not reproducible", "values"]
+    verdict_tables = [t for t in page.tables if t and t[0] and t[0][0] == "source"]
+    for (group, *numbers), rows in zip(scoreboard[1:], verdict_tables):
+        assert sum(map(int, numbers[:4])) == int(numbers[4]) == len(rows) - 1, group
+        assert [sum(r[7] == v for r in rows[1:]) for v in scoreboard[0][1:5]] == list(map(int, numbers[:4]))

@@ -132,6 +132,48 @@ def _time_figure(run: dict, out: Path) -> str | None:
     return save(fig, out / f"{safe_file_name(summary['scenario'])}-time.png")
 
 
+VERDICTS = ("reproduced", "fitted", "deviates", "not reproducible")
+
+
+def _group_of(r: Row) -> str:
+    """The table or figure a row belongs to: the scenario (or study) and its source where it names one."""
+    return f"{r.source} ({r.where})" if r.where else r.source
+
+
+def _grouped(rows: list[Row]) -> dict[str, list[Row]]:
+    groups: dict[str, list[Row]] = {}
+    for r in rows:
+        groups.setdefault(_group_of(r), []).append(r)
+    return groups
+
+
+def _anchor(group: str) -> str:
+    return "verdicts-" + safe_file_name(group)
+
+
+def _scoreboard_md(groups: dict[str, list[Row]]) -> list[str]:
+    head = ["table or figure", *VERDICTS, "values"]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for group, rows in groups.items():
+        c = counts(rows)
+        lines.append("| " + " | ".join([f"[{group}](#{_anchor(group)})", *(str(c[v]) for v in VERDICTS),
+                                        str(len(rows))]) + " |")
+    return lines
+
+
+def _scoreboard_html(groups: dict[str, list[Row]]) -> str:
+    """One row per table or figure: its counts per verdict as coloured badges, linked to its rows."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in ("table or figure", *VERDICTS, "values"))
+    body = []
+    for group, rows in groups.items():
+        c = counts(rows)
+        badges = "".join(f'<td><span class="badge {v.replace(" ", "-") if c[v] else "none"}">{c[v]}</span></td>'
+                         for v in VERDICTS)
+        body.append(f'<tr><td><a href="#{_anchor(group)}">{html.escape(group)}</a></td>{badges}'
+                    f"<td>{len(rows)}</td></tr>")
+    return f'<table class="scoreboard"><tr>{head}</tr>{"".join(body)}</table>'
+
+
 def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None,
                  extra_rows: list[Row] | None = None) -> Path:
     """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path. The
@@ -180,16 +222,23 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
             md += markdown_table(rows) + [""]
             body.append(html_table(rows))
     tally = ", ".join(f"{n} {v}" for v, n in counts(all_rows).items())
+    groups = _grouped(all_rows)
     verdicts_md = ["## Verdicts of every published value", "", f"{len(all_rows)} published values: {tally}.", "",
-                   *markdown_table(all_rows), ""]
+                   *_scoreboard_md(groups), ""]
     verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{len(all_rows)} published values: "
-                     f"{html.escape(tally)}.</p>", html_table(all_rows)]
+                     f"{html.escape(tally)}.</p>", _scoreboard_html(groups)]
+    for group, rows in groups.items():
+        verdicts_md += [f"### {group}", "", *markdown_table(rows), ""]
+        verdicts_html += [f'<h3 id="{_anchor(group)}">{html.escape(group)}</h3>', html_table(rows)]
     md[head_md:head_md] = verdicts_md
     body[head_html:head_html] = verdicts_html
     md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", ""]
     body += ["<h2>Provenance</h2>", f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>"]
     style = ("body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}")
+             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}"
+             ".badge{display:inline-block;min-width:1.6em;text-align:center;border-radius:8px;padding:0 4px;"
+             "color:#fff;font-weight:bold}.reproduced{background:#2e7d32}.fitted{background:#1565c0}"
+             ".deviates{background:#c62828}.not-reproducible{background:#6d4c41}.none{background:#bbb}")
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
     atomic_write_text(out / "report.md", "\n".join(md) + "\n")
