@@ -144,3 +144,12 @@ def test_the_report_reads_at_a_glance(tmp_path, scenario_output):
     for (group, *numbers), rows in zip(scoreboard[1:], verdict_tables):
         assert sum(map(int, numbers[:4])) == int(numbers[4]) == len(rows) - 1, group
         assert [sum(r[7] == v for r in rows[1:]) for v in scoreboard[0][1:5]] == list(map(int, numbers[:4]))
+
+
+def test_round_off_of_an_exact_zero_is_shown_as_zero(tmp_path, scenario_output):
+    """The Scotch-yoke at resonance needs zero torque (Eq. 3.9); its 1e-15 N m of round-off is shown as 0
+    beside the stated noise floor, never as a number (nor plotted as a wiggle)."""
+    from cosim.report.html import _shown, build_report
+    assert _shown(4e-16, 1.56) == "0 (< 2e-12)" and _shown(0.0123, 1.56) == "0.0123"
+    page = build_report([scenario_output("chapter3/table-3.1-scotch-yoke.yaml")], tmp_path / "r").read_text()
+    assert "0 (&lt; 2e-12)" in page and "e-15" not in page and "e-16" not in page

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, read_run, safe_file_name
-from .published import Row, counts, html_table, markdown_table, published_rows
+from .published import Row, counts, html_table, markdown_table, noise_floor, published_rows, shown
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -85,9 +85,13 @@ def _torque_figure(run: dict, out: Path) -> str:
     series = last_cycle_series(run["folder"], windows, ["crank_angle", "torque"])
     pyplot = plt()
     fig, ax = pyplot.subplots(figsize=(7, 3.4))
+    scale = max((float(np.max(np.abs(s["torque"]))) for s in series.values() if len(s["torque"])), default=0.0)
     for i, (variant, s) in enumerate(series.items()):
         angle = np.degrees(s["crank_angle"] - s["crank_angle"][0])
-        ax.plot(angle, s["torque"], color=colour(variant, i), label=variant)
+        torque, label = s["torque"], variant
+        if np.max(np.abs(torque), initial=0.0) <= noise_floor(scale):  # round-off, not data: drawn as the 0 it is
+            torque, label = np.zeros_like(torque), f"{variant}: 0 (below the {noise_floor(scale):.0e} N m noise floor)"
+        ax.plot(angle, torque, color=colour(variant, i), label=label)
     ax.set(xlabel="crank angle over the last revolution [deg]", ylabel="input torque [N m]",
            title=f"{summary['scenario']}: input torque")
     ax.grid(alpha=0.3)
@@ -133,6 +137,10 @@ def _time_figure(run: dict, out: Path) -> str | None:
 
 
 VERDICTS = ("reproduced", "fitted", "deviates", "not reproducible")
+
+def _shown(value: float, scale: float) -> str:
+    """A metric for a table: 4 digits, or 0 (with the floor) when it is round-off."""
+    return shown(value, scale, "{:.4g}")
 
 
 def _group_of(r: Row) -> str:
@@ -210,8 +218,10 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         head = ["variant"] + [f"{m} [{u}]" for m, u in metrics]
         md += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
         body.append("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
+        scales = {m: max((abs(v["metrics"].get(m, 0.0)) for v in summary["variants"].values()), default=0.0)
+                  for m, _ in metrics}
         for variant, v in summary["variants"].items():
-            cells = [variant] + [f"{v['metrics'][m]:.4g}" if m in v["metrics"] else "" for m, _ in metrics]
+            cells = [variant] + [_shown(v["metrics"][m], scales[m]) if m in v["metrics"] else "" for m, _ in metrics]
             md.append("| " + " | ".join(cells) + " |")
             body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
         body.append("</table>")

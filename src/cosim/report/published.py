@@ -146,12 +146,26 @@ def verdict_lines(scenario_name: str, rows: list[Row]) -> list[str]:
     return lines
 
 
+#: a value below this fraction of its quantity's scale (at least 1 SI unit) is round-off of an exact zero
+#: (a Scotch-yoke at resonance: 1e-15 N m), shown as 0 beside this floor, never as a number
+NOISE_FLOOR = 1e-12
+
+
+def noise_floor(scale: float) -> float:
+    return NOISE_FLOOR * max(1.0, abs(scale))
+
+
+def shown(value: float, scale: float, fmt: str = "{:.5g}") -> str:
+    """A value for a table: formatted, or '0 (< floor)' when it is round-off at `scale`."""
+    return f"0 (< {noise_floor(scale):.0e})" if abs(value) <= noise_floor(scale) else fmt.format(value)
+
+
 HEAD = ["source", "variant", "metric", "published", "cosim", "deviation", "allowance", "verdict", "cause / fitted"]
 
 
 def cells(r: Row) -> list[str]:
     return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, f"{r.published:.5g}",
-            "-" if r.simulated is None else f"{r.simulated:.5g}",
+            "-" if r.simulated is None else shown(r.simulated, r.published),
             "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
             f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", r.verdict, r.explanation]
 
