@@ -153,3 +153,23 @@ def test_round_off_of_an_exact_zero_is_shown_as_zero(tmp_path, scenario_output):
     assert _shown(4e-16, 1.56) == "0 (< 2e-12)" and _shown(0.0123, 1.56) == "0.0123"
     page = build_report([scenario_output("chapter3/table-3.1-scotch-yoke.yaml")], tmp_path / "r").read_text()
     assert "0 (&lt; 2e-12)" in page and "e-15" not in page and "e-16" not in page
+
+
+def test_a_compressed_time_series_reads_like_the_plain_one(tmp_path, scenario_output):
+    """`cosim reproduce` writes timeseries.csv.gz; read_run checks its SHA-256 on the CSV text and the report
+    reads it as the plain file."""
+    import gzip
+    import shutil
+    from cosim.report.html import last_cycle_series
+    from cosim.results.files import read_run
+    plain = scenario_output("chapter3/table-3.1-slider-crank.yaml")
+    packed = tmp_path / "packed"
+    packed.mkdir()
+    shutil.copy(plain / "summary.json", packed / "summary.json")
+    (packed / "timeseries.csv.gz").write_bytes(gzip.compress((plain / "timeseries.csv").read_bytes(), 1, mtime=0))
+    windows = {v: d["window"] for v, d in read_run(packed)["summary"]["variants"].items()}
+    a, b = (last_cycle_series(f, windows, ["torque"]) for f in (plain, packed))
+    assert a.keys() == b.keys() and all((a[v]["torque"] == b[v]["torque"]).all() for v in a)
+    (packed / "timeseries.csv.gz").write_bytes(gzip.compress(b"variant,time\n", 1))
+    with pytest.raises(Exception, match="does not match"):
+        read_run(packed)

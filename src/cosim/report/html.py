@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..plotting import colour, plt, save
-from ..results.files import atomic_write_text, read_run, safe_file_name
+from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
 from .published import Row, counts, html_table, markdown_table, noise_floor, published_rows, shown
 
 #: metrics shown in every run's table, when present
@@ -35,7 +35,7 @@ PACKAGES = ["cosim", "numpy", "scipy", "fmpy", "casadi", "pymoca", "pint", "pyda
 def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]) -> dict[str, dict[str, np.ndarray]]:
     """The given columns over each variant's summary window, from timeseries.csv."""
     out: dict[str, dict[str, list]] = {}
-    with (folder / "timeseries.csv").open() as fh:
+    with open_timeseries(folder) as fh:
         reader = csv.reader(fh)
         header = next(reader)
         index = {c: header.index(c) for c in ["time", *columns] if c in header}
@@ -103,7 +103,7 @@ def _time_figure(run: dict, out: Path) -> str | None:
     """Torque-driven and ramp runs: crank speed, and FMU electrical power, over time; ramp torque vs speed."""
     summary = run["summary"]
     columns = ["crank_speed", "torque"]
-    with (run["folder"] / "timeseries.csv").open() as fh:
+    with open_timeseries(run["folder"]) as fh:
         header = next(csv.reader(fh))
     power = [c for c in header if c.endswith(".P_el")]
     windows = {v: {"start_time": 0.0, "end_time": np.inf} for v in summary["variants"]}

@@ -194,7 +194,24 @@ def refuse_overwriting_inputs(outputs: Iterable[Path], inputs: Iterable[Path]) -
                 raise InputError(f"{out}: the run would write over its input {source}; choose another --out")
 
 
-def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
+def timeseries_path(folder: Path) -> Path:
+    """A run folder's time series: timeseries.csv, or timeseries.csv.gz (a compressed `cosim reproduce`);
+    the first that exists, else the plain name."""
+    folder = Path(folder)
+    for name in ("timeseries.csv", "timeseries.csv.gz"):
+        if (folder / name).is_file():
+            return folder / name
+    return folder / "timeseries.csv"
+
+
+def open_timeseries(folder: Path):
+    """The run folder's time series as a text file, whether compressed or not."""
+    import gzip
+    path = timeseries_path(folder)
+    return gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")
+
+
+def write_results(out_dir: Path, summary: dict, results: list[Run], compress: bool = False) -> None:
     """Write timeseries.csv and summary.json into `out_dir` (a symlink is followed, never replaced).
 
     Both files are written in full to temporaries inside the folder and fsynced, then moved into place
@@ -206,13 +223,21 @@ def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     _clean_stale(folder)
     tag = f"cosim-{os.getpid()}-{os.urandom(4).hex()}.tmp"
-    series_tmp, summary_tmp = folder / f".timeseries.csv.{tag}", folder / f".summary.json.{tag}"
+    series_name = "timeseries.csv.gz" if compress else "timeseries.csv"
+    series_tmp, summary_tmp = folder / f".{series_name}.{tag}", folder / f".summary.json.{tag}"
     try:
-        digest = hashlib.sha256()
+        digest = hashlib.sha256()  # of the CSV text, whether it is stored compressed or not
         with open(series_tmp, "xb") as fh:
-            for block in timeseries_csv_blocks(results):
-                digest.update(block)
-                fh.write(block)
+            if compress:  # gzip level 1, no name or time in the header: fast, and the same bytes every run
+                import gzip
+                with gzip.GzipFile(filename="", mode="wb", fileobj=fh, compresslevel=1, mtime=0) as gz:
+                    for block in timeseries_csv_blocks(results):
+                        digest.update(block)
+                        gz.write(block)
+            else:
+                for block in timeseries_csv_blocks(results):
+                    digest.update(block)
+                    fh.write(block)
             fh.flush()
             os.fsync(fh.fileno())
         summary = {**summary, "timeseries_sha256": digest.hexdigest()}
@@ -220,8 +245,11 @@ def write_results(out_dir: Path, summary: dict, results: list[Run]) -> None:
             fh.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(series_tmp, folder / "timeseries.csv")
+        os.replace(series_tmp, folder / series_name)
         os.replace(summary_tmp, folder / "summary.json")
+        stale = folder / ("timeseries.csv" if compress else "timeseries.csv.gz")
+        if stale.is_file() and not stale.is_symlink():  # cosim's own earlier form of the same file
+            stale.unlink()
         _fsync_folder(folder)
     except BaseException:
         series_tmp.unlink(missing_ok=True)
@@ -255,15 +283,19 @@ def read_run(folder: Path) -> dict:
         raise ResultsError(f"{summary_path}: not a readable summary ({exc})") from None
     if not isinstance(summary, dict) or not isinstance(summary.get("variants"), dict) or "scenario" not in summary:
         raise ResultsError(f"{summary_path}: not a cosim summary (no scenario or variants)")
-    series = folder / "timeseries.csv"
+    series = timeseries_path(folder)
     if not series.is_file():
         raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
     recorded = summary.get("timeseries_sha256")
     if recorded is not None:
+        import gzip
         h = hashlib.sha256()
-        with open(series, "rb") as fh:
-            for block in iter(lambda: fh.read(1 << 20), b""):
-                h.update(block)
+        try:
+            with (gzip.open(series, "rb") if series.suffix == ".gz" else open(series, "rb")) as fh:
+                for block in iter(lambda: fh.read(1 << 20), b""):
+                    h.update(block)
+        except (OSError, EOFError) as exc:
+            raise ResultsError(f"{series}: not readable ({exc})") from None
         if h.hexdigest() != recorded:
             raise ResultsError(f"{series}: does not match the summary beside it (truncated or changed after the run)")
     return {"folder": folder, "summary": summary}
