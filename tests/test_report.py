@@ -159,14 +159,16 @@ def test_a_compressed_time_series_reads_like_the_plain_one(tmp_path, scenario_ou
     """`cosim reproduce` writes timeseries.csv.gz; read_run checks its SHA-256 on the CSV text and the report
     reads it as the plain file."""
     import gzip
-    import shutil
     from cosim.report.html import last_cycle_series
     from cosim.results.files import read_run
+    from conftest import run_committed
+    from cosim.results.files import summary_dict, write_results
     plain = scenario_output("chapter3/table-3.1-slider-crank.yaml")
     packed = tmp_path / "packed"
-    packed.mkdir()
-    shutil.copy(plain / "summary.json", packed / "summary.json")
-    (packed / "timeseries.csv.gz").write_bytes(gzip.compress((plain / "timeseries.csv").read_bytes(), 1, mtime=0))
+    scenario, runs = run_committed("chapter3/table-3.1-slider-crank.yaml")
+    write_results(packed, summary_dict(scenario, runs.values(), 0.0), list(runs.values()), compress=True)
+    assert sorted(p.name for p in packed.iterdir()) == ["summary.json", "timeseries.csv.gz"]
+    assert gzip.decompress((packed / "timeseries.csv.gz").read_bytes()) == (plain / "timeseries.csv").read_bytes()
     windows = {v: d["window"] for v, d in read_run(packed)["summary"]["variants"].items()}
     a, b = (last_cycle_series(f, windows, ["torque"]) for f in (plain, packed))
     assert a.keys() == b.keys() and all((a[v]["torque"] == b[v]["torque"]).all() for v in a)

@@ -335,7 +335,7 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
         target = out / "runs" / f.parent.name / f.stem
         summary = summary_dict(scenario, runs.values(), wall)
         _record_verdicts(summary, scenario, runs)
-        write_results(target, summary, list(runs.values()), compress=True)  # 250 MB of CSV text -> ~60 MB
+        write_results(target, summary, list(runs.values()), compress=True)  # 252 MB of CSV text -> 108 MB
         run_dirs.append(target)
     bar.close()
     studies, study_rows = {}, []

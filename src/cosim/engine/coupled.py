@@ -62,8 +62,6 @@ class _Coupled:
     discrete_names: list[str] = field(default_factory=list)
     discrete_sources: list[tuple[int, float, float]] = field(default_factory=list)
     discrete_set: list[float] = field(default_factory=list)
-    #: the FMU's time at the run's t = 0 (its default experiment's startTime)
-    time_offset: float = 0.0
     #: positions of the recorded values that are kept (single elements of an array), None for all
     record_keep: np.ndarray | None = None
     #: co-simulation: the inputs fed by other CS FMUs' outputs (CoupledSystem.cs_sample_at_point)
@@ -231,7 +229,6 @@ class CoupledSystem:
                              step=fp.step)
             if me:  # the discrete outputs of an ME FMU change at its events only
                 discrete_me_signals |= {index[f"{fp.name}.{n}"] for n in outputs if _discrete(fmu.variables[n])}
-            block.time_offset = instance.time_offset
             block.discrete_names = [c.destination.variable for c in discrete]
             block.discrete_sources = [(index[str(c.source)], c.scale, c.offset) for c in discrete]
             block.discrete_set = [connected[n] for n in block.discrete_names]
@@ -310,8 +307,7 @@ class CoupledSystem:
         """Mark each FMU whose outputs can reach its own inputs (`_Coupled.in_loop`): along the connections,
         through FMUs, and through the mechanism from its inputs (slider force, crank torque) to its motion
         signals only when the drive is torque-driven (a prescribed motion ignores the loads)."""
-        motion = {"mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
-                  "mechanism.slider_velocity"}
+        motion = set(MECHANISM_SIGNALS[:VELOCITY + 1])  # time, crank angle and speed, slider position and velocity
         edges: dict[str, set[str]] = {}
         for c in self.plan.connections:
             source = ("mechanism.motion" if str(c.source) in motion else "mechanism.loads") \
@@ -434,15 +430,18 @@ class CoupledSystem:
     def discrete_input_changes(self) -> list[_Coupled]:
         """The ME FMUs whose discrete inputs' sources (in `v`, as the last `update` left them) differ from
         the values last set: each such change is an event of that FMU."""
-        v = self.v
-        return [b for b in self.discrete.fed
-                if [v[j] * k + o for j, k, o in b.discrete_sources] != b.discrete_set]
+        return [b for b in self.discrete.fed if self._discrete_values(b) != b.discrete_set]
 
     def set_discrete_inputs(self, b: _Coupled) -> None:
         """In Event Mode: set an ME FMU's discrete inputs from their sources in `v`."""
-        values = [self.v[j] * k + o for j, k, o in b.discrete_sources]
+        values = self._discrete_values(b)
         b.discrete_inputs.set(values)
         b.discrete_set = values
+
+    def _discrete_values(self, b: _Coupled) -> list[float]:
+        """The values an ME FMU's discrete inputs get from their sources in `v` (units converted)."""
+        v = self.v
+        return [v[j] * k + o for j, k, o in b.discrete_sources]
 
     def crank_speed(self, t: float, y: np.ndarray) -> float:
         """The crank speed [rad/s] at (t, y): the torque drive's state, or the prescribed motion's."""

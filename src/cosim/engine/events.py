@@ -123,8 +123,8 @@ class _EventLocator:
                 break
             handled = True
             for b in pending:
-                fed = b.discrete_sources and (lambda b=b: system.set_discrete_inputs(b))
-                changed = b.instance.handle_event(t, fed or None)
+                set_inputs = (lambda b=b: system.set_discrete_inputs(b)) if b.discrete_sources else None
+                changed = b.instance.handle_event(t, set_inputs)
                 self.log[b.name].append(t)
                 if changed:
                     self.jumps[b.name].append(t)

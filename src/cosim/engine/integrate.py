@@ -23,6 +23,8 @@ taken from the solver's dense output, vectorised per step, into preallocated arr
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
+
 import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
@@ -66,13 +68,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     def take_samples(dense, first: int, until: float, strictly: bool = False) -> int:
         """The samples from index `first` with times up to `until` (below it when `strictly`), from one
         vectorised call of the dense output; returns the index of the next sample."""
-        stop, n = first, len(times)
-        if strictly:
-            while stop < n and times[stop] < until:
-                stop += 1
-        else:
-            while stop < n and times[stop] <= until:
-                stop += 1
+        stop = (bisect_left if strictly else bisect_right)(times, until, first)
         if stop > first:
             states = np.atleast_2d(dense(t_out[first:stop]).T)
             for t, y in zip(t_out[first:stop].tolist(), states):
@@ -80,11 +76,10 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         return stop
 
     times = t_out.tolist()  # plain floats: the sample search runs once per step
-    n_times = len(times)
 
     def next_sample_after(t: float) -> float:
         """The first output sample time after t (inf past the last)."""
-        i = int(np.searchsorted(t_out, t + 1e-12 * max(1.0, abs(t)), side="right"))
+        i = bisect_right(times, t + 1e-12 * max(1.0, abs(t)))
         return times[i] if i < len(times) else np.inf
     y0 = system.initial_state()
     next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
@@ -180,11 +175,10 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                     next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
                     step_event = system.completed_step(t_new, y_now)
                 # this step's samples, from one vectorised call of the dense output
-                if next_out < n_times and times[next_out] <= t_end + eps:
-                    if crossing is None and not step_event and not at_bound:
-                        next_out = take_samples(dense, next_out, t_end + eps)
-                    else:
-                        next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
+                if crossing is None and not step_event and not at_bound:
+                    next_out = take_samples(dense, next_out, t_end + eps)
+                else:
+                    next_out = take_samples(dense, next_out, t_end - eps, strictly=True)
                 if stepping_fmus:
                     clock.advance(t_end, dense)
                 if progress:

@@ -145,8 +145,6 @@ class FMUPlan:
     inputs: list[str]
     fmi_version: str
     sha256: str = ""
-    #: whether the scenario set the step (fmus.<name>.step), so that it may exceed the output step
-    step_given: bool = False
 
 
 def communication_step(given: float | None, fmu_default: float | None, output_step: float | None) -> float:
@@ -416,7 +414,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
         step = (communication_step(fs.step, fmu.default_step, spec.simulation.output_step)
                 if interface is Interface.CO_SIMULATION else None)
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
-                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path), fs.step is not None))
+                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
         if interface is Interface.CO_SIMULATION and not fmu.variable_step:
             fixed_steps[name] = step
         fmu.close()

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
-from .published import Row, counts, html_table, markdown_table, noise_floor, published_rows, shown
+from .published import VERDICTS, Row, counts, html_table, markdown_table, noise_floor, published_rows, shown
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -135,8 +135,6 @@ def _time_figure(run: dict, out: Path) -> str | None:
         ax.legend(fontsize=7)
     return save(fig, out / f"{safe_file_name(summary['scenario'])}-time.png")
 
-
-VERDICTS = ("reproduced", "fitted", "deviates", "not reproducible")
 
 def _shown(value: float, scale: float) -> str:
     """A metric for a table: 4 digits, or 0 (with the floor) when it is round-off."""

@@ -181,8 +181,12 @@ def html_table(rows: list[Row]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
+#: the four verdicts, in the order the tables and the scoreboard give them
+VERDICTS = ("reproduced", "fitted", "deviates", "not reproducible")
+
+
 def counts(rows: list[Row]) -> dict[str, int]:
-    out = {v: 0 for v in ("reproduced", "fitted", "deviates", "not reproducible")}
+    out = {v: 0 for v in VERDICTS}
     for r in rows:
         out[r.verdict] += 1
     return out

@@ -15,7 +15,7 @@ import os
 import re
 import platform
 import tempfile
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Iterable
@@ -138,34 +138,24 @@ def results_folder(out_dir: Path) -> Path:
     return Path(os.path.realpath(out_dir))
 
 
-#: how long a second cosim waits for another one writing into the same folder [s] before it is refused
-LOCK_WAIT = 0.0
-
-
 @contextmanager
-def exclusive(out_dir: Path, wait: float = LOCK_WAIT):
+def exclusive(out_dir: Path):
     """Hold the output folder for this process, from before the run until its files are in place: a second
     cosim writing there (another scenario, another process) is refused with one line naming the holder.
     The lock is the kernel's (fcntl.flock on a lock file beside the folder): it is released when the
     process ends, however it ends, so no stale lock is ever taken over by guesswork."""
     import fcntl
-    import time
     folder = results_folder(out_dir)
     folder.parent.mkdir(parents=True, exist_ok=True)
     lock = folder.parent / f".{folder.name}.cosim-lock"
     fd = os.open(lock, os.O_CREAT | os.O_RDWR | getattr(os, "O_NOFOLLOW", 0), 0o644)
     try:
-        deadline = time.monotonic() + wait
-        while True:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                break
-            except BlockingIOError:
-                if time.monotonic() >= deadline:
-                    holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
-                    raise InputError(f"{out_dir}: another cosim (process {holder}) is writing there; wait for "
-                                     "it or choose another --out") from None
-                time.sleep(0.05)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            raise InputError(f"{out_dir}: another cosim (process {holder}) is writing there; wait for it or "
+                             "choose another --out") from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, str(os.getpid()).encode(), 0)
         yield out_dir
@@ -204,10 +194,12 @@ def timeseries_path(folder: Path) -> Path:
     return folder / "timeseries.csv"
 
 
-def open_timeseries(folder: Path):
-    """The run folder's time series as a text file, whether compressed or not."""
+def open_timeseries(folder: Path, binary: bool = False):
+    """The run folder's time series as a text (or, with `binary`, bytes) file, whether compressed or not."""
     import gzip
     path = timeseries_path(folder)
+    if binary:
+        return gzip.open(path, "rb") if path.suffix == ".gz" else open(path, "rb")
     return gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")
 
 
@@ -227,17 +219,16 @@ def write_results(out_dir: Path, summary: dict, results: list[Run], compress: bo
     series_tmp, summary_tmp = folder / f".{series_name}.{tag}", folder / f".summary.json.{tag}"
     try:
         digest = hashlib.sha256()  # of the CSV text, whether it is stored compressed or not
-        with open(series_tmp, "xb") as fh:
+        with open(series_tmp, "xb") as fh, ExitStack() as stack:
+            sink = fh
             if compress:  # gzip level 1, no name or time in the header: fast, and the same bytes every run
                 import gzip
-                with gzip.GzipFile(filename="", mode="wb", fileobj=fh, compresslevel=1, mtime=0) as gz:
-                    for block in timeseries_csv_blocks(results):
-                        digest.update(block)
-                        gz.write(block)
-            else:
-                for block in timeseries_csv_blocks(results):
-                    digest.update(block)
-                    fh.write(block)
+                sink = stack.enter_context(gzip.GzipFile(filename="", mode="wb", fileobj=fh, compresslevel=1,
+                                                         mtime=0))
+            for block in timeseries_csv_blocks(results):
+                digest.update(block)
+                sink.write(block)
+            stack.close()  # the gzip trailer, before the file is synced
             fh.flush()
             os.fsync(fh.fileno())
         summary = {**summary, "timeseries_sha256": digest.hexdigest()}
@@ -288,10 +279,9 @@ def read_run(folder: Path) -> dict:
         raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
     recorded = summary.get("timeseries_sha256")
     if recorded is not None:
-        import gzip
         h = hashlib.sha256()
         try:
-            with (gzip.open(series, "rb") if series.suffix == ".gz" else open(series, "rb")) as fh:
+            with open_timeseries(folder, binary=True) as fh:
                 for block in iter(lambda: fh.read(1 << 20), b""):
                     h.update(block)
         except (OSError, EOFError) as exc:
