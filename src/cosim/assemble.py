@@ -15,10 +15,11 @@ from typing import TYPE_CHECKING, Any
 from .drives import Drive, MotorLosses, drive_from_spec, integrated_sample_count
 from .errors import ScenarioError
 from .mechanism.loads import ConstantForce, ForceSpline, LoadFileError, SliderLoad, StrokeProfile
+from .mechanism.multi_slider import MultiSliderParameters, RotatingMass, SliderUnit, rotate_gravity
 from .mechanism.parameters import JointFriction, Link, MechanismParameters, Spring, auto_preload
 from .mechanism.registry import JOINTS, kind_of
 from .scenario.loader import Scenario, VariantSpec, deep_merge, parse_variant
-from .scenario.schema import ScenarioSpec, SimulationSpec
+from .scenario.schema import MultiSliderSpec, ScenarioSpec, SimulationSpec
 
 if TYPE_CHECKING:  # the FMU stack is imported only by a scenario with FMUs
     from .fmi.plan import CouplingPlan
@@ -29,7 +30,8 @@ class System:
     """One runnable variant, all in SI units: what the engine simulates."""
 
     name: str
-    mechanism: MechanismParameters
+    #: a single mechanism, or a multi-slider machine (Section 3.10)
+    mechanism: MechanismParameters | MultiSliderParameters
     drive: Drive
     simulation: SimulationSpec
     load: SliderLoad | None = None
@@ -44,11 +46,21 @@ class System:
     def coupled(self) -> bool:
         return self.plan is not None
 
+    @property
+    def multi_slider(self) -> bool:
+        return isinstance(self.mechanism, MultiSliderParameters)
+
     def info(self) -> dict[str, Any]:
         """What summary.json records about the system besides its metrics."""
         m = self.mechanism
-        out: dict[str, Any] = {"natural_frequency_estimate": m.natural_frequency_estimate(),
-                               "spring_preload": m.spring.preload if m.spring else None}
+        if self.multi_slider:
+            out: dict[str, Any] = {"units": {
+                u.name: {"kind": u.params.kind, "throw": u.throw, "bank": u.bank, "position": u.position,
+                         "natural_frequency_estimate": u.params.natural_frequency_estimate(),
+                         "spring_preload": u.params.spring.preload if u.params.spring else None} for u in m.units}}
+        else:
+            out = {"natural_frequency_estimate": m.natural_frequency_estimate(),
+                   "spring_preload": m.spring.preload if m.spring else None}
         if self.plan is not None:
             out["fmus"] = {f.name: {"path": str(f.path), "interface": f.interface, "sha256": f.sha256}
                            for f in self.plan.fmus}
@@ -58,21 +70,26 @@ class System:
 
 
 def mechanism_parameters(spec: ScenarioSpec) -> MechanismParameters:
-    """The mechanism section (with spring and friction) as model parameters; defaults resolved."""
-    m = spec.mechanism
+    """The mechanism section (with spring and friction) as model parameters; defaults resolved. A
+    multi-slider machine's is `machine_parameters`."""
+    return _single(spec.mechanism, spec.spring, spec.friction, tuple(spec.mechanism.gravity))
+
+
+def _single(m, spring_spec, friction_spec, gravity: tuple[float, float, float]) -> MechanismParameters:
+    """One mechanism's parameters from its bodies' spec (a mechanism section or a unit), spring and friction."""
     kind = kind_of(m.type)
     crank = Link(m.crank.length, m.crank.mass, m.crank.inertia,
                  m.crank.length / 2 if m.crank.com is None else m.crank.com)
     rod = Link(m.rod.length, m.rod.mass, m.rod.inertia, m.rod.length / 2 if m.rod.com is None else m.rod.com)
     spring = None
-    if spec.spring is not None:
-        preload = spec.spring.preload
+    if spring_spec is not None:
+        preload = spring_spec.preload
         if preload == "auto":
-            preload = auto_preload(m.gravity, rod.mass, m.slider.mass + m.slider.added_mass)
-        spring = Spring(spec.spring.stiffness, float(preload or 0.0), spec.spring.free_offset)
+            preload = auto_preload(gravity, rod.mass, m.slider.mass + m.slider.added_mass)
+        spring = Spring(spring_spec.stiffness, float(preload or 0.0), spring_spec.free_offset)
     friction: dict[str, JointFriction] = {}
-    if spec.friction is not None:
-        f = spec.friction
+    if friction_spec is not None:
+        f = friction_spec
         for joint in kind.friction_joints:
             override = f.joints.get(joint)
             radius = f.pin_radius if joint in kind.rotary_joints else 0.0
@@ -83,18 +100,46 @@ def mechanism_parameters(spec: ScenarioSpec) -> MechanismParameters:
                 static=override.static if override and override.static is not None else f.static,
                 dynamic=override.dynamic if override and override.dynamic is not None else f.dynamic,
                 radius=radius, stiction_velocity=f.stiction_velocity, transition_velocity=vt)
-    return MechanismParameters(m.type, crank, rod, m.slider.mass + m.slider.added_mass, tuple(m.gravity), spring,
+    return MechanismParameters(m.type, crank, rod, m.slider.mass + m.slider.added_mass, gravity, spring,
                                m.slider.damping, friction, dict(m.geometry))
+
+
+def machine_parameters(spec: ScenarioSpec, base_dir: Path) -> MultiSliderParameters:
+    """A multi-slider machine's parameters: each unit in its own frame (gravity rotated into it), its
+    slider load read (LoadFileError for a bad spline file, naming the unit)."""
+    m = spec.mechanism
+    gravity = tuple(m.gravity)
+    units = []
+    for name, u in m.units.items():
+        params = _single(u, u.spring, u.friction, rotate_gravity(gravity, u.bank))
+        try:
+            load = _load(u.load, base_dir, params)
+        except LoadFileError as exc:
+            raise LoadFileError(f"mechanism.units.{name}.load.file: {exc}") from None
+        units.append(SliderUnit(name, params, u.throw, u.bank, u.position, load))
+    rotating = []
+    cw = m.crankshaft.counterweight
+    if cw is not None:
+        rotating.append(RotatingMass("counterweight", cw.mass, cw.radius, cw.angle, 1.0, 0.0, cw.position, True))
+    for i, b in enumerate(m.balance_shafts):
+        rotating.append(RotatingMass(f"balance_shaft_{i + 1}", b.mass, b.radius, b.angle, b.ratio, b.inertia,
+                                     b.position, False))
+    return MultiSliderParameters(tuple(units), m.crankshaft.inertia, tuple(rotating), gravity)
 
 
 def slider_load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
     """The external slider force of the `load:` section (LoadFileError for a bad spline file)."""
-    ld = spec.load
+    if spec.load is None:
+        return None
+    return _load(spec.load, base_dir, mechanism_parameters(spec))
+
+
+def _load(ld, base_dir: Path, params: MechanismParameters) -> SliderLoad | None:
     if ld is None:
         return None
     if ld.type == "blanking":
         from .mechanism.punching import blanking_force_spline
-        return blanking_force_spline(mechanism_parameters(spec), ld.peak_force, ld.work, ld.before_bdc)
+        return blanking_force_spline(params, ld.peak_force, ld.work, ld.before_bdc)
     if ld.type == "spline":
         path = Path(ld.file)
         return ForceSpline.from_csv(path if path.is_absolute() else base_dir / path, ld.scale)
@@ -104,11 +149,18 @@ def slider_load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
 
 
 def _joint_name_problems(spec: ScenarioSpec) -> list[str]:
-    if spec.friction is None:
-        return []
-    allowed = JOINTS[spec.mechanism.type]
-    return [f"friction.joints.{j}: no such joint in a {spec.mechanism.type}; expected one of {list(allowed)}"
-            for j in spec.friction.joints if j not in allowed]
+    if isinstance(spec.mechanism, MultiSliderSpec):
+        sections = [(f"mechanism.units.{n}.friction", u.type, u.friction) for n, u in spec.mechanism.units.items()]
+    else:
+        sections = [("friction", spec.mechanism.type, spec.friction)]
+    problems = []
+    for key, kind, friction in sections:
+        if friction is None:
+            continue
+        allowed = JOINTS[kind]
+        problems += [f"{key}.joints.{j}: no such joint in a {kind}; expected one of {list(allowed)}"
+                     for j in friction.joints if j not in allowed]
+    return problems
 
 
 def _gas_parameters(spec: ScenarioSpec, plan: CouplingPlan | None) -> dict[str, dict[str, float]]:
@@ -126,10 +178,12 @@ def _gas_parameters(spec: ScenarioSpec, plan: CouplingPlan | None) -> dict[str, 
 def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | None, list[str]]:
     """The system of one validated variant spec, or None and its problems (unprefixed YAML keys)."""
     problems = _joint_name_problems(spec)
+    multi = isinstance(spec.mechanism, MultiSliderSpec)
     try:
-        load = slider_load(spec, base_dir)
+        machine = machine_parameters(spec, base_dir) if multi else None
+        load = None if multi else slider_load(spec, base_dir)
     except LoadFileError as exc:
-        return None, problems + [f"load.file: {exc}"]
+        return None, problems + [str(exc) if multi else f"load.file: {exc}"]
     plan = None
     if spec.fmus or spec.connections:
         from .fmi.plan import build_plan
@@ -147,7 +201,7 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         return None, problems
     motor = None if spec.motor is None else MotorLosses(spec.motor.loss_torque, spec.motor.copper_loss,
                                                         spec.motor.regenerates)
-    return System(name, mechanism_parameters(spec), drive, spec.simulation, load, plan,
+    return System(name, machine if multi else mechanism_parameters(spec), drive, spec.simulation, load, plan,
                   _gas_parameters(spec, plan), motor), []
 
 

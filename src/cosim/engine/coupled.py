@@ -23,11 +23,24 @@ from ..fmi.description import FMU
 from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simulation, model_exchange
 from ..fmi.plan import CouplingPlan, Endpoint, Interface
 from ..mechanism.kernel import ScalarKernel
+from ..mechanism.multi_slider import MultiKernel
 
 #: the mechanism's signals, first in every signal list (their indices below)
 MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
                      "mechanism.slider_velocity", "mechanism.slider_force", "mechanism.crank_torque")
 TIME, ANGLE, SPEED, POSITION, VELOCITY, FORCE, TORQUE = range(len(MECHANISM_SIGNALS))
+#: a multi-slider machine's signals: the shaft's (time, crank angle and speed, crank torque), then per unit
+#: NAME its crank angle, slider position, velocity and force (`machine_signals`)
+MACHINE_TORQUE, MACHINE_UNITS, UNIT_SIGNALS = 3, 4, 4
+
+
+def machine_signals(units) -> list[str]:
+    """The signal names of a multi-slider machine with units `units`, by index."""
+    names = ["mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.crank_torque"]
+    for u in units:
+        names += [f"mechanism.{u}.crank_angle", f"mechanism.{u}.slider_position", f"mechanism.{u}.slider_velocity",
+                  f"mechanism.{u}.slider_force"]
+    return names
 
 
 @dataclass(slots=True)
@@ -138,7 +151,11 @@ class CoupledSystem:
         self.simulation = system.simulation
         self.drive = system.drive
         self.plan: CouplingPlan = system.plan or CouplingPlan()
-        self.kernel = ScalarKernel(system.mechanism)
+        units = system.mechanism.unit_names if getattr(system, "multi_slider", False) else None
+        self.kernel = ScalarKernel(system.mechanism) if units is None else MultiKernel(system.mechanism)
+        #: a multi-slider machine's (None for a single mechanism): per unit, its slider force's signal index
+        #: and its connected sources (set when the FMUs open)
+        self._unit_forces: list | None = None if units is None else []
         self.torque_driven = system.drive.torque_driven
         self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
@@ -150,7 +167,7 @@ class CoupledSystem:
         #: every Float64 parameter's value after initialisation, per FMU (SI as the FMU declares them)
         self.parameters: dict[str, dict[str, float]] = {}
         #: the coupled signals by index: the mechanism's, then every FMU output another block needs
-        self.signal_names: list[str] = list(MECHANISM_SIGNALS)
+        self.signal_names: list[str] = list(MECHANISM_SIGNALS) if units is None else machine_signals(units)
         #: the recorded FMU outputs, "FMU.variable", in the order of `record`
         self.record_keys: list[str] = []
         self.rhs_calls = 0
@@ -188,7 +205,10 @@ class CoupledSystem:
         else:
             angle, speed, _ = self.drive.motion_at(0.0)
         self.v[TIME], self.v[ANGLE], self.v[SPEED] = 0.0, angle, speed
-        self.v[POSITION], self.v[VELOCITY] = self.kernel.slider_state(angle, speed)
+        if self._unit_forces is None:
+            self.v[POSITION], self.v[VELOCITY] = self.kernel.slider_state(angle, speed)
+        else:
+            self._machine_motion(angle, speed, self.v)
         for fp in plan.fmus:  # every FMU output something uses, indexed before any FMU opens (cycles)
             for name in (f"{fp.name}.{v}" for v in fp.outputs):
                 if name in needed:
@@ -277,6 +297,12 @@ class CoupledSystem:
         self._force_inputs, self._torque_inputs = (
             [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
              if c.destination == Endpoint("mechanism", target)] for target in ("slider_force", "crank_torque"))
+        #: a multi-slider machine's: per unit, its slider force's signal index and its connected sources
+        if self._unit_forces is not None:
+            self._unit_forces = [(index[f"mechanism.{u}.slider_force"],
+                                  [(index[str(c.source)], c.scale, c.offset) for c in plan.connections
+                                   if c.destination == Endpoint("mechanism", f"{u}.slider_force")])
+                                 for u in self.kernel.names]
         #: the FMU outputs of a connection cycle (plan.cyclic), iterated to a fixed point in `update`
         self._loop_signals = ([j for b in self.blocks for j in b.output_index] if plan.cyclic else None)
         self._me_states = [b for b in self.blocks if b.model_exchange and b.nx]
@@ -307,7 +333,9 @@ class CoupledSystem:
         """Mark each FMU whose outputs can reach its own inputs (`_Coupled.in_loop`): along the connections,
         through FMUs, and through the mechanism from its inputs (slider force, crank torque) to its motion
         signals only when the drive is torque-driven (a prescribed motion ignores the loads)."""
-        motion = set(MECHANISM_SIGNALS[:VELOCITY + 1])  # time, crank angle and speed, slider position and velocity
+        # time, crank angle and speed, slider positions and velocities: everything but the mechanism's inputs
+        motion = {n for n in self.signal_names if n.startswith("mechanism.")
+                  and not n.endswith((".slider_force", ".crank_torque"))}
         edges: dict[str, set[str]] = {}
         for c in self.plan.connections:
             source = ("mechanism.motion" if str(c.source) in motion else "mechanism.loads") \
@@ -345,12 +373,18 @@ class CoupledSystem:
             mechanism_inputs = True
         else:
             angle, speed, acceleration = self.drive.motion_at(t)
-        position, velocity = self.kernel.slider_state(angle, speed)
-        v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
+        if self._unit_forces is not None:
+            v[TIME], v[ANGLE], v[SPEED] = t, angle, speed
+            self._machine_motion(angle, speed, v)
+        else:
+            position, velocity = self.kernel.slider_state(angle, speed)
+            v[TIME], v[ANGLE], v[SPEED], v[POSITION], v[VELOCITY] = t, angle, speed, position, velocity
         if self._loop_signals is None:
             self._evaluate_blocks(t, y, v, mechanism_inputs)
         else:
             self._settle_loops(t, y, v, mechanism_inputs)
+        if mechanism_inputs and self._unit_forces is not None:
+            return self._machine_inputs(angle, speed, acceleration, v)
         if mechanism_inputs:
             force = 0.0
             for j, k, o in self._force_inputs:
@@ -363,6 +397,31 @@ class CoupledSystem:
                 load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
                 acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
                                                               force + load)
+        return acceleration
+
+    def _machine_motion(self, angle: float, speed: float, v: list[float]) -> None:
+        """A multi-slider machine's unit signals into `v`: each unit's crank angle, slider position and velocity."""
+        i = MACHINE_UNITS
+        for (position, velocity), own in zip(self.kernel.slider_states(angle, speed), self.kernel.unit_angles(angle)):
+            v[i], v[i + 1], v[i + 2] = own, position, velocity
+            i += UNIT_SIGNALS
+
+    def _machine_inputs(self, angle: float, speed: float, acceleration, v: list[float]):
+        """A multi-slider machine's inputs from `v` (each unit's slider force, the crank torque) and a torque
+        drive's crank acceleration [rad/s^2] (the prescribed one otherwise)."""
+        forces = []
+        for j, sources in self._unit_forces:
+            force = 0.0
+            for k, scale, offset in sources:
+                force += v[k] * scale + offset
+            v[j] = force
+            forces.append(force)
+        torque = 0.0
+        for j, k, o in self._torque_inputs:
+            torque += v[j] * k + o
+        v[MACHINE_TORQUE] = torque
+        if self.torque_driven:
+            return self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed), forces)
         return acceleration
 
     def _evaluate_blocks(self, t: float, y: np.ndarray, v: list[float], mechanism_inputs: bool) -> None:

@@ -9,9 +9,10 @@ from ..drives import MIN_CYCLE_SAMPLES
 from ..errors import CouplingError, FMUError, SimulationError
 from ..mechanism.dynamics import Mechanism
 from ..results.compressor import compressor_metrics
-from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle, motor_metrics
+from ..mechanism.multi_slider import MultiSlider
+from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle, machine_metrics, motor_metrics
 from ..results.run import Run
-from ..results.series import series_from
+from ..results.series import machine_series, series_from
 from .prescribed import inverse_dynamics, prescribed_motion
 
 
@@ -22,6 +23,8 @@ def run_system(system, progress: bool = True) -> Run:
     part-way returns its samples so far with status -1 and the reason in `message`."""
     if system.coupled or system.drive.torque_driven:
         return _integrated(system, progress)
+    if system.multi_slider:
+        return _prescribed_machine(system)
     mech = Mechanism(system.mechanism)
     t, angle, speed, acc = prescribed_motion(system)
     dyn = inverse_dynamics(system, mech, angle, speed, acc)
@@ -39,6 +42,62 @@ def run_system(system, progress: bool = True) -> Run:
     if too_few:
         info["cycle_metrics"] = too_few
     return Run(system.name, series, metrics, window, info)
+
+
+def _prescribed_machine(system) -> Run:
+    """A multi-slider machine under a prescribed motion: every unit's inverse dynamics, vectorised."""
+    t, angle, speed, acc = prescribed_motion(system)
+    series = _machine_series(system, t, angle, speed, acc, {})
+    if not np.all(np.isfinite(series["torque"])):
+        raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
+    window = last_cycle(t, angle)
+    too_few = _too_few_samples(window)
+    metrics = _metrics(system, series, window) if window.complete and not too_few else {}
+    info = system.info()
+    if too_few:
+        info["cycle_metrics"] = too_few
+    return Run(system.name, series, metrics, window, info)
+
+
+def _machine_series(system, t, angle, speed, acc, forces: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The series of a multi-slider run; `forces`: per unit, the FMUs' force on its slider [N]."""
+    machine = MultiSlider(system.mechanism)
+    return machine_series(t, machine.inverse_dynamics(angle, speed, acc, forces), system.mechanism)
+
+
+def _metrics(system, series: dict[str, np.ndarray], window) -> dict[str, float]:
+    """The cycle metrics of a single mechanism or of a multi-slider machine."""
+    if system.multi_slider:
+        return machine_metrics(series, {u.name: u.params.joints for u in system.mechanism.units}, window)
+    return cycle_metrics(series, system.mechanism.joints, window)
+
+
+def _compressor_figures(system, series, window, parameters, crank_work: float) -> dict[str, float]:
+    """The compressor figures (cosim.results.compressor): a single mechanism's of its first
+    compressor-stage FMU; a multi-slider machine's of every one, prefixed with the FMU's name, and the
+    machine's delivered mass, mass flow and free-air delivery summed over them, with its specific energy."""
+    if not system.multi_slider:
+        for fmu in system.plan.fmus:
+            figures = compressor_metrics(series, window, fmu.name, parameters.get(fmu.name, {}), crank_work)
+            if figures:
+                return figures
+        return {}
+    out: dict[str, float] = {}
+    totals = dict.fromkeys(("delivered_mass_per_cycle", "mass_flow_mean", "free_air_delivery"), 0.0)
+    stages = 0
+    for fmu in system.plan.fmus:
+        figures = compressor_metrics(series, window, fmu.name, parameters.get(fmu.name, {}), crank_work)
+        if figures:
+            stages += 1
+            figures.pop("specific_energy", None)  # the crank's work is the whole machine's
+            out |= {f"{fmu.name}.{k}": v for k, v in figures.items()}
+            for k in totals:
+                totals[k] += figures[k]
+    if stages:
+        out |= totals
+        if totals["delivered_mass_per_cycle"] > 0:
+            out["specific_energy"] = crank_work / totals["delivered_mass_per_cycle"]
+    return out
 
 
 def _too_few_samples(window) -> str | None:
@@ -63,26 +122,25 @@ def _integrated(system, progress: bool) -> Run:
                 run = integrate(coupled, progress)
     except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {system.name!r}: {exc}") from None
-    mech = Mechanism(system.mechanism)
     sig = run.signals
     angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
     acc = run.accel if system.drive.torque_driven else system.drive.motion(run.time)[2]
-    dyn = inverse_dynamics(system, mech, angle, speed, acc, sig["mechanism.slider_force"])
-    series = series_from(run.time, dyn, mech.kind)
+    if system.multi_slider:
+        forces = {u: sig[f"mechanism.{u}.slider_force"] for u in system.mechanism.unit_names}
+        series = _machine_series(system, run.time, angle, speed, acc, forces)
+    else:
+        mech = Mechanism(system.mechanism)
+        dyn = inverse_dynamics(system, mech, angle, speed, acc, sig["mechanism.slider_force"])
+        series = series_from(run.time, dyn, mech.kind)
     if system.coupled:
         series["drive_torque"] = sig["mechanism.crank_torque"]
         series.update(run.recorded)
     window = last_cycle(run.time, angle)
     too_few = _too_few_samples(window)
-    metrics = cycle_metrics(series, mech.kind.joints, window) if window.complete and not too_few else {}
+    metrics = _metrics(system, series, window) if window.complete and not too_few else {}
     if system.coupled and window.complete and not too_few:
         metrics |= fmu_metrics(series, window)
-        for fmu in system.plan.fmus:  # the compressor figures of the first compressor-stage FMU
-            figures = compressor_metrics(series, window, fmu.name, run.parameters.get(fmu.name, {}),
-                                         metrics["work_per_cycle"])
-            if figures:
-                metrics |= figures
-                break
+        metrics |= _compressor_figures(system, series, window, run.parameters, metrics["work_per_cycle"])
     status, message = (0, "complete") if run.complete else (-1, run.error)
     if run.complete and run.terminated:
         message = f"complete: {run.terminated}"

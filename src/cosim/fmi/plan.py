@@ -27,6 +27,42 @@ MECHANISM_OUTPUTS = {"time": "s", "crank_angle": "rad", "crank_speed": "rad/s",
                      "slider_position": "m", "slider_velocity": "m/s"}
 #: mechanism inputs that FMU outputs can drive [SI unit]
 MECHANISM_INPUTS = {"slider_force": "N", "crank_torque": "N*m"}
+#: a multi-slider machine's signals of each unit NAME, as mechanism.NAME.<signal> (its own crank angle,
+#: its slider's position and velocity along its own axis; the force on that slider) [SI unit]
+UNIT_OUTPUTS = {"crank_angle": "rad", "slider_position": "m", "slider_velocity": "m/s"}
+UNIT_INPUTS = {"slider_force": "N"}
+
+
+def mechanism_signals(spec) -> tuple[dict[str, str], dict[str, str]]:
+    """The mechanism's output and input signals of a scenario's mechanism [SI unit]: a single mechanism's
+    MECHANISM_OUTPUTS / _INPUTS; a multi-slider machine's shaft signals (time, crank angle and speed,
+    crank torque) and each unit's `NAME.signal`."""
+    units = getattr(spec.mechanism, "units", None)
+    if units is None:
+        return MECHANISM_OUTPUTS, MECHANISM_INPUTS
+    outputs = {k: MECHANISM_OUTPUTS[k] for k in ("time", "crank_angle", "crank_speed")}
+    inputs = {"crank_torque": MECHANISM_INPUTS["crank_torque"]}
+    for name in units:
+        outputs |= {f"{name}.{k}": u for k, u in UNIT_OUTPUTS.items()}
+        inputs |= {f"{name}.{k}": u for k, u in UNIT_INPUTS.items()}
+    return outputs, inputs
+
+
+def _missing_mechanism_signal(spec, role: str, var: str, table: dict[str, str]) -> str:
+    """Why `mechanism.var` is no `role` signal of the scenario's mechanism (names what there is)."""
+    units = getattr(spec.mechanism, "units", None)
+    if units is not None:
+        unit, dot, signal = var.partition(".")
+        own = UNIT_OUTPUTS if role == "source" else UNIT_INPUTS
+        if dot and unit not in units:
+            return (f"the machine has no unit {unit!r}; its units are {sorted(units)} "
+                    f"(mechanism.NAME.{signal or 'signal'})")
+        if not dot and var in own:
+            return (f"a multi-slider machine's {var} is per unit: mechanism.NAME.{var} with NAME one of "
+                    f"{sorted(units)}")
+        if dot:
+            return f"unit {unit!r} has no {role} signal {signal!r}; expected one of {sorted(own)}"
+    return f"the mechanism has no {role} signal {var!r}; expected one of {sorted(table)}"
 
 
 def pint_unit(fmu_unit: str) -> str:
@@ -421,11 +457,12 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
     problems += _fixed_step_problems(fixed_steps, spec.simulation.duration)
 
     destinations: dict[str, int] = {}
+    mechanism_outputs, mechanism_inputs = mechanism_signals(spec)
     for index, (src, dst) in enumerate(spec.connections):
         key = f"connections[{index}]"
         ends = []
-        for role, text, table, causality in (("source", src, MECHANISM_OUTPUTS, "output"),
-                                             ("destination", dst, MECHANISM_INPUTS, "input")):
+        for role, text, table, causality in (("source", src, mechanism_outputs, "output"),
+                                             ("destination", dst, mechanism_inputs, "input")):
             parts = _split(text)
             if parts is None:
                 problems.append(f"{key}: {role} {text!r}: expected OWNER.VARIABLE (mechanism or an FMU name)")
@@ -434,8 +471,7 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
             owner, var = parts
             if owner == "mechanism":
                 if var not in table:
-                    problems.append(f"{key}: {text!r}: the mechanism has no {role} signal {var!r}; "
-                                    f"expected one of {sorted(table)}")
+                    problems.append(f"{key}: {text!r}: {_missing_mechanism_signal(spec, role, var, table)}")
                     ends.append(None)
                     continue
                 ends.append((Endpoint(owner, var), table[var]))

@@ -54,6 +54,12 @@ class ScalarKernel:
         #: slider_state(angle, speed) -> slider position [m] and velocity [m/s] (the kind's float form)
         self.slider_state = self.kind.slider_function(params)
 
+    def terms(self, angle: float, speed: float, external_force: float) -> tuple[float, float]:
+        """The frictionless input torque at zero crank acceleration [N m] and J(a) [kg m^2] at one
+        configuration, under an external force on the slider along +x [N] (a kind with a float form)."""
+        self._external[0] = external_force
+        return self._terms(angle, speed, self.slider_force)
+
     def crank_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
         """Crank acceleration [rad/s^2] under the input torque [N m] and an external force on the slider
         along +x [N] (the spring, damping and gravity of the mechanism are added here)."""

@@ -78,15 +78,25 @@ def peak(x: np.ndarray) -> float:
 def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window: Window) -> dict[str, float]:
     """Metrics of Section 2.4/3.1-3.3 over `window`, all in SI units."""
     sl = slice(window.start, window.stop + 1)
-    t = series["time"][sl]
-    avg = _Averages(t)
-    w, period, mean, rms = avg.w, avg.period, avg.mean, avg.rms
+    avg = _Averages(series["time"][sl])
+    m = _drive_metrics(series, sl, avg)
+    m |= _joint_metrics(series, sl, avg, joints)
+    m["shaking_force_peak"] = m["joint_A_peak"]
+    m["shaking_force_rms"] = m["joint_A_rms"]
+    m["rod_force_ptp"] = float(np.ptp(series["rod_force"][sl]))  # the prototype's sensor (Tables 4.1-4.3)
+    m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
+    m["shaking_moment_rms"] = avg.rms(series["shaking_moment"][sl])
+    return m
 
+
+def _drive_metrics(series: dict[str, np.ndarray], sl: slice, avg: "_Averages") -> dict[str, float]:
+    """Input torque, work, power and speed over the window (Eqs. 2.60, 3.10-3.13, 3.18)."""
+    w, period, mean, rms = avg.w, avg.period, avg.mean, avg.rms
     torque = series["torque"][sl]
     speed = series["crank_speed"][sl]
     power = torque * speed
     work = float(np.sum(w * power))
-    m = {
+    return {
         "torque_peak": peak(torque),
         "torque_rms": rms(torque),
         "torque_min": float(np.min(torque)),
@@ -103,17 +113,68 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
         "speed_mean": mean(speed),
         "cycle_period": period,
     }
+
+
+def _joint_metrics(series: dict[str, np.ndarray], sl: slice, avg: "_Averages", joints: tuple[str, ...],
+                   prefix: str = "") -> dict[str, float]:
+    """Peak and RMS of each joint force's magnitude and components (series `{prefix}joint_J_x/_y`)."""
+    m: dict[str, float] = {}
     for j in joints:
-        fx, fy = series[f"joint_{j}_x"][sl], series[f"joint_{j}_y"][sl]
-        mag = np.hypot(fx, fy)
-        m |= {f"joint_{j}_peak": peak(mag), f"joint_{j}_rms": rms(mag),
-              f"joint_{j}_x_peak": peak(fx), f"joint_{j}_x_rms": rms(fx),
-              f"joint_{j}_y_peak": peak(fy), f"joint_{j}_y_rms": rms(fy)}
-    m["shaking_force_peak"] = m["joint_A_peak"]
-    m["shaking_force_rms"] = m["joint_A_rms"]
-    m["rod_force_ptp"] = float(np.ptp(series["rod_force"][sl]))  # the prototype's sensor (Tables 4.1-4.3)
+        m |= _vector_metrics(series, sl, avg, f"{prefix}joint_{j}")
+    return m
+
+
+def _vector_metrics(series: dict[str, np.ndarray], sl: slice, avg: "_Averages", name: str) -> dict[str, float]:
+    """Peak and RMS of a plane vector series (`name_x`, `name_y`): magnitude and components."""
+    fx, fy = series[f"{name}_x"][sl], series[f"{name}_y"][sl]
+    mag = np.hypot(fx, fy)
+    return {f"{name}_peak": peak(mag), f"{name}_rms": avg.rms(mag), f"{name}_x_peak": peak(fx),
+            f"{name}_x_rms": avg.rms(fx), f"{name}_y_peak": peak(fy), f"{name}_y_rms": avg.rms(fy)}
+
+
+#: the shaking-force orders whose amplitudes a multi-slider run reports (1st and 2nd order, Section 3.10)
+HARMONIC_ORDERS = (1, 2)
+
+
+def order_amplitudes(angle: np.ndarray, fx: np.ndarray, fy: np.ndarray, order: int) -> tuple[float, float, float]:
+    """The order-n part of a plane force over one revolution of the shaft angle (trapezoid in angle):
+    the largest magnitude it reaches (the semi-major axis of the ellipse it traces, |c+| + |c-| of its
+    forward and backward rotating parts), and the amplitudes of its x and y components [N]."""
+    f = fx + 1j * fy
+    span = float(angle[-1] - angle[0])
+    if span <= 0:
+        return 0.0, 0.0, 0.0
+    forward = np.trapezoid(f * np.exp(-1j * order * angle), angle) / span
+    backward = np.trapezoid(f * np.exp(1j * order * angle), angle) / span
+    ax = 2 * abs(np.trapezoid(fx * np.exp(-1j * order * angle), angle) / span)
+    ay = 2 * abs(np.trapezoid(fy * np.exp(-1j * order * angle), angle) / span)
+    return float(abs(forward) + abs(backward)), float(ax), float(ay)
+
+
+def machine_metrics(series: dict[str, np.ndarray], units: dict[str, tuple[str, ...]], window: Window) -> dict[str, float]:
+    """The metrics of a multi-slider run over `window`: the total input torque's (as `cycle_metrics`),
+    each unit's joints, rod force and torque share (`NAME.joint_B_peak`, ...), the main bearing, the
+    frame's shaking force with its order amplitudes (`shaking_force_h1`, `_x_h1`, `_y_h1`, ...), the
+    shaking moment and the rocking couples."""
+    sl = slice(window.start, window.stop + 1)
+    avg = _Averages(series["time"][sl])
+    m = _drive_metrics(series, sl, avg)
+    for name, joints in units.items():
+        m |= _joint_metrics(series, sl, avg, joints, f"{name}.")
+        m[f"{name}.rod_force_ptp"] = float(np.ptp(series[f"{name}.rod_force"][sl]))
+        m[f"{name}.torque_peak"] = peak(series[f"{name}.torque"][sl])
+        m[f"{name}.torque_rms"] = avg.rms(series[f"{name}.torque"][sl])
+    m |= _vector_metrics(series, sl, avg, "main_bearing")
+    m |= _vector_metrics(series, sl, avg, "shaking_force")
+    angle, fx, fy = series["crank_angle"][sl], series["shaking_force_x"][sl], series["shaking_force_y"][sl]
+    for n in HARMONIC_ORDERS:
+        m[f"shaking_force_h{n}"], m[f"shaking_force_x_h{n}"], m[f"shaking_force_y_h{n}"] = order_amplitudes(
+            angle, fx, fy, n)
     m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
-    m["shaking_moment_rms"] = rms(series["shaking_moment"][sl])
+    m["shaking_moment_rms"] = avg.rms(series["shaking_moment"][sl])
+    rocking = np.hypot(series["rocking_moment_x"][sl], series["rocking_moment_y"][sl])
+    m["rocking_moment_peak"] = peak(rocking)
+    m["rocking_moment_rms"] = avg.rms(rocking)
     return m
 
 
@@ -160,7 +221,8 @@ def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, floa
 _METRIC_DIMENSIONS = (("torque_", "torque"), ("work_", "torque"), ("power_", "power"), ("speed_", "angular_velocity"),
                       ("cycle_period", "time"), ("joint_", "force"), ("shaking_force_", "force"),
                       ("shaking_moment_", "torque"), ("rod_force_ptp", "force"), ("electrical_power", "power"),
-                      ("cylinder_pressure_max", "pressure"), ("piston_force_peak", "force"))
+                      ("cylinder_pressure_max", "pressure"), ("piston_force_peak", "force"),
+                      ("main_bearing_", "force"), ("rocking_moment_", "torque"))
 #: the cycle metrics every run has besides the joints' (the keys of `cycle_metrics`)
 CYCLE_METRICS = ("torque_peak", "torque_rms", "torque_min", "torque_max", "work_per_cycle", "power_mean",
                  "power_positive_mean", "work_positive_per_cycle", "power_rms", "power_peak", "power_loss_mean",
@@ -186,8 +248,27 @@ def metric_names(joints: tuple[str, ...]) -> tuple[str, ...]:
             + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions) | dict.fromkeys(MOTOR_METRICS)))
 
 
-def metric_dimension(name: str, joints: tuple[str, ...]) -> str | None:
-    """The dimension of the metric `name` of a mechanism with `joints`, or None when no run has it."""
-    if name not in metric_names(joints):
+#: the metrics of a multi-slider run besides the drive's (CYCLE_METRICS[:15]) and the units'
+MACHINE_METRICS = (tuple(f"{v}_{s}" for v in ("main_bearing", "shaking_force") for s in JOINT_METRICS)
+                   + tuple(f"shaking_force{a}_h{n}" for n in HARMONIC_ORDERS for a in ("", "_x", "_y"))
+                   + ("shaking_moment_peak", "shaking_moment_rms", "rocking_moment_peak", "rocking_moment_rms"))
+#: each unit's metrics besides its joints', prefixed with its name
+UNIT_METRICS = ("rod_force_ptp", "torque_peak", "torque_rms")
+
+
+def machine_metric_names(units: dict[str, tuple[str, ...]]) -> tuple[str, ...]:
+    """Every metric a multi-slider run with `units` (name -> joints) can have, FMU outputs' included."""
+    per_unit = tuple(f"{u}.{m}" for u, joints in units.items()
+                     for m in tuple(f"joint_{j}_{s}" for j in joints for s in JOINT_METRICS) + UNIT_METRICS)
+    return (CYCLE_METRICS[:15] + MACHINE_METRICS + per_unit
+            + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions)))
+
+
+def metric_dimension(name: str, joints: tuple[str, ...] | dict[str, tuple[str, ...]]) -> str | None:
+    """The dimension of the metric `name` of a mechanism with `joints` (a multi-slider machine: its units'
+    joints by unit name), or None when no run has it."""
+    names = machine_metric_names(joints) if isinstance(joints, dict) else metric_names(joints)
+    if name not in names:
         return None
-    return next(d for prefix, d in _METRIC_DIMENSIONS if name.startswith(prefix))
+    base = name.split(".", 1)[1] if isinstance(joints, dict) and "." in name else name
+    return next(d for prefix, d in _METRIC_DIMENSIONS if base.startswith(prefix))

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from .metrics import Window
-from .series import COLUMN_UNITS
+from .series import column_unit
 
 
 @dataclass
@@ -39,7 +39,7 @@ class Run:
     def units(self) -> dict[str, str]:
         """SI unit of every series ("" where unknown, e.g. an FMU output without a declared unit)."""
         fmu_units = self.info.get("units", {})
-        return {k: COLUMN_UNITS.get(k) or _joint_unit(k) or fmu_units.get(k, "") for k in self.series}
+        return {k: fmu_units[k] if k in fmu_units else column_unit(k) for k in self.series}
 
     def to_dataframe(self):
         """The series as a pandas DataFrame indexed by time (needs pandas)."""
@@ -51,7 +51,3 @@ class Run:
                              index=pd.Index(self.series["time"], name="time [s]"))
         frame.attrs["units"] = self.units
         return frame
-
-
-def _joint_unit(column: str) -> str:
-    return "N" if column.startswith("joint_") else ""

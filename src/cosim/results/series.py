@@ -34,6 +34,46 @@ def series_from(time: np.ndarray, dyn, kind) -> dict[str, np.ndarray]:
     return s
 
 
+#: SI unit of the machine-level columns of a multi-slider run (each unit's columns are `NAME.` + a
+#: COLUMN_UNITS column: the unit's own crank angle, slider motion, torque share, joint forces, ...)
+MACHINE_COLUMN_UNITS = {
+    "shaking_force_x": "N", "shaking_force_y": "N", "main_bearing_x": "N", "main_bearing_y": "N",
+    "rocking_moment_x": "N*m", "rocking_moment_y": "N*m",
+}
+
+
+def column_unit(column: str) -> str:
+    """The SI unit of a mechanism or machine column ("" when it is not one: an FMU output)."""
+    if column in COLUMN_UNITS or column in MACHINE_COLUMN_UNITS:
+        return COLUMN_UNITS.get(column) or MACHINE_COLUMN_UNITS[column]
+    base = column.split(".", 1)[1] if "." in column else column
+    if base.startswith("joint_"):
+        return "N"
+    return COLUMN_UNITS.get(base, "") if "." in column else ""
+
+
+def machine_series(time: np.ndarray, dyn, params) -> dict[str, np.ndarray]:
+    """Flat named time series of a multi-slider run, from its inverse dynamics `dyn`
+    (cosim.mechanism.multi_slider.MultiDynamics) and parameters: the shaft's motion, total torque,
+    power and energies, main bearing, shaking force and moments (machine frame), then each unit's own
+    series in its own frame, prefixed `NAME.` (its crank angle is its own, theta + throw - bank)."""
+    s = {
+        "time": time, "crank_angle": dyn.angle, "crank_speed": dyn.speed, "crank_acceleration": dyn.acceleration,
+        "torque": dyn.torque, "power": dyn.power, "power_loss": dyn.power_loss,
+        "kinetic_energy": dyn.kinetic_energy, "potential_energy": dyn.potential_energy,
+        "shaking_force_x": dyn.shaking_force[:, 0], "shaking_force_y": dyn.shaking_force[:, 1],
+        "main_bearing_x": dyn.main_bearing[:, 0], "main_bearing_y": dyn.main_bearing[:, 1],
+        "shaking_moment": dyn.shaking_moment,
+        "rocking_moment_x": dyn.rocking_moment[:, 0], "rocking_moment_y": dyn.rocking_moment[:, 1],
+    }
+    for u in params.units:
+        own = series_from(time, dyn.units[u.name], u.params.model)
+        for key, values in own.items():
+            if key not in ("time", "crank_speed", "crank_acceleration"):
+                s[f"{u.name}.{key}"] = values
+    return s
+
+
 def per_revolution(series: dict[str, np.ndarray], key: str, reduce=np.ptp, drop_ends: bool = True):
     """Mean crank speed [rad/s] and `reduce(series[key])` of every crank revolution (counted from
     angle 0); the first and last, partial, revolutions are dropped. For ramp maps (Figs. 5.9, 5.12)."""

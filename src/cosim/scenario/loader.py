@@ -61,6 +61,8 @@ def deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any
     return merged
 
 
+#: a validator's message that starts with this names the key below the validated one ("@units.c2: ...")
+SUBKEY = "@"
 #: the names pydantic gives the members of a union in an error location
 _TYPE_TAGS = {"str", "float", "int", "bool", "dict", "list", "none"}
 _TYPE_TAG_PREFIXES = ("list[", "dict[", "union[", "tuple[", "constrained-", "json-or-python[")
@@ -77,6 +79,8 @@ def _location(raw: Any, loc: tuple[Any, ...]) -> str:
             parts[-1:] = [f"{parts[-1]}[{item}]"] if parts else [f"[{item}]"]
             node = node[item] if isinstance(node, (list, tuple)) and item < len(node) else None
             continue
+        if item in ("single", "multi-slider") and isinstance(node, dict) and item not in node and parts == ["mechanism"]:
+            continue  # the tag of the mechanism union (a single mechanism or a multi-slider machine)
         if item in ("function-after", "function-before") or str(item).startswith(("function-", "literal[")):
             continue
         if isinstance(item, str) and (item in _TYPE_TAGS or item.startswith(_TYPE_TAG_PREFIXES)) and not (
@@ -92,6 +96,9 @@ def _messages(error: ValidationError, raw: Any, prefix: str) -> list[str]:
     for e in error.errors():
         key = _location(raw, tuple(e["loc"]))
         msg = e["msg"].removeprefix("Value error, ")
+        if msg.startswith(SUBKEY):  # a validator naming the key below its own: "@sub.key: message"
+            sub, _, msg = msg[len(SUBKEY):].partition(": ")
+            key = f"{key}.{sub}" if key != "(top level)" else sub
         if e["type"] == "extra_forbidden":
             msg = "unknown key"
         elif e["type"] == "missing":

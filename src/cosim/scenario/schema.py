@@ -11,7 +11,7 @@ import typing
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
 
 from ..mechanism.registry import KINDS
 from ..units import to_si
@@ -94,12 +94,13 @@ class SliderSpec(Strict):
     damping: Damping = Field(0.0, description="viscous damping on the slider (Table 3.4)")
 
 
-class MechanismSpec(Strict):
+class _BodiesSpec(Strict):
+    """A single mechanism's bodies (shared by `mechanism:` and each unit of a multi-slider machine)."""
+
     type: str = Field(description="a registered mechanism kind (cosim.mechanism.registry.KINDS)")
     crank: LinkSpec
     rod: LinkSpec
     slider: SliderSpec
-    gravity: tuple[Acceleration, Acceleration, Acceleration] = (0.0, 0.0, 0.0)
     geometry: dict[str, Any] = Field(default_factory=dict, description="kind-specific geometry, e.g. offset")
 
     @field_validator("type")
@@ -122,12 +123,16 @@ class MechanismSpec(Strict):
         return {k: to_si(v, allowed[k]) for k, v in value.items()}
 
     @model_validator(mode="after")
-    def _geometry(self) -> "MechanismSpec":
+    def _geometry(self):
         rod_com = self.rod.length / 2 if self.rod.com is None else self.rod.com
         problems = KINDS[self.type].geometry_problems(self.crank.length, self.rod.length, rod_com, self.geometry)
         if problems:
             raise ValueError("; ".join(problems))
         return self
+
+
+class MechanismSpec(_BodiesSpec):
+    gravity: tuple[Acceleration, Acceleration, Acceleration] = (0.0, 0.0, 0.0)
 
 
 class SpringSpec(Strict):
@@ -180,6 +185,225 @@ class BlankingLoadSpec(Strict):
 
 LoadSpec = Annotated[Union[SplineLoadSpec, ProfileLoadSpec, ConstantLoadSpec, BlankingLoadSpec],
                      Field(discriminator="type")]
+
+
+# ---------------------------------------------------------------- multi-slider machines (Section 3.10)
+
+#: a unit's name: it prefixes the unit's signals (mechanism.NAME.slider_force), series and metrics
+UNIT_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]{0,31}")
+#: an angle of a throw or bank may go once round either way (|angle| <= 360 deg)
+_FULL_TURN = 2 * 3.141592653589793 * (1 + 1e-12)
+
+
+def _turn(value: Any) -> float:
+    si = to_si(value, "angle")
+    if abs(si) > _FULL_TURN:
+        raise ValueError(f"expected an angle within -360 deg to 360 deg, got {value!r}")
+    return si
+
+
+TurnAngle = Annotated[float, BeforeValidator(_turn), Dimension("angle")]
+
+
+class UnitSpec(_BodiesSpec):
+    """One slider unit of a multi-slider machine: a single mechanism's bodies and every key a single
+    mechanism has (spring, friction, slider load), placed on the shaft."""
+
+    throw: TurnAngle = Field(0.0, description="the unit's crank pin on the shaft, counterclockwise from the machine's x axis at shaft angle 0")
+    bank: TurnAngle = Field(0.0, description="the direction of the unit's slider axis, counterclockwise from the machine's x axis")
+    position: Length = Field(0.0, description="the unit's place along the crank axis (rocking couples)")
+    spring: SpringSpec | None = None
+    friction: FrictionSpec | None = None
+    load: LoadSpec | None = None
+
+
+class CounterweightSpec(Strict):
+    """A point mass on the crankshaft, at `angle` from the shaft's throw-0 direction."""
+
+    mass: Mass
+    radius: NonNegativeLength
+    angle: TurnAngle = Field(3.141592653589793, description="from the shaft's throw-0 direction; default 180 deg")
+    position: Length = Field(0.0, description="along the crank axis")
+
+
+class CrankshaftSpec(Strict):
+    inertia: Inertia = Field(0.0, description="the shaft's own inertia, besides the units' crank throws")
+    counterweight: CounterweightSpec | None = None
+
+
+class BalanceShaftSpec(Strict):
+    """A rotating unbalance geared to the crank: its angle is ratio x shaft angle + angle."""
+
+    mass: Mass
+    radius: NonNegativeLength
+    angle: TurnAngle = 0.0
+    ratio: float = Field(2.0, description="speed ratio to the crank; 2 turns at twice crank speed, -2 the other way")
+    inertia: Inertia = 0.0
+    position: Length = 0.0
+
+    @field_validator("ratio")
+    @classmethod
+    def _ratio(cls, value: float) -> float:
+        if value == 0 or abs(value) > 16:
+            raise ValueError(f"expected a speed ratio with 0 < |ratio| <= 16, got {value!r}")
+        return value
+
+
+#: per layout: default count and included angle (V: between the two banks; W: between adjacent banks)
+LAYOUT_DEFAULTS = {"in-line": (4, None), "opposed": (2, None), "V": (2, "90 deg"), "W": (3, "60 deg"),
+                   "radial": (5, None)}
+
+
+class LayoutSpec(Strict):
+    """A named arrangement that expands into units NAME1..NAMEn (see docs/scenarios.md)."""
+
+    type: Literal["in-line", "opposed", "V", "W", "radial"]
+    count: int | None = Field(None, ge=1, le=64)
+    angle: Angle | None = Field(None, description="V: between the banks (90 deg); W: between adjacent banks (60 deg)")
+    bank: TurnAngle = Field(0.0, description="in-line: the slider axes; opposed: the first side; V, W: the bisector; radial: the first unit")
+    throws: list[TurnAngle] | None = Field(None, description="one per unit (default: see docs/scenarios.md)")
+    pitch: Length = Field(0.0, description="distance along the crank axis between adjacent throws")
+    prefix: str = "c"
+    unit: dict[str, Any] = Field(description="the keys every unit shares (a unit's keys except throw, bank, position)")
+    overrides: dict[str, dict[str, Any]] = Field(default_factory=dict, description="per generated unit, keys that differ")
+
+
+def layout_units(layout: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """The units a layout makes, in order: name -> raw unit mapping (throw, bank, position in degrees
+    and metres as strings, merged over the shared `unit` keys and the unit's `overrides`). Raises
+    ValueError naming the layout key that is wrong."""
+    import copy
+    spec = LayoutSpec.model_validate(layout)
+    count0, angle0 = LAYOUT_DEFAULTS[spec.type]
+    n = spec.count if spec.count is not None else count0
+    if not UNIT_NAME.fullmatch(f"{spec.prefix}{n}"):
+        raise ValueError(f"prefix: expected letters, digits, '_' or '-' starting with a letter, got {spec.prefix!r}")
+    deg = 180 / 3.141592653589793
+    included = (spec.angle if spec.angle is not None else to_si(angle0, "angle")) if angle0 else 0.0
+    b0 = spec.bank
+    if spec.type == "opposed" and n % 2:
+        raise ValueError(f"count: an opposed layout pairs its units; expected an even count, got {n}")
+    if spec.type == "V" and n % 2:
+        raise ValueError(f"count: a V layout has two banks; expected an even count, got {n}")
+    if spec.type == "W" and n % 3:
+        raise ValueError(f"count: a W layout has three banks; expected a multiple of 3, got {n}")
+    # banks, throws (default), and rows along the crank axis
+    if spec.type == "in-line":
+        banks = [b0] * n
+        throws = [(i % 2) * 180 / deg for i in range(n)]  # adjacent throws 180 deg apart (Fig. 3.26)
+        rows = list(range(n))
+    elif spec.type == "opposed":  # pairs on one axis, facing each other, throws 180 deg apart: in phase
+        banks = [b0 + (i % 2) * 180 / deg for i in range(n)]
+        throws = [(i % 2) * 180 / deg for i in range(n)]  # adjacent throws 180 deg apart (Fig. 3.26)
+        rows = list(range(n))
+    elif spec.type == "V":  # two banks on the bisector +- angle/2, each pair on one crank pin
+        banks = [b0 + (-0.5 if i % 2 == 0 else 0.5) * included for i in range(n)]
+        throws = [(i // 2) % 2 * 180 / deg for i in range(n)]
+        rows = [i // 2 for i in range(n)]
+    elif spec.type == "W":
+        banks = [b0 + ((i % 3) - 1) * included for i in range(n)]
+        throws = [(i // 3) % 2 * 180 / deg for i in range(n)]
+        rows = [i // 3 for i in range(n)]
+    else:  # radial: banks evenly round, one crank pin
+        banks = [b0 + i * 2 * 3.141592653589793 / n for i in range(n)]
+        throws = [0.0] * n
+        rows = [0] * n
+    if spec.throws is not None:
+        if len(spec.throws) != n:
+            raise ValueError(f"throws: {len(spec.throws)} throws for {n} units; expected one throw per unit")
+        throws = list(spec.throws)
+    names = [f"{spec.prefix}{i + 1}" for i in range(n)]
+    stray = [k for k in spec.overrides if k not in names]
+    if stray:
+        raise ValueError(f"overrides.{stray[0]}: the layout makes no unit {stray[0]!r}; it makes {names}")
+    for key in ("throw", "bank", "position"):
+        if key in spec.unit:
+            raise ValueError(f"unit.{key}: the layout places its units; give a unit's {key} under overrides.NAME")
+    units: dict[str, dict[str, Any]] = {}
+    for i, name in enumerate(names):
+        raw = copy.deepcopy(spec.unit)
+        raw.update({"throw": f"{throws[i] * deg!r} deg", "bank": f"{_wrap(banks[i]) * deg!r} deg",
+                    "position": f"{rows[i] * spec.pitch!r} m"})
+        for key, value in spec.overrides.get(name, {}).items():
+            raw[key] = value
+        units[name] = raw
+    return units
+
+
+def _wrap(angle: float) -> float:
+    """An angle folded into (-360 deg, 360 deg) [rad], the bank range a unit accepts."""
+    import math
+    return math.fmod(angle, 2 * math.pi)
+
+
+class MultiSliderSpec(Strict):
+    """`mechanism: {type: multi-slider}`: slider units on one rigid crankshaft (Section 3.10)."""
+
+    type: Literal["multi-slider"]
+    crankshaft: CrankshaftSpec = CrankshaftSpec()
+    gravity: tuple[Acceleration, Acceleration, Acceleration] = Field((0.0, 0.0, 0.0), description="machine frame")
+    layout: dict[str, Any] | None = Field(None, description="a named arrangement that expands into units")
+    units: dict[str, UnitSpec] = Field(default_factory=dict)
+    balance_shafts: list[BalanceShaftSpec] = Field(default_factory=list, max_length=8)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _expand_layout(cls, data: Any) -> Any:
+        if not isinstance(data, dict) or data.get("layout") is None:
+            return data
+        layout = data["layout"]
+        if not isinstance(layout, dict):
+            raise ValueError(f"@layout: expected a mapping, got {layout!r}")
+        from pydantic import ValidationError
+        try:
+            made = layout_units(layout)
+        except ValidationError as exc:  # the layout's own keys
+            e = exc.errors()[0]
+            where = ".".join(str(p) for p in e["loc"] if not str(p).startswith(("function-", "literal[")))
+            msg = e["msg"].removeprefix("Value error, ")
+            msg = "unknown key" if e["type"] == "extra_forbidden" else (
+                "required key is missing" if e["type"] == "missing" else msg)
+            raise ValueError(f"@layout.{where}: {msg}") from None
+        except ValueError as exc:
+            raise ValueError(f"@layout.{exc}") from None
+        explicit = data.get("units") or {}
+        if not isinstance(explicit, dict):
+            return data
+        clash = [k for k in explicit if k in made]
+        if clash:
+            raise ValueError(f"@units.{clash[0]}: the layout already makes a unit {clash[0]!r} (a clash of names); "
+                             f"change its keys under layout.overrides.{clash[0]}, or rename it")
+        return {**data, "units": {**made, **explicit}}
+
+    @field_validator("units")
+    @classmethod
+    def _names(cls, units: dict[str, UnitSpec]) -> dict[str, UnitSpec]:
+        for name in units:
+            if not UNIT_NAME.fullmatch(name):
+                raise ValueError(f"unit name {name!r}: expected letters, digits, '_' or '-' starting with a letter "
+                                 "(at most 32; it prefixes the unit's signals and metrics)")
+        folded: dict[str, str] = {}
+        for name in units:
+            if name.lower() in folded:
+                raise ValueError(f"units {folded[name.lower()]!r} and {name!r} differ only in case (a clash of names)")
+            folded[name.lower()] = name
+        return units
+
+    @model_validator(mode="after")
+    def _some_units(self) -> "MultiSliderSpec":
+        if not self.units:
+            raise ValueError("@units: a multi-slider machine needs at least one unit (or a layout)")
+        return self
+
+
+def _mechanism_tag(value: Any) -> str:
+    kind = value.get("type") if isinstance(value, dict) else getattr(value, "type", None)
+    return "multi-slider" if kind == "multi-slider" else "single"
+
+
+AnyMechanismSpec = Annotated[Union[Annotated[MechanismSpec, Tag("single")],
+                                   Annotated[MultiSliderSpec, Tag("multi-slider")]],
+                             Discriminator(_mechanism_tag)]
 
 
 class ConstantSpeedDrive(Strict):
@@ -480,7 +704,7 @@ class ScenarioSpec(Strict):
     name: SafeName
     description: str = ""
     reproduces: str = Field("", description="figure or table of the dissertation this scenario reproduces")
-    mechanism: MechanismSpec
+    mechanism: AnyMechanismSpec
     spring: SpringSpec | None = None
     friction: FrictionSpec | None = None
     load: LoadSpec | None = None
@@ -500,6 +724,25 @@ class ScenarioSpec(Strict):
         None, description="published values per variant and metric, for the report: a number or {value, tolerance, absolute, note}")
     published_tolerance: float = Field(0.015, ge=0, le=0.02,
                                        description="model tolerance of the published values (relative, at most 2 %)")
+
+    @model_validator(mode="after")
+    def _multi_slider(self) -> "ScenarioSpec":
+        if not isinstance(self.mechanism, MultiSliderSpec):
+            return self
+        for key in ("spring", "friction", "load", "motor"):
+            if getattr(self, key) is not None:
+                raise ValueError(f"{key}: a multi-slider machine takes its {key} per unit "
+                                 f"(mechanism.units.NAME.{key}, or mechanism.layout.unit.{key})"
+                                 if key != "motor" else "motor: not available for a multi-slider machine")
+        for key in ("design", "calibration"):
+            if getattr(self, key) is not None:
+                raise ValueError(f"{key}: not available for a multi-slider machine (design and calibrate one unit "
+                                 "as a single mechanism)")
+        clash = sorted(set(self.mechanism.units) & set(self.fmus))
+        if clash:
+            raise ValueError(f"fmus.{clash[0]}: an FMU and a unit are both named {clash[0]!r} (a clash of names: "
+                             "both prefix series and metrics)")
+        return self
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":
