@@ -37,7 +37,7 @@ def machine(count: int) -> dict:
                  "layout": {"type": "in-line", "count": count, "pitch": "60 mm", "unit": unit}}
     if count > 1:
         mechanism["crankshaft"] = {"inertia": "2 kg*mm^2", "counterweight": {"mass": "0.5 kg", "radius": "30 mm"}}
-        mechanism["balance_shafts"] = [{"mass": "0.2 kg", "radius": "20 mm"}]
+        mechanism["balance_shafts"] = {"second-order": {"mass": "0.2 kg", "radius": "20 mm"}}
     return {**{k: v for k, v in raw.items() if k not in ("spring", "mechanism")}, "name": f"bench-{count}",
             "mechanism": mechanism}
 

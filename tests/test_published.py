@@ -27,7 +27,9 @@ CHECKED_ELSEWHERE = {"chapter3/section-3.9-dc-motor-slider-crank.yaml": "tests/t
                      "chapter2/table-2.4-optimal-mass-slider-crank.yaml": "tests/test_chapter2_study.py",
                      "chapter2/table-2.4-optimal-mass-scotch-yoke.yaml": "tests/test_chapter2_study.py",
                      "chapter2/table-2.5-optimal-stiffness-slider-crank.yaml": "tests/test_chapter2_study.py",
-                     "chapter2/table-2.5-optimal-stiffness-scotch-yoke.yaml": "tests/test_chapter2_study.py"}
+                     "chapter2/table-2.5-optimal-stiffness-scotch-yoke.yaml": "tests/test_chapter2_study.py",
+                     "multi_slider/fig-3.26-in-line-slider-crank.yaml": "tests/test_multi_slider_study.py",
+                     "multi_slider/fig-3.26-in-line-scotch-yoke.yaml": "tests/test_multi_slider_study.py"}
 
 
 def rows_of(relative: str) -> list[Row]:

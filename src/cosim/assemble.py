@@ -121,9 +121,8 @@ def machine_parameters(spec: ScenarioSpec, base_dir: Path) -> MultiSliderParamet
     cw = m.crankshaft.counterweight
     if cw is not None:
         rotating.append(RotatingMass("counterweight", cw.mass, cw.radius, cw.angle, 1.0, 0.0, cw.position, True))
-    for i, b in enumerate(m.balance_shafts):
-        rotating.append(RotatingMass(f"balance_shaft_{i + 1}", b.mass, b.radius, b.angle, b.ratio, b.inertia,
-                                     b.position, False))
+    for name, b in m.balance_shafts.items():
+        rotating.append(RotatingMass(name, b.mass, b.radius, b.angle, b.ratio, b.inertia, b.position, False))
     return MultiSliderParameters(tuple(units), m.crankshaft.inertia, tuple(rotating), gravity)
 
 

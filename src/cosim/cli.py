@@ -69,9 +69,8 @@ def _inputs(scenario, systems) -> list[Path]:
     """The files a scenario's runs read: the scenario, its force-spline CSVs, its FMUs."""
     files = [Path(scenario.path)]
     for system in systems:
-        source = getattr(system.load, "source", None)
-        if source is not None:
-            files.append(source)
+        loads = [u.load for u in system.mechanism.units] if system.multi_slider else [system.load]
+        files += [load.source for load in loads if getattr(load, "source", None) is not None]
         if system.plan is not None:
             files += [f.path for f in system.plan.fmus]
     return files

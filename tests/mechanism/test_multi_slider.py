@@ -109,8 +109,8 @@ def test_a_lanchester_pair_of_balance_shafts_cancels_the_second_order_force_of_a
     h2 = bare.metrics["shaking_force_h2"]
     assert bare.metrics["shaking_force_y_h2"] < 1e-9 * h2
     each = h2 / 2 / (0.02 * (2 * 25.0) ** 2)  # each shaft's mass at 20 mm, turning at 50 rad/s
-    shafts = [{"mass": f"{each!r} kg", "radius": "20 mm", "ratio": 2, "angle": "180 deg"},
-              {"mass": f"{each!r} kg", "radius": "20 mm", "ratio": -2, "angle": "180 deg"}]
+    shafts = {"a": {"mass": f"{each!r} kg", "radius": "20 mm", "ratio": 2, "angle": "180 deg"},
+              "b": {"mass": f"{each!r} kg", "radius": "20 mm", "ratio": -2, "angle": "180 deg"}}
     balanced = run(machine({**base, "balance_shafts": shafts}))
     assert balanced.metrics["shaking_force_h2"] < 1e-9 * h2
     assert balanced.metrics["shaking_force_h1"] == pytest.approx(bare.metrics["shaking_force_h1"], rel=1e-12)
@@ -210,7 +210,8 @@ def test_an_independent_lagrange_formulation_of_a_two_unit_machine():
     system = machine({
         "gravity": ["2 m/s^2", "-9.81 m/s^2", 0],
         "crankshaft": {"inertia": "5 kg*mm^2", "counterweight": {"mass": "0.4 kg", "radius": "30 mm", "angle": "160 deg"}},
-        "balance_shafts": [{"mass": "0.3 kg", "radius": "15 mm", "ratio": 2, "angle": "20 deg", "inertia": "4 kg*mm^2"}],
+        "balance_shafts": {"front": {"mass": "0.3 kg", "radius": "15 mm", "ratio": 2, "angle": "20 deg",
+                                     "inertia": "4 kg*mm^2"}},
         "units": {
             "sc": {**SC, "throw": "40 deg", "bank": "30 deg", "position": "10 mm",
                    "spring": {"stiffness": "900 N/m", "preload": "auto", "free_offset": "3 mm"},
@@ -355,3 +356,63 @@ def test_the_cli_says_it_in_one_line_with_exit_2(tmp_path):
     lines = [x for x in done.stderr.splitlines() if x.strip()]
     assert len(lines) == 1 and "mechanism.units.c1.bank" in lines[0], done.stderr
     assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------------------- cosim tune
+
+V_TWIN = textwrap.dedent("""\
+    name: v-twin
+    mechanism:
+      type: multi-slider
+      crankshaft: {counterweight: {mass: 0.5 kg, radius: 50 mm}}
+      layout:
+        type: V
+        angle: 90 deg
+        unit:
+          type: slider-crank
+          crank:  {length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}
+          rod:    {length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}
+          slider: {mass: 1 kg}
+          spring: {stiffness: 800 N/m}
+    drive: {type: constant-speed, speed: 25 rad/s}
+    simulation: {samples_per_cycle: 720}
+    """)
+
+
+@pytest.mark.parametrize("vary, bounds, minimise, expected", [
+    # the counterweight that cancels the V-twin's primary: the rotating masses of both units and one
+    # unit's reciprocating mass (the textbook result above)
+    ("mechanism.crankshaft.counterweight.mass", ["0.5 kg", "5 kg"], "shaking_force_h1", 2 * 1.0 + 1.5),
+    # its angle: opposite the crank pin
+    ("mechanism.crankshaft.counterweight.angle", ["90 deg", "270 deg"], "shaking_force_h1", math.pi),
+])
+def test_cosim_tune_chooses_a_counterweight(tmp_path, vary, bounds, minimise, expected):
+    import subprocess
+    import sys
+    import json
+    path = tmp_path / "v.yaml"
+    path.write_text(V_TWIN)
+    cli = str(Path(sys.executable).with_name("cosim"))
+    done = subprocess.run([cli, "tune", str(path), "--vary", vary, "--bounds", *bounds, "--minimise", minimise,
+                           "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    result = json.loads(next((tmp_path / "out").rglob("tune.json")).read_text())
+    found = next(iter(result["variants"].values())) if "variants" in result else result
+    assert found["optimum"] == pytest.approx(expected, rel=1e-4), found
+
+
+def test_tune_chooses_one_units_spring_and_a_layouts_springs(tmp_path):
+    """At 25 rad/s four in-line Scotch-yokes' RMS torque is least at k = (m2 + m3) w^2 = 1250 N/m per unit;
+    tuning one unit's spring with the others fixed at 1250 N/m finds the same."""
+    from cosim.analysis.sweep import SweepSetup
+    from cosim.analysis.tune import tune
+    committed = yaml.safe_load((ROOT / "scenarios/multi_slider/fig-3.26-in-line-scotch-yoke.yaml").read_text())
+    tree = {"name": "sy", "mechanism": committed["mechanism"], "simulation": {"samples_per_cycle": 720},
+            "drive": {"type": "constant-speed", "speed": "25 rad/s"}}
+    path = tmp_path / "sy.yaml"
+    path.write_text(yaml.safe_dump(tree))
+    setup = SweepSetup(path)
+    every = tune(setup, "base", "mechanism.layout.unit.spring.stiffness", ("500 N/m", "2500 N/m"))
+    assert every["optimum"] == pytest.approx(1250.0, rel=1e-4)
+    one = tune(setup, "base", "mechanism.layout.overrides.c2.spring.stiffness", ("500 N/m", "2500 N/m"))
+    assert one["optimum"] == pytest.approx(1250.0, rel=1e-4)

@@ -14,6 +14,7 @@ from scipy.optimize import minimize_scalar
 
 from ..assemble import build_variant
 from ..errors import RunError, ScenarioError
+from ..scenario.schema import unit_key
 from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
 
 TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
@@ -25,7 +26,9 @@ def si_value(setup: SweepSetup, variant: str, path: str, value: Any) -> float:
                                            setup.path.parent)
     if system is None:
         raise ScenarioError([f"{setup.path}: {path} = {value!r}: {p}" for p in problems])
-    return float(get_path(spec.model_dump(), path))
+    dumped = spec.model_dump()
+    units = list(dumped["mechanism"].get("units") or [])
+    return float(get_path(dumped, unit_key(path, units)))  # a layout's key: read off the unit it sets
 
 
 def estimate(setup: SweepSetup, variant: str, path: str, optimum: float,
@@ -33,8 +36,8 @@ def estimate(setup: SweepSetup, variant: str, path: str, optimum: float,
     """Eq. 2.3 / 3.7 estimate of the optimum: w = sqrt(k / (m2 + m3)) solved for the varied parameter."""
     point = SweepPoint(variant, fixed + ((path, optimum),))
     system, _, _ = build_variant(variant, setup.variant_raw(point), setup.path.parent)
-    if system is None or system.mechanism.spring is None:
-        return None
+    if system is None or system.multi_slider or system.mechanism.spring is None:
+        return None  # a multi-slider machine's optimum has no one-unit estimate
     k, m2, m = system.mechanism.spring.stiffness, system.mechanism.rod.mass, system.mechanism.reciprocating_mass
     speed = getattr(system.drive, "speed", None)
     if path == "drive.speed":

@@ -83,7 +83,8 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
         "published_tolerance": spec.published_tolerance,
         "mechanism": kind,
         "units": "SI (N, N*m, J, W, rad/s, m)",
-        "joints": JOINT_DESCRIPTIONS[kind],
+        "joints": (JOINT_DESCRIPTIONS[kind] if kind in JOINT_DESCRIPTIONS else
+                   {name: JOINT_DESCRIPTIONS[u.type] for name, u in spec.mechanism.units.items()}),
         "variants": {
             r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **r.info,
                      **({} if r.complete else {"status": "incomplete", "error": r.error,

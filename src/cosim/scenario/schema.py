@@ -324,10 +324,16 @@ def layout_units(layout: dict[str, Any]) -> dict[str, dict[str, Any]]:
         raw = copy.deepcopy(spec.unit)
         raw.update({"throw": f"{throws[i] * deg!r} deg", "bank": f"{_wrap(banks[i]) * deg!r} deg",
                     "position": f"{rows[i] * spec.pitch!r} m"})
-        for key, value in spec.overrides.get(name, {}).items():
-            raw[key] = value
-        units[name] = raw
+        units[name] = _merged(raw, spec.overrides.get(name, {}))
     return units
+
+
+def _merged(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """`base` with `changes` merged in, mapping by mapping (a None or a non-mapping replaces)."""
+    out = dict(base)
+    for key, value in changes.items():
+        out[key] = _merged(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
 
 
 def _wrap(angle: float) -> float:
@@ -344,7 +350,8 @@ class MultiSliderSpec(Strict):
     gravity: tuple[Acceleration, Acceleration, Acceleration] = Field((0.0, 0.0, 0.0), description="machine frame")
     layout: dict[str, Any] | None = Field(None, description="a named arrangement that expands into units")
     units: dict[str, UnitSpec] = Field(default_factory=dict)
-    balance_shafts: list[BalanceShaftSpec] = Field(default_factory=list, max_length=8)
+    balance_shafts: dict[str, BalanceShaftSpec] = Field(default_factory=dict, max_length=8,
+                                                         description="named rotating unbalances geared to the crank")
 
     @model_validator(mode="before")
     @classmethod
@@ -374,6 +381,14 @@ class MultiSliderSpec(Strict):
             raise ValueError(f"@units.{clash[0]}: the layout already makes a unit {clash[0]!r} (a clash of names); "
                              f"change its keys under layout.overrides.{clash[0]}, or rename it")
         return {**data, "units": {**made, **explicit}}
+
+    @field_validator("balance_shafts")
+    @classmethod
+    def _shaft_names(cls, shafts: dict[str, BalanceShaftSpec]) -> dict[str, BalanceShaftSpec]:
+        for name in shafts:
+            if not UNIT_NAME.fullmatch(name):
+                raise ValueError(f"balance shaft name {name!r}: expected letters, digits, '_' or '-' starting with a letter")
+        return shafts
 
     @field_validator("units")
     @classmethod
@@ -784,8 +799,24 @@ def _dimensions_of(annotation: Any, keys: list[str]) -> set[str]:
     return found
 
 
+def unit_key(path: str, units: list[str] | None = None) -> str:
+    """A key below a multi-slider layout as the key of the unit it sets: `mechanism.layout.unit.K` ->
+    `mechanism.units.FIRST.K` (every unit has it; `units` names them, default a placeholder) and
+    `mechanism.layout.overrides.NAME.K` -> `mechanism.units.NAME.K`; any other key as it is."""
+    parts = path.split(".")
+    if parts[:2] != ["mechanism", "layout"] or len(parts) < 4 or parts[2] not in ("unit", "overrides"):
+        return path
+    if parts[2] == "unit":
+        return ".".join(["mechanism", "units", (units or ["c1"])[0], *parts[3:]])
+    return ".".join(["mechanism", "units", *parts[3:]])
+
+
 def key_dimension(path: str) -> str | None:
     """The dimension of the scenario key `path` (e.g. 'drive.speed' -> 'angular_velocity'), None when the
     key is not a quantity of the schema (a name, a count, a mapping or no key at all)."""
+    path = unit_key(path)
+    if path.startswith("mechanism.layout."):
+        found = _dimensions_of(LayoutSpec, path.split(".")[2:])
+        return next(iter(found)) if len(found) == 1 else None
     found = _dimensions_of(ScenarioSpec, path.split("."))
     return next(iter(found)) if len(found) == 1 else (sorted(found)[0] if found else None)

@@ -14,6 +14,7 @@ STUDIES: dict[str, str] = {
     "punch_press": "cosim.report.studies.punch_press",
     "chapter2": "cosim.report.studies.chapter2",
     "chapter4": "cosim.report.studies.chapter4",
+    "multi_slider": "cosim.report.studies.multi_slider",
 }
 
 
