@@ -101,6 +101,23 @@ def test_a_90_deg_v_twin_has_a_rotating_primary_force_of_constant_magnitude(coun
     assert run_.metrics["shaking_force_y_h1"] == pytest.approx(target, abs=1e-9 * m_rec * r * w ** 2)
 
 
+@pytest.mark.parametrize("count", [3, 5])
+def test_a_radial_machine_has_a_forward_primary_and_no_second_order_beyond_three(count):
+    """N units round one crank pin, banks 360/N deg apart: their primary forces add to
+    (N/2 m_rec + N m_rot) r w^2 turning with the crank, and the 2nd-order ones, each c2 cos 2a along its
+    axis, cancel unless N = 3 (sum of exp(3i bank) = N only then)."""
+    m_rec, m_rot, r, w = 1 + 75 / 150, 25 / 50 + (1 - 75 / 150), 0.05, 25.0
+    radial = run(machine({"layout": {"type": "radial", "count": count, "unit": SC}}))
+    primary = (count / 2 * m_rec + count * m_rot) * r * w ** 2
+    assert radial.metrics["shaking_force_h1"] == pytest.approx(primary, rel=1e-9)
+    assert radial.metrics["shaking_force_x_h1"] == pytest.approx(primary, rel=1e-9)  # constant magnitude
+    one = run(machine({"units": {"c1": SC}}))
+    if count == 3:
+        assert radial.metrics["shaking_force_h2"] == pytest.approx(1.5 * one.metrics["shaking_force_h2"], rel=1e-9)
+    else:
+        assert radial.metrics["shaking_force_h2"] < 1e-9 * one.metrics["shaking_force_h2"]
+
+
 def test_a_lanchester_pair_of_balance_shafts_cancels_the_second_order_force_of_an_in_line_twin():
     """Two in-line slider-cranks on one throw shake at 2nd order along their axis; two shafts at +-2x crank
     speed whose unbalance is sized to that force cancel it (and add nothing at 1st order)."""
