@@ -121,3 +121,24 @@ def sweep(path: str | Path, grid: dict[str, Any], variants: list[str] | None = N
     points = setup.points(values, variants)
     setup.check_any_valid(points)
     return run_points(setup, points, workers=workers, scheduler=scheduler, progress=progress)
+
+
+def run_ssp(path: str | Path, stop: float | None = None, step: float | None = None, master: str = "jacobi") -> Run:
+    """Run an SSP system (`.ssp` archive or bare `.ssd`) on its own with the fixed-step master: every
+    component's outputs as "Component.variable" series. `stop` and `step` [s] override the SSD's default
+    experiment and libcosim's fixed-step annotation; `master` is "jacobi" (libcosim's order) or
+    "gauss-seidel" (in connection order). Bad SSP input raises `cosim.ssp.SspError` (an InputError)."""
+    from contextlib import ExitStack
+
+    from .engine.fixed_step import GAUSS_SEIDEL, JACOBI, run_ssp as run_plan
+    from .errors import InputError
+    from .ssp import open_ssp, plan_ssp
+    if master not in (JACOBI, GAUSS_SEIDEL):
+        raise InputError(f"master {master!r}: expected {JACOBI!r} or {GAUSS_SEIDEL!r}")
+    with ExitStack() as stack:
+        plan = plan_ssp(open_ssp(Path(path), stack))
+        try:
+            return run_plan(plan, stop, step, master)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+

@@ -76,7 +76,41 @@ def _inputs(scenario, systems) -> list[Path]:
     return files
 
 
+def cmd_ssp_run(args: argparse.Namespace) -> int:
+    """`cosim run SYSTEM.ssp`: the SSP system on its own with the fixed-step master."""
+    from contextlib import ExitStack
+
+    from .engine.fixed_step import run_ssp
+    from .results.files import RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, \
+        safe_file_name, write_results
+    from .ssp import open_ssp, plan_ssp
+    path = Path(args.scenario)
+    _start_up_done()
+    with ExitStack() as stack:
+        plan = plan_ssp(open_ssp(path, stack))  # every problem of the file, before any work
+        out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
+        refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
+        with exclusive(out_dir):
+            started = time.perf_counter()
+            try:
+                run = run_ssp(plan, args.stop, args.step, args.master)
+            except ValueError as exc:
+                raise InputError(str(exc)) from None
+            summary = {"ssp_file": str(path), "status": "complete", "kind": "ssp", **run.info,
+                       "provenance": {"wall_time_s": round(time.perf_counter() - started, 3)}}
+            write_results(out_dir, summary, [run])
+    if not args.quiet:
+        print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
+              f"({args.master}); results in {out_dir}/ (summary.json, timeseries.csv)")
+    return EXIT_OK
+
+
 def cmd_run(args: argparse.Namespace) -> int:
+    if Path(args.scenario).suffix.lower() in (".ssp", ".ssd"):
+        return cmd_ssp_run(args)
+    if args.stop is not None or args.step is not None:
+        raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
+                         "simulation.duration and its steps")
     from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)
@@ -493,10 +527,14 @@ def build_parser() -> argparse.ArgumentParser:
     from .report.studies import STUDIES
     parser = _Parser(prog="cosim", description="Resonance-balanced slider-crank and Scotch-yoke co-simulation")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    run = sub.add_parser("run", help="run every variant of a scenario file")
-    run.add_argument("scenario", help="scenario YAML file")
+    run = sub.add_parser("run", help="run every variant of a scenario file, or an SSP system")
+    run.add_argument("scenario", help="scenario YAML file, or an SSP system (.ssp archive or .ssd)")
     run.add_argument("--out", help="output directory (default: out/<scenario name>)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
+    run.add_argument("--stop", type=float, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
+    run.add_argument("--step", type=float, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
+    run.add_argument("--master", choices=("jacobi", "gauss-seidel"), default="jacobi",
+                     help="SSP: the fixed-step master's order (default jacobi, libcosim's)")
     run.set_defaults(func=cmd_run, loads_scenario=True)
 
     sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")

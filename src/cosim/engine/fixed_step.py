@@ -1,0 +1,247 @@
+"""The plain fixed-step master of Co-Simulation FMUs (`simulation.master: fixed-step`, `cosim run X.ssp`).
+
+No step control and no extrapolation: every FMU steps from t to t + h with its inputs held, and outputs
+are passed on after each step; samples are the communication points. Two orders:
+
+* Jacobi (libcosim's fixed-step algorithm): every FMU steps with the inputs transferred after the
+  previous step; then every output is read and transferred. Times are libcosim's: integer nanoseconds,
+  t_k = t0 + k h, so that the same system gives libcosim's numbers.
+* Gauss-Seidel, in connection order: the FMUs step one after another, the order in which the connection
+  list first names them (then the rest in element order); each reads its inputs from the outputs as
+  they are at that moment, so an FMU later in the order sees this step's outputs of the earlier ones.
+
+Initialisation as libcosim does it: start values and parameters set in the instantiated state, then
+setup and initialisation mode, then as many passes of (set transferred inputs, read outputs, transfer)
+as there are FMUs, so that initial values propagate through chains; then initialisation mode is left,
+outputs read and transferred once more. When to use it and when the error-controlled master is the
+better answer: docs/fmi.md.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from contextlib import ExitStack
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import CouplingError, FMUError
+from ..fmi.description import FMU
+from ..fmi.instance import co_simulation
+
+#: the master's orders
+JACOBI, GAUSS_SEIDEL = "jacobi", "gauss-seidel"
+#: a run has at most this many communication steps (a memory and time bound)
+MAX_STEPS = 50_000_000
+
+
+@dataclass(frozen=True)
+class FixedStepConnection:
+    """Destination input = factor * source output + offset (scale, offset of units and transformations)."""
+
+    source: tuple[str, str]
+    destination: tuple[str, str]
+    factor: float = 1.0
+    offset: float = 0.0
+
+
+def step_count(start: float, stop: float, step: float) -> int:
+    """Communication steps from start to stop in libcosim's time (integer nanoseconds)."""
+    h = nanoseconds(step)
+    if h <= 0:
+        raise ValueError(f"the communication step {step!r} s is below a nanosecond")
+    span = nanoseconds(stop) - nanoseconds(start)
+    return max(0, -(-span // h))
+
+
+def nanoseconds(t: float) -> int:
+    """A time [s] as libcosim holds it (cosim::to_duration: rounded to integer nanoseconds)."""
+    return int(round(t * 1e9))
+
+
+def seconds(ns: int) -> float:
+    """libcosim's time back to seconds (cosim::to_double_time_point)."""
+    return ns / 1e9
+
+
+class _Block:
+    """One CS FMU: its instance, the C functions of a step, its connected inputs and read outputs."""
+
+    __slots__ = ("name", "instance", "inputs", "outputs", "in_values", "out_values", "do_step", "step_args",
+                 "fmi3", "sources", "pending")
+
+    def __init__(self, name: str, instance, inputs: list[str], outputs: list[str]):
+        self.name = name
+        self.instance = instance
+        self.inputs = instance.values(inputs)
+        self.outputs = instance.values(outputs)
+        self.in_values = self.inputs.values
+        self.out_values = self.outputs.values
+        self.fmi3 = instance.calls.version == "3"
+        self.do_step = None if self.fmi3 else instance.calls.c_function("fmi2DoStep")
+        self.step_args = instance.component
+        #: per input: (source block, source output index, factor, offset)
+        self.sources: list[tuple["_Block", int, float, float]] = []
+        self.pending = False  # whether transferred inputs wait to be set
+
+    def step(self, t: float, h: float) -> None:
+        if self.fmi3:
+            if self.instance.do_step(t, h) is not None:
+                raise CouplingError(f"FMU {self.name!r} asked to terminate at t = {t:.6g} s; the fixed-step master "
+                                    "runs to the stop time")
+            return
+        status = self.do_step(self.step_args, ctypes.c_double(t), ctypes.c_double(h), 1)
+        if status > 1:
+            self.instance.do_step(t, h) if status == 2 else None  # a terminate request is named by the checked call
+            raise FMUError(self.name, f"step from t = {t:.6g} s (h = {h:.3g} s) failed with status {status}")
+
+    def transfer_in(self) -> None:
+        """This block's inputs from its sources' last read outputs (transformations applied)."""
+        values = self.in_values
+        for i, (source, j, k, o) in enumerate(self.sources):
+            values[i] = source.out_values[j] * k + o
+        self.pending = bool(self.sources)
+
+
+def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, object]],
+                   connections: list[FixedStepConnection], record: dict[str, list[str]], start: float, stop: float,
+                   step: float, order: str = JACOBI, time_offset: bool = False):
+    """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns (time [s], series
+    "FMU.variable" -> array over the communication points, the FMUs' final parameters). `parameters`
+    are set in the instantiated state (in each variable's own unit and type); `record` names the
+    outputs kept per FMU; `time_offset`: whether an FMU's default-experiment start shifts its time (a
+    scenario's FMUs; an SSP's run on the SSD's own time)."""
+    n_steps = step_count(start, stop, step)
+    if n_steps > MAX_STEPS:
+        raise ValueError(f"{n_steps} communication steps exceed {MAX_STEPS}; lengthen the step")
+    with ExitStack() as stack:
+        blocks: dict[str, _Block] = {}
+        order_names = _order(list(fmus), connections) if order == GAUSS_SEIDEL else list(fmus)
+        for name in order_names:
+            fmu = fmus[name]
+            if not isinstance(fmu, FMU):
+                fmu = stack.enter_context(FMU(fmu, name))
+            instance = co_simulation(fmu, name)
+            stack.callback(instance.close)
+            if not time_offset:
+                instance.time_offset = 0.0
+            inputs = [c.destination[1] for c in connections if c.destination[0] == name]
+            outputs = list(dict.fromkeys(record.get(name, []) + [c.source[1] for c in connections if c.source[0] == name]))
+            blocks[name] = _Block(name, instance, inputs, outputs)
+        for block in blocks.values():
+            block.sources = []
+            for c in connections:
+                if c.destination[0] == block.name:
+                    source = blocks[c.source[0]]
+                    block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset))
+        ordered = [blocks[n] for n in order_names]
+        _initialize(ordered, parameters, start, stop)
+        kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
+        columns = [(b, f"{b.name}.{b.outputs.names[i]}", i) for b in ordered for i in kept[b.name]]
+        data = np.empty((n_steps + 1, len(columns)))
+        t0 = nanoseconds(start)
+        h_ns = nanoseconds(step)
+        h = seconds(h_ns)
+        _sample(data, 0, columns)
+        if order == GAUSS_SEIDEL:
+            for k in range(n_steps):
+                t = seconds(t0 + k * h_ns)
+                for b in ordered:
+                    b.transfer_in()
+                    if b.pending:
+                        b.inputs.write()
+                    b.step(t, h)
+                    b.outputs.read()
+                _sample(data, k + 1, columns)
+        else:
+            for k in range(n_steps):
+                t = seconds(t0 + k * h_ns)
+                for b in ordered:
+                    if b.pending:
+                        b.inputs.write()
+                    b.step(t, h)
+                    b.outputs.read()
+                for b in ordered:
+                    b.transfer_in()
+                _sample(data, k + 1, columns)
+        time = np.array([seconds(t0 + k * h_ns) for k in range(n_steps + 1)])
+        series = {label: data[:, j].copy() for j, (_, label, _) in enumerate(columns)}
+        return time, series
+
+
+def _sample(data: np.ndarray, row: int, columns) -> None:
+    for j, (block, _, i) in enumerate(columns):
+        data[row, j] = block.out_values[i]
+
+
+def _order(names: list[str], connections: list[FixedStepConnection]) -> list[str]:
+    """Gauss-Seidel's order: the FMUs as the connection list first names them, then the rest."""
+    seen: list[str] = []
+    for c in connections:
+        for n in (c.source[0], c.destination[0]):
+            if n not in seen:
+                seen.append(n)
+    return seen + [n for n in names if n not in seen]
+
+
+def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], start: float, stop: float) -> None:
+    """libcosim's initialisation: parameters and start values in the instantiated state, setup and
+    initialisation mode, one pass per FMU of (set transferred inputs, read outputs, transfer), leave
+    initialisation mode, read and transfer."""
+    for b in blocks:
+        inst = b.instance
+        values = parameters.get(b.name, {})
+        if inst.calls.version == "3":
+            inst.call(inst.raw.enterInitializationMode, None, start + inst.time_offset, None,
+                      what="fmi3EnterInitializationMode")
+            inst.set_values(values)
+        else:
+            inst.set_values(values)
+            inst.call(inst.raw.setupExperiment, None, start + inst.time_offset, None, what="fmi2SetupExperiment")
+            inst.call(inst.raw.enterInitializationMode, what="fmi2EnterInitializationMode")
+    for _ in range(len(blocks)):
+        for b in blocks:
+            if b.pending:
+                b.inputs.write()
+            b.outputs.read()
+        for b in blocks:
+            b.transfer_in()
+    for b in blocks:
+        if b.pending:
+            b.inputs.write()
+            b.pending = False
+        b.instance.call(b.instance.raw.exitInitializationMode, what="exit initialisation mode")
+        b.outputs.read()
+    for b in blocks:
+        b.transfer_in()
+
+
+def run_ssp(plan, stop: float | None = None, step: float | None = None, order: str = JACOBI):
+    """An SSP system on its own (cosim.ssp.SspPlan) with the fixed-step master: a `cosim.results.Run`
+    named after the system, every FMU's outputs as "Component.variable" series. Its default experiment
+    gives start and stop, libcosim's fixed-step annotation the step; `stop` and `step` override them."""
+    import time as clock
+
+    from ..results.metrics import Window
+    from ..results.run import Run
+    system = plan.system
+    stop = system.stop_time if stop is None else stop
+    step = system.step if step is None else step
+    if stop is None:
+        raise ValueError(f"{system.path}: the SSD's DefaultExperiment gives no stopTime; give --stop")
+    if step is None:
+        raise ValueError(f"{system.path}: no step: the SSD has no osp:FixedStepAlgorithm baseStepSize; give --step")
+    if not stop > system.start_time:
+        raise ValueError(f"{system.path}: the stop time {stop:g} s is not after the start time {system.start_time:g} s")
+    connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
+    started = clock.perf_counter()
+    time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
+                                  stop, step, order)
+    window = Window(0, len(time) - 1, float(time[0]), float(time[-1]), 0.0, 0.0, False)
+    info = {"units": {k: v for k, v in plan.units.items() if k in series},
+            "master": {"kind": "fixed-step", "order": order, "step": step, "start": system.start_time, "stop": stop,
+                       "steps": len(time) - 1, "wall_time_s": round(clock.perf_counter() - started, 6)},
+            "system": {"name": system.name, "ssp_version": system.version,
+                       "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
+                                      for c in system.components}}}
+    return Run(system.name or "system", {"time": time, **series}, {}, window, info)

@@ -1,0 +1,472 @@
+"""Reading a System Structure Description (SSP 1.0 and 2.0, SystemStructure.ssd) into plain records.
+
+What is read: the system's components (FMUs) with their `source` inside the archive or beside it,
+their connectors (kind, type, unit), the connections with their linear transformations and the unit
+conversion SSP prescribes where the connectors' units differ (`suppressUnitConversion` turns it
+off), parameter bindings from `.ssv` files and inline `ssv:ParameterSet`s with their units, the unit
+definitions, the default experiment with libcosim's fixed-step annotation (`osp:FixedStepAlgorithm
+baseStepSize`), and cosim's own annotation (the scenario an export keeps). One level of `ssd:System`
+nesting is flattened (its components are named `Subsystem.Component`; connections through the
+subsystem's connectors are joined, their transformations composed). What cannot be honoured is one
+SspError naming the element: deeper nesting, referenced SSDs or SSPs as components, signal
+dictionaries, parameter mappings, mapping transformations, a source that is not there.
+
+SSP 1.0 files are validated against fmpy's SSP 1.0 schemas first; SSP 2.0 (the same namespaces,
+version 2.x) has no schema in fmpy, so it is checked element by element as it is read.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+from urllib.parse import unquote, urlparse
+
+from .archive import SspError, parse_xml
+
+NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+      "ssm": "http://ssp-standard.org/SSP1/SystemStructureParameterMapping",
+      "ssb": "http://ssp-standard.org/SSP1/SystemStructureSignalDictionary",
+      "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
+#: the annotation type of cosim's own data in an SSD (the scenario an export keeps)
+COSIM_ANNOTATION = "io.github.cosim"
+OSP_ANNOTATION = "com.opensimulationplatform"
+FMU_TYPE = "application/x-fmu-sharedlibrary"
+#: connector and parameter types cosim connects (SSP 1.0 names and SSP 2.0's FMI 3 names)
+FLOAT_TYPES = ("Real", "Float64", "Float32")
+INTEGER_TYPES = ("Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64")
+TYPES = FLOAT_TYPES + INTEGER_TYPES + ("Boolean", "String", "Enumeration", "Binary")
+#: SI base units of an ssc:BaseUnit, in FMI's order, and the radian
+BASE_UNITS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+
+
+@dataclass(frozen=True)
+class SspUnit:
+    """An ssc:Unit: value in SI = factor * value + offset, with the base-unit exponents (BASE_UNITS)."""
+
+    name: str
+    factor: float = 1.0
+    offset: float = 0.0
+    exponents: tuple[int, ...] = (0,) * 8
+
+    @property
+    def definition(self) -> tuple:
+        """As cosim.fmi.plan reads an FMU's unit definition: (factor, offset, kg, m, s, A, K, mol, cd, rad)."""
+        return (self.factor, self.offset, *self.exponents)
+
+
+@dataclass(frozen=True)
+class SspConnector:
+    name: str
+    kind: str  # input, output, parameter, calculatedParameter, inout, structuralParameter, local
+    type: str  # one of TYPES, or "" when the connector gives none
+    unit: str | None = None
+
+
+@dataclass(frozen=True)
+class SspParameter:
+    """A bound parameter value: the component's variable `name`, its SSV type, value and unit."""
+
+    name: str
+    type: str
+    value: float | int | bool | str
+    unit: str | None
+    where: str  # the element it comes from, for messages
+
+
+@dataclass(frozen=True)
+class SspComponent:
+    name: str  # "Subsystem.Component" for a component of a nested system
+    source: str
+    path: Path
+    connectors: dict[str, SspConnector]
+    parameters: tuple[SspParameter, ...] = ()
+    step_hint: float | None = None
+
+
+@dataclass(frozen=True)
+class SspConnection:
+    """A connection between two components' connectors, with its transformation: destination value =
+    factor * source value + offset (the linear transformation, then the unit conversion)."""
+
+    start: tuple[str, str]
+    end: tuple[str, str]
+    factor: float = 1.0
+    offset: float = 0.0
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class SspSystem:
+    name: str
+    version: str
+    path: Path
+    folder: Path
+    components: tuple[SspComponent, ...]
+    connections: tuple[SspConnection, ...]
+    units: dict[str, SspUnit] = field(default_factory=dict)
+    start_time: float = 0.0
+    stop_time: float | None = None
+    #: libcosim's fixed step (osp:FixedStepAlgorithm baseStepSize) [s]
+    step: float | None = None
+    #: cosim's annotation: the scenario an export keeps (YAML text), or None
+    cosim_scenario: str | None = None
+
+    def component(self, name: str) -> SspComponent:
+        return next(c for c in self.components if c.name == name)
+
+
+def _tag(element) -> str:
+    """An element's name as written with its prefix (ssd:Component), for messages."""
+    qname = element.tag
+    for prefix, uri in NS.items():
+        if qname.startswith("{" + uri + "}"):
+            return f"{prefix}:{qname[len(uri) + 2:]}"
+    return qname
+
+
+def _where(element, what: str = "") -> str:
+    name = element.get("name")
+    return f"{_tag(element)}{f' {name!r}' if name else ''} (line {element.sourceline}){what}"
+
+
+def _float(element, attribute: str, default: float | None, where: str) -> float | None:
+    text = element.get(attribute)
+    if text is None:
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        raise SspError(f"{where}: {attribute}={text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise SspError(f"{where}: {attribute}={text!r} is not finite")
+    return value
+
+
+def validate(tree, what: str) -> None:
+    """SSP 1.0 documents against fmpy's SSP 1.0 schemas (the first violation named); SSP 2.0 has none
+    there and is checked as it is read."""
+    root = tree.getroot()
+    if not str(root.get("version", "")).startswith("1."):
+        return
+    from lxml import etree
+    import fmpy
+    schema_file = {"SystemStructureDescription": "SystemStructureDescription.xsd",
+                   "ParameterSet": "SystemStructureParameterValues.xsd"}.get(etree.QName(root).localname)
+    if schema_file is None:
+        return
+    schema = etree.XMLSchema(etree.parse(str(Path(fmpy.__file__).parent / "ssp" / "schema" / schema_file)))
+    if not schema.validate(tree):
+        error = schema.error_log.filter_from_errors()[0] if schema.error_log.filter_from_errors() else schema.error_log[0]
+        raise SspError(f"{what}: not valid against the SSP 1.0 schema (line {error.line}): {error.message}")
+
+
+def _units(root) -> dict[str, SspUnit]:
+    units = {}
+    for u in root.findall("ssd:Units/ssc:Unit", NS):
+        base = u.find("ssc:BaseUnit", NS)
+        where = _where(u)
+        if base is None:
+            units[u.get("name")] = SspUnit(u.get("name"))
+            continue
+        exponents = []
+        for b in BASE_UNITS:
+            text = base.get(b, "0")
+            try:
+                exponents.append(int(text))
+            except ValueError:
+                raise SspError(f"{where}: ssc:BaseUnit {b}={text!r} is not an integer exponent") from None
+        units[u.get("name")] = SspUnit(u.get("name"), _float(base, "factor", 1.0, where),
+                                       _float(base, "offset", 0.0, where), tuple(exponents))
+    return units
+
+
+def _connector_type(connector) -> tuple[str, str | None]:
+    for child in connector:
+        local = child.tag.rsplit("}", 1)[-1]
+        if local in TYPES:
+            return local, child.get("unit")
+    return "", None
+
+
+def _connectors(element) -> dict[str, SspConnector]:
+    out = {}
+    for c in element.findall("ssd:Connectors/ssd:Connector", NS):
+        kind = c.get("kind", "")
+        type_, unit = _connector_type(c)
+        if c.get("name") in out:
+            raise SspError(f"{_where(c)}: a second connector named {c.get('name')!r} in {_where(element)}")
+        out[c.get("name")] = SspConnector(c.get("name"), kind, type_, unit)
+    return out
+
+
+def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
+    """The parameters of an ssv:ParameterSet with `prefix` removed from their names."""
+    out = []
+    for p in node.findall("ssv:Parameters/ssv:Parameter", NS):
+        name = p.get("name", "")
+        value_node = next((child for child in p if child.tag.rsplit("}", 1)[-1] in TYPES), None)
+        if value_node is None:
+            raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) has no value element "
+                           f"(ssv:Real, ssv:Integer, ...)")
+        type_ = value_node.tag.rsplit("}", 1)[-1]
+        text = value_node.get("value")
+        if text is None:
+            raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) has no value")
+        try:
+            if type_ in FLOAT_TYPES:
+                value: float | int | bool | str = float(text)
+            elif type_ in INTEGER_TYPES or type_ == "Enumeration" and text.lstrip("-").isdigit():
+                value = int(text)
+            elif type_ == "Boolean":
+                if text not in ("true", "false", "1", "0"):
+                    raise ValueError(text)
+                value = text in ("true", "1")
+            else:
+                value = text
+        except ValueError:
+            raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}): {text!r} is not a {type_}") from None
+        if prefix:
+            if not name.startswith(prefix):
+                raise SspError(f"{where}: parameter {name!r} does not start with the binding's prefix {prefix!r}")
+            name = name[len(prefix):]
+        out.append(SspParameter(name, type_, value, value_node.get("unit"), f"{where}, parameter {name!r}"))
+    return out
+
+
+def _bindings(element, ssd_folder: Path, what: str) -> list[SspParameter]:
+    """An element's parameter bindings: from `.ssv` files (`source`) and inline ssd:ParameterValues."""
+    out = []
+    for b in element.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
+        where = f"{what}: {_where(b)}"
+        if b.find("ssd:ParameterMapping", NS) is not None:
+            raise SspError(f"{where}: an ssd:ParameterMapping (a parameter mapping file) is not supported; bind "
+                           "the values directly")
+        kind = b.get("type", "application/x-ssp-parameter-set")
+        if kind != "application/x-ssp-parameter-set":
+            raise SspError(f"{where}: parameter binding type {kind!r} is not supported (application/x-ssp-parameter-set)")
+        prefix = b.get("prefix", "")
+        source = b.get("source")
+        if source is not None:
+            path = _inside(ssd_folder, source, where)
+            tree = parse_xml(path, f"{what}: {source}")
+            validate(tree, f"{what}: {source}")
+            node = tree.getroot()
+            if node.tag.rsplit("}", 1)[-1] != "ParameterSet":
+                raise SspError(f"{what}: {source}: expected an ssv:ParameterSet")
+            out += _parameter_set(node, prefix, f"{what}: {source}")
+        else:
+            node = b.find("ssd:ParameterValues/ssv:ParameterSet", NS)
+            if node is None:
+                raise SspError(f"{where}: neither a source nor inline ssd:ParameterValues")
+            out += _parameter_set(node, prefix, where)
+    return out
+
+
+def _inside(folder: Path, uri: str, where: str) -> Path:
+    """A relative URI (RFC 3986, no scheme but file:, no '..') below `folder`; SspError otherwise."""
+    parsed = urlparse(uri)
+    if parsed.scheme not in ("", "file") or parsed.netloc:
+        raise SspError(f"{where}: source {uri!r}: only relative references inside the package are read")
+    relative = PurePosixPath(unquote(parsed.path))
+    if relative.is_absolute() or ".." in relative.parts:
+        raise SspError(f"{where}: source {uri!r} leaves the package's folder; refused")
+    return folder.joinpath(*relative.parts)
+
+
+def _annotation(element, kind: str):
+    for a in element.findall("ssd:Annotations/ssc:Annotation", NS):
+        if a.get("type") == kind:
+            return a
+    return None
+
+
+def _step(root, what: str) -> float | None:
+    experiment = root.find("ssd:DefaultExperiment", NS)
+    if experiment is None:
+        return None
+    annotation = _annotation(experiment, OSP_ANNOTATION)
+    if annotation is None:
+        return None
+    algorithms = annotation.findall("osp:Algorithm/*", NS)
+    for a in algorithms:
+        if a.tag.rsplit("}", 1)[-1] != "FixedStepAlgorithm":
+            raise SspError(f"{what}: {_where(a)}: only osp:FixedStepAlgorithm is understood")
+        step = _float(a, "baseStepSize", None, f"{what}: {_where(a)}")
+        if step is None or step <= 0:
+            raise SspError(f"{what}: {_where(a)}: baseStepSize must be a positive number of seconds")
+        return step
+    return None
+
+
+@dataclass
+class _Flat:
+    """The system flattened: components, and directed edges between endpoints (element path, connector)."""
+
+    components: list[SspComponent] = field(default_factory=list)
+    edges: list[tuple[tuple[str, str], tuple[str, str], float, float, bool, str]] = field(default_factory=list)
+    #: connectors of the systems by path ("" the root, "Sub" a subsystem)
+    system_connectors: dict[str, dict[str, SspConnector]] = field(default_factory=dict)
+
+
+def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, archive: Path, beside: Path,
+                 what: str) -> None:
+    flat.system_connectors[prefix] = _connectors(system)
+    if system.find("ssd:SignalDictionaries", NS) is not None:
+        raise SspError(f"{what}: {_where(system.find('ssd:SignalDictionaries', NS))} in {_where(system)}: signal "
+                       "dictionaries are not supported; connect the connectors directly")
+    system_parameters = _bindings(system, folder, what)
+    elements = system.find("ssd:Elements", NS)
+    names: set[str] = set()
+    for e in (list(elements) if elements is not None else []):
+        if not isinstance(e.tag, str):
+            continue
+        local = e.tag.rsplit("}", 1)[-1]
+        where = f"{what}: {_where(e)}"
+        name = e.get("name", "")
+        if not name or name in names:
+            raise SspError(f"{where}: element names must be given and unique within their system")
+        names.add(name)
+        full = f"{prefix}.{name}" if prefix else name
+        if local == "SignalDictionaryReference":
+            raise SspError(f"{where}: signal dictionaries are not supported; connect the connectors directly")
+        if local == "System":
+            if depth >= 1:
+                raise SspError(f"{where}: a system nested more than one level deep; cosim flattens one level of "
+                               "ssd:System only")
+            _read_system(e, full, depth + 1, flat, folder, archive, beside, what)
+            continue
+        if local != "Component":
+            raise SspError(f"{where}: unknown element")
+        kind = e.get("type", FMU_TYPE)
+        if kind != FMU_TYPE:
+            raise SspError(f"{where}: a component of type {kind!r} (a referenced SSD or SSP is a nested system); "
+                           "cosim runs FMU components and one level of ssd:System")
+        source = e.get("source")
+        if not source:
+            raise SspError(f"{where}: no source (the FMU)")
+        path = _inside(folder, source, where)
+        if not path.is_file() and archive.suffix.lower() == ".ssp":
+            path = _inside(beside, source, where)  # an FMU beside the archive
+        if not path.is_file():
+            raise SspError(f"{where}: source {source!r} is not in the package nor beside it (a missing FMU)")
+        parameters = tuple(_bindings(e, folder, what))
+        hint = None
+        osp = _annotation(e, OSP_ANNOTATION)
+        if osp is not None and osp.find("osp:StepSizeHint", NS) is not None:
+            hint = _float(osp.find("osp:StepSizeHint", NS), "value", None, where)
+        flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint))
+    # a system's own bindings name "Element.variable" below it
+    for p in system_parameters:
+        element, dot, variable = p.name.rpartition(".")
+        target = f"{prefix}.{element}" if prefix and element else element
+        owner = next((c for c in flat.components if c.name == target), None)
+        if not dot or owner is None:
+            raise SspError(f"{p.where}: names no component of {_where(system)} (expected Component.variable)")
+        i = flat.components.index(owner)
+        flat.components[i] = SspComponent(owner.name, owner.source, owner.path, owner.connectors,
+                                          owner.parameters + (SspParameter(variable, p.type, p.value, p.unit, p.where),),
+                                          owner.step_hint)
+    for c in system.findall("ssd:Connections/ssd:Connection", NS):
+        where = f"{what}: {_where(c)}"
+        for child in c:
+            local = child.tag.rsplit("}", 1)[-1] if isinstance(child.tag, str) else ""
+            if local.endswith("MappingTransformation"):
+                raise SspError(f"{where}: ssc:{local} is not supported (linear transformations are)")
+        linear = c.find("ssc:LinearTransformation", NS)
+        factor = _float(linear, "factor", 1.0, where) if linear is not None else 1.0
+        offset = _float(linear, "offset", 0.0, where) if linear is not None else 0.0
+        suppress = c.get("suppressUnitConversion", "false") in ("true", "1")
+        ends = []
+        for role in ("start", "end"):
+            element, connector = c.get(f"{role}Element"), c.get(f"{role}Connector")
+            if not connector:
+                raise SspError(f"{where}: no {role}Connector")
+            path = prefix if element is None else (f"{prefix}.{element}" if prefix else element)
+            ends.append((path, connector))
+        flat.edges.append((ends[0], ends[1], factor, offset, suppress, where))
+
+
+def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
+    """The system of the SSD file `ssd` (extracted from `archive`, or the archive itself when it is a
+    bare .ssd), flattened one level, with its connections resolved component to component."""
+    tree = parse_xml(ssd, what)
+    validate(tree, what)
+    root = tree.getroot()
+    if root.tag != f"{{{NS['ssd']}}}SystemStructureDescription":
+        raise SspError(f"{what}: not an SSD (root element {_tag(root)}, expected ssd:SystemStructureDescription)")
+    version = root.get("version", "")
+    if not version.startswith(("1.", "2.")):
+        raise SspError(f"{what}: SSD version {version!r}; cosim reads SSP 1.0 and 2.0")
+    system = root.find("ssd:System", NS)
+    if system is None:
+        raise SspError(f"{what}: no ssd:System")
+    flat = _Flat()
+    _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
+    units = _units(root)
+    connections = _resolve(flat, units, what)
+    experiment = root.find("ssd:DefaultExperiment", NS)
+    start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
+    stop = _float(experiment, "stopTime", None, what) if experiment is not None else None
+    cosim = _annotation(root, COSIM_ANNOTATION)
+    scenario = None
+    if cosim is not None:
+        node = next((child for child in cosim if isinstance(child.tag, str)), None)
+        scenario = node.text if node is not None else None
+    return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(flat.components), tuple(connections),
+                     units, start, stop, _step(root, what), scenario)
+
+
+def _resolve(flat: _Flat, units: dict[str, SspUnit], what: str) -> list[SspConnection]:
+    """Component-to-component connections: each edge from a component's connector followed through the
+    systems' own connectors (one level: at most three hops) to components' connectors, the linear
+    transformations and unit conversions of each hop composed into one."""
+    from ..fmi.plan import compatible, conversion
+    components = {c.name: c for c in flat.components}
+
+    def connector(end: tuple[str, str], where: str) -> SspConnector:
+        path, name = end
+        table = components[path].connectors if path in components else flat.system_connectors.get(path)
+        if table is None:
+            raise SspError(f"{where}: no element {path.rsplit('.', 1)[-1]!r} in the system")
+        if name not in table:
+            owner = f"component {path!r}" if path in components else f"system {path or 'root'!r}"
+            raise SspError(f"{where}: {owner} has no connector {name!r} (a connector that does not exist)")
+        return table[name]
+
+    def unit_of(c: SspConnector) -> tuple[str, tuple | None]:
+        if not c.unit:
+            return "", None
+        u = units.get(c.unit)
+        return c.unit, (u.definition if u is not None else None)
+
+    outgoing: dict[tuple[str, str], list] = {}
+    for start, end, factor, offset, suppress, where in flat.edges:
+        a, b = connector(start, where), connector(end, where)
+        if a.type and b.type and (a.type in FLOAT_TYPES) != (b.type in FLOAT_TYPES) and not (
+                a.type in INTEGER_TYPES + ("Boolean",) and b.type in FLOAT_TYPES):
+            raise SspError(f"{where}: {start[0]}.{start[1]} is {a.type}, {end[0]}.{end[1]} is {b.type}: a type mismatch")
+        scale, shift = 1.0, 0.0
+        (ua, da), (ub, db) = unit_of(a), unit_of(b)
+        if not suppress and ua and ub and ua != ub:
+            if not compatible(ua, ub, da, db):
+                raise SspError(f"{where}: unit mismatch, {start[0]}.{start[1]} is in {ua!r} and {end[0]}.{end[1]} "
+                               f"in {ub!r}, which no conversion joins (suppressUnitConversion is not set)")
+            scale, shift = conversion(ua, ub, da, db)
+        # the linear transformation in the start connector's unit, then the unit conversion
+        outgoing.setdefault(start, []).append((end, factor * scale, offset * scale + shift, where))
+    out = []
+    for start in [e[0] for e in flat.edges]:
+        if start[0] not in components or start not in outgoing:
+            continue
+        stack = [(end, k, o, where, 0) for end, k, o, where in outgoing.pop(start)]
+        while stack:
+            end, k, o, where, hops = stack.pop(0)
+            if end[0] in components:
+                out.append(SspConnection(start, end, k, o, where))
+            elif hops < 3:
+                for nxt, k2, o2, where2 in outgoing.get(end, []):
+                    stack.append((nxt, k2 * k, k2 * o + o2, where2, hops + 1))
+    return out

@@ -1,0 +1,130 @@
+"""An SSP system checked against its FMUs, ready to run: every connector a variable of its FMU with the
+right causality and type, every bound parameter converted to its variable's unit and type. Every
+problem is one SspError naming the element, found before anything runs."""
+
+from __future__ import annotations
+
+import tempfile
+from contextlib import ExitStack
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import FMUError
+from ..fmi.description import FMU
+from ..fmi.plan import compatible, conversion
+from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING
+from .archive import SspError, extract_ssp
+from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
+
+#: which SSV value types a variable of each cosim kind takes
+_TAKES = {FLOAT: FLOAT_TYPES, INTEGER: INTEGER_TYPES + ("Enumeration",), BOOLEAN: ("Boolean",), STRING: ("String",)}
+
+
+@dataclass(frozen=True)
+class PlannedConnection:
+    """Destination input = factor * source output + offset (transformation and unit conversion)."""
+
+    source: tuple[str, str]
+    destination: tuple[str, str]
+    factor: float
+    offset: float
+
+
+@dataclass
+class SspPlan:
+    """What a master runs: the components' FMU files and parameters (in their variables' units and types),
+    the connections, the recorded outputs, the experiment."""
+
+    system: SspSystem
+    fmus: dict[str, Path] = field(default_factory=dict)
+    parameters: dict[str, dict[str, object]] = field(default_factory=dict)
+    connections: list[PlannedConnection] = field(default_factory=list)
+    record: dict[str, list[str]] = field(default_factory=dict)
+    units: dict[str, str] = field(default_factory=dict)
+    fmi_versions: dict[str, str] = field(default_factory=dict)
+
+
+def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
+    """Read an `.ssp` (extracted into a temporary folder that `stack` removes) or a bare `.ssd`."""
+    path = Path(path)
+    if not path.is_file():
+        raise SspError(f"{path}: no such SSP file")
+    if path.suffix.lower() == ".ssd":
+        return read_ssd(path, path, str(path))
+    folder = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cosim-ssp-")))
+    extract_ssp(path, folder)
+    return read_ssd(folder / "SystemStructure.ssd", path, f"{path}: SystemStructure.ssd")
+
+
+def plan_ssp(system: SspSystem) -> SspPlan:
+    """Check the system against its FMUs (Co-Simulation ones: the fixed-step master steps them)."""
+    plan = SspPlan(system)
+    what = str(system.path)
+    descriptions: dict[str, FMU] = {}
+    try:
+        for c in system.components:
+            try:
+                fmu = FMU(c.path, c.name)
+            except FMUError as exc:
+                raise SspError(f"{what}: component {c.name!r} ({c.source}): {exc}") from None
+            descriptions[c.name] = fmu
+            if not fmu.supports_co_simulation:
+                raise SspError(f"{what}: component {c.name!r} ({c.source}) has no Co-Simulation interface; the "
+                               "fixed-step master steps Co-Simulation FMUs")
+            plan.fmus[c.name] = c.path
+            plan.fmi_versions[c.name] = fmu.fmi_version
+            for name, connector in c.connectors.items():
+                if name not in fmu.variables:
+                    raise SspError(f"{what}: component {c.name!r}: connector {name!r} is no variable of its FMU "
+                                   f"({c.source})")
+            values: dict[str, object] = {}
+            for p in c.parameters:
+                info = fmu.variables.get(p.name)
+                if info is None:
+                    raise SspError(f"{what}: {p.where}: component {c.name!r}'s FMU has no variable {p.name!r}")
+                if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
+                    raise SspError(f"{what}: {p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                                   f"{info.causality} of {c.name!r}, which a parameter cannot set")
+                if info.kind not in _TAKES or p.type not in _TAKES[info.kind]:
+                    raise SspError(f"{what}: {p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
+                                   f"{info.type} variable (a parameter of the wrong type)")
+                value = p.value
+                if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
+                    unit = system.units.get(p.unit)
+                    definition = unit.definition if unit is not None else None
+                    if not compatible(p.unit, info.unit, definition, info.unit_base):
+                        raise SspError(f"{what}: {p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
+                                       f"{info.unit!r}")
+                    k, o = conversion(p.unit, info.unit, definition, info.unit_base)
+                    value = float(value) * k + o
+                values[p.name] = value
+            plan.parameters[c.name] = values
+            outputs = [n for n, v in fmu.variables.items() if v.causality == "output" and v.kind in (FLOAT, INTEGER, BOOLEAN)
+                       and not v.shape]
+            plan.record[c.name] = outputs
+            for n in outputs:
+                plan.units[f"{c.name}.{n}"] = fmu.variables[n].unit or ""
+        driven: dict[tuple[str, str], str] = {}
+        for conn in system.connections:
+            ends = []
+            for (component, name), causality in ((conn.start, ("output", "parameter", "calculatedParameter")),
+                                                  (conn.end, ("input", "parameter"))):
+                info = descriptions[component].variables.get(name)
+                if info is None:
+                    raise SspError(f"{what}: {conn.where}: component {component!r}'s FMU has no variable {name!r} "
+                                   "(a connector that does not exist)")
+                if info.causality not in causality:
+                    raise SspError(f"{what}: {conn.where}: {component}.{name} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                                   f"{info.causality}, expected one of {list(causality)}")
+                if info.kind not in (FLOAT, INTEGER, BOOLEAN) or info.shape:
+                    raise SspError(f"{what}: {conn.where}: {component}.{name} is a {info.type} variable, which cosim "
+                                   "cannot connect")
+                ends.append(info)
+            if conn.end in driven:
+                raise SspError(f"{what}: {conn.where}: {conn.end[0]}.{conn.end[1]} is already driven by {driven[conn.end]}")
+            driven[conn.end] = conn.where
+            plan.connections.append(PlannedConnection(conn.start, conn.end, conn.factor, conn.offset))
+    finally:
+        for fmu in descriptions.values():
+            fmu.close()
+    return plan

@@ -1,0 +1,289 @@
+"""SSP systems (issue: SSP in and out, a plain fixed-step master): read, run with the fixed-step master,
+compared with closed forms, with libcosim (the Open Simulation Platform's engine, libcosimpy) and with
+fmpy's simulate_fmu; bad SSP files get one line naming the element, exit 2, nothing written outside.
+
+The FMUs are hand-written FMI 2 Co-Simulation ones built here (tests/data/integrator_cs: x' = u, exact
+over a held step, output in mm; tests/data/gain_cs: y = k u with feed-through)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import textwrap
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import _c_fmu_fixture, run_cli
+import cosim
+from cosim.errors import InputError
+
+integrator_fmu = _c_fmu_fixture("integrator_cs", "integrator_cs", "Integrator.fmu")
+gain_fmu = _c_fmu_fixture("gain_cs", "gain_cs", "Gain.fmu")
+
+HEAD = ('<ssd:SystemStructureDescription name="{name}" version="{version}" '
+        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+        'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+        'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+        'xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">')
+
+
+def component(name: str, source: str, connectors: str, parameters: str = "") -> str:
+    bindings = (f"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>"
+                f'<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{parameters}</ssv:Parameters>'
+                f"</ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
+                if parameters else "")
+    return (f'<ssd:Component name="{name}" source="{source}"><ssd:Connectors>{connectors}</ssd:Connectors>'
+            f"{bindings}</ssd:Component>")
+
+
+def connector(name: str, kind: str, unit: str | None = None, type_: str = "Real") -> str:
+    return f'<ssd:Connector name="{name}" kind="{kind}"><ssc:{type_}{f" unit={chr(34)}{unit}{chr(34)}" if unit else ""}/></ssd:Connector>'
+
+
+def connection(a: str, b: str, factor: float | None = None, extra: str = "") -> str:
+    (ea, ca), (eb, cb) = a.split("."), b.split(".")
+    body = f'<ssc:LinearTransformation factor="{factor!r}" offset="0"/>' if factor is not None else ""
+    return (f'<ssd:Connection startElement="{ea}" startConnector="{ca}" endElement="{eb}" endConnector="{cb}"{extra}>'
+            f"{body}</ssd:Connection>")
+
+
+def ssd(elements: str, connections: str, stop: float = 1.0, step: float | None = 0.01, units: str = "",
+        name: str = "decay", version: str = "1.0") -> str:
+    experiment = (f'<ssd:DefaultExperiment startTime="0" stopTime="{stop!r}">'
+                  + (f'<ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm>'
+                     f'<osp:FixedStepAlgorithm baseStepSize="{step!r}"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
+                     if step else "") + "</ssd:DefaultExperiment>")
+    return ('<?xml version="1.0" encoding="UTF-8"?>\n' + HEAD.format(name=name, version=version)
+            + f'<ssd:System name="loop"><ssd:Elements>{elements}</ssd:Elements>'
+            + (f"<ssd:Connections>{connections}</ssd:Connections>" if connections else "") + "</ssd:System>"
+            + (f"<ssd:Units>{units}</ssd:Units>" if units else "") + experiment + "</ssd:SystemStructureDescription>\n")
+
+
+def package(path: Path, text: str, files: dict[str, Path | bytes]) -> Path:
+    """An .ssp archive: SystemStructure.ssd and `files` (archive name -> file or bytes)."""
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("SystemStructure.ssd", text)
+        for name, content in files.items():
+            if isinstance(content, bytes):
+                zf.writestr(name, content)
+            else:
+                zf.write(content, name)
+    return path
+
+
+def decay_system(k: float = -2.0, x0: float = 2.0, factor: float | None = 0.001) -> str:
+    """integrator.x [mm] -> gain.u [m] (the linear transformation 0.001), gain.y -> integrator.u."""
+    return ssd(component("integrator", "resources/Integrator.fmu",
+                         connector("u", "input") + connector("x", "output"),
+                         f'<ssv:Parameter name="x0"><ssv:Real value="{x0!r}"/></ssv:Parameter>')
+               + component("gain", "resources/Gain.fmu", connector("u", "input") + connector("y", "output"),
+                           f'<ssv:Parameter name="k"><ssv:Real value="{k!r}"/></ssv:Parameter>'),
+               connection("integrator.x", "gain.u", factor) + connection("gain.y", "integrator.u"))
+
+
+@pytest.fixture
+def decay(tmp_path, integrator_fmu, gain_fmu) -> Path:
+    return package(tmp_path / "decay.ssp", decay_system(),
+                   {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+
+
+def libcosim_run(ssp: Path, stop: float, variables: list[tuple[str, str]], workdir: Path) -> dict:
+    """The SSP in libcosim (its fixed-step algorithm, time series observer): {(component, variable): (t, v)}."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    folder = workdir / f"libcosim-{ssp.stem}"
+    zipfile.ZipFile(ssp).extractall(folder)
+    execution = CosimExecution.from_ssp_file(str(folder))
+    observer = CosimObserver.create_time_series()
+    execution.add_observer(observer)
+    refs = {}
+    for component_name, variable in variables:
+        index = execution.slave_index_from_instance_name(component_name)
+        ref = next(v.reference for v in execution.slave_variables(index) if v.name.decode() == variable)
+        observer.start_time_series(index, ref, CosimVariableType.REAL)
+        refs[(component_name, variable)] = (index, ref)
+    execution.simulate_until(int(round(stop * 1e9)))
+    out = {}
+    for key, (index, ref) in refs.items():
+        times, _, values = observer.time_series_real_samples(index, ref, 0, 1_000_000)
+        out[key] = (np.array(times) / 1e9, np.array(values))
+    return out
+
+
+# ---------------------------------------------------------------------------- closed forms
+
+def test_jacobi_and_gauss_seidel_follow_their_recurrences(decay):
+    """Jacobi passes outputs on after the step: x(n+1) = x(n) + h k x(n-1) (the gain's output is one step
+    old); Gauss-Seidel in connection order (integrator, then gain) sees the integrator's new output:
+    the gain lags one step less, x(n+1) = x(n) + h y(n) with y(n) = k x(n)."""
+    h, k = 0.01, -2.0
+    jacobi = cosim.run_ssp(decay)
+    x = jacobi.series["integrator.x"] / 1000
+    expected = [2.0, 2.0 + h * k * 2.0]
+    for _ in range(len(x) - 2):
+        expected.append(expected[-1] + h * k * expected[-2])
+    np.testing.assert_allclose(x, expected, rtol=1e-14)
+    assert jacobi.series["time"][-1] == 1.0 and len(x) == 101
+    seidel = cosim.run_ssp(decay, master="gauss-seidel")
+    y = [2.0]
+    for _ in range(len(x) - 1):
+        y.append(y[-1] * (1 + h * k) if len(y) > 1 else y[-1] + h * k * 2.0)
+    np.testing.assert_allclose(seidel.series["integrator.x"] / 1000, y, rtol=1e-14)
+
+
+def test_units_are_converted_where_the_connectors_differ(tmp_path, integrator_fmu, gain_fmu):
+    """Without the linear transformation, the connectors' units (mm, m) make the same 0.001 (SSP's
+    default: convert); with suppressUnitConversion the raw millimetres go through."""
+    units = ('<ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>'
+             '<ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>')
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+
+    def system(extra: str = "") -> str:
+        return ssd(component("integrator", "resources/Integrator.fmu", connector("u", "input") + connector("x", "output", "mm"))
+                   + component("gain", "resources/Gain.fmu", connector("u", "input", "m") + connector("y", "output")),
+                   connection("integrator.x", "gain.u", extra=extra) + connection("gain.y", "integrator.u"), units=units)
+
+    converted = cosim.run_ssp(package(tmp_path / "units.ssp", system(), files))
+    transformed = cosim.run_ssp(package(tmp_path / "linear.ssp", decay_system(k=-1.0, x0=1.0), files))
+    np.testing.assert_allclose(converted.series["integrator.x"], transformed.series["integrator.x"], rtol=1e-15)
+    raw = cosim.run_ssp(package(tmp_path / "raw.ssp", system(' suppressUnitConversion="true"'), files))
+    assert raw.series["gain.y"][1] == pytest.approx(-1000.0)  # k = -1 on 1000 mm taken as metres
+
+
+def test_parameters_from_an_ssv_file_with_their_units(tmp_path, integrator_fmu, gain_fmu):
+    text = decay_system().replace(
+        '<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p">'
+        '<ssv:Parameters><ssv:Parameter name="x0"><ssv:Real value="2.0"/></ssv:Parameter></ssv:Parameters>'
+        '</ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>',
+        '<ssd:ParameterBindings><ssd:ParameterBinding source="resources/start.ssv"/></ssd:ParameterBindings>')
+    ssv = ('<?xml version="1.0" encoding="UTF-8"?><ssv:ParameterSet version="1.0" name="start" '
+           'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+           'xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"><ssv:Parameters>'
+           '<ssv:Parameter name="x0"><ssv:Real value="2500" unit="mm"/></ssv:Parameter></ssv:Parameters>'
+           '<ssv:Units><ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit></ssv:Units>'
+           '</ssv:ParameterSet>').encode()
+    r = cosim.run_ssp(package(tmp_path / "ssv.ssp", text, {"resources/Integrator.fmu": integrator_fmu,
+                                                            "resources/Gain.fmu": gain_fmu, "resources/start.ssv": ssv}))
+    assert r.series["integrator.x"][0] == pytest.approx(2500.0)  # 2.5 m in the FMU, read back in mm
+
+
+def test_one_level_of_nested_system_is_flattened(tmp_path, integrator_fmu, gain_fmu):
+    """The gain inside a subsystem whose connectors relay its input and output: the same numbers."""
+    inner = ('<ssd:System name="controller"><ssd:Connectors>' + connector("e", "input") + connector("f", "output")
+             + "</ssd:Connectors><ssd:Elements>"
+             + component("gain", "resources/Gain.fmu", connector("u", "input") + connector("y", "output"),
+                         '<ssv:Parameter name="k"><ssv:Real value="-2.0"/></ssv:Parameter>')
+             + '</ssd:Elements><ssd:Connections>'
+             + '<ssd:Connection startConnector="e" endElement="gain" endConnector="u"/>'
+             + '<ssd:Connection startElement="gain" startConnector="y" endConnector="f"/>'
+             + "</ssd:Connections></ssd:System>")
+    text = ssd(component("integrator", "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"),
+                         '<ssv:Parameter name="x0"><ssv:Real value="2.0"/></ssv:Parameter>') + inner,
+               connection("integrator.x", "controller.e", 0.001) + connection("controller.f", "integrator.u"))
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+    nested = cosim.run_ssp(package(tmp_path / "nested.ssp", text, files))
+    flat = cosim.run_ssp(package(tmp_path / "flat.ssp", decay_system(), files))
+    np.testing.assert_array_equal(nested.series["integrator.x"], flat.series["integrator.x"])
+    assert "controller.gain.y" in nested.series
+
+
+# ---------------------------------------------------------------------------- peer engines
+
+def test_the_same_ssp_gives_libcosims_numbers(decay, tmp_path):
+    ours = cosim.run_ssp(decay)
+    theirs = libcosim_run(decay, 1.0, [("integrator", "x"), ("gain", "y")], tmp_path)
+    for (component_name, variable), (t, values) in theirs.items():
+        mine = ours.series[f"{component_name}.{variable}"]
+        index = np.searchsorted(ours.series["time"], t - 1e-12)
+        np.testing.assert_allclose(ours.series["time"][index], t, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(mine[index], values, rtol=1e-12, atol=1e-12 * np.max(np.abs(values)))
+
+
+def test_a_single_fmu_gives_simulate_fmus_co_simulation_numbers(tmp_path, integrator_fmu):
+    import fmpy
+    text = ssd(component("integrator", "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"),
+                         '<ssv:Parameter name="x0"><ssv:Real value="0.5"/></ssv:Parameter>'
+                         '<ssv:Parameter name="u"><ssv:Real value="3.0"/></ssv:Parameter>'), "", stop=2.0, step=0.05)
+    ours = cosim.run_ssp(package(tmp_path / "one.ssp", text, {"resources/Integrator.fmu": integrator_fmu}))
+    theirs = fmpy.simulate_fmu(str(integrator_fmu), fmi_type="CoSimulation", stop_time=2.0, step_size=0.05,
+                               output_interval=0.05, start_values={"x0": 0.5, "u": 3.0}, output=["x"])
+    np.testing.assert_allclose(ours.series["time"], theirs["time"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(ours.series["integrator.x"], theirs["x"], rtol=1e-12)
+    np.testing.assert_allclose(ours.series["integrator.x"], 1000 * (0.5 + 3.0 * ours.series["time"]), rtol=1e-12)
+
+
+def test_cosim_run_writes_the_series_and_units(decay, tmp_path):
+    out = tmp_path / "out"
+    done = run_cli("run", str(decay), "--out", str(out), "--master", "gauss-seidel", "--stop", "0.5")
+    assert done.returncode == 0, done.stderr
+    import json
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["master"]["order"] == "gauss-seidel" and summary["master"]["steps"] == 50
+    assert summary["units"]["integrator.x"] == "mm"
+    header = (out / "timeseries.csv").read_text().splitlines()[0]
+    assert header == "variant,time,integrator.x,gain.y"
+
+
+# ---------------------------------------------------------------------------- bad SSP files
+
+def _bad(tmp_path, integrator_fmu, gain_fmu, case: str) -> Path:
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+    text = decay_system()
+    if case == "missing FMU":
+        files.pop("resources/Gain.fmu")
+    elif case == "no such connector":
+        text = text.replace('endElement="gain" endConnector="u"', 'endElement="gain" endConnector="w"')
+    elif case == "unit mismatch":
+        text = decay_system(factor=None).replace(
+            '<ssd:Connector name="x" kind="output"><ssc:Real/>', '<ssd:Connector name="x" kind="output"><ssc:Real unit="mm"/>'
+        ).replace('<ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector><ssd:Connector name="y"',
+                  '<ssd:Connector name="u" kind="input"><ssc:Real unit="s"/></ssd:Connector><ssd:Connector name="y"')
+        text = text.replace("</ssd:System>", "</ssd:System><ssd:Units><ssc:Unit name=\"mm\"><ssc:BaseUnit m=\"1\" "
+                            "factor=\"0.001\"/></ssc:Unit><ssc:Unit name=\"s\"><ssc:BaseUnit s=\"1\"/></ssc:Unit></ssd:Units>")
+    elif case == "zip-slip":
+        files["../../escaped.txt"] = b"outside"
+    elif case == "entity bomb":
+        bomb = ('<?xml version="1.0"?>\n<!DOCTYPE lolz [<!ENTITY lol "lol"><!ENTITY lol2 "&lol;&lol;&lol;&lol;">'
+                '<!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;">]>\n')
+        text = bomb + text.split("\n", 1)[1].replace('name="decay"', 'name="&lol3;"')
+    elif case == "wrong parameter type":
+        text = text.replace('<ssv:Real value="-2.0"/>', '<ssv:Boolean value="true"/>')
+    elif case == "signal dictionary":
+        text = text.replace("</ssd:Connections>", '</ssd:Connections><ssd:SignalDictionaries>'
+                                                  '<ssd:SignalDictionary name="d" source="d.ssb"/></ssd:SignalDictionaries>')
+    elif case == "two levels of nesting":
+        deep = '<ssd:System name="a"><ssd:Elements><ssd:System name="b"/></ssd:Elements></ssd:System>'
+        text = text.replace("</ssd:Elements>", deep + "</ssd:Elements>")
+    elif case == "not valid":
+        text = text.replace('kind="input"', 'kind="sideways"', 1)
+    return package(tmp_path / "bad.ssp", text, files)
+
+
+@pytest.mark.parametrize("case, words", [
+    ("missing FMU", "'gain'"),
+    ("no such connector", "no connector 'w'"),
+    ("unit mismatch", "unit mismatch"),
+    ("zip-slip", "zip-slip"),
+    ("entity bomb", "DTD"),
+    ("wrong parameter type", "wrong type"),
+    ("signal dictionary", "signal dictionar"),
+    ("two levels of nesting", "more than one level"),
+    ("not valid", "schema"),
+])
+def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, gain_fmu, case, words):
+    ssp = _bad(tmp_path, integrator_fmu, gain_fmu, case)
+    with pytest.raises(InputError) as info:
+        cosim.run_ssp(ssp)
+    assert words in str(info.value), str(info.value)
+    out = tmp_path / "out"
+    done = run_cli("run", str(ssp), "--out", str(out))
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1 and words in lines[0], done.stderr
+    assert str(ssp) in lines[0]
+    assert not out.exists() and not (tmp_path.parent / "escaped.txt").exists()
+    assert not any(p.name == "escaped.txt" for p in tmp_path.parent.parent.rglob("escaped.txt"))
