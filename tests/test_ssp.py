@@ -287,3 +287,86 @@ def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, ga
     assert str(ssp) in lines[0]
     assert not out.exists() and not (tmp_path.parent / "escaped.txt").exists()
     assert not any(p.name == "escaped.txt" for p in tmp_path.parent.parent.rglob("escaped.txt"))
+
+
+# ---------------------------------------------------------------------------- simulation.master: fixed-step
+
+MOTOR_SCENARIO = textwrap.dedent("""\
+    name: fixed
+    mechanism:
+      type: slider-crank
+      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
+      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
+      slider: {{mass: 1 kg}}
+    spring: {{stiffness: 1817.98 N/m, preload: auto}}
+    fmus:
+      motor: {{path: {fmu}{parameters}}}
+    connections:
+      - [mechanism.crank_speed, motor.w]
+      - [motor.tau, mechanism.crank_torque]
+    drive: {drive}
+    simulation: {{duration: {duration}, output_step: {step}, master: {master}{extra}}}
+    """)
+
+
+def test_fixed_step_scenario_equals_simulate_fmu_on_a_prescribed_motion(tmp_path, cs_motor_fmu):
+    """A constant crank speed into the CS motor: its torque is the motor's response to a constant input,
+    simulate_fmu's CS run with that start value, step for step."""
+    import fmpy
+    path = tmp_path / "s.yaml"
+    path.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: constant-speed, speed: 20 rad/s}",
+                                          step="1 ms", master="fixed-step", extra="", parameters=", parameters: {L_a: 2 mH}",
+                                          duration="0.4 s")
+                    .replace("  - [motor.tau, mechanism.crank_torque]\n", ""))
+    run = cosim.load(path).run()
+    assert run.complete, run.message
+    reference = fmpy.simulate_fmu(str(cs_motor_fmu), fmi_type="CoSimulation", stop_time=0.4, step_size=1e-3,
+                                  output_interval=1e-3, start_values={"w": 20.0, "L_a": 2e-3}, output=["tau"])
+    np.testing.assert_allclose(run.series["motor.tau"], reference["tau"], rtol=1e-12, atol=1e-12)
+    assert run.info["communication"]["master"] == "fixed-step"
+
+
+def test_fixed_step_torque_drive_converges_to_the_error_controlled_master(tmp_path, cs_motor_fmu):
+    """The motor (R_a 20 Ohm: a loop an explicit coupling keeps stable) drives the crank: with the inputs
+    held over each step the fixed-step run converges on the error-controlled master as the step shrinks:
+    at 0.1 ms within 1 % of its torque RMS, and at least 30 % closer than at 0.2 ms."""
+    def run_with(master, step, order="jacobi"):
+        path = tmp_path / f"{master}-{step.replace(' ', '')}-{order}.yaml"
+        path.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: torque, initial_speed: 29 rad/s}",
+                                              step=step, master=master,
+                                              extra=f", order: {order}" if master == "fixed-step" else "",
+                                              parameters=", parameters: {R_a: 20 ohm}", duration="0.7 s"))
+        r = cosim.load(path).run()
+        assert r.complete, r.message
+        return r.metrics
+    reference = run_with("error-controlled", "0.1 ms")
+    coarse, fine = run_with("fixed-step", "0.2 ms"), run_with("fixed-step", "0.1 ms")
+    seidel = run_with("fixed-step", "0.1 ms", "gauss-seidel")
+    d_coarse = abs(coarse["torque_rms"] - reference["torque_rms"])
+    d_fine = abs(fine["torque_rms"] - reference["torque_rms"])
+    assert d_fine < 0.01 * reference["torque_rms"]
+    assert d_fine < 0.7 * d_coarse
+    assert seidel["torque_rms"] == pytest.approx(fine["torque_rms"], rel=0.01)
+
+
+@pytest.mark.parametrize("extra, words", [
+    (", isolation: process", "simulation.isolation"),
+])
+def test_fixed_step_refuses_what_it_cannot_run(tmp_path, cs_motor_fmu, extra, words):
+    from cosim.errors import ScenarioError
+    path = tmp_path / "bad.yaml"
+    path.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: torque}", step="1 ms", master="fixed-step",
+                                          extra=extra, parameters="", duration="0.4 s"))
+    with pytest.raises(ScenarioError, match=words):
+        cosim.load(path)
+
+
+def test_fixed_step_refuses_a_model_exchange_fmu(tmp_path):
+    from cosim.errors import ScenarioError
+    path = tmp_path / "me.yaml"
+    text = MOTOR_SCENARIO.format(fmu=Path(__file__).resolve().parents[1] / "fmus/DCShuntMotor.fmu", drive="{type: torque}",
+                                 step="1 ms", master="fixed-step", extra="", parameters=", interface: model-exchange",
+                                 duration="0.4 s")
+    path.write_text(text)
+    with pytest.raises(ScenarioError, match="fmus.motor: simulation.master: fixed-step steps Co-Simulation FMUs"):
+        cosim.load(path)

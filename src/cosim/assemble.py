@@ -162,6 +162,25 @@ def _joint_name_problems(spec: ScenarioSpec) -> list[str]:
     return problems
 
 
+def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
+    """What the fixed-step master cannot run: Model Exchange FMUs (it steps Co-Simulation ones), a child
+    process (isolation), FMU steps other than its one step (simulation.output_step)."""
+    from .drives import integrated_output_step
+    problems = []
+    for f in (plan.fmus if plan is not None else []):
+        if f.interface.value != "co-simulation":
+            problems.append(f"fmus.{f.name}: simulation.master: fixed-step steps Co-Simulation FMUs; this one runs "
+                            "as Model Exchange (give interface: co-simulation, or master: error-controlled)")
+        step = spec.fmus[f.name].step
+        h = integrated_output_step(spec.simulation, drive_from_spec(spec.drive))
+        if step is not None and abs(step - h) > 1e-12 * h:
+            problems.append(f"fmus.{f.name}.step: {step:g} s; the fixed-step master steps every FMU at "
+                            f"simulation.output_step ({h:g} s)")
+    if spec.simulation.isolation == "process":
+        problems.append("simulation.isolation: process runs the error-controlled master only")
+    return problems
+
+
 def _gas_parameters(spec: ScenarioSpec, plan: CouplingPlan | None) -> dict[str, dict[str, float]]:
     """CoolProp gas parameters per FMU that asks for them (gas: coolprop or coolprop-constant)."""
     wanted = {f.name: f.gas for f in (plan.fmus if plan is not None else []) if f.gas.startswith("coolprop")}
@@ -188,6 +207,8 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         from .fmi.plan import build_plan
         plan, found = build_plan(spec, base_dir)
         problems += found
+    if spec.simulation.master == "fixed-step":
+        problems += _fixed_step_problems(spec, plan)
     drive = drive_from_spec(spec.drive)
     # an FMU-coupled run samples on the integrator's grid whatever its drive
     samples = (integrated_sample_count(spec.simulation, drive) if plan is not None

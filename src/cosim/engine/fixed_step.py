@@ -245,3 +245,121 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}
     return Run(system.name or "system", {"time": time, **series}, {}, window, info)
+
+
+def integrate_fixed_step(system, progress: bool = True):
+    """A scenario's mechanism and CS FMUs with the fixed-step master (`simulation.master: fixed-step`):
+    the communication step is the output step; at each point the mechanism's signals are the prescribed
+    motion's (a torque drive's state is integrated over the step by classical Runge-Kutta with the slider
+    force and crank torque held, as a CS FMU of the mechanism with a fixed internal step would), every FMU
+    steps with its inputs from the signals at the point (Jacobi) or from the latest outputs in
+    connection order (Gauss-Seidel), and the outputs are passed on after the step. Returns the
+    engine's CoupledRun (cosim.engine.samples), so series and metrics are those of any coupled run."""
+    from ..drives import integrated_output_step
+    from .coupled import Terminated
+    from .samples import Samples, assemble_run, truncate_at_non_finite
+    sim = system.simulation
+    h_wanted = integrated_output_step(sim, system.drive)
+    n = step_count(0.0, sim.duration, h_wanted)
+    h_ns = nanoseconds(h_wanted)
+    if abs(n * h_ns - nanoseconds(sim.duration)) > 1:
+        raise CouplingError(f"simulation.duration ({sim.duration:g} s) is not a whole number of fixed steps "
+                            f"(simulation.output_step {h_wanted:g} s)")
+    h = seconds(h_ns)
+    blocks = system.cs_blocks()
+    order = blocks if sim.order == JACOBI else _ordered_blocks(blocks, system.plan.connections)
+    samples = Samples(n + 1, system.size, len(system.signal_names), len(system.record_keys))
+    y = system.initial_state()
+    for b in blocks:
+        b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
+    system.update(0.0, y, True)
+    for b in blocks:  # the first outputs with the connected inputs set (feed-through), as the error-controlled clock
+        b.set_inputs(system.v)
+        b.cs_values = [system.cs_sample(b)]
+    samples.add(0.0, y, system)
+    error, terminated, steps = None, None, 0
+    try:
+        for k in range(n):
+            t, t1 = seconds(k * h_ns), seconds((k + 1) * h_ns)
+            system.update(t, y, True)
+            held = list(system.v)
+            if sim.order == JACOBI:
+                for b in order:
+                    b.set_inputs(held)
+                for b in order:
+                    _stepped(b, b.instance.do_step(t, h), t)
+                for b in order:
+                    b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
+            else:
+                for b in order:  # each with the outputs as they are now (earlier FMUs already at t1)
+                    system.update(t, y, True)
+                    b.set_inputs(system.v)
+                    _stepped(b, b.instance.do_step(t, h), t)
+                    b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
+            if system.torque_driven:
+                y = _mechanism_step(system, held, t, t1, y)
+            steps += 1
+            samples.add(t1, y, system)
+    except Terminated as stop:
+        terminated = str(stop)
+    except (FMUError, CouplingError) as exc:
+        error = str(exc)
+    if truncate_at_non_finite(system.record_keys, samples):
+        error, terminated = samples.non_finite, None
+    run = assemble_run(system, samples, error, steps, system.rhs_calls, None, terminated)
+    run.communication = {"master": "fixed-step", "order": sim.order, "step": h}
+    return run
+
+
+def _stepped(block, stopped: float | None, t: float) -> None:
+    if stopped is not None:
+        from .coupled import Terminated
+        raise Terminated(f"FMU {block.name!r} asked to terminate at t = {stopped:.6g} s", stopped, block)
+
+
+def _ordered_blocks(blocks, connections) -> list:
+    """Gauss-Seidel's order of a scenario's CS FMUs: as the connection list first names them."""
+    names = _order([b.name for b in blocks], [FixedStepConnection((c.source.owner, ""), (c.destination.owner, ""))
+                                              for c in connections])
+    by_name = {b.name: b for b in blocks}
+    return [by_name[n] for n in names if n in by_name]
+
+
+def _mechanism_step(system, held: list[float], t: float, t1: float, y, substeps: int = 2):
+    """A torque-driven mechanism from t to t1 with its inputs (slider forces, crank torque) held at their
+    values of t: classical Runge-Kutta (order 4) in `substeps` equal steps, as a CS FMU of the mechanism
+    with a fixed internal step would (no step control, like the master)."""
+    import numpy as np
+    kernel, drive = system.kernel, system.drive
+    machine = system._unit_forces is not None
+    torque = held[3] if machine else held[6]
+    if machine:
+        forces = [held[j] for j, _ in system._unit_forces]
+
+        def acceleration(angle: float, speed: float) -> float:
+            return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), forces)
+    else:
+        force = held[5]
+        scenario_load = system._scenario_load
+
+        def acceleration(angle: float, speed: float) -> float:
+            if system._no_load:
+                return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), force)
+            position, velocity = kernel.slider_state(angle, speed)
+            return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed),
+                                             force + scenario_load(angle, position, velocity))
+
+    a, w = float(y[0]), float(y[1])
+    dt = (t1 - t) / substeps
+    for _ in range(substeps):
+        k1a, k1w = w, acceleration(a, w)
+        k2a, k2w = w + 0.5 * dt * k1w, acceleration(a + 0.5 * dt * k1a, w + 0.5 * dt * k1w)
+        k3a, k3w = w + 0.5 * dt * k2w, acceleration(a + 0.5 * dt * k2a, w + 0.5 * dt * k2w)
+        k4a, k4w = w + dt * k3w, acceleration(a + dt * k3a, w + dt * k3w)
+        a += dt / 6 * (k1a + 2 * k2a + 2 * k3a + k4a)
+        w += dt / 6 * (k1w + 2 * k2w + 2 * k3w + k4w)
+    if not (np.isfinite(a) and np.isfinite(w)):
+        raise CouplingError(f"the mechanism diverged in the step from t = {t:.6g} s")
+    out = np.array(y, dtype=float)
+    out[0], out[1] = a, w
+    return out

@@ -114,7 +114,11 @@ def _too_few_samples(window) -> str | None:
 def _integrated(system, progress: bool) -> Run:
     from .integrate import CoupledSystem, integrate
     try:
-        if system.coupled and system.simulation.isolation == "process":
+        if system.simulation.master == "fixed-step":
+            from .fixed_step import integrate_fixed_step
+            with CoupledSystem(system) as coupled:
+                run = integrate_fixed_step(coupled, progress)
+        elif system.coupled and system.simulation.isolation == "process":
             from .isolation import integrate_isolated
             run = integrate_isolated(system, system.simulation.fmu_timeout)
         else:

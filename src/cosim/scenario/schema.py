@@ -497,6 +497,10 @@ class SimulationSpec(Strict):
     isolation: Literal["none", "process"] = Field(
         "none", description="process: run the FMUs in a child process, so a crash or hang fails the run, not cosim")
     fmu_timeout: PositiveTime = Field(60.0, description="with isolation: process, a run without progress this long is a hang")
+    master: Literal["error-controlled", "fixed-step"] = Field(
+        "error-controlled", description="fixed-step: every CS FMU steps output_step with its inputs held, no step "
+                                        "control and no extrapolation (libcosim's and simulate_fmu's semantics)")
+    order: Literal["jacobi", "gauss-seidel"] = Field("jacobi", description="fixed-step: the FMUs' order")
 
 
 class SweepSection(Strict):
