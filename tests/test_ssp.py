@@ -370,3 +370,78 @@ def test_fixed_step_refuses_a_model_exchange_fmu(tmp_path):
     path.write_text(text)
     with pytest.raises(ScenarioError, match="fmus.motor: simulation.master: fixed-step steps Co-Simulation FMUs"):
         cosim.load(path)
+
+
+# ---------------------------------------------------------------------------- export and round trip
+
+LOOP_SCENARIO = textwrap.dedent("""\
+    name: loop
+    mechanism:
+      type: slider-crank
+      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
+      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
+      slider: {{mass: 1 kg}}
+    spring: {{stiffness: 1250 N/m, preload: auto}}
+    fmus:
+      integrator: {{path: {integrator}, parameters: {{x0: 2 m}}}}
+      gain: {{path: {gain}, parameters: {{k: -2}}}}
+      probe: {{path: {gain}, parameters: {{k: 3}}}}
+    connections:
+      - [integrator.x, gain.u]
+      - [gain.y, integrator.u]
+      - [mechanism.slider_position, probe.u]
+    drive: {{type: constant-speed, speed: 25 rad/s}}
+    simulation: {{duration: 1 s, output_step: 10 ms, master: fixed-step}}
+    variants:
+      first: {{}}
+      other: {{fmus: {{gain: {{parameters: {{k: -1}}}}}}}}
+    """)
+
+
+@pytest.fixture
+def loop_scenario(tmp_path, integrator_fmu, gain_fmu) -> Path:
+    path = tmp_path / "loop.yaml"
+    path.write_text(LOOP_SCENARIO.format(integrator=integrator_fmu, gain=gain_fmu))
+    return path
+
+
+def test_an_export_reads_back_to_the_same_scenario_and_results(loop_scenario, tmp_path):
+    out = tmp_path / "loop.ssp"
+    done = run_cli("export-ssp", str(loop_scenario), "--variant", "other", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    original = cosim.load(loop_scenario).run("other")
+    back = cosim.load(out)
+    assert back.variants == ["other"] and back.name == "loop"
+    again = back.run("other")
+    assert again.metrics == original.metrics
+    for key, values in original.series.items():
+        np.testing.assert_array_equal(again.series[key], values, err_msg=key)
+    # and `cosim run` of the package runs the scenario it keeps
+    done = run_cli("run", str(out), "--out", str(tmp_path / "run"), "-q")
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "run" / "summary.json").is_file()
+
+
+def test_an_export_without_the_mechanism_runs_in_libcosim(loop_scenario, tmp_path):
+    """The FMU parts of the exported package in libcosim: the loop's numbers are cosim's fixed-step run of
+    the scenario (the loop does not depend on the mechanism, whose connection to the probe only the
+    cosim annotation keeps)."""
+    out = tmp_path / "loop.ssp"
+    assert run_cli("export-ssp", str(loop_scenario), "--out", str(out)).returncode == 0
+    ours = cosim.load(loop_scenario).run("first")
+    theirs = libcosim_run(out, 1.0, [("integrator", "x"), ("gain", "y")], tmp_path)
+    for (component_name, variable), (t, values) in theirs.items():
+        index = np.searchsorted(ours.series["time"], t - 1e-12)
+        np.testing.assert_allclose(ours.series[f"{component_name}.{variable}"][index], values, rtol=1e-12,
+                                   atol=1e-12 * np.max(np.abs(values)))
+    # cosim's SSP master on the package (its FMU parts) agrees too
+    system = cosim.run_ssp(out)
+    np.testing.assert_allclose(system.series["integrator.x"], ours.series["integrator.x"], rtol=1e-12)
+
+
+def test_export_refuses_what_it_cannot_write(loop_scenario, tmp_path):
+    done = run_cli("export-ssp", str(loop_scenario), "--variant", "nope", "--out", str(tmp_path / "x.ssp"))
+    assert done.returncode == 2 and "no variant named 'nope'" in done.stderr
+    done = run_cli("export-ssp", str(loop_scenario), "--out", str(tmp_path / "x.zip"))
+    assert done.returncode == 2 and ".ssp file" in done.stderr
+    assert not list(tmp_path.glob("x.*"))

@@ -91,10 +91,34 @@ class LoadedScenario:
         return variant
 
 
+#: the folders cosim's own SSP packages were extracted into for `load` (removed when the process ends)
+_SSP_FOLDERS: list = []
+
+
 def load(path: str | Path) -> LoadedScenario:
-    """Parse and assemble a scenario file (ScenarioError listing every problem if it is not valid)."""
+    """Parse and assemble a scenario file (ScenarioError listing every problem if it is not valid). An
+    SSP package cosim exported (`cosim export-ssp`) loads as the scenario it keeps; another tool's SSP
+    runs with `run_ssp`."""
+    if Path(path).suffix.lower() in (".ssp", ".ssd"):
+        path = _ssp_scenario(Path(path))
     scenario = load_scenario(path)
     return LoadedScenario(scenario, assemble_scenario(scenario))
+
+
+def _ssp_scenario(path: Path) -> Path:
+    from contextlib import ExitStack
+
+    from .errors import InputError
+    from .ssp import embedded_scenario, open_ssp
+    stack = ExitStack()
+    system = open_ssp(path, stack)
+    scenario = embedded_scenario(system)
+    if scenario is None:
+        stack.close()
+        raise InputError(f"{path}: no cosim scenario in it (it was not written by cosim export-ssp); run the "
+                         "system with cosim.run_ssp")
+    _SSP_FOLDERS.append(stack)
+    return scenario
 
 
 def run_scenario(scenario: Scenario, systems: list[System] | None = None,

@@ -105,9 +105,39 @@ def cmd_ssp_run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_export_ssp(args: argparse.Namespace) -> int:
+    """`cosim export-ssp SCENARIO --out FILE.ssp`: one variant as an SSP package."""
+    from .results.files import refuse_overwriting_inputs
+    from .ssp.export import export_ssp
+    scenario, systems = _load(args.scenario)
+    names = [s.name for s in systems]
+    variant = args.variant or names[0]
+    if variant not in names:
+        raise InputError(f"{args.scenario}: no variant named {variant!r}; have {names}")
+    out = Path(args.out)
+    if out.suffix.lower() != ".ssp":
+        raise InputError(f"--out {out}: an SSP package is a .ssp file")
+    if out.exists() and not out.is_file():
+        raise InputError(f"--out {out}: exists and is not a file")
+    system = next(s for s in systems if s.name == variant)
+    refuse_overwriting_inputs([out], _inputs(scenario, [system]))
+    spec = next(v.spec for v in scenario.variants if v.name == variant)
+    export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
+    print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")
+    return EXIT_OK
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     if Path(args.scenario).suffix.lower() in (".ssp", ".ssd"):
-        return cmd_ssp_run(args)
+        from contextlib import ExitStack
+
+        from .ssp import embedded_scenario, open_ssp
+        with ExitStack() as stack:  # cosim's own export runs as the scenario it keeps
+            scenario = embedded_scenario(open_ssp(Path(args.scenario), stack))
+            if scenario is None:
+                return cmd_ssp_run(args)
+            args.scenario = str(scenario)
+            return cmd_run(args)
     if args.stop is not None or args.step is not None:
         raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
                          "simulation.duration and its steps")
@@ -595,6 +625,12 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("results", nargs="+", help="folders written by cosim run")
     report.add_argument("--out", default="reports", help="report folder (default reports)")
     report.set_defaults(func=cmd_report)
+
+    export = sub.add_parser("export-ssp", help="write one variant as an SSP package (FMUs, parameters, connections)")
+    export.add_argument("scenario", help="scenario YAML file")
+    export.add_argument("--variant", help="the variant (default: the only or first one)")
+    export.add_argument("--out", required=True, help="the .ssp file to write")
+    export.set_defaults(func=cmd_export_ssp, loads_scenario=True)
 
     reproduce = sub.add_parser("reproduce", help="run every committed scenario and study, and build the report")
     reproduce.add_argument("--out", default="reports", help="report folder (default reports)")

@@ -4,6 +4,6 @@ parameter sets (`description`, `plan`), safely out of its archive (`archive`), a
 
 from .archive import SspError
 from .description import SspSystem, read_ssd
-from .plan import SspPlan, open_ssp, plan_ssp
+from .plan import SspPlan, embedded_scenario, open_ssp, plan_ssp
 
-__all__ = ["SspError", "SspSystem", "SspPlan", "read_ssd", "open_ssp", "plan_ssp"]
+__all__ = ["SspError", "SspSystem", "SspPlan", "read_ssd", "open_ssp", "plan_ssp", "embedded_scenario"]

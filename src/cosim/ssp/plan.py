@@ -128,3 +128,13 @@ def plan_ssp(system: SspSystem) -> SspPlan:
         for fmu in descriptions.values():
             fmu.close()
     return plan
+
+
+def embedded_scenario(system: SspSystem) -> Path | None:
+    """The scenario cosim keeps in its own SSP export (the cosim annotation), written beside the extracted
+    SSD so that its paths (resources/...) resolve inside the package; None for another tool's SSP."""
+    if not system.cosim_scenario:
+        return None
+    path = system.folder / "cosim-scenario.yaml"
+    path.write_text(system.cosim_scenario, encoding="utf-8")
+    return path
