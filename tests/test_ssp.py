@@ -445,3 +445,54 @@ def test_export_refuses_what_it_cannot_write(loop_scenario, tmp_path):
     done = run_cli("export-ssp", str(loop_scenario), "--out", str(tmp_path / "x.zip"))
     assert done.returncode == 2 and ".ssp file" in done.stderr
     assert not list(tmp_path.glob("x.*"))
+
+
+# ---------------------------------------------------------------------------- system: FILE.ssp in a scenario
+
+def test_a_scenario_brings_in_an_ssp_system(tmp_path, decay, gain_fmu):
+    """`system: decay.ssp` adds its FMUs, connections (with their linear transformation) and parameter
+    sets beside the scenario's own FMU, which reads the SSP's integrator; with the fixed-step master the
+    SSP's loop gives the numbers of the SSP run alone."""
+    scenario = tmp_path / "with-system.yaml"
+    scenario.write_text(textwrap.dedent(f"""\
+        name: with-system
+        mechanism:
+          type: slider-crank
+          crank:  {{length: 50 mm, mass: 1 kg}}
+          rod:    {{length: 150 mm, mass: 1 kg}}
+          slider: {{mass: 1 kg}}
+        system: {decay.name}
+        fmus:
+          probe: {{path: {gain_fmu}, parameters: {{k: 3}}}}
+        connections:
+          - [integrator.x, probe.u]
+        drive: {{type: constant-speed, speed: 25 rad/s}}
+        simulation: {{duration: 1 s, output_step: 10 ms, master: fixed-step}}
+        """))
+    run = cosim.load(scenario).run()
+    assert run.complete, run.message
+    alone = cosim.run_ssp(decay)
+    np.testing.assert_array_equal(run.series["integrator.x"], alone.series["integrator.x"])
+    # the probe reads the integrator's millimetres as metres (units converted), one step late (Jacobi)
+    np.testing.assert_allclose(run.series["probe.y"][1:], 3 * run.series["integrator.x"][:-1] / 1000, rtol=1e-14)
+
+
+def test_a_bad_system_key_is_one_line(tmp_path, decay, gain_fmu):
+    from cosim.errors import ScenarioError
+    scenario = tmp_path / "bad.yaml"
+    base = textwrap.dedent(f"""\
+        name: bad
+        mechanism:
+          type: slider-crank
+          crank:  {{length: 50 mm, mass: 1 kg}}
+          rod:    {{length: 150 mm, mass: 1 kg}}
+          slider: {{mass: 1 kg}}
+        drive: {{type: constant-speed, speed: 25 rad/s}}
+        simulation: {{duration: 1 s, output_step: 10 ms}}
+        """)
+    for extra, words in ((f"system: missing.ssp\n", "system: SSP file not found"),
+                         (f"system: {decay.name}\nfmus:\n  gain: {{path: {gain_fmu}}}\n", "clashes with fmus.gain")):
+        scenario.write_text(base + extra)
+        with pytest.raises(ScenarioError) as info:
+            cosim.load(scenario)
+        assert len(info.value.problems) == 1 and words in str(info.value), str(info.value)

@@ -162,6 +162,20 @@ def _joint_name_problems(spec: ScenarioSpec) -> list[str]:
     return problems
 
 
+def _ssp_system(file: str, base_dir: Path):
+    """The checked SSP system of a scenario's `system:` key (cosim.ssp.SspPlan), or its problem."""
+    from .fmi.plan import resolve_path
+    from .ssp import SspError, plan_ssp
+    from .ssp.plan import extracted_ssp
+    path = resolve_path(file, base_dir)
+    if path is None:
+        return None, [f"system: SSP file not found: {file}"]
+    try:
+        return plan_ssp(extracted_ssp(path)), []
+    except SspError as exc:
+        return None, [f"system: {exc}"]
+
+
 def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
     """What the fixed-step master cannot run: Model Exchange FMUs (it steps Co-Simulation ones), a child
     process (isolation), FMU steps other than its one step (simulation.output_step)."""
@@ -171,7 +185,7 @@ def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
         if f.interface.value != "co-simulation":
             problems.append(f"fmus.{f.name}: simulation.master: fixed-step steps Co-Simulation FMUs; this one runs "
                             "as Model Exchange (give interface: co-simulation, or master: error-controlled)")
-        step = spec.fmus[f.name].step
+        step = spec.fmus[f.name].step if f.name in spec.fmus else None  # a system: component has no step key
         h = integrated_output_step(spec.simulation, drive_from_spec(spec.drive))
         if step is not None and abs(step - h) > 1e-12 * h:
             problems.append(f"fmus.{f.name}.step: {step:g} s; the fixed-step master steps every FMU at "
@@ -203,10 +217,15 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
     except LoadFileError as exc:
         return None, problems + [str(exc) if multi else f"load.file: {exc}"]
     plan = None
-    if spec.fmus or spec.connections:
+    if spec.fmus or spec.connections or spec.system:
         from .fmi.plan import build_plan
-        plan, found = build_plan(spec, base_dir)
-        problems += found
+        system = None
+        if spec.system:
+            system, found = _ssp_system(spec.system, base_dir)
+            problems += found
+        if not problems:
+            plan, found = build_plan(spec, base_dir, system)
+            problems += found
     if spec.simulation.master == "fixed-step":
         problems += _fixed_step_problems(spec, plan)
     drive = drive_from_spec(spec.drive)

@@ -370,14 +370,27 @@ def _split(endpoint: str) -> tuple[str, str] | None:
     return (owner, var) if sep and owner and var else None
 
 
-def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]]:
-    """Check a scenario's fmus/connections/record keys; returns the plan (or None) and the problems."""
+def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | None, list[str]]:
+    """Check a scenario's fmus/connections/record keys; returns the plan (or None) and the problems.
+    `system`: the checked SSP system of the scenario's `system:` key (cosim.ssp.SspPlan), whose FMUs,
+    parameters (already in their variables' units and types) and connections (with their SSP
+    transformations) join the scenario's."""
+    from ..scenario.schema import FMUSpec
     problems: list[str] = []
     plan = CouplingPlan()
     loaded: dict[str, FMU] = {}
     fixed_steps: dict[str, float] = {}  # CS FMUs that cannot change their communication step
-    for name, fs in spec.fmus.items():
-        key = f"fmus.{name}"
+    interface = "co-simulation" if spec.simulation.master == "fixed-step" else "auto"
+    imported = {} if system is None else {name: FMUSpec(path=str(path), interface=interface)
+                                          for name, path in system.fmus.items()}
+    for name in imported:
+        if name in spec.fmus or "." in name or name == "mechanism":
+            problems.append(f"system: component {name!r} " + (f"clashes with fmus.{name}" if name in spec.fmus else
+                            "cannot be an FMU name here (a nested system's component, or 'mechanism')"))
+    if problems:
+        return None, problems
+    for name, fs in list(spec.fmus.items()) + list(imported.items()):
+        key = f"fmus.{name}" if name not in imported else f"system: component {name!r}"
         if "." in name or name == "mechanism":
             problems.append(f"{key}: an FMU name may not contain '.' or be 'mechanism'")
             continue
@@ -449,6 +462,8 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                             "step; remove step or give interface: co-simulation")
         step = (communication_step(fs.step, fmu.default_step, spec.simulation.output_step)
                 if interface is Interface.CO_SIMULATION else None)
+        if name in imported:
+            params.update(system.parameters.get(name, {}))
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
                                  outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
         if interface is Interface.CO_SIMULATION and not fmu.variable_step:
@@ -476,8 +491,9 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
                     continue
                 ends.append((Endpoint(owner, var), table[var]))
                 continue
-            if owner not in spec.fmus:
-                problems.append(f"{key}: {text!r}: no FMU named {owner!r} in fmus")
+            if owner not in spec.fmus and owner not in imported:
+                problems.append(f"{key}: {text!r}: no FMU named {owner!r} in fmus"
+                                + (" nor in the system's components" if imported else ""))
                 ends.append(None)
                 continue
             if owner not in loaded:
@@ -522,6 +538,13 @@ def build_plan(spec, scenario_dir: Path) -> tuple[CouplingPlan | None, list[str]
         destinations[str(d_end)] = index
         plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit, s_base, d_base)))
 
+    for c in (system.connections if system is not None else []):  # the SSP's own, with their transformations
+        source, destination = Endpoint(*c.source), Endpoint(*c.destination)
+        if str(destination) in destinations:
+            problems.append(f"system: {destination} is driven by the SSP and by connections[{destinations[str(destination)]}]")
+            continue
+        destinations[str(destination)] = -1
+        plan.connections.append(Connection(source, destination, c.factor, c.offset))
     if spec.drive.type != "torque" and any(c.destination.variable == "crank_torque" for c in plan.connections):
         problems.append("connections: mechanism.crank_torque is driven, but drive.type is "
                         f"{spec.drive.type!r}; use drive: {{type: torque}}")

@@ -735,6 +735,8 @@ class ScenarioSpec(Strict):
     gas: GasSpec = GasSpec()
     motor: MotorSpec | None = None
     record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
+    system: str | None = Field(None, description="an SSP file (.ssp or .ssd) whose FMUs, connections and parameter "
+                                                 "sets join the scenario's own")
     sweep: SweepSection | None = None
     tune: TuneSection | None = None
     design: DesignSection | None = None
@@ -765,7 +767,7 @@ class ScenarioSpec(Strict):
 
     @model_validator(mode="after")
     def _duration(self) -> "ScenarioSpec":
-        if (self.drive.type == "torque" or self.fmus) and self.simulation.duration is None:
+        if (self.drive.type == "torque" or self.fmus or self.system) and self.simulation.duration is None:
             raise ValueError("simulation.duration is required with a torque drive or FMUs")
         if self.motor is not None and (self.fmus or self.drive.type == "torque"):
             raise ValueError("motor: the electrical power of a prescribed motion; a torque drive or FMUs give "

@@ -138,3 +138,34 @@ def embedded_scenario(system: SspSystem) -> Path | None:
     path = system.folder / "cosim-scenario.yaml"
     path.write_text(system.cosim_scenario, encoding="utf-8")
     return path
+
+
+def extracted_ssp(path: Path) -> SspSystem:
+    """An SSP read for a scenario's `system:` key: extracted once into cosim's cache folder, by the
+    archive's SHA-256 (`ssp/<digest>/`, moved into place whole), so that its FMUs stay where the runs,
+    and a sweep's worker processes, find them; a bare .ssd is read where it is."""
+    import hashlib
+    import os
+    import shutil
+
+    from ..cache import cache_dir
+    path = Path(path)
+    if not path.is_file():
+        raise SspError(f"{path}: no such SSP file")
+    if path.suffix.lower() == ".ssd":
+        return read_ssd(path, path, str(path))
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    folder = cache_dir() / "ssp" / digest
+    if not (folder / "SystemStructure.ssd").is_file():
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=f".{digest[:12]}-", dir=folder.parent))
+        try:
+            extract_ssp(path, staging)
+            try:
+                os.replace(staging, folder)
+            except OSError:  # another process put it there first
+                shutil.rmtree(staging, ignore_errors=True)
+        except BaseException:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise
+    return read_ssd(folder / "SystemStructure.ssd", path, f"{path}: SystemStructure.ssd")
