@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import _c_fmu_fixture, run_cli
+from conftest import MECHANISM_YAML, _c_fmu_fixture, run_cli
 import cosim
 from cosim.errors import InputError
 
@@ -291,13 +291,10 @@ def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, ga
 
 # ---------------------------------------------------------------------------- simulation.master: fixed-step
 
-MOTOR_SCENARIO = textwrap.dedent("""\
-    name: fixed
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
+#: the Table 2.1 slider-crank of conftest, braces doubled for str.format
+MECHANISM = MECHANISM_YAML.replace("{", "{{").replace("}", "}}")
+
+MOTOR_SCENARIO = "name: fixed\n" + MECHANISM + textwrap.dedent("""\
     spring: {{stiffness: 1817.98 N/m, preload: auto}}
     fmus:
       motor: {{path: {fmu}{parameters}}}
@@ -374,13 +371,7 @@ def test_fixed_step_refuses_a_model_exchange_fmu(tmp_path):
 
 # ---------------------------------------------------------------------------- export and round trip
 
-LOOP_SCENARIO = textwrap.dedent("""\
-    name: loop
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
+LOOP_SCENARIO = "name: loop\n" + MECHANISM + textwrap.dedent("""\
     spring: {{stiffness: 1250 N/m, preload: auto}}
     fmus:
       integrator: {{path: {integrator}, parameters: {{x0: 2 m}}}}
