@@ -23,7 +23,8 @@ connections:
   - [mechanism.c1.slider_position, cyl1.x]
   - [mechanism.c1.slider_velocity, cyl1.v]
   - [cyl1.F_piston, mechanism.c1.slider_force]
-simulation: {duration: 0.5 s, output_step: 0.05 ms, rtol: 1e-8, atol: 1e-10}
+simulation: {duration: 0.5 s, output_step: 0.05 ms, rtol: 1e-8, atol: 1e-10,
+             keep: [crank_angle, crank_speed, torque, shaking_force_x, shaking_force_y, c1.slider_position, cyl1.p_cyl, cyl1.F_piston]}
 variants:
   conventional: {}
   resonance: {mechanism: {units: {c1: {spring: {stiffness: 12.5 kN/m, preload: auto}}}}}

@@ -36,7 +36,9 @@ connections:
   - [mechanism.c2.slider_position, cyl2.x]
   - [mechanism.c2.slider_velocity, cyl2.v]
   - [cyl2.F_piston, mechanism.c2.slider_force]
-simulation: {duration: 0.5 s, output_step: 0.05 ms, rtol: 1e-8, atol: 1e-10}
+simulation: {duration: 0.5 s, output_step: 0.05 ms, rtol: 1e-8, atol: 1e-10,
+             keep: [crank_angle, crank_speed, torque, shaking_force_x, shaking_force_y, c1.slider_position,
+                    c2.slider_position, cyl1.p_cyl, cyl2.p_cyl, cyl1.F_piston, cyl2.F_piston]}
 variants:
   opposed-conventional: {}
   opposed-resonance: {mechanism: {layout: {unit: {spring: {stiffness: 12.5 kN/m, preload: auto}}}}}

@@ -18,7 +18,7 @@ mechanism:
       slider: {mass: 1 kg}
       spring: {stiffness: 1250 N/m, preload: auto}
 drive: {type: ramp, acceleration: 1 rad/s^2, initial_speed: 0 rad/s, final_speed: 50 rad/s}
-simulation: {output_step: 1 ms}
+simulation: {output_step: 1 ms, keep: [crank_angle, crank_speed, crank_acceleration, torque, power]}
 variants:
   conventional: {mechanism: {layout: {unit: {spring: null}}}}
   resonance: {}

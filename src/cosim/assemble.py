@@ -53,8 +53,9 @@ class System:
     def info(self) -> dict[str, Any]:
         """What summary.json records about the system besides its metrics."""
         m = self.mechanism
+        kept = {"series_kept": list(self.simulation.keep)} if self.simulation.keep else {}
         if self.multi_slider:
-            out: dict[str, Any] = {"units": {
+            out: dict[str, Any] = {"slider_units": {
                 u.name: {"kind": u.params.kind, "throw": u.throw, "bank": u.bank, "position": u.position,
                          "natural_frequency_estimate": u.params.natural_frequency_estimate(),
                          "spring_preload": u.params.spring.preload if u.params.spring else None} for u in m.units}}
@@ -66,7 +67,7 @@ class System:
                            for f in self.plan.fmus}
         if self.gas_parameters:
             out["gas"] = dict(self.gas_parameters)
-        return out
+        return {**out, **kept}
 
 
 def mechanism_parameters(spec: ScenarioSpec) -> MechanismParameters:
@@ -238,6 +239,15 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
                         "shorten the run, or raise max_samples explicitly")
     if problems:
         return None, problems
+    if spec.simulation.keep:
+        from .results.series import series_names
+        mechanism = machine if multi else mechanism_parameters(spec)
+        record = [f"{f}.{v}" for f, names in (plan.record.items() if plan is not None else []) for v in names]
+        known = series_names(mechanism, record)
+        problems += [f"simulation.keep[{i}]: {name!r} is no series of this run" for i, name in
+                     enumerate(spec.simulation.keep) if name not in known]
+        if problems:
+            return None, problems
     motor = None if spec.motor is None else MotorLosses(spec.motor.loss_torque, spec.motor.copper_loss,
                                                         spec.motor.regenerates)
     return System(name, machine if multi else mechanism_parameters(spec), drive, spec.simulation, load, plan,

@@ -433,3 +433,22 @@ def test_tune_chooses_one_units_spring_and_a_layouts_springs(tmp_path):
     assert every["optimum"] == pytest.approx(1250.0, rel=1e-4)
     one = tune(setup, "base", "mechanism.layout.overrides.c2.spring.stiffness", ("500 N/m", "2500 N/m"))
     assert one["optimum"] == pytest.approx(1250.0, rel=1e-4)
+
+
+def test_keep_trims_the_time_series_not_the_metrics(tmp_path):
+    """simulation.keep: timeseries.csv holds those series (and time) only; the metrics are the full run's."""
+    from cosim.results.files import summary_dict, write_results
+    from cosim.scenario import load_scenario
+    text = V_TWIN.replace("simulation: {samples_per_cycle: 720}",
+                          "simulation: {samples_per_cycle: 720, keep: [torque, c2.joint_B_x, shaking_force_x]}")
+    path = tmp_path / "keep.yaml"
+    path.write_text(text)
+    loaded = cosim.load(path)
+    runs = list(loaded.run_all().values())
+    assert "c1.joint_A_peak" in runs[0].metrics and "c1.joint_A_x" in runs[0].series
+    write_results(tmp_path / "out", summary_dict(load_scenario(path), runs, 0.0), runs)
+    header = (tmp_path / "out" / "timeseries.csv").read_text().splitlines()[0]
+    assert header == "variant,time,torque,shaking_force_x,c2.joint_B_x"
+    path.write_text(V_TWIN.replace("simulation: {samples_per_cycle: 720}", "simulation: {keep: [c3.torque]}"))
+    with pytest.raises(ScenarioError, match=r"simulation.keep\[0\]: 'c3.torque' is no series of this run"):
+        cosim.load(path)

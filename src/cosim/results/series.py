@@ -83,3 +83,19 @@ def per_revolution(series: dict[str, np.ndarray], key: str, reduce=np.ptp, drop_
         cycles = cycles[1:-1]
     speed = np.array([series["crank_speed"][turn == i].mean() for i in cycles])
     return speed, np.array([reduce(series[key][turn == i]) for i in cycles])
+
+
+def series_names(mechanism, record_keys: list[str]) -> set[str]:
+    """Every series a run of `mechanism` (MechanismParameters or MultiSliderParameters) with the recorded
+    FMU outputs `record_keys` has (for checking `simulation.keep` before it runs)."""
+    single = set(COLUMN_UNITS) - {"drive_torque", "electrical_power"}
+    names = {"drive_torque", "electrical_power"} | set(record_keys)
+    if hasattr(mechanism, "units"):
+        names |= {"time", "crank_angle", "crank_speed", "crank_acceleration", "torque", "power", "power_loss",
+                  "kinetic_energy", "potential_energy", "shaking_moment"} | set(MACHINE_COLUMN_UNITS)
+        for u in mechanism.units:
+            own = (single - {"time", "crank_speed", "crank_acceleration"}) | {
+                f"joint_{j}_{a}" for j in u.params.joints for a in "xy"}
+            names |= {f"{u.name}.{c}" for c in own}
+        return names
+    return names | single | {f"joint_{j}_{a}" for j in mechanism.joints for a in "xy"}

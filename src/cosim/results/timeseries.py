@@ -51,6 +51,15 @@ def round_significant(x: np.ndarray, digits: int) -> np.ndarray:
     return rounded
 
 
+def _kept(run: Run) -> Run:
+    """The run with only the series its scenario keeps (`simulation.keep`, recorded in its info), time first."""
+    keep = run.info.get("series_kept")
+    if not keep:
+        return run
+    from dataclasses import replace
+    return replace(run, series={k: v for k, v in run.series.items() if k == "time" or k in keep})
+
+
 def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
     """The long-format CSV of all variants, block by block: the header, then each variant's rows
     (a `variant` column, then SI-unit columns).
@@ -62,7 +71,7 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
     cannot write, is formatted with Python's repr."""
     import orjson
 
-    results = list(results)
+    results = [_kept(r) for r in results]
     columns = list(results[0].series)
     for r in results[1:]:
         columns += [c for c in r.series if c not in columns]

@@ -501,6 +501,8 @@ class SimulationSpec(Strict):
         "error-controlled", description="fixed-step: every CS FMU steps output_step with its inputs held, no step "
                                         "control and no extrapolation (libcosim's and simulate_fmu's semantics)")
     order: Literal["jacobi", "gauss-seidel"] = Field("jacobi", description="fixed-step: the FMUs' order")
+    keep: list[str] | None = Field(None, min_length=1, description="the series timeseries.csv keeps (time always); "
+                                   "default every one. Metrics are computed from every series first")
 
 
 class SweepSection(Strict):
