@@ -11,7 +11,8 @@ mechanism:
   slider: {mass: 1 kg}
 spring: {stiffness: 1250 N/m, preload: auto}
 drive: {type: ramp, acceleration: 1 rad/s^2, initial_speed: 0 rad/s, final_speed: 50 rad/s}
-simulation: {output_step: 1 ms}
+simulation: {output_step: 1 ms, keep: [crank_angle, crank_speed, torque, power, slider_position, slider_velocity,
+                                     spring_force, kinetic_energy, potential_energy]}
 variants:
   conventional: {spring: null}
   resonance: {}

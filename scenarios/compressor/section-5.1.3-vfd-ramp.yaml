@@ -28,7 +28,8 @@ connections:
   - [mechanism.crank_speed, motor.w]
   - [motor.tau, mechanism.crank_torque]
 drive: {type: torque, initial_speed: 0 rad/s}
-simulation: {duration: 18 s, output_step: 1 ms, rtol: 1e-7, atol: 1e-9}
+simulation: {duration: 18 s, output_step: 1 ms, rtol: 1e-7, atol: 1e-9,
+             keep: [crank_angle, crank_speed, torque, drive_torque, rod_force, motor.P_el, cylinder.p_cyl]}
 variants:
   conventional: {spring: null}
   resonance: {}

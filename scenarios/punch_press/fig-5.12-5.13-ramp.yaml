@@ -12,7 +12,7 @@ mechanism:
   gravity: [0, 0, 0]
 spring: {stiffness: 13015 N/m, preload: auto}
 drive: {type: ramp, acceleration: 1 rad/s^2, initial_speed: 0 rad/s, final_speed: 35 rad/s}
-simulation: {output_step: 2 ms}
+simulation: {output_step: 2 ms, keep: [crank_angle, crank_speed, torque, power, slider_position]}
 variants:
   conventional: {spring: null}
   resonance: {}
