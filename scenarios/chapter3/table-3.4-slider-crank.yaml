@@ -11,7 +11,8 @@ mechanism:
   slider: {mass: 1 kg, damping: 0 N*s/m}
 spring: {stiffness: 1250 N/m, preload: auto}
 drive: {type: constant-speed, speed: 25 rad/s}
-simulation: {cycles: 2, samples_per_cycle: 3600}
+simulation: {cycles: 2, samples_per_cycle: 3600,
+            keep: [crank_angle, crank_speed, torque, power, power_loss, joint_A_x, joint_A_y, joint_B_x, joint_B_y]}
 variants:
   a-conventional: {spring: null}
   a-resonance: {}
