@@ -134,6 +134,54 @@ def ramp_resonance(ramp: dict) -> dict[str, float]:
             "rod_force_ptp_reduction": float(1.0 - ptp[i] / np.interp(speed[i], conv_speed, conv_ptp))}
 
 
+#: Fig. 5.4's readings: what "M = 1.5 kg" is (the slider's mass m3 it gives), the rod's centre of mass
+#: (Table 5.2 gives none) and what "resonance" is; the first of each is the one the text supports
+M_READINGS = (("M is the slider: crosshead, push rod and piston (Section 5.1.1)", "1.5 kg"),
+              ("M is the reciprocating mass m2 + m3 of Eq. 2.61", "1.35 kg"),
+              ("M is the crosshead alone ('varied' in Table 5.2), + 0.25 + 0.25 kg", "2.0 kg"))
+ROD_COM_READINGS = (("mid-length", "84 mm"), ("a third from the crank pin", "56 mm"))
+RESONANCE_READINGS = (("least RMS torque (Section 2.5, Table 2.3)", "torque_rms"), ("least peak torque", "torque_peak"))
+
+
+def fig_5_4_readings(setup) -> list[str]:
+    """Fig. 5.4's resonant speed and Fig. 5.6's peak powers under every defensible reading of the text,
+    with the one the text supports first: the verdict (the scenario's published rows) follows that one."""
+    lines = ["### Fig. 5.4 read every defensible way", "",
+             "The caption gives M = 1.5 kg and two 6.25 kN/m springs; Table 5.2 lists the crosshead as 'varied' and "
+             "the piston and push rod at 0.25 kg each, and gives no centre of mass for the rod. The resonant speed "
+             "and the peak powers at the published speed under each reading:", "",
+             "| M | rod centre of mass | resonance | resonant speed [rad/s] | vs published |", "| --- | --- | --- | --- | --- |"]
+    from ...scenario import load_scenario
+    scenario = load_scenario(setup.path)
+    published = scenario.spec.published["resonance"]["resonant_speed"]
+    allowance = (published.rounding or 0.005) + scenario.spec.published_tolerance * published.value
+    within = []
+    for m_label, m3 in M_READINGS:
+        for com_label, com in ROD_COM_READINGS:
+            for r_label, objective in RESONANCE_READINGS:
+                found = tune(setup, "resonance", "drive.speed", ("40 rad/s", "120 rad/s"), objective,
+                             fixed=(("mechanism.slider.mass", m3), ("mechanism.rod.com", com)))
+                lines.append(f"| {m_label} ({m3}) | {com_label} ({com}) | {r_label} | {found['optimum']:.2f} | "
+                             f"{100 * (found['optimum'] / published.value - 1):+.1f} % |")
+                if abs(found["optimum"] - published.value) <= allowance:
+                    within.append(f"M {m3}, rod centre {com}, {objective}")
+    peaks = {v: scenario.spec.published[v]["power_peak"].value for v in ("resonance", "conventional")}
+    lines += ["", f"| M | peak power with springs [W] (about {peaks['resonance']:g}) | without [W] (about "
+              f"{peaks['conventional']:g}) |", "| --- | --- | --- |"]
+    cycle = load(setup.path)
+    for m_label, m3 in M_READINGS:
+        powers = {v: cycle.run(v, **{"mechanism.slider.mass": m3}).metrics["power_peak"] for v in peaks}
+        lines.append(f"| {m_label} ({m3}) | " + " | ".join(f"{powers[v]:.0f} ({100 * (powers[v] / peaks[v] - 1):+.0f} %)"
+                                                          for v in peaks) + " |")
+    lines += ["", "The text supports the first reading of each: Section 5.1.1 models crosshead, push rod and piston "
+              "together as the slider, whose mass the caption's M gives; the dissertation's resonance is the least RMS "
+              "torque (Section 2.5 minimises it); and a rod without a stated centre of mass is taken at mid-length. The "
+              "scenario's published rows are judged on that reading (first row of the table). Within the published "
+              f"row's allowance ({allowance:.2f} rad/s) land: {'; '.join(within) if within else 'none'}; none of them is "
+              "the supported reading, so none is taken (that would be a fit of an unstated parameter).", ""]
+    return lines
+
+
 def build(out: Path, progress: bool = True) -> StudyReport:
     """Run the study and write out/README.md with its figures; returns it and the study's verdicts."""
     pyplot = plt()
@@ -202,6 +250,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            f" {res['optimum']:.2f} rad/s; Eq. 2.3 with m2 + m3 = 1.65 kg gives {res['estimate']:.2f} rad/s (the"
            " slider-crank's resonance lies below it, Section 2.2).", ""]
     checks.add("fig-5.4-5.6-torque-speed", cycle, {"resonance": {"resonant_speed": res["optimum"]}})
+    md += fig_5_4_readings(setup)
 
     # Fig. 5.7: loaded maps from the force splines
     setup7 = SweepSetup(SCENARIOS / "fig-5.7-loaded.yaml")
