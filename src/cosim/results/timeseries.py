@@ -53,7 +53,7 @@ def round_significant(x: np.ndarray, digits: int) -> np.ndarray:
 
 def _kept(run: Run) -> Run:
     """The run with only the series its scenario keeps (`simulation.keep`, recorded in its info), time first."""
-    keep = run.info.get("series_kept")
+    keep = getattr(run, "info", {}).get("series_kept")
     if not keep:
         return run
     from dataclasses import replace
