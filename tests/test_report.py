@@ -143,7 +143,8 @@ def test_the_report_reads_at_a_glance(tmp_path, scenario_output):
     verdict_tables = [t for t in page.tables if t and t[0] and t[0][0] == "source"]
     for (group, *numbers), rows in zip(scoreboard[1:], verdict_tables):
         assert sum(map(int, numbers[:4])) == int(numbers[4]) == len(rows) - 1, group
-        assert [sum(r[7] == v for r in rows[1:]) for v in scoreboard[0][1:5]] == list(map(int, numbers[:4]))
+        assert [sum(r[8] == v for r in rows[1:]) for v in scoreboard[0][1:5]] == list(map(int, numbers[:4]))
+        assert rows[0][3] == "unit" and all(r[3] for r in rows[1:])  # every row says its unit ("-": none)
 
 
 def test_round_off_of_an_exact_zero_is_shown_as_zero(tmp_path, scenario_output):

@@ -17,5 +17,5 @@ sweep: {parameters: {drive.speed: "2:80:0.5 rad/s"}, metrics: [torque_rms, torqu
 # the tuning's optimum and least objective (computed_by: chapter2, `cosim study chapter2`)
 published:
   base:
-    optimum: {value: 50.261, computed_by: chapter2, source: "Table 2.3 (optimal crank speed, rad/s)"}
-    objective_minimum: {value: 1.3518, computed_by: chapter2, source: "Table 2.3 (least RMS torque, N m)", expect: deviates, cause: "the Scotch-yoke's harmonic motion makes the RMS torque vanish at sqrt(k / (m2 + m3)) (Eq. 2.3), as cosim finds (round-off); ADAMS' optimizer stopped at this value and its iterates at the same optimum scatter by about 0.05 N m: the residue of its integration, not of the mechanism"}
+    optimum: {value: 50.261, computed_by: chapter2, unit: rad/s, source: "Table 2.3 (optimal crank speed, rad/s)"}
+    objective_minimum: {value: 1.3518, computed_by: chapter2, unit: N*m, source: "Table 2.3 (least RMS torque, N m)", expect: deviates, cause: "the Scotch-yoke's harmonic motion makes the RMS torque vanish at sqrt(k / (m2 + m3)) (Eq. 2.3), as cosim finds (round-off); ADAMS' optimizer stopped at this value and its iterates at the same optimum scatter by about 0.05 N m: the residue of its integration, not of the mechanism"}

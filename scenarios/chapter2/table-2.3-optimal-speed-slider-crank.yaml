@@ -17,5 +17,5 @@ sweep: {parameters: {drive.speed: "2:80:0.5 rad/s"}, metrics: [torque_rms, torqu
 # the tuning's optimum and least objective (computed_by: chapter2, `cosim study chapter2`)
 published:
   base:
-    optimum: {value: 47.67, computed_by: chapter2, source: "Table 2.3 (optimal crank speed, rad/s)"}
-    objective_minimum: {value: 2.4536, computed_by: chapter2, source: "Table 2.3 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}
+    optimum: {value: 47.67, computed_by: chapter2, unit: rad/s, source: "Table 2.3 (optimal crank speed, rad/s)"}
+    objective_minimum: {value: 2.4536, computed_by: chapter2, unit: N*m, source: "Table 2.3 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}

@@ -15,5 +15,5 @@ tune: {vary: slider.mass, bounds: [0.25 kg, 5 kg], minimise: torque_rms}
 # the tuning's optimum and least objective (computed_by: chapter2, `cosim study chapter2`)
 published:
   base:
-    optimum: {value: 2.9784, computed_by: chapter2, source: "Table 2.4 (optimal slider mass, kg)"}
-    objective_minimum: {value: 1.2339, computed_by: chapter2, source: "Table 2.4 (least RMS torque, N m)", expect: deviates, cause: "the Scotch-yoke's harmonic motion makes the RMS torque vanish at sqrt(k / (m2 + m3)) (Eq. 2.3), as cosim finds (round-off); ADAMS' optimizer stopped at this value and its iterates at the same optimum scatter by about 0.05 N m: the residue of its integration, not of the mechanism"}
+    optimum: {value: 2.9784, computed_by: chapter2, unit: kg, source: "Table 2.4 (optimal slider mass, kg)"}
+    objective_minimum: {value: 1.2339, computed_by: chapter2, unit: N*m, source: "Table 2.4 (least RMS torque, N m)", expect: deviates, cause: "the Scotch-yoke's harmonic motion makes the RMS torque vanish at sqrt(k / (m2 + m3)) (Eq. 2.3), as cosim finds (round-off); ADAMS' optimizer stopped at this value and its iterates at the same optimum scatter by about 0.05 N m: the residue of its integration, not of the mechanism"}

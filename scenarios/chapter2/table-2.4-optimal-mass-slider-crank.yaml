@@ -15,5 +15,5 @@ tune: {vary: slider.mass, bounds: [0.25 kg, 5 kg], minimise: torque_rms}
 # the tuning's optimum and least objective (computed_by: chapter2, `cosim study chapter2`)
 published:
   base:
-    optimum: {value: 2.7680, computed_by: chapter2, source: "Table 2.4 (optimal slider mass, kg)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}
-    objective_minimum: {value: 2.0467, computed_by: chapter2, source: "Table 2.4 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}
+    optimum: {value: 2.7680, computed_by: chapter2, unit: kg, source: "Table 2.4 (optimal slider mass, kg)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}
+    objective_minimum: {value: 2.0467, computed_by: chapter2, unit: N*m, source: "Table 2.4 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}

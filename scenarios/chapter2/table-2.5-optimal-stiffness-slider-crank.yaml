@@ -17,5 +17,5 @@ tune: {vary: spring.stiffness, bounds: [8000 N/m, 10000 N/m], minimise: torque_r
 # the tuning's optimum and least objective (computed_by: chapter2, `cosim study chapter2`)
 published:
   base:
-    optimum: {value: 8726.4, computed_by: chapter2, source: "Table 2.5 (optimal stiffness, N/m)", expect: deviates, cause: "with the stated 3.5 kg the slider-crank's optimum lies at 9205 N/m, outside the published search range 8720-8770 N/m, whose lower end ADAMS' optimum 8726.4 N/m sits beside"}
-    objective_minimum: {value: 1.711998, computed_by: chapter2, source: "Table 2.5 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}
+    optimum: {value: 8726.4, computed_by: chapter2, unit: N/m, source: "Table 2.5 (optimal stiffness, N/m)", expect: deviates, cause: "with the stated 3.5 kg the slider-crank's optimum lies at 9205 N/m, outside the published search range 8720-8770 N/m, whose lower end ADAMS' optimum 8726.4 N/m sits beside"}
+    objective_minimum: {value: 1.711998, computed_by: chapter2, unit: N*m, source: "Table 2.5 (least RMS torque, N m)", expect: deviates, cause: "Table 2.3's model gives no centres of mass or gravity: cosim assumes mid-link centres and no gravity, and the slider-crank's optimum and torque follow the rod's mass distribution"}

@@ -35,6 +35,7 @@ class Row:
     fitted: str | None = None
     where: str = ""  # the table or figure of the dissertation
     computed_by: str = ""  # a study that computes the quantity (else a run metric)
+    unit: str = ""  # the value's SI unit where the metric's name does not give it
 
     @property
     def allowance(self) -> float:
@@ -99,7 +100,7 @@ def rows_for(source: str, published: dict[str, dict[str, dict[str, Any]]], defau
                             metrics.get(variant, {}).get(metric), float(entry.get("rounding") or 0.0),
                             float(default_tolerance if tolerance is None else tolerance),
                             entry.get("expect", "reproduced"), entry.get("cause", ""), entry.get("fitted"),
-                            entry.get("source", ""), study))
+                            entry.get("source", ""), study, entry.get("unit", "")))
     return rows
 
 
@@ -115,7 +116,7 @@ def scenario_rows(scenario, runs: dict, study: str = "", extra: dict[str, dict[s
 
 #: the fields of a Row as summary.json records them (`row_record`), besides its computed verdict
 _ROW_FIELDS = ("source", "variant", "metric", "published", "simulated", "rounding", "tolerance", "expect", "cause",
-               "fitted", "where", "computed_by")
+               "fitted", "where", "computed_by", "unit")
 
 
 def row_record(r: Row) -> dict[str, Any]:
@@ -160,11 +161,14 @@ def shown(value: float, scale: float, fmt: str = "{:.5g}") -> str:
     return f"0 (< {noise_floor(scale):.0e})" if abs(value) <= noise_floor(scale) else fmt.format(value)
 
 
-HEAD = ["source", "variant", "metric", "published", "cosim", "deviation", "allowance", "verdict", "cause / fitted"]
+HEAD = ["source", "variant", "metric", "unit", "published", "cosim", "deviation", "allowance", "verdict",
+        "cause / fitted"]
 
 
 def cells(r: Row) -> list[str]:
-    return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, f"{r.published:.5g}",
+    from ..results.metrics import metric_unit
+    return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, r.unit or metric_unit(r.metric) or "-",
+            f"{r.published:.5g}",
             "-" if r.simulated is None else shown(r.simulated, r.published),
             "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
             f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", r.verdict, r.explanation]

@@ -272,3 +272,26 @@ def metric_dimension(name: str, joints: tuple[str, ...] | dict[str, tuple[str, .
         return None
     base = name.split(".", 1)[1] if isinstance(joints, dict) and "." in name else name
     return next(d for prefix, d in _METRIC_DIMENSIONS if base.startswith(prefix))
+
+
+#: SI units of the quantities the studies compute beside the run metrics, by name (or its ending)
+_STUDY_UNITS = (("resonance_speed", "rad/s"), ("resonant_speed", "rad/s"), ("_speed", "rad/s"),
+                ("natural_frequency_estimate", "rad/s"), ("delivered_mass_per_cycle", "kg"), ("mass_flow_mean", "kg/s"),
+                ("free_air_delivery", "m**3/s"), ("indicated_work_per_cycle", "J"), ("specific_energy", "J/kg"),
+                ("discharge_temperature_max", "K"), ("cylinder_gauge_pressure_max", "Pa"), ("_efficiency", ""),
+                ("strain_energy", "J"), ("torque_range", "N*m"), ("_reduction", "%"), ("_saving", "W"),
+                ("electrical_power", "W"), ("_work", "J"))
+
+
+def metric_unit(name: str) -> str:
+    """The SI unit of a metric or study quantity by its name ("" when dimensionless or unknown); a
+    multi-slider unit's or an FMU's prefix (`c1.`, `cyl1.`) is looked through."""
+    from ..units import DIMENSIONS
+    base = name.rsplit(".", 1)[-1]
+    for prefix, dimension in _METRIC_DIMENSIONS:
+        if base.startswith(prefix):
+            return "J" if base.startswith("work_") else DIMENSIONS[dimension][1]
+    for ending, unit in _STUDY_UNITS:
+        if base == ending or base.endswith(ending) or base.startswith(ending):
+            return unit
+    return ""

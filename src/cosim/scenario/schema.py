@@ -702,6 +702,7 @@ class PublishedValue(Strict):
     fitted: str | None = Field(None, description="the parameter chosen to match this value")
     source: str = Field("", description="where it is published, e.g. 'Table 3.1' or 'Fig. 5.6 (read off the plot)'")
     computed_by: str = Field("", description="a study that computes this quantity (not a run metric), e.g. compressor")
+    unit: str = Field("", description="the SI unit of the value, where its name does not say it (a study's quantity)")
 
     @model_validator(mode="before")
     @classmethod
