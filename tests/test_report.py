@@ -176,3 +176,24 @@ def test_a_compressed_time_series_reads_like_the_plain_one(tmp_path, scenario_ou
     (packed / "timeseries.csv.gz").write_bytes(gzip.compress(b"variant,time\n", 1))
     with pytest.raises(Exception, match="does not match"):
         read_run(packed)
+
+
+def test_a_verdict_that_changed_since_the_last_report_is_marked(tmp_path, scenario_output):
+    """The report keeps every row's verdict (verdicts.json); the next report into the same folder marks the
+    rows whose verdict differs from it, and says how many."""
+    import json
+
+    from cosim.report.html import build_report
+    folders = [scenario_output("chapter3/table-3.1-slider-crank.yaml")]
+    out = tmp_path / "report"
+    first = build_report(folders, out).read_text()
+    assert "changed: was" not in first
+    kept = json.loads((out / "verdicts.json").read_text())["rows"]
+    key = next(k for k, v in kept.items() if v == "reproduced")
+    kept[key] = "deviates"
+    (out / "verdicts.json").write_text(json.dumps({"rows": kept}))
+    second = build_report(folders, out).read_text()
+    assert second.count("reproduced (changed: was deviates)") == 2  # the scenario's own table and the verdict table
+    assert "1 of them changed verdict since the last report" in second and 'class="changed"' in second
+    third = build_report(folders, out).read_text()
+    assert "No verdict changed since the last report" in third

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
-from .published import VERDICTS, Row, counts, html_table, markdown_table, noise_floor, published_rows, shown
+from .published import VERDICTS, Row, counts, html_table, markdown_table, noise_floor, published_rows, row_key, shown
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -187,6 +187,10 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     the top."""
     runs = [read_run(Path(f)) for f in folders]
     out.mkdir(parents=True, exist_ok=True)
+    previous = _previous_verdicts(out)
+    links = {run["summary"]["scenario"]: f"#{run['summary']['scenario']}" for run in runs}
+    links |= {r.source: str(extra_reports[r.computed_by]) for r in (extra_rows or [])
+              if extra_reports and r.computed_by in extra_reports}
     prov = provenance(runs)
     md = ["# cosim report", "", f"Git commit `{prov['git_commit']}`, generated {prov['report_date']}.", ""]
     body = ["<h1>cosim report</h1>", f"<p>Git commit <code>{html.escape(prov['git_commit'])}</code>, generated "
@@ -227,17 +231,23 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         rows = published_rows(run)
         all_rows += rows
         if rows:
-            md += markdown_table(rows) + [""]
-            body.append(html_table(rows))
+            md += markdown_table(rows, previous) + [""]
+            body.append(html_table(rows, previous))
     tally = ", ".join(f"{n} {v}" for v, n in counts(all_rows).items())
     groups = _grouped(all_rows)
     verdicts_md = ["## Verdicts of every published value", "", f"{len(all_rows)} published values: {tally}.", "",
                    *_scoreboard_md(groups), ""]
     verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{len(all_rows)} published values: "
                      f"{html.escape(tally)}.</p>", _scoreboard_html(groups)]
+    changed = [r for r in all_rows if previous.get(row_key(r), r.verdict) != r.verdict]
+    if previous:
+        note = (f"{len(changed)} of them changed verdict since the last report ({VERDICTS_FILE} of {out}), marked "
+                "'changed: was ...'" if changed else f"No verdict changed since the last report ({VERDICTS_FILE} of {out}).")
+        verdicts_md[4:4] = [note, ""]
+        verdicts_html.insert(2, f"<p>{html.escape(note)}</p>")
     for group, rows in groups.items():
-        verdicts_md += [f"### {group}", "", *markdown_table(rows), ""]
-        verdicts_html += [f'<h3 id="{_anchor(group)}">{html.escape(group)}</h3>', html_table(rows)]
+        verdicts_md += [f"### {group}", "", *markdown_table(rows, previous), ""]
+        verdicts_html += [f'<h3 id="{_anchor(group)}">{html.escape(group)}</h3>', html_table(rows, previous, links)]
     md[head_md:head_md] = verdicts_md
     body[head_html:head_html] = verdicts_html
     md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", ""]
@@ -246,9 +256,26 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
              "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}"
              ".badge{display:inline-block;min-width:1.6em;text-align:center;border-radius:8px;padding:0 4px;"
              "color:#fff;font-weight:bold}.reproduced{background:#2e7d32}.fitted{background:#1565c0}"
-             ".deviates{background:#c62828}.not-reproducible{background:#6d4c41}.none{background:#bbb}")
+             ".deviates{background:#c62828}.not-reproducible{background:#6d4c41}.none{background:#bbb}"
+             "tr.changed td{background:#fff3c4}")
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
     atomic_write_text(out / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows}}, indent=0,
+                                                     sort_keys=True) + "\n")
     atomic_write_text(out / "index.html", page)
     return out / "index.html"
+
+
+#: every row's verdict of the last report in its folder, which the next one marks changes against
+VERDICTS_FILE = "verdicts.json"
+
+
+def _previous_verdicts(out: Path) -> dict[str, str]:
+    """The verdicts of the report last written into `out` (row_key -> verdict); {} when there is none or
+    it cannot be read."""
+    try:
+        rows = json.loads((out / VERDICTS_FILE).read_text()).get("rows", {})
+    except (OSError, ValueError, AttributeError):
+        return {}
+    return {str(k): str(v) for k, v in rows.items()} if isinstance(rows, dict) else {}

@@ -165,24 +165,45 @@ HEAD = ["source", "variant", "metric", "unit", "published", "cosim", "deviation"
         "cause / fitted"]
 
 
-def cells(r: Row) -> list[str]:
+def row_key(r: Row) -> str:
+    """A row's identity across reports (its scenario or study, variant and metric)."""
+    return f"{r.source}|{r.variant}|{r.metric}"
+
+
+def cells(r: Row, previous: dict[str, str] | None = None) -> list[str]:
+    """A row's table cells; its verdict says what it was when `previous` (row_key -> verdict of the last
+    report) had another one."""
     from ..results.metrics import metric_unit
+    verdict = r.verdict
+    before = (previous or {}).get(row_key(r))
+    if before is not None and before != verdict:
+        verdict = f"{verdict} (changed: was {before})"
     return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, r.unit or metric_unit(r.metric) or "-",
             f"{r.published:.5g}",
             "-" if r.simulated is None else shown(r.simulated, r.published),
             "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
-            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", r.verdict, r.explanation]
+            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", verdict, r.explanation]
 
 
-def markdown_table(rows: list[Row]) -> list[str]:
+def markdown_table(rows: list[Row], previous: dict[str, str] | None = None) -> list[str]:
     lines = ["| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD)]
-    return lines + ["| " + " | ".join(c.replace("|", "/") for c in cells(r)) + " |" for r in rows]
+    return lines + ["| " + " | ".join(c.replace("|", "/") for c in cells(r, previous)) + " |" for r in rows]
 
 
-def html_table(rows: list[Row]) -> str:
+def html_table(rows: list[Row], previous: dict[str, str] | None = None, links: dict[str, str] | None = None) -> str:
+    """The rows as an HTML table; a row whose verdict changed since `previous` is marked (class changed),
+    its source links to `links[source]` (the section with its plot) where given."""
     head = "".join(f"<th>{html.escape(h)}</th>" for h in HEAD)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells(r)) + "</tr>" for r in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
+    body = []
+    for r in rows:
+        values = cells(r, previous)
+        first = html.escape(values[0])
+        target = (links or {}).get(r.source)
+        if target:
+            first = f'<a href="{html.escape(target)}">{first}</a>'
+        changed = " class=\"changed\"" if "(changed: was" in values[8] else ""
+        body.append(f"<tr{changed}><td>{first}</td>" + "".join(f"<td>{html.escape(c)}</td>" for c in values[1:]) + "</tr>")
+    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
 #: the four verdicts, in the order the tables and the scoreboard give them
