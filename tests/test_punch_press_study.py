@@ -133,7 +133,7 @@ def test_study_report_is_complete(tmp_path):
         assert reference in text
     table = text[text.index("## Published vs simulated"):].split("\n## ")[0]
     rows = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith(("| source", "| ---"))]
-    verdicts = [line.split(" | ")[7] for line in rows]
+    verdicts = [line.split(" | ")[8] for line in rows]  # source, variant, metric, unit, published, cosim, deviation, allowance, verdict
     assert len(rows) >= MIN_ROWS and set(verdicts) <= {"reproduced", "fitted", "deviates", "not reproducible"}
     assert "UNEXPLAINED" not in table
     # the rows of the quantities the study computes, as check_verdicts does for run metrics (the study is

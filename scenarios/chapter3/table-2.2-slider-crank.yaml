@@ -3,7 +3,7 @@ description: >
   Conventional (springless) Table 2.1 slider-crank at 25 rad/s in four orientations to gravity:
   vertical = gravity along -x (slider axis), horizontal = along -y (in the plane, across the
   slider axis), inclined = 45 deg between -x and -z (the tilted-plane case of Section 2.4,
-  which reproduces the published inclined values).
+  chosen because it matches the published inclined values: declared fitted).
 reproduces: Table 2.2, Fig. 2.14
 mechanism:
   type: slider-crank
@@ -23,4 +23,8 @@ published:   # Table 2.2 (two decimals printed)
   no-gravity: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005}}
   vertical: {torque_peak: {value: 2.38, rounding: 0.005}, torque_rms: {value: 1.41, rounding: 0.005}}
   horizontal: {torque_peak: {value: 2.19, rounding: 0.005}, torque_rms: {value: 1.12, rounding: 0.005}}
-  inclined: {torque_peak: {value: 2.07, rounding: 0.005}, torque_rms: {value: 1.25, rounding: 0.005}}
+  inclined:
+    torque_peak: {value: 2.07, rounding: 0.005, expect: fitted,
+                  fitted: "the inclined plane: gravity at 45 deg between -x and -z (the XZ plane of Fig. 2.8, whose text names components along -X and -Z), chosen on these two values; Section 2.4's other reading, 45 deg in the slider's XY plane (Fig. 2.15), misses the peak torque"}
+    torque_rms: {value: 1.25, rounding: 0.005, expect: fitted,
+                 fitted: "the inclined plane: gravity at 45 deg between -x and -z (the XZ plane of Fig. 2.8, whose text names components along -X and -Z), chosen on these two values; Section 2.4's other reading, 45 deg in the slider's XY plane (Fig. 2.15), misses the peak torque"}

@@ -83,7 +83,7 @@ class Row:
             return not self.within and bool(self.cause)
         if self.expect == "not reproducible":  # one that the model now reproduces is noticed
             return not self.within and bool(self.cause)
-        return True
+        return bool(self.fitted)  # a fit names the parameter chosen and what it was fitted on
 
 
 def rows_for(source: str, published: dict[str, dict[str, dict[str, Any]]], default_tolerance: float,
