@@ -452,3 +452,15 @@ def test_keep_trims_the_time_series_not_the_metrics(tmp_path):
     path.write_text(V_TWIN.replace("simulation: {samples_per_cycle: 720}", "simulation: {keep: [c3.torque]}"))
     with pytest.raises(ScenarioError, match=r"simulation.keep\[0\]: 'c3.torque' is no series of this run"):
         cosim.load(path)
+
+
+def test_the_main_bearing_carries_the_springs_the_frame_does_not_feel():
+    """With a spring, one unit's main-bearing force carries the spring's reaction (through the slider, rod
+    and crank) while the frame's shaking force is the bodies' inertia alone; an opposed pair cancels both."""
+    unit = {**SC, "spring": {"stiffness": "1250 N/m"}}
+    r = run(machine({"layout": {"type": "opposed", "count": 2, "unit": unit}}))
+    assert r.metrics["shaking_force_h1"] < 1e-9 and r.metrics["main_bearing_h1"] < 1e-9
+    single = run(machine({"units": {"c1": unit}}))
+    # one unit: the bearing takes the inertia and the spring's force, the frame's shaking force the inertia alone
+    assert single.metrics["main_bearing_h1"] != pytest.approx(single.metrics["shaking_force_h1"], rel=1e-3)
+    assert single.metrics["main_bearing_x_h1"] > 0

@@ -166,10 +166,11 @@ def machine_metrics(series: dict[str, np.ndarray], units: dict[str, tuple[str, .
         m[f"{name}.torque_rms"] = avg.rms(series[f"{name}.torque"][sl])
     m |= _vector_metrics(series, sl, avg, "main_bearing")
     m |= _vector_metrics(series, sl, avg, "shaking_force")
-    angle, fx, fy = series["crank_angle"][sl], series["shaking_force_x"][sl], series["shaking_force_y"][sl]
-    for n in HARMONIC_ORDERS:
-        m[f"shaking_force_h{n}"], m[f"shaking_force_x_h{n}"], m[f"shaking_force_y_h{n}"] = order_amplitudes(
-            angle, fx, fy, n)
+    angle = series["crank_angle"][sl]
+    for force in ("shaking_force", "main_bearing"):
+        fx, fy = series[f"{force}_x"][sl], series[f"{force}_y"][sl]
+        for n in HARMONIC_ORDERS:
+            m[f"{force}_h{n}"], m[f"{force}_x_h{n}"], m[f"{force}_y_h{n}"] = order_amplitudes(angle, fx, fy, n)
     m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
     m["shaking_moment_rms"] = avg.rms(series["shaking_moment"][sl])
     rocking = np.hypot(series["rocking_moment_x"][sl], series["rocking_moment_y"][sl])
@@ -250,7 +251,8 @@ def metric_names(joints: tuple[str, ...]) -> tuple[str, ...]:
 
 #: the metrics of a multi-slider run besides the drive's (CYCLE_METRICS[:15]) and the units'
 MACHINE_METRICS = (tuple(f"{v}_{s}" for v in ("main_bearing", "shaking_force") for s in JOINT_METRICS)
-                   + tuple(f"shaking_force{a}_h{n}" for n in HARMONIC_ORDERS for a in ("", "_x", "_y"))
+                   + tuple(f"{force}{a}_h{n}" for force in ("shaking_force", "main_bearing") for n in HARMONIC_ORDERS
+                           for a in ("", "_x", "_y"))
                    + ("shaking_moment_peak", "shaking_moment_rms", "rocking_moment_peak", "rocking_moment_rms"))
 #: each unit's metrics besides its joints', prefixed with its name
 UNIT_METRICS = ("rod_force_ptp", "torque_peak", "torque_rms")
