@@ -326,6 +326,8 @@ UNIT = ("{type: slider-crank, crank: {length: 50 mm, mass: 1 kg}, rod: {length: 
      "mechanism.layout.throws", "one throw per unit"),
     (f"mechanism:\n  type: multi-slider\n  units:\n    c1: {UNIT}, bank: 400 deg}}\n", "mechanism.units.c1.bank", "360 deg"),
     (f"mechanism:\n  type: multi-slider\n  units:\n    c1: {UNIT}, throw: -370 deg}}\n", "mechanism.units.c1.throw", "360 deg"),
+    (f"mechanism:\n  type: multi-slider\n  units:\n    c1: {UNIT}, throw: 2}}\n", "mechanism.units.c1.throw", "with its unit"),
+    (f"mechanism:\n  type: multi-slider\n  units:\n    c1: {UNIT}, bank: 400}}\n", "mechanism.units.c1.bank", "with its unit"),
     (f"mechanism:\n  type: multi-slider\n  layout: {{type: V, overrides: {{c5: {{spring: null}}}}, unit: {UNIT}}}}}\n",
      "mechanism.layout.overrides.c5", "makes no unit"),
     ("mechanism:\n  type: multi-slider\n  units: {}\n", "mechanism.units", "at least one unit"),

@@ -27,6 +27,7 @@ from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
 from ..scenario.loader import deep_merge, load_scenario
+from ..scenario.schema import key_dimension
 
 #: Short names accepted for the most swept keys.
 ALIASES = {
@@ -129,6 +130,8 @@ class SweepSetup:
             # a sweep point is a constant-speed steady-state run
             tree = {**tree, "drive": {"type": "constant-speed", "speed": overrides["drive.speed"]}}
         for key, value in overrides.items():
+            if isinstance(value, float) and key_dimension(key) == "angle":
+                value = f"{value!r} rad"  # a computed value is SI; a placement angle must say its unit
             tree = set_path(tree, key, value)
         if tree.get("drive", {}).get("type") == "constant-speed" and not tree.get("fmus"):
             # a prescribed mechanism-only point runs whole revolutions (simulation.cycles); a coupled one

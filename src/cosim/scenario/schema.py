@@ -196,6 +196,15 @@ _FULL_TURN = 2 * 3.141592653589793 * (1 + 1e-12)
 
 
 def _turn(value: Any) -> float:
+    bare = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if isinstance(value, str):
+        try:
+            float(value)
+            bare = True
+        except ValueError:
+            pass
+    if bare and float(value) != 0.0:  # 180 or 3.14: degrees or radians? A placement angle says which
+        raise ValueError(f"expected an angle with its unit (e.g. '180 deg' or '3.1416 rad'), got {value!r}")
     si = to_si(value, "angle")
     if abs(si) > _FULL_TURN:
         raise ValueError(f"expected an angle within -360 deg to 360 deg, got {value!r}")
