@@ -19,9 +19,13 @@ variants:
   resonance-case2: {spring: {stiffness: 625 N/m}}
 published_tolerance: 0.015
 published:   # Table 3.1, Table 3.2, Section 3.3 (ADAMS' residuals of exact zeros given as absolute)
+  # the yoke's guide C sits at its centre of mass, 75 mm from the slot (Table 2.1 gives the 150 mm length, Table 3.2
+  # the joint types, neither where C is): chosen on joint C's forces, which the lever l1 / (l2 - r2) fixes
   conventional: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005},
-                 joint_A_peak: 78.13, joint_B_peak: 62.50, joint_C_peak: 20.83, joint_D_peak: 32.55, joint_E_peak: 20.83,
-                 joint_A_rms: 56.40, joint_B_rms: 44.25, joint_C_rms: 14.71, joint_D_rms: 26.57, joint_E_rms: 14.71,
+                 joint_A_peak: 78.13, joint_B_peak: 62.50, joint_D_peak: 32.55, joint_E_peak: 20.83,
+                 joint_C_peak: {value: 20.83, expect: fitted, fitted: &guide "mechanism.rod.com = 75 mm, the yoke's guide C (Table 2.1 and 3.2 do not place it)"},
+                 joint_C_rms: {value: 14.71, expect: fitted, fitted: *guide},
+                 joint_A_rms: 56.40, joint_B_rms: 44.25, joint_D_rms: 26.57, joint_E_rms: 14.71,
                  shaking_moment_rms: {value: 2.27, rounding: 0.005}}
   resonance: {joint_A_peak: 15.63, joint_D_peak: 31.25, joint_A_rms: 15.62, joint_D_rms: 22.11,
               # exact zeros at resonance (Eq. 3.9: the spring carries the slider's whole inertia force), where

@@ -28,9 +28,13 @@ variants:
 published:   # Table 5.5, Table 5.6 (published x = cosim y, across the slider axis)
   # the crank's centre of mass (4.5 mm; Table 5.4 gives none) was chosen on joint A's force across the slider
   # axis: those two values are fitted, not reproduced
-  conventional: {torque_peak: 34.48, torque_rms: 20.14,
+  # the sense of gravity along the slider axis (the slider above the crank, towards -x: Fig. 5.13 says "towards
+  # the negative Y-axis of Fig. 5.10" but not which side of the crank the slider is) was chosen on the peak torque
+  # and joint A's peak along the slider axis, which the other sense puts 11 % and 39 % higher: those two are fitted
+  conventional: {torque_peak: {value: 34.48, expect: fitted, fitted: &gravity "mechanism.gravity = [-9.81, 0, 0] m/s^2 (the slider above the crank; the other sense misses this value)"},
+                 torque_rms: 20.14,
                  joint_A_y_peak: {value: 243.91, expect: fitted, fitted: "mechanism.crank.com = 4.5 mm (Table 5.4 gives none)"},
-                 joint_A_x_peak: 950.24,
+                 joint_A_x_peak: {value: 950.24, expect: fitted, fitted: *gravity},
                  joint_A_y_rms: {value: 143.61, expect: fitted, fitted: "mechanism.crank.com = 4.5 mm (Table 5.4 gives none)"},
                  joint_A_x_rms: 680.06, joint_B_y_peak: 238.0, joint_B_x_peak: 902.11,
                  joint_C_y_peak: 224.71, joint_C_x_peak: 863.89, joint_D_y_peak: 224.78,
