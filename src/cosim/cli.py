@@ -370,6 +370,9 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
     from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
     scenario, systems = _load(args.scenario)
+    if any(s.multi_slider for s in systems):
+        raise InputError(f"{scenario.path}: force-spline exports one slider's force; a multi-slider machine's "
+                         "units each take theirs (export a unit's single-mechanism scenario)")
     selected = [s for s in systems if not args.variant or s.name in args.variant]
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")

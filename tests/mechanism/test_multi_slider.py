@@ -466,3 +466,15 @@ def test_the_main_bearing_carries_the_springs_the_frame_does_not_feel():
     # one unit: the bearing takes the inertia and the spring's force, the frame's shaking force the inertia alone
     assert single.metrics["main_bearing_h1"] != pytest.approx(single.metrics["shaking_force_h1"], rel=1e-3)
     assert single.metrics["main_bearing_x_h1"] > 0
+
+
+def test_commands_for_one_slider_refuse_a_machine_in_one_line(tmp_path):
+    import subprocess
+    import sys
+    path = tmp_path / "v.yaml"
+    path.write_text(V_TWIN)
+    cli = str(Path(sys.executable).with_name("cosim"))
+    done = subprocess.run([cli, "force-spline", str(path), "--out", str(tmp_path / "fs")], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 2 and "multi-slider" in done.stderr and len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "fs").exists()
