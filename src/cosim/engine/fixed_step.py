@@ -247,7 +247,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     return Run(system.name or "system", {"time": time, **series}, {}, window, info)
 
 
-def integrate_fixed_step(system, progress: bool = True):
+def integrate_fixed_step(system, progress: bool = True, error_controlled: bool = False):
     """A scenario's mechanism and CS FMUs with the fixed-step master (`simulation.master: fixed-step`):
     the communication step is the output step; at each point the mechanism's signals are the prescribed
     motion's (a torque drive's state is integrated over the step by classical Runge-Kutta with the slider
@@ -281,24 +281,33 @@ def integrate_fixed_step(system, progress: bool = True):
     try:
         for k in range(n):
             t, t1 = seconds(k * h_ns), seconds((k + 1) * h_ns)
-            system.update(t, y, True)
-            held = list(system.v)
+            held = list(system.v)  # the signals at (t, y): the sample just taken brought them there
+            stops = []  # (time, block) of FMUs that asked to terminate in this step
             if sim.order == JACOBI:
                 for b in order:
                     b.set_inputs(held)
                 for b in order:
-                    _stepped(b, b.instance.do_step(t, h), t)
+                    stopped = b.instance.do_step(t, h)
+                    if stopped is not None:
+                        stops.append((stopped, b))
                 for b in order:
                     b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
             else:
                 for b in order:  # each with the outputs as they are now (earlier FMUs already at t1)
                     system.update(t, y, True)
                     b.set_inputs(system.v)
-                    _stepped(b, b.instance.do_step(t, h), t)
+                    stopped = b.instance.do_step(t, h)
+                    if stopped is not None:
+                        stops.append((stopped, b))
                     b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
             if system.torque_driven:
                 y = _mechanism_step(system, held, t, t1, y)
             steps += 1
+            if stops:  # the run ends complete at the earliest request; a sample at it when it is this step's end
+                at, block = min(stops, key=lambda s: s[0])
+                if at >= t1 - 1e-12 * max(1.0, abs(t1)):
+                    samples.add(t1, y, system)
+                raise Terminated(f"FMU {block.name!r} asked to terminate at t = {at:.6g} s", at, block)
             samples.add(t1, y, system)
     except Terminated as stop:
         terminated = str(stop)
@@ -307,14 +316,15 @@ def integrate_fixed_step(system, progress: bool = True):
     if truncate_at_non_finite(system.record_keys, samples):
         error, terminated = samples.non_finite, None
     run = assemble_run(system, samples, error, steps, system.rhs_calls, None, terminated)
-    run.communication = {"master": "fixed-step", "order": sim.order, "step": h}
+    if error_controlled:  # the error-controlled master's run where it had nothing to control (engine.run)
+        run.communication = {"step": h, "smallest_step": h, "halvings": 0, "largest_coupling_defect": 0.0,
+                             "tolerance": max(sim.rtol, 1e-6) ** 0.5, "feedback": [],
+                             "samples_between_communication_points": 0,
+                             "note": "no step control applied: no feedback loop, no state get/set, samples at the "
+                                     "communication points (run as the fixed-step master)"}
+    else:
+        run.communication = {"master": "fixed-step", "order": sim.order, "step": h}
     return run
-
-
-def _stepped(block, stopped: float | None, t: float) -> None:
-    if stopped is not None:
-        from .coupled import Terminated
-        raise Terminated(f"FMU {block.name!r} asked to terminate at t = {stopped:.6g} s", stopped, block)
 
 
 def _ordered_blocks(blocks, connections) -> list:

@@ -111,6 +111,23 @@ def _too_few_samples(window) -> str | None:
             f"simulation.output_step at most {(window.end_time - window.start_time) / MIN_CYCLE_SAMPLES:.3g} s")
 
 
+def _uncontrolled(coupled) -> bool:
+    """Whether the error-controlled master would control nothing: no continuous states (a prescribed
+    drive) and no Model Exchange FMU, every CS FMU outside any feedback loop (no coupling defect to
+    control), unable to step-double (no state get/set, or a fixed step), and stepping at the output step
+    (every sample a communication point). Its run is then the fixed-step master's, step for step."""
+    from ..drives import integrated_output_step
+    if coupled.size or not coupled.blocks or coupled.discrete.fed:
+        return False
+    h = integrated_output_step(coupled.simulation, coupled.drive)
+    for b in coupled.blocks:
+        if b.model_exchange or b.in_loop or b.cs_fed or b.step is None or abs(b.step - h) > 1e-12 * h:
+            return False  # (a CS input fed by another CS FMU's output takes its new value at the point there)
+        if b.instance.can_get_and_set_state and b.instance.fmu.variable_step:
+            return False
+    return True
+
+
 def _integrated(system, progress: bool) -> Run:
     from .integrate import CoupledSystem, integrate
     try:
@@ -123,7 +140,11 @@ def _integrated(system, progress: bool) -> Run:
             run = integrate_isolated(system, system.simulation.fmu_timeout)
         else:
             with CoupledSystem(system) as coupled:
-                run = integrate(coupled, progress)
+                if _uncontrolled(coupled):  # nothing for the control to act on: the same run, without its cost
+                    from .fixed_step import integrate_fixed_step
+                    run = integrate_fixed_step(coupled, progress, error_controlled=True)
+                else:
+                    run = integrate(coupled, progress)
     except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {system.name!r}: {exc}") from None
     sig = run.signals
