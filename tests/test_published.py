@@ -84,3 +84,21 @@ def test_default_rounding_is_half_a_unit_of_the_last_printed_digit():
         PublishedValue.model_validate({"value": 1.0, "expect": "deviates"})
     with pytest.raises(ValueError, match="less than or equal to 0.02"):
         PublishedValue.model_validate({"value": 1.0, "tolerance": 0.05})
+
+
+def test_a_value_shown_again_names_its_one_computation():
+    """`same_as` points at a published row of another scenario with the same printed value (the value lives
+    in both tables of the dissertation; it is counted once)."""
+    found = 0
+    for f in FILES:
+        scenario = load_scenario(f)
+        for variant, values in scenario.spec.published.items():
+            for metric, p in values.items():
+                if not p.same_as:
+                    continue
+                found += 1
+                name, other_variant, other_metric = p.same_as.split("/")
+                other = load_scenario(SCENARIOS / f.parent.name / f"{name}.yaml").spec.published
+                assert other[other_variant][other_metric].value == p.value, p.same_as
+                assert metric == other_metric
+    assert found == 8  # Tables 2.2 and 3.4a repeat Table 3.1's conventional torques, for both kinds

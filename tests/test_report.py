@@ -197,3 +197,12 @@ def test_a_verdict_that_changed_since_the_last_report_is_marked(tmp_path, scenar
     assert "1 of them changed verdict since the last report" in second and 'class="changed"' in second
     third = build_report(folders, out).read_text()
     assert "No verdict changed since the last report" in third
+
+
+def test_the_coverage_table_counts_a_value_shown_twice_once(tmp_path, scenario_output):
+    from cosim.report.html import build_report
+    folders = [scenario_output(s) for s in ("chapter3/table-3.1-slider-crank.yaml", "chapter3/table-2.2-slider-crank.yaml")]
+    page = build_report(folders, tmp_path / "r").read_text()
+    coverage = (tmp_path / "r" / "coverage.md").read_text()
+    assert "2 more rows show one of them again in another table" in page and "2 more rows" in coverage
+    assert "](index.html#verdicts-" in coverage

@@ -20,7 +20,8 @@ variants:
   inclined: {mechanism: {gravity: [-6.9367 m/s^2, 0, -6.9367 m/s^2]}}
 published_tolerance: 0.015
 published:   # Table 2.2 (two decimals printed)
-  no-gravity: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005}}
+  no-gravity: {torque_peak: {value: 1.56, rounding: 0.005, same_as: table-3.1-scotch-yoke/conventional/torque_peak},
+              torque_rms: {value: 1.10, rounding: 0.005, same_as: table-3.1-scotch-yoke/conventional/torque_rms}}
   vertical: {torque_peak: {value: 2.48, rounding: 0.005}, torque_rms: {value: 1.40, rounding: 0.005}}
   horizontal: {torque_peak: {value: 1.74, rounding: 0.005}, torque_rms: {value: 1.11, rounding: 0.005}}
   inclined:

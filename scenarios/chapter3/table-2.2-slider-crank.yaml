@@ -20,7 +20,8 @@ variants:
   inclined: {mechanism: {gravity: [-6.9367 m/s^2, 0, -6.9367 m/s^2]}}
 published_tolerance: 0.015
 published:   # Table 2.2 (two decimals printed)
-  no-gravity: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005}}
+  no-gravity: {torque_peak: {value: 1.79, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_peak},
+              torque_rms: {value: 1.07, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_rms}}
   vertical: {torque_peak: {value: 2.38, rounding: 0.005}, torque_rms: {value: 1.41, rounding: 0.005}}
   horizontal: {torque_peak: {value: 2.19, rounding: 0.005}, torque_rms: {value: 1.12, rounding: 0.005}}
   inclined:

@@ -27,7 +27,8 @@ variants:
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: *joints}
 published_tolerance: 0.015
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
-  a-conventional: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005}}
+  a-conventional: {torque_peak: {value: 1.56, rounding: 0.005, same_as: table-3.1-scotch-yoke/conventional/torque_peak},
+                  torque_rms: {value: 1.10, rounding: 0.005, same_as: table-3.1-scotch-yoke/conventional/torque_rms}}
   b-conventional: {torque_peak: {value: 2.76, rounding: 0.005}, torque_rms: {value: 1.45, rounding: 0.005},
                    work_per_cycle: {value: 4.71, rounding: 0.005}}
   b-resonance: {torque_peak: {value: 0.04, rounding: 0.005}, torque_rms: {value: 0.04, rounding: 0.005},

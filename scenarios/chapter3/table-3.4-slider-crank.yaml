@@ -24,7 +24,8 @@ variants:
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
 published_tolerance: 0.015
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
-  a-conventional: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005}}
+  a-conventional: {torque_peak: {value: 1.79, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_peak},
+                  torque_rms: {value: 1.07, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_rms}}
   a-resonance: {torque_peak: {value: 0.33, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005}}
   b-conventional: {torque_peak: {value: 2.35, rounding: 0.005}, torque_rms: {value: 1.14, rounding: 0.005},
                    work_per_cycle: {value: 2.04, rounding: 0.005, expect: deviates, cause: "ADAMS joint friction also has the bending-reaction and friction arms of Table 2.1 (out-of-plane moments), absent in a planar model; sliding friction here uses the guide normal force alone"}}

@@ -23,7 +23,8 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
-from .published import VERDICTS, Row, counts, html_table, markdown_table, noise_floor, published_rows, row_key, shown
+from .published import (VERDICTS, Row, counts, distinct, html_table, markdown_table, noise_floor, published_rows,
+                        row_key, shown)
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -233,12 +234,16 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         if rows:
             md += markdown_table(rows, previous) + [""]
             body.append(html_table(rows, previous))
-    tally = ", ".join(f"{n} {v}" for v, n in counts(all_rows).items())
+    unique = distinct(all_rows)
+    tally = ", ".join(f"{n} {v}" for v, n in counts(unique).items())
+    again = len(all_rows) - len(unique)
+    total = f"{len(unique)} published values: {tally}." + (
+        f" {again} more rows show one of them again in another table (the same computation, counted once)."
+        if again else "")
     groups = _grouped(all_rows)
-    verdicts_md = ["## Verdicts of every published value", "", f"{len(all_rows)} published values: {tally}.", "",
-                   *_scoreboard_md(groups), ""]
-    verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{len(all_rows)} published values: "
-                     f"{html.escape(tally)}.</p>", _scoreboard_html(groups)]
+    verdicts_md = ["## Verdicts of every published value", "", total, "", *_scoreboard_md(groups), ""]
+    verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{html.escape(total)}</p>",
+                     _scoreboard_html(groups)]
     changed = [r for r in all_rows if previous.get(row_key(r), r.verdict) != r.verdict]
     if previous:
         note = (f"{len(changed)} of them changed verdict since the last report ({VERDICTS_FILE} of {out}), marked "
@@ -261,6 +266,12 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
     atomic_write_text(out / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(out / COVERAGE_FILE, "\n".join(
+        ["# Coverage of the dissertation's published values", "",
+         "Written by `cosim report` / `cosim reproduce` beside index.html: per table or figure, its published values "
+         "and their verdicts (docs/scenarios.md, published). A value another table publishes too (`same_as`) is shown "
+         "in both and counted once in the total.", "", total, "",
+         *[line.replace("](#", "](index.html#") for line in _scoreboard_md(groups)]]) + "\n")
     atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows}}, indent=0,
                                                      sort_keys=True) + "\n")
     atomic_write_text(out / "index.html", page)
@@ -269,6 +280,8 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
 
 #: every row's verdict of the last report in its folder, which the next one marks changes against
 VERDICTS_FILE = "verdicts.json"
+#: the per-table coverage of the published values (committed as reports/coverage.md)
+COVERAGE_FILE = "coverage.md"
 
 
 def _previous_verdicts(out: Path) -> dict[str, str]:

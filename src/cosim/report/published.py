@@ -36,6 +36,7 @@ class Row:
     where: str = ""  # the table or figure of the dissertation
     computed_by: str = ""  # a study that computes the quantity (else a run metric)
     unit: str = ""  # the value's SI unit where the metric's name does not give it
+    same_as: str = ""  # SCENARIO/VARIANT/METRIC of the same computation published in another table
 
     @property
     def allowance(self) -> float:
@@ -100,7 +101,7 @@ def rows_for(source: str, published: dict[str, dict[str, dict[str, Any]]], defau
                             metrics.get(variant, {}).get(metric), float(entry.get("rounding") or 0.0),
                             float(default_tolerance if tolerance is None else tolerance),
                             entry.get("expect", "reproduced"), entry.get("cause", ""), entry.get("fitted"),
-                            entry.get("source", ""), study, entry.get("unit", "")))
+                            entry.get("source", ""), study, entry.get("unit", ""), entry.get("same_as", "")))
     return rows
 
 
@@ -116,7 +117,7 @@ def scenario_rows(scenario, runs: dict, study: str = "", extra: dict[str, dict[s
 
 #: the fields of a Row as summary.json records them (`row_record`), besides its computed verdict
 _ROW_FIELDS = ("source", "variant", "metric", "published", "simulated", "rounding", "tolerance", "expect", "cause",
-               "fitted", "where", "computed_by", "unit")
+               "fitted", "where", "computed_by", "unit", "same_as")
 
 
 def row_record(r: Row) -> dict[str, Any]:
@@ -208,6 +209,11 @@ def html_table(rows: list[Row], previous: dict[str, str] | None = None, links: d
 
 #: the four verdicts, in the order the tables and the scoreboard give them
 VERDICTS = ("reproduced", "fitted", "deviates", "not reproducible")
+
+
+def distinct(rows: list[Row]) -> list[Row]:
+    """The rows without those that show a computation another table publishes too (`same_as`)."""
+    return [r for r in rows if not r.same_as]
 
 
 def counts(rows: list[Row]) -> dict[str, int]:

@@ -712,6 +712,8 @@ class PublishedValue(Strict):
     source: str = Field("", description="where it is published, e.g. 'Table 3.1' or 'Fig. 5.6 (read off the plot)'")
     computed_by: str = Field("", description="a study that computes this quantity (not a run metric), e.g. compressor")
     unit: str = Field("", description="the SI unit of the value, where its name does not say it (a study's quantity)")
+    same_as: str = Field("", description="SCENARIO/VARIANT/METRIC: the same computation published again in another "
+                                         "table (shown and checked here, counted once)")
 
     @model_validator(mode="before")
     @classmethod
