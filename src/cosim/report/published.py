@@ -167,8 +167,9 @@ HEAD = ["source", "variant", "metric", "unit", "published", "cosim", "deviation"
 
 
 def row_key(r: Row) -> str:
-    """A row's identity across reports (its scenario or study, variant and metric)."""
-    return f"{r.source}|{r.variant}|{r.metric}"
+    """A row's identity across reports: its scenario or study, the table it is published in, its variant
+    and metric (a study can give one metric of one variant in two tables)."""
+    return f"{r.source}|{r.where}|{r.variant}|{r.metric}"
 
 
 def cells(r: Row, previous: dict[str, str] | None = None) -> list[str]:
