@@ -127,14 +127,9 @@ def machine_parameters(spec: ScenarioSpec, base_dir: Path) -> MultiSliderParamet
     return MultiSliderParameters(tuple(units), m.crankshaft.inertia, tuple(rotating), gravity)
 
 
-def slider_load(spec: ScenarioSpec, base_dir: Path) -> SliderLoad | None:
-    """The external slider force of the `load:` section (LoadFileError for a bad spline file)."""
-    if spec.load is None:
-        return None
-    return _load(spec.load, base_dir, mechanism_parameters(spec))
-
-
 def _load(ld, base_dir: Path, params: MechanismParameters) -> SliderLoad | None:
+    """The external slider force of a `load:` section (the scenario's or a unit's) on the mechanism
+    `params` (LoadFileError for a bad spline file)."""
     if ld is None:
         return None
     if ld.type == "blanking":
@@ -182,12 +177,12 @@ def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
     process (isolation), FMU steps other than its one step (simulation.output_step)."""
     from .drives import integrated_output_step
     problems = []
+    h = integrated_output_step(spec.simulation, drive_from_spec(spec.drive))
     for f in (plan.fmus if plan is not None else []):
         if f.interface.value != "co-simulation":
             problems.append(f"fmus.{f.name}: simulation.master: fixed-step steps Co-Simulation FMUs; this one runs "
                             "as Model Exchange (give interface: co-simulation, or master: error-controlled)")
         step = spec.fmus[f.name].step if f.name in spec.fmus else None  # a system: component has no step key
-        h = integrated_output_step(spec.simulation, drive_from_spec(spec.drive))
         if step is not None and abs(step - h) > 1e-12 * h:
             problems.append(f"fmus.{f.name}.step: {step:g} s; the fixed-step master steps every FMU at "
                             f"simulation.output_step ({h:g} s)")
@@ -213,8 +208,8 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
     problems = _joint_name_problems(spec)
     multi = isinstance(spec.mechanism, MultiSliderSpec)
     try:
-        machine = machine_parameters(spec, base_dir) if multi else None
-        load = None if multi else slider_load(spec, base_dir)
+        mechanism = machine_parameters(spec, base_dir) if multi else mechanism_parameters(spec)
+        load = None if multi else _load(spec.load, base_dir, mechanism)
     except LoadFileError as exc:
         return None, problems + [str(exc) if multi else f"load.file: {exc}"]
     plan = None
@@ -241,7 +236,6 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         return None, problems
     if spec.simulation.keep:
         from .results.series import series_names
-        mechanism = machine if multi else mechanism_parameters(spec)
         record = [f"{f}.{v}" for f, names in (plan.record.items() if plan is not None else []) for v in names]
         known = series_names(mechanism, record)
         problems += [f"simulation.keep[{i}]: {name!r} is no series of this run" for i, name in
@@ -250,7 +244,7 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
             return None, problems
     motor = None if spec.motor is None else MotorLosses(spec.motor.loss_torque, spec.motor.copper_loss,
                                                         spec.motor.regenerates)
-    return System(name, machine if multi else mechanism_parameters(spec), drive, spec.simulation, load, plan,
+    return System(name, mechanism, drive, spec.simulation, load, plan,
                   _gas_parameters(spec, plan), motor), []
 
 

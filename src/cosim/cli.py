@@ -76,29 +76,26 @@ def _inputs(scenario, systems) -> list[Path]:
     return files
 
 
-def cmd_ssp_run(args: argparse.Namespace) -> int:
-    """`cosim run SYSTEM.ssp`: the SSP system on its own with the fixed-step master."""
-    from contextlib import ExitStack
-
+def cmd_ssp_run(args: argparse.Namespace, system) -> int:
+    """`cosim run SYSTEM.ssp`: the SSP system (read by cmd_run) on its own with the fixed-step master."""
     from .engine.fixed_step import run_ssp
     from .results.files import RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, \
         safe_file_name, write_results
-    from .ssp import open_ssp, plan_ssp
+    from .ssp import plan_ssp
     path = Path(args.scenario)
     _start_up_done()
-    with ExitStack() as stack:
-        plan = plan_ssp(open_ssp(path, stack))  # every problem of the file, before any work
-        out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
-        refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
-        with exclusive(out_dir):
-            started = time.perf_counter()
-            try:
-                run = run_ssp(plan, args.stop, args.step, args.master)
-            except ValueError as exc:
-                raise InputError(str(exc)) from None
-            summary = {"ssp_file": str(path), "status": "complete", "kind": "ssp", **run.info,
-                       "provenance": {"wall_time_s": round(time.perf_counter() - started, 3)}}
-            write_results(out_dir, summary, [run])
+    plan = plan_ssp(system)  # every problem of the file, before any work
+    out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
+    with exclusive(out_dir):
+        started = time.perf_counter()
+        try:
+            run = run_ssp(plan, args.stop, args.step, args.master)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        summary = {"ssp_file": str(path), "status": "complete", "kind": "ssp", **run.info,
+                   "provenance": {"wall_time_s": round(time.perf_counter() - started, 3)}}
+        write_results(out_dir, summary, [run])
     if not args.quiet:
         print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
               f"({args.master}); results in {out_dir}/ (summary.json, timeseries.csv)")
@@ -133,9 +130,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         from .ssp import embedded_scenario, open_ssp
         with ExitStack() as stack:  # cosim's own export runs as the scenario it keeps
-            scenario = embedded_scenario(open_ssp(Path(args.scenario), stack))
+            system = open_ssp(Path(args.scenario), stack)
+            scenario = embedded_scenario(system)
             if scenario is None:
-                return cmd_ssp_run(args)
+                return cmd_ssp_run(args, system)
             args.scenario = str(scenario)
             return cmd_run(args)
     if args.stop is not None or args.step is not None:

@@ -546,6 +546,27 @@ class CoupledSystem:
         dy = self.derivative(t, y)
         return signals, acceleration, dy, dict(zip(self.record_keys, map(float, recorded))) if record else {}
 
+    def held_acceleration(self, held: list[float]):
+        """A torque drive's crank acceleration as a function (angle, speed) -> [rad/s^2] with the mechanism's
+        inputs (slider force or each unit's, crank torque) held at their values in the signals `held` (the
+        fixed-step master's step of the mechanism)."""
+        kernel, drive = self.kernel, self.drive
+        if self._unit_forces is not None:
+            torque, forces = held[MACHINE_TORQUE], [held[j] for j, _ in self._unit_forces]
+
+            def acceleration(angle: float, speed: float) -> float:
+                return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), forces)
+            return acceleration
+        torque, force = held[TORQUE], held[FORCE]
+
+        def acceleration(angle: float, speed: float) -> float:
+            load = 0.0
+            if not self._no_load:
+                position, velocity = kernel.slider_state(angle, speed)
+                load = self._scenario_load(angle, position, velocity)
+            return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), force + load)
+        return acceleration
+
     def _scenario_load(self, angle: float, position: float, velocity: float) -> float:
         if self.system.load is None:
             return 0.0

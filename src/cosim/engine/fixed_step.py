@@ -340,25 +340,7 @@ def _mechanism_step(system, held: list[float], t: float, t1: float, y, substeps:
     values of t: classical Runge-Kutta (order 4) in `substeps` equal steps, as a CS FMU of the mechanism
     with a fixed internal step would (no step control, like the master)."""
     import numpy as np
-    kernel, drive = system.kernel, system.drive
-    machine = system._unit_forces is not None
-    torque = held[3] if machine else held[6]
-    if machine:
-        forces = [held[j] for j, _ in system._unit_forces]
-
-        def acceleration(angle: float, speed: float) -> float:
-            return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), forces)
-    else:
-        force = held[5]
-        scenario_load = system._scenario_load
-
-        def acceleration(angle: float, speed: float) -> float:
-            if system._no_load:
-                return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), force)
-            position, velocity = kernel.slider_state(angle, speed)
-            return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed),
-                                             force + scenario_load(angle, position, velocity))
-
+    acceleration = system.held_acceleration(held)
     a, w = float(y[0]), float(y[1])
     dt = (t1 - t) / substeps
     for _ in range(substeps):
