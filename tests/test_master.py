@@ -306,3 +306,68 @@ def test_the_coupled_system_keeps_to_thirty_attributes(tmp_path):
         """))
     with CoupledSystem(cosim.load(path).system()) as coupled:
         assert len(vars(coupled)) <= 30, sorted(vars(coupled))
+
+
+ROUTED = textwrap.dedent("""\
+    name: routed
+    mechanism:
+      type: slider-crank
+      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
+      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
+      slider: {{mass: 1 kg}}
+    fmus:
+      motor: {{path: {fmu}, step: 0.5 ms, parameters: {{L_a: 2 mH}}}}
+    connections:
+      - [mechanism.crank_speed, motor.w]
+    drive: {{type: ramp, acceleration: 100 rad/s^2, initial_speed: 5 rad/s, final_speed: 35 rad/s}}
+    simulation: {{duration: 0.3 s, output_step: 0.5 ms}}
+    """)
+
+
+def _on_the_master(monkeypatch, setup):
+    """The run as the error-controlled master's general loop makes it (the fixed-step route turned off)."""
+    import cosim.engine.run as engine_run
+    with monkeypatch.context() as m:
+        m.setattr(engine_run, "_uncontrolled", lambda coupled: False)
+        return setup.run()
+
+
+def test_step_doubling_on_the_fixed_step_route_is_the_master_step_for_step(tmp_path, cs_motor_fmu, monkeypatch):
+    """A prescribed drive feeding a CS FMU that can get and set its state (nothing to control but its
+    step doubling) runs in the fixed-step loop with the same doubling check: the same FMU outputs, bit for
+    bit, as the general master's loop, and the same step-control summary."""
+    import cosim
+    path = tmp_path / "routed.yaml"
+    path.write_text(ROUTED.format(fmu=cs_motor_fmu))
+    setup = cosim.load(path)
+    routed, general = setup.run(), _on_the_master(monkeypatch, setup)
+    assert routed.complete and general.complete
+    assert "passed its step-doubling check" in routed.info["communication"]["note"]
+    for key in ("motor.tau", "motor.I_a", "motor.P_el"):
+        np.testing.assert_array_equal(routed.series[key], general.series[key])
+    for key in ("step", "smallest_step", "halvings", "tolerance"):
+        assert routed.info["communication"][key] == general.info["communication"][key]
+    assert np.ptp(routed.series["motor.I_a"]) > 1.0  # the inductance's current follows the ramp: a real check
+
+
+def test_a_step_its_doubling_would_halve_sends_the_run_back_to_the_master(tmp_path, cs_motor_fmu, monkeypatch):
+    """Where the doubling check fails once (made to, at t = 0.1 s), the fixed-step route gives the run to the
+    general master, which halves that step: the result is the master's own, with its halving."""
+    import cosim
+    from cosim.engine.coupled import CoupledSystem
+    real = CoupledSystem.cs_doubled_step
+
+    def failing_once(self, b, t, h, saved):
+        difference, values = real(self, b, t, h, saved)
+        return (1.0 if abs(t - 0.1) < 1e-9 and h > 4e-4 else difference), values
+
+    monkeypatch.setattr(CoupledSystem, "cs_doubled_step", failing_once)
+    path = tmp_path / "routed.yaml"
+    path.write_text(ROUTED.format(fmu=cs_motor_fmu))
+    setup = cosim.load(path)
+    routed, general = setup.run(), _on_the_master(monkeypatch, setup)
+    assert routed.complete and general.complete
+    step = routed.info["communication"]["step"]
+    assert routed.info["communication"]["smallest_step"] == general.info["communication"]["smallest_step"] < step
+    assert "doubling check" not in routed.info["communication"].get("note", "")
+    np.testing.assert_array_equal(routed.series["motor.I_a"], general.series["motor.I_a"])

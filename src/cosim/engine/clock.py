@@ -7,6 +7,13 @@ import numpy as np
 from ..errors import CouplingError
 from .coupled import CoupledSystem, Terminated
 
+
+def coupling_tolerance(simulation) -> float:
+    """The relative tolerance of the Co-Simulation step control (coupling defect, step doubling):
+    sqrt(rtol), rtol taken at least 1e-6."""
+    return max(simulation.rtol, 1e-6) ** 0.5
+
+
 class _CoSimulationClock:
     """Advances the CS FMUs macro step by macro step, each step's inputs taken from the coupled signals.
 
@@ -31,7 +38,7 @@ class _CoSimulationClock:
         self.t_out = t_out if t_out is not None else np.array([0.0, sim.duration])
         self.defects = np.zeros(len(self.t_out))
         self.duration = sim.duration
-        self.tolerance = max(sim.rtol, 1e-6) ** 0.5
+        self.tolerance = coupling_tolerance(sim)
         self.h_max = min((b.step or default_step) for b in self.blocks) if self.blocks else np.inf
         #: an FMU that cannot change its communication step keeps every CS FMU at that step (the plan
         #: checked that the steps agree and that the duration is a whole number of them)
@@ -44,7 +51,8 @@ class _CoSimulationClock:
         self._scale = {b.name: 1e-300 for b in self.blocks}
         self._unstable = self._growth = 0
         self._last_defect, self._last_taken = 0.0, 0.0
-        #: the smallest communication step the defect control took, and how often it halved the step
+        #: the smallest communication step taken (by the defect control or step doubling), and how often
+        #: the defect control halved the step
         self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
@@ -101,8 +109,8 @@ class _CoSimulationClock:
         while self.blocks and self.stop is None and self.t <= until + 1e-12 and self.t < self.duration - 1e-12:
             self.system.update(self.t, state_at(self.t), True)
             try:
-                taken, suggested = self.system.cs_macro_step(self.t, min(self.h, self.duration - self.t),
-                                                             self.tolerance)
+                asked = min(self.h, self.duration - self.t)
+                taken, suggested = self.system.cs_macro_step(self.t, asked, self.tolerance)
             except Terminated as stop:
                 self._stop(stop)
                 return
@@ -132,4 +140,6 @@ class _CoSimulationClock:
                                     f"{100 * defect:.0f} % of their range at every communication step even at "
                                     f"h = {h:.3g} s; give the FMU a smaller step (fmus.<name>.step)")
             self.h = h
+            if taken < asked:  # step doubling halved it
+                self.smallest_step = min(self.smallest_step, taken)
             self.smallest_step = min(self.smallest_step, h)

@@ -92,6 +92,8 @@ class _Coupled:
     discrete_inputs: Any = None
     outputs: Any = None
     recorded: Any = None
+    sampled: Any = None
+    n_outputs: int = 0
     _input_buffer: Any = None
 
     def setup_accessors(self) -> None:
@@ -99,6 +101,9 @@ class _Coupled:
         self.discrete_inputs = self.instance.values(self.discrete_names)
         self.outputs = self.instance.values(self.output_names)
         self.recorded = self.instance.values(self.record_names)
+        #: co-simulation: the outputs, then the recorded values, in one call (CoupledSystem.cs_sample)
+        self.sampled = self.instance.values(self.output_names + self.record_names)
+        self.n_outputs = len(self.output_names)
         self._input_buffer = self.inputs._buf
 
     def set_inputs(self, v: list[float]) -> None:
@@ -124,7 +129,8 @@ class _Coupled:
     def at_communication_point(self, t: float) -> bool:
         """Whether t is one of the last two communication points (its outputs there are the FMU's own)."""
         eps = 1e-12 * max(1.0, abs(t))
-        return any(abs(t - tc) <= eps for tc in self.cs_times[-2:])
+        times = self.cs_times
+        return abs(t - times[-1]) <= eps or (len(times) > 1 and abs(t - times[-2]) <= eps)
 
 
 @dataclass(frozen=True)
@@ -530,10 +536,17 @@ class CoupledSystem:
         `record_keys` order; the run checks them finite, `truncate_at_non_finite`). Returns the crank
         acceleration. Counts the samples that lie between communication points of a CS FMU."""
         acceleration = self.update(t, y, True)
-        if self._cs_blocks and not all(b.at_communication_point(t) for b in self._cs_blocks):
-            self.samples_between_communication_points += 1
+        for b in self._cs_blocks:
+            if not b.at_communication_point(t):
+                self.samples_between_communication_points += 1
+                break
         for b, where, keep in self._recording:
-            values = b.recorded.read() if b.model_exchange else b.extrapolated(t)[len(b.output_names):]
+            if b.model_exchange:
+                values = b.recorded.read()
+            elif len(b.cs_times) == 1:  # just stepped to t: its own values
+                values = b.cs_values[0][b.n_outputs:]
+            else:
+                values = b.extrapolated(t)[b.n_outputs:]
             out[where] = values if keep is None else values[keep]
         return acceleration
 
@@ -602,7 +615,8 @@ class CoupledSystem:
         return [b for b in self.blocks if not b.model_exchange]
 
     def cs_sample(self, b: _Coupled) -> np.ndarray:
-        return np.concatenate([b.outputs.get(), b.recorded.get()])
+        """A CS FMU's outputs something uses, then its recorded values, read now (a new array)."""
+        return b.sampled.get()
 
     def cs_sample_at_point(self, b: _Coupled) -> np.ndarray:
         """A CS FMU's outputs at the communication point it has just stepped to. Its inputs fed by other CS
@@ -624,24 +638,15 @@ class CoupledSystem:
         blocks = self.cs_blocks()
         for b in blocks:
             b.set_inputs(self.v)
-        if not all(b.instance.can_get_and_set_state and b.instance.fmu.variable_step for b in blocks):
+        if not all(can_step_double(b) for b in blocks):
             for b in blocks:
                 _terminated(b, b.instance.do_step(t, h))
             return h, h
         while True:
-            saved = [b.instance.get_state() for b in blocks]
-            full = []
-            for b in blocks:
-                _terminated(b, b.instance.do_step(t, h))
-                full.append(self.cs_sample(b))
-            error = 0.0
-            for b, state, y_full in zip(blocks, saved, full):
-                b.instance.set_state(state)
-                _terminated(b, b.instance.do_step(t, h / 2))
-                _terminated(b, b.instance.do_step(t + h / 2, h / 2))
-                y_half = self.cs_sample(b)
-                if len(y_half):
-                    error = max(error, float(np.max(np.abs(y_full - y_half) / np.maximum(np.abs(y_half), 1.0))))
+            saved, error = [], 0.0
+            for b in blocks:  # independent within the step: each one's inputs were set above
+                saved.append(b.instance.get_state())
+                error = max(error, self.cs_doubled_step(b, t, h, saved[-1])[0])
             if error <= tol or h <= 1e-9:
                 for b, state in zip(blocks, saved):
                     b.instance.free_state(state)
@@ -650,6 +655,33 @@ class CoupledSystem:
                 b.instance.set_state(state)
                 b.instance.free_state(state)
             h /= 2
+
+    def cs_doubled_step(self, b: _Coupled, t: float, h: float, saved) -> tuple[float, np.ndarray]:
+        """Step doubling of one CS FMU from t (its inputs set, its state at t in `saved`): one step of h,
+        then, from `saved` again, two of h/2, where it is left. Returns the relative difference of the
+        two results, max |y_h - y_h/2| / max(|y_h/2|, 1) over its outputs and recorded values, and the
+        values after the two half steps (`cs_sample`)."""
+        instance = b.instance
+        if (stopped := instance.do_step(t, h)) is not None:
+            _terminated(b, stopped)
+        y_full = b.sampled.read().tolist()
+        instance.set_state(saved)
+        if (stopped := instance.do_step(t, h / 2)) is not None or (
+                stopped := instance.do_step(t + h / 2, h / 2)) is not None:
+            _terminated(b, stopped)
+        y_half = b.sampled.get()
+        difference = 0.0
+        for full, half in zip(y_full, y_half.tolist()):  # a few values: plain floats beat numpy here
+            if full != half:
+                scale = half if half > 1.0 else -half if half < -1.0 else 1.0
+                difference = max(difference, abs(full - half) / scale)
+        return difference, y_half
+
+
+def can_step_double(b: _Coupled) -> bool:
+    """Whether a CS FMU's communication steps can be checked by step doubling (state get/set, a
+    variable communication step)."""
+    return bool(b.instance.can_get_and_set_state and b.instance.fmu.variable_step)
 
 
 def _shifted_set_time(set_time, shift: float, component, t: float) -> int:

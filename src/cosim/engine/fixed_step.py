@@ -35,6 +35,11 @@ JACOBI, GAUSS_SEIDEL = "jacobi", "gauss-seidel"
 MAX_STEPS = 50_000_000
 
 
+class StepControlNeeded(Exception):
+    """The error-controlled master's run in the fixed-step loop (engine.run._uncontrolled) met a step its
+    step doubling would halve, or a terminate request inside one: the run is made again by that master."""
+
+
 @dataclass(frozen=True)
 class FixedStepConnection:
     """Destination input = factor * source output + offset (scale, offset of units and transformations)."""
@@ -256,7 +261,8 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
     connection order (Gauss-Seidel), and the outputs are passed on after the step. Returns the
     engine's CoupledRun (cosim.engine.samples), so series and metrics are those of any coupled run."""
     from ..drives import integrated_output_step
-    from .coupled import Terminated
+    from .clock import coupling_tolerance
+    from .coupled import Terminated, can_step_double
     from .samples import Samples, assemble_run, truncate_at_non_finite
     sim = system.simulation
     h_wanted = integrated_output_step(sim, system.drive)
@@ -269,6 +275,9 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
     blocks = system.cs_blocks()
     order = blocks if sim.order == JACOBI else _ordered_blocks(blocks, system.plan.connections)
     samples = Samples(n + 1, system.size, len(system.signal_names), len(system.record_keys))
+    #: the error-controlled master's step doubling, where every FMU can (engine.run._uncontrolled)
+    doubled = error_controlled and all(can_step_double(b) for b in blocks)
+    tolerance = coupling_tolerance(sim)
     y = system.initial_state()
     for b in blocks:
         b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
@@ -283,7 +292,21 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
             t, t1 = seconds(k * h_ns), seconds((k + 1) * h_ns)
             held = list(system.v)  # the signals at (t, y): the sample just taken brought them there
             stops = []  # (time, block) of FMUs that asked to terminate in this step
-            if sim.order == JACOBI:
+            if doubled:  # the error-controlled master's step doubling, its step never halved
+                for b in order:
+                    b.set_inputs(held)
+                for b in order:
+                    saved = b.instance.get_state()
+                    try:
+                        difference, values = system.cs_doubled_step(b, t, h, saved)
+                    except Terminated:  # the error-controlled master's own handling of the request
+                        raise StepControlNeeded(f"FMU {b.name!r} asked to terminate near t = {t:.6g} s") from None
+                    finally:
+                        b.instance.free_state(saved)
+                    if difference > tolerance and h > 1e-9:
+                        raise StepControlNeeded(f"FMU {b.name!r}'s step from t = {t:.6g} s needs halving")
+                    b.cs_times, b.cs_values = [t1], [values]
+            elif sim.order == JACOBI or error_controlled:
                 for b in order:
                     b.set_inputs(held)
                 for b in order:
@@ -318,10 +341,12 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
     run = assemble_run(system, samples, error, steps, system.rhs_calls, None, terminated)
     if error_controlled:  # the error-controlled master's run where it had nothing to control (engine.run)
         run.communication = {"step": h, "smallest_step": h, "halvings": 0, "largest_coupling_defect": 0.0,
-                             "tolerance": max(sim.rtol, 1e-6) ** 0.5, "feedback": [],
+                             "tolerance": tolerance, "feedback": [],
                              "samples_between_communication_points": 0,
-                             "note": "no step control applied: no feedback loop, no state get/set, samples at the "
-                                     "communication points (run as the fixed-step master)"}
+                             "note": ("no step control needed: no feedback loop, every step passed its step-doubling "
+                                      "check at the output step, samples at the communication points" if doubled else
+                                      "no step control applied: no feedback loop, no state get/set, samples at the "
+                                      "communication points (run as the fixed-step master)")}
     else:
         run.communication = {"master": "fixed-step", "order": sim.order, "step": h}
     return run

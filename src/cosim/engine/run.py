@@ -112,10 +112,11 @@ def _too_few_samples(window) -> str | None:
 
 
 def _uncontrolled(coupled) -> bool:
-    """Whether the error-controlled master would control nothing: no continuous states (a prescribed
-    drive) and no Model Exchange FMU, every CS FMU outside any feedback loop (no coupling defect to
-    control), unable to step-double (no state get/set, or a fixed step), and stepping at the output step
-    (every sample a communication point). Its run is then the fixed-step master's, step for step."""
+    """Whether the error-controlled master would control nothing but step doubling: no continuous
+    states (a prescribed drive) and no Model Exchange FMU, every CS FMU outside any feedback loop (no
+    coupling defect to control) and stepping at the output step (every sample a communication point).
+    Its run is then the fixed-step loop's, step for step, with the same step-doubling check where every
+    FMU can get and set its state; a step that check would halve sends the run back to the master."""
     from ..drives import integrated_output_step
     if coupled.size or not coupled.blocks or coupled.discrete.fed:
         return False
@@ -123,8 +124,6 @@ def _uncontrolled(coupled) -> bool:
     for b in coupled.blocks:
         if b.model_exchange or b.in_loop or b.cs_fed or b.step is None or abs(b.step - h) > 1e-12 * h:
             return False  # (a CS input fed by another CS FMU's output takes its new value at the point there)
-        if b.instance.can_get_and_set_state and b.instance.fmu.variable_step:
-            return False
     return True
 
 
@@ -139,11 +138,18 @@ def _integrated(system, progress: bool) -> Run:
             from .isolation import integrate_isolated
             run = integrate_isolated(system, system.simulation.fmu_timeout)
         else:
+            run = None
             with CoupledSystem(system) as coupled:
                 if _uncontrolled(coupled):  # nothing for the control to act on: the same run, without its cost
-                    from .fixed_step import integrate_fixed_step
-                    run = integrate_fixed_step(coupled, progress, error_controlled=True)
+                    from .fixed_step import StepControlNeeded, integrate_fixed_step
+                    try:
+                        run = integrate_fixed_step(coupled, progress, error_controlled=True)
+                    except StepControlNeeded:
+                        pass  # made again from the start by the master, with new instances
                 else:
+                    run = integrate(coupled, progress)
+            if run is None:
+                with CoupledSystem(system) as coupled:
                     run = integrate(coupled, progress)
     except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {system.name!r}: {exc}") from None

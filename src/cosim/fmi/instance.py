@@ -195,8 +195,13 @@ class RealAccessor:
 
     def read(self) -> np.ndarray:
         """The variables' current values, in `values` (overwritten by the next read)."""
-        if self.n:
-            self.instance.check(self._get, self._args, self._get_what)
+        if self.n:  # the hot path: the call repeated through the checked one only to name a failure
+            try:
+                status = self._get(*self._args)
+            except OSError:
+                status = 4
+            if status > 1:
+                self.instance.check(self._get, self._args, self._get_what)
         return self.values
 
     def get(self) -> np.ndarray:
@@ -205,7 +210,12 @@ class RealAccessor:
     def write(self) -> None:
         """Send `values` to the FMU."""
         if self.n:
-            self.instance.check(self._set, self._args, self._set_what)
+            try:
+                status = self._set(*self._args)
+            except OSError:
+                status = 4
+            if status > 1:
+                self.instance.check(self._set, self._args, self._set_what)
 
     def set(self, values) -> None:
         if self.n:
@@ -424,9 +434,9 @@ class CoSimulationInstance(Instance):
         fmi2LastSuccessfulTime; FMI 3: terminateSimulation, at lastSuccessfulTime). A Discard for any
         other reason, an early return (never allowed: the instance is made with earlyReturnAllowed
         false) and every error fail, naming the FMU and the step."""
-        what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
         offset = self.time_offset  # t is the run's time; the FMU's is t + offset
         if self.calls.version == "3":
+            what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
             _, terminate, early, last = self.call(self.raw.doStep, t + offset, h, what=f"{what} failed")
             if terminate:
                 return float(last) - offset
@@ -434,7 +444,14 @@ class CoSimulationInstance(Instance):
                 raise FMUError(self.name, f"{what} returned early at t = {float(last) - offset:.6g} s although early "
                                           "return was not allowed")
             return None
-        status = self.calls.c_function("fmi2DoStep")(self.component, t + offset, h, 1)
+        try:
+            do_step = self._fmi2_do_step
+        except AttributeError:
+            do_step = self._fmi2_do_step = self.calls.c_function("fmi2DoStep")
+        status = do_step(self.component, t + offset, h, 1)
+        if status == 0:
+            return None
+        what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
         if status == 2:  # fmi2Discard: terminated, or the step could not be made
             if self.call(self.raw.getBooleanStatus, 3, what="fmi2GetBooleanStatus(fmi2Terminated)"):
                 return float(self.call(self.raw.getRealStatus, 2,
@@ -445,13 +462,33 @@ class CoSimulationInstance(Instance):
         return None
 
     def get_state(self):
-        return self.call(getattr(self.raw, self.calls.get_state))
+        """A copy of the FMU's state (fmi2GetFMUstate / fmi3GetFMUState, a new one each call). The C
+        functions are called directly: step doubling takes and frees one at every communication step."""
+        get = self._state_functions()[0]
+        state = ctypes.c_void_p()
+        if get(self.component, ctypes.byref(state)) > 1:
+            raise FMUError(self.name, f"{get.__name__} failed")
+        return state
 
     def set_state(self, state) -> None:
-        self.call(getattr(self.raw, self.calls.set_state), state)
+        set_ = self._state_functions()[1]
+        if set_(self.component, state) > 1:
+            raise FMUError(self.name, f"{set_.__name__} failed")
 
     def free_state(self, state) -> None:
-        self.call(getattr(self.raw, self.calls.free_state), state)
+        free = self._state_functions()[2]
+        if free(self.component, ctypes.byref(state)) > 1:
+            raise FMUError(self.name, f"{free.__name__} failed")
+
+    def _state_functions(self) -> tuple:
+        """The FMU's get, set and free state C functions (with fmpy's argument types)."""
+        try:
+            return self._state_c
+        except AttributeError:
+            names = (("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState") if self.calls.version == "3" else
+                     ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate"))
+            self._state_c = tuple(self.calls.c_function(n) for n in names)
+            return self._state_c
 
 
 def model_exchange(fmu: FMU, instance_name: str | None = None) -> ModelExchangeInstance:
