@@ -21,6 +21,10 @@ PROBE = ("import sys; from cosim.cli import main; main(sys.argv[1:]); "
          "print('imports:', sorted(m for m in ('pint', 'scipy.integrate', 'fmpy', 'CoolProp', 'dask') if m in sys.modules))")
 
 
+#: what any run imports before cosim's own code: numpy, PyYAML and one pydantic model built and used
+LIBRARIES = "import numpy, yaml\nfrom pydantic import BaseModel\nclass A(BaseModel):\n    x: int\nA(x=1)"
+
+
 def median_seconds(commands: list[list[str]], rounds: int = 15) -> list[float]:
     """Median wall time of each command, the commands run in turn in every round (so a drift in the
     machine's load affects them alike)."""
@@ -42,9 +46,12 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as out:
         run = [sys.executable, "-m", "cosim.cli", "run", str(TABLE_3_1), "--out", out, "-q"]
         subprocess.run(run, check=True, capture_output=True)  # warm-up: fills the unit cache
-        bare, cosim = median_seconds([[sys.executable, "-c", "pass"], run])
+        libraries = [sys.executable, "-c", LIBRARIES]
+        bare, floor, cosim = median_seconds([[sys.executable, "-c", "pass"], libraries, run])
         print(f"python -c pass: {1e3 * bare:.0f} ms;  cosim run Table 3.1: {1e3 * cosim:.0f} ms;  "
-              f"ratio {cosim / bare:.0f}x (target <= 25x)")
+              f"ratio {cosim / bare:.0f}x (the issue's target <= 15x)")
+        print(f"the libraries' floor (import numpy and PyYAML, build and use one pydantic model): {1e3 * floor:.0f} ms "
+              f"= {floor / bare:.0f}x python -c pass; cosim's own share {1e3 * (cosim - floor):.0f} ms")
         print("Table 3.1 run", imports("run", str(TABLE_3_1), "--out", out, "-q"))
         gas = ROOT / "scenarios/compressor/fig-5.3-pressure-build-up.yaml"
         short = Path(out) / "gas.yaml"
