@@ -141,7 +141,10 @@ def test_study_report_is_complete(tmp_path):
     from cosim.report.studies import study_builder
     study = study_builder("compressor")(tmp_path / "report", progress=False)
     text = (tmp_path / "report" / "README.md").read_text()
-    check_study_verdicts(study.rows, "compressor/section-5.1.3-vfd-ramp.yaml")
+    for relative in ("compressor/table-5.3-no-valves.yaml", "compressor/table-5.3-valves.yaml"):
+        check_study_verdicts(study.rows, relative)
+    table_5_3 = [r for r in study.rows if r.source.startswith("table-5.3-")]
+    assert len(table_5_3) == 9  # the study's: 4 resonance speeds, 4 decreases and the text's 1.53 %
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert len(images) == 4
     for image in images:
@@ -153,6 +156,29 @@ def test_study_report_is_complete(tmp_path):
     verdicts = [line.split(" | ")[8] for line in rows]  # source, variant, metric, unit, published, cosim, deviation, allowance, verdict
     assert len(rows) >= MIN_ROWS and set(verdicts) <= {"reproduced", "fitted", "deviates", "not reproducible"}
     assert "UNEXPLAINED" not in table
+    from test_published import check_verdicts
+    check_verdicts("compressor/table-5.3-valves.yaml")
+
+
+def test_table_5_3_rows_run_at_their_published_speed_through_one_belt_ratio():
+    """Each Table 5.3 row's variants run at the row's omega_r divided by the belt ratio of the VFD scenario
+    (the speed is the motor's, one ratio for every row), and the spring setup without valves resonates
+    where Eq. 2.3 says for the slider and the rod's share of the mass (a second formulation)."""
+    from cosim.report.studies.compressor import SCENARIOS, TABLE_5_3_ROWS, belt_ratio
+    from cosim.report.studies.common import load_scenario_published
+    from cosim.scenario import load_scenario
+    ratio = belt_ratio()
+    for _, name, springless, spring, resonating in TABLE_5_3_ROWS:
+        scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+        published = load_scenario_published(SCENARIOS / f"{name}.yaml")
+        omega_r = published[spring if resonating == "spring" else springless]["resonance_motor_speed"]
+        for variant in (springless, spring):
+            speed = next(v.spec.drive.speed for v in scenario.variants if v.name == variant)
+            assert speed * ratio == pytest.approx(omega_r, abs=0.05), (name, variant)
+    found = tune(SweepSetup(SCENARIOS / "table-5.3-no-valves.yaml"), "spring", "drive.speed", ("10 rad/s", "60 rad/s"),
+                 objective="rod_force_ptp", xatol=1e-4)
+    m_rod, com, length = 0.15, 0.084, 0.168  # Table 5.2's rod: its share m2 (l - c) / l moves with the slider
+    assert found["optimum"] == pytest.approx(np.sqrt(2500 / (3.9 + m_rod * (1 - com / length))), rel=0.02)
 
 
 def test_spline_hand_off_is_exact_only_at_the_export_speed():

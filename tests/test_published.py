@@ -19,7 +19,7 @@ CHECKED_ELSEWHERE = {"chapter3/section-3.9-dc-motor-slider-crank.yaml": "tests/t
                      "punch_press/table-5.9-servo.yaml": "tests/test_punch_press_study.py",
                      "compressor/fig-5.3-pressure-build-up.yaml": "tests/test_compressor_study.py",
                      "punch_press/fig-5.12-5.13-ramp.yaml": "tests/test_punch_press_study.py",
-                     "compressor/section-5.1.3-vfd-ramp.yaml": "tests/test_compressor_study.py",
+                     "compressor/table-5.3-valves.yaml": "tests/test_compressor_study.py",
                      "design/table-3.3-strain-energy-slider-crank.yaml": "tests/test_design.py",
                      "design/table-3.3-strain-energy-scotch-yoke.yaml": "tests/test_design.py",
                      "chapter2/table-2.3-optimal-speed-slider-crank.yaml": "tests/test_chapter2_study.py",

@@ -4,8 +4,9 @@ description: >
   springs k_eq = 2.5 kN/m) driven through a belt and pulley (speed ratio 2.5, not given in the text)
   by the induction-motor/VFD FMU with a linear frequency ramp (5 to 40 Hz at 2 Hz/s), the
   compressor-stage FMU loading the piston with the relief valve at 1 bar. The connecting-rod force
-  over the speed sweep shows the resonance region; compare the trends of Table 5.3.
-reproduces: Section 5.1.3, Fig. 5.9, Table 5.3 (trends)
+  over the speed sweep shows the resonance region (Fig. 5.9); Table 5.3's rows are compared at constant
+  speed in table-5.3-no-valves.yaml and table-5.3-valves.yaml.
+reproduces: Section 5.1.3, Fig. 5.9 (trends)
 mechanism:
   type: slider-crank
   crank:  {length: 50 mm, mass: 3.44 kg, inertia: 3327.27 kg*mm^2, com: 0 mm}
@@ -33,9 +34,3 @@ simulation: {duration: 18 s, output_step: 1 ms, rtol: 1e-7, atol: 1e-9,
 variants:
   conventional: {spring: null}
   resonance: {}
-published:   # Table 5.3 / Section 5.1.3 at the 1 bar load, the spring setup (computed_by: compressor, from the ramp)
-  resonance:
-    resonance_speed_rod_force: {value: 141.8, computed_by: compressor, source: "Table 5.3, 1 bar, w/ spring",
-                                expect: not reproducible, cause: "with the stated M = 3.9 kg and k_eq = 2.5 kN/m the spring setup's rod force is least near sqrt(k / M) (the ramp's narrowest revolution); Table 5.3's 56.5-141.8 rad/s are 2.3-5.7 times that, and the table does not say whose speed it gives (the belt ratio is not stated either)"}
-    rod_force_ptp_reduction: {value: "16.24 %", computed_by: compressor, source: "Table 5.3, 1 bar: w/o vs w/ spring at the spring setup's resonance",
-                              expect: deviates, cause: "taken at the model's own resonance of the spring setup, which is not the table's speed; the induction motor, belt and valve parameters are assumptions"}

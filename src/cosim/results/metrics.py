@@ -83,7 +83,8 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
     m |= _joint_metrics(series, sl, avg, joints)
     m["shaking_force_peak"] = m["joint_A_peak"]
     m["shaking_force_rms"] = m["joint_A_rms"]
-    m["rod_force_ptp"] = float(np.ptp(series["rod_force"][sl]))  # the prototype's sensor (Tables 4.1-4.3)
+    rod = series["rod_force"][sl]  # the prototype's sensor (Tables 4.1-4.3, 5.3): + pushes the slider
+    m["rod_force_ptp"], m["rod_force_min"], m["rod_force_max"] = float(np.ptp(rod)), float(np.min(rod)), float(np.max(rod))
     m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
     m["shaking_moment_rms"] = avg.rms(series["shaking_moment"][sl])
     return m
@@ -161,7 +162,9 @@ def machine_metrics(series: dict[str, np.ndarray], units: dict[str, tuple[str, .
     m = _drive_metrics(series, sl, avg)
     for name, joints in units.items():
         m |= _joint_metrics(series, sl, avg, joints, f"{name}.")
-        m[f"{name}.rod_force_ptp"] = float(np.ptp(series[f"{name}.rod_force"][sl]))
+        rod = series[f"{name}.rod_force"][sl]
+        m[f"{name}.rod_force_ptp"], m[f"{name}.rod_force_min"], m[f"{name}.rod_force_max"] = (
+            float(np.ptp(rod)), float(np.min(rod)), float(np.max(rod)))
         m[f"{name}.torque_peak"] = peak(series[f"{name}.torque"][sl])
         m[f"{name}.torque_rms"] = avg.rms(series[f"{name}.torque"][sl])
     m |= _vector_metrics(series, sl, avg, "main_bearing")
@@ -221,14 +224,14 @@ def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, floa
 #: the dimension (cosim.units.DIMENSIONS) of every cycle and FMU metric, by name prefix
 _METRIC_DIMENSIONS = (("torque_", "torque"), ("work_", "torque"), ("power_", "power"), ("speed_", "angular_velocity"),
                       ("cycle_period", "time"), ("joint_", "force"), ("shaking_force_", "force"),
-                      ("shaking_moment_", "torque"), ("rod_force_ptp", "force"), ("electrical_power", "power"),
+                      ("shaking_moment_", "torque"), ("rod_force_", "force"), ("electrical_power", "power"),
                       ("cylinder_pressure_max", "pressure"), ("piston_force_peak", "force"),
                       ("main_bearing_", "force"), ("rocking_moment_", "torque"))
 #: the cycle metrics every run has besides the joints' (the keys of `cycle_metrics`)
 CYCLE_METRICS = ("torque_peak", "torque_rms", "torque_min", "torque_max", "work_per_cycle", "power_mean",
                  "power_positive_mean", "work_positive_per_cycle", "power_rms", "power_peak", "power_loss_mean",
                  "speed_min", "speed_max", "speed_mean", "cycle_period", "shaking_force_peak", "shaking_force_rms",
-                 "shaking_moment_peak", "shaking_moment_rms", "rod_force_ptp")
+                 "shaking_moment_peak", "shaking_moment_rms", "rod_force_ptp", "rod_force_min", "rod_force_max")
 JOINT_METRICS = ("peak", "rms", "x_peak", "x_rms", "y_peak", "y_rms")
 #: the metrics of a prescribed motion's DC motor (`motor:`, cosim.drives.MotorLosses)
 MOTOR_METRICS = ("electrical_power_mean", "electrical_power_rms", "electrical_power_peak")
@@ -255,7 +258,7 @@ MACHINE_METRICS = (tuple(f"{v}_{s}" for v in ("main_bearing", "shaking_force") f
                            for a in ("", "_x", "_y"))
                    + ("shaking_moment_peak", "shaking_moment_rms", "rocking_moment_peak", "rocking_moment_rms"))
 #: each unit's metrics besides its joints', prefixed with its name
-UNIT_METRICS = ("rod_force_ptp", "torque_peak", "torque_rms")
+UNIT_METRICS = ("rod_force_ptp", "rod_force_min", "rod_force_max", "torque_peak", "torque_rms")
 
 
 def machine_metric_names(units: dict[str, tuple[str, ...]]) -> tuple[str, ...]:

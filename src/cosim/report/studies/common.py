@@ -55,6 +55,12 @@ class Checks:
                 "", *markdown_table(self.rows), ""]
 
 
+def load_scenario_published(path: Path) -> dict[str, dict[str, float]]:
+    """A scenario's published values in SI ({variant: {metric: value}})."""
+    scenario = load_scenario(path)
+    return {v: {m: p.value for m, p in values.items()} for v, values in (scenario.spec.published or {}).items()}
+
+
 def run_scenario(folder: Path, name: str, progress: bool) -> dict[str, Run]:
     """Every variant of folder/<name>.yaml (each scenario runs once per process, see cosim.api)."""
     return cached_runs(load_scenario(folder / f"{name}.yaml"), progress=progress)[0]

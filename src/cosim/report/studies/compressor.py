@@ -18,7 +18,8 @@ from ...plotting import VARIANT_COLOURS
 from ...results.files import atomic_write_text
 from ...analysis.sweep import SweepSetup, parse_values, run_points
 from ...analysis.tune import tune
-from .common import Checks, StudyReport, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
+from .common import (Checks, StudyReport, last_cycle, load_scenario_published, per_revolution, plt, run_scenario, save,
+                     scenarios_dir)
 
 BAR, P_AMB = 1e5, 1.013e5
 #: an operating point away from the one the 5 bar spline was exported at
@@ -132,6 +133,81 @@ def ramp_resonance(ramp: dict) -> dict[str, float]:
     i = int(np.argmin(ptp))
     return {"resonance_speed_rod_force": float(speed[i]),
             "rod_force_ptp_reduction": float(1.0 - ptp[i] / np.interp(speed[i], conv_speed, conv_ptp))}
+
+
+#: Table 5.3's rows: label, scenario, springless and spring variants, and the setup whose resonance the
+#: row's speed is (Section 5.1.3: 126.4 rad/s is the springless setup's at 1 bar, the others the spring's)
+TABLE_5_3_ROWS = (("w/o valves", "table-5.3-no-valves", "conventional", "spring", "spring"),
+                  ("0 bar", "table-5.3-valves", "0bar-conventional", "0bar-spring", "spring"),
+                  ("1 bar, 126.4 rad/s", "table-5.3-valves", "1bar-126.4-conventional", "1bar-126.4-spring", "conventional"),
+                  ("1 bar, 141.8 rad/s", "table-5.3-valves", "1bar-141.8-conventional", "1bar-141.8-spring", "spring"))
+#: where the resonance finder looks for the least rod-force swing (crank speed)
+TABLE_5_3_BOUNDS = ("10 rad/s", "60 rad/s")
+
+
+def belt_ratio() -> float:
+    """The belt's speed ratio (motor / crank) the prototype's scenarios assume: the VFD ramp's motor FMU's."""
+    return float(load(SCENARIOS / "section-5.1.3-vfd-ramp.yaml").scenario.spec.fmus["motor"].parameters["ratio"])
+
+
+def table_5_3_quantities(progress: bool = False) -> tuple[dict[str, dict], dict[str, dict[str, dict[str, float]]]]:
+    """Table 5.3 from the constant-speed scenarios: their runs ({scenario: {variant: Run}}) and the quantities
+    the study computes ({scenario: {variant: {quantity: value}}}): each row's resonance as the motor's
+    speed (the belt ratio times the crank speed of the least rod-force swing, found by `tune`), the
+    decrease of the swing with the springs at the row's speed, and Section 5.1.3's comparison of the two
+    setups each at its own resonance (1 - F_pp(spring, 141.8) / F_pp(springless, 126.4))."""
+    ratio = belt_ratio()
+    runs = {name: run(name, progress) for name in dict.fromkeys(row[1] for row in TABLE_5_3_ROWS)}
+    extra: dict[str, dict[str, dict[str, float]]] = {name: {} for name in runs}
+    for _, name, springless, spring, resonating in TABLE_5_3_ROWS:
+        setup = SweepSetup(SCENARIOS / f"{name}.yaml")
+        variant = spring if resonating == "spring" else springless
+        found = tune(setup, variant, "drive.speed", TABLE_5_3_BOUNDS, objective="rod_force_ptp", xatol=1e-3)
+        extra[name].setdefault(variant, {})["resonance_motor_speed"] = ratio * found["optimum"]
+        ptp = {v: runs[name][v].metrics["rod_force_ptp"] for v in (springless, spring)}
+        extra[name].setdefault(spring, {})["rod_force_ptp_reduction"] = 1.0 - ptp[spring] / ptp[springless]
+    valves = runs["table-5.3-valves"]
+    extra["table-5.3-valves"]["1bar-141.8-spring"]["rod_force_ptp_vs_springless_at_its_resonance"] = (
+        1.0 - valves["1bar-141.8-spring"].metrics["rod_force_ptp"] / valves["1bar-126.4-conventional"].metrics["rod_force_ptp"])
+    return runs, extra
+
+
+def table_5_3(checks: Checks, progress: bool) -> list[str]:
+    """Table 5.3's section of the report: its rows beside the model's, the readings of its speeds, and the
+    rows into the verdict table."""
+    runs, extra = table_5_3_quantities(progress)
+    for name, variants in runs.items():
+        checks.add(name, variants, extra[name])
+    ratio = belt_ratio()
+    md = ["## Table 5.3 at constant speed (`scenarios/compressor/table-5.3-*.yaml`)", "",
+          f"Each row at its own speed, read as the motor's: the crank turns at omega_r / {ratio:g}. The model's"
+          " resonance is the crank speed of the least rod-force swing (peak to peak), times the belt ratio.", "",
+          "| row | setup | omega_r: table / model [rad/s] | F_min [N] | F_max [N] | F_pp [N] | decrease of F_pp |",
+          "| --- | --- | --- | --- | --- | --- | --- |"]
+    published = {name: load_scenario_published(SCENARIOS / f"{name}.yaml") for name in runs}
+    for label, name, springless, spring, resonating in TABLE_5_3_ROWS:
+        for setup, variant in (("w/o spring", springless), ("w/ spring", spring)):
+            m, pub = runs[name][variant].metrics, published[name].get(variant, {})
+            q = extra[name].get(variant, {})
+            speed = (f"{pub['resonance_motor_speed']:g} / {q['resonance_motor_speed']:.1f}"
+                     if "resonance_motor_speed" in q else "")
+            cells = [f"{pub[k]:g} / {m[k]:.1f}" for k in ("rod_force_min", "rod_force_max", "rod_force_ptp")]
+            decrease = (f"{100 * pub['rod_force_ptp_reduction']:.2f} % / {100 * q['rod_force_ptp_reduction']:.1f} %"
+                        if "rod_force_ptp_reduction" in q else "")
+            md.append(f"| {label} | {setup} | {speed} | " + " | ".join(cells) + f" | {decrease} |")
+    first = runs["table-5.3-no-valves"]
+    crank_reading = load(SCENARIOS / "table-5.3-no-valves.yaml").run(
+        "conventional", **{"drive.speed": f"{published['table-5.3-no-valves']['spring']['resonance_motor_speed']} rad/s"})
+    own = extra["table-5.3-valves"]["1bar-141.8-spring"]["rod_force_ptp_vs_springless_at_its_resonance"]
+    md += ["", "(table / model in each cell.) Which speed the table gives is not said. Read as the crank's, the"
+           f" springless row without valves would swing {crank_reading.metrics['rod_force_ptp']:.0f} N at"
+           f" {published['table-5.3-no-valves']['spring']['resonance_motor_speed']:g} rad/s against the measured"
+           f" {published['table-5.3-no-valves']['conventional']['rod_force_ptp']:g} N; read as the motor's"
+           f" through the belt ({ratio:g}) it swings {first['conventional'].metrics['rod_force_ptp']:.1f} N: the"
+           " table's own forces support the motor reading, which the verdicts use. Section 5.1.3's"
+           f" comparison of the two setups each at its own resonance at 1 bar: {100 * own:.1f} % in the model"
+           " (published 1.53 %).", ""]
+    return md
 
 
 #: Fig. 5.4's readings: what "M = 1.5 kg" is (the slider's mass m3 it gives), the rod's centre of mass
@@ -314,9 +390,9 @@ def build(out: Path, progress: bool = True) -> StudyReport:
                   f" {100 * (so - co) / co:+.2f} % |")
     md.append("")
 
-    # Section 5.1.3: VFD ramp
+    # Section 5.1.3: VFD ramp, and Table 5.3 at constant speed
     ramp = run("section-5.1.3-vfd-ramp", progress)
-    checks.add("section-5.1.3-vfd-ramp", ramp, {"resonance": ramp_resonance(ramp)})
+    on_ramp = ramp_resonance(ramp)
     fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for variant, r in ramp.items():
         speed, peak_to_peak = per_revolution(r.series, "rod_force", np.ptp)
@@ -327,12 +403,13 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     ax.grid(alpha=0.3)
     ax.legend()
     md += ["## Induction motor on a VFD ramp (Section 5.1.3)", "", f"![Section 5.1.3]({save(fig, out / 'section-5.1.3.png')})", "",
-           "M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio 2.5 (not given), VFD 5-40 Hz at 2 Hz/s. The spring setup's"
-           " rod force has a narrow minimum near its natural frequency (24.8 rad/s by Eq. 2.3); the prototype's"
-           " measured resonance (56.5 rad/s without valves) does not follow from the stated M and k_eq"
-           " (sqrt(2500 / 4.05) = 24.8 rad/s), so only the trend of Table 5.3 is compared. The induction motor's"
-           " R_s, R_r, L_sigma, pole pairs, voltage and the belt ratio are assumptions (docs/drive-assumptions.md"
-           " gives each with its datasheet range).", ""]
+           f"M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio {belt_ratio():g} (not given), VFD 5-40 Hz at 2 Hz/s. The spring"
+           f" setup's rod force swings least at {on_ramp['resonance_speed_rod_force']:.1f} rad/s of the crank"
+           f" ({100 * on_ramp['rod_force_ptp_reduction']:.1f} % less than the springless setup's there); sqrt(k_eq / M)"
+           f" = {np.sqrt(2500 / 3.9):.1f} rad/s. Table 5.3's rows are compared at constant speed below. The induction"
+           " motor's R_s, R_r, L_sigma, pole pairs, voltage and the belt ratio are assumptions"
+           " (docs/drive-assumptions.md gives each with its datasheet range).", ""]
+    md += table_5_3(checks, progress)
 
     md += _gas_properties_section(build_up, exports)
     md += _valve_forms_section(progress)
