@@ -23,6 +23,8 @@ def check_study_verdicts(rows, relative: str) -> None:
     wrong = [f"{r.metric}: {r.verdict} vs {r.expect} ({r.explanation})" for r in mine if not r.consistent]
     assert not wrong, wrong
     assert all(r.explanation != "UNEXPLAINED" and r.tolerance <= 0.02 for r in mine)
+    from test_published import check_fits
+    check_fits(mine)
 
 
 @pytest.mark.parametrize("relative", SCENARIOS)

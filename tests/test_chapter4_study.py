@@ -36,6 +36,8 @@ def test_chapter4_verdicts_follow_the_stated_repeatability(chapter4):
     fitted = [r for r in rows if r.verdict == "fitted"]
     # Table 4.1's three speeds and the two repeats, and Tables 4.4 / 4.6's 48 no-spring powers, per prototype
     assert len(fitted) == 2 * (5 + 48)
+    from test_published import check_fits
+    check_fits(rows)  # a calibration that no longer lands where it did is noticed
     # the slider-crank's resonance part fits within 5 %; the Scotch-yoke's speeds and power pull apart (reduced chi^2
     # about 3.5: its joint fit misses two speeds by 8-10 %), which the record says rather than hides
     assert all(r.within for r in fitted if "resonance_speed" in r.metric and r.source == "chapter4-slider-crank")

@@ -133,6 +133,8 @@ def check_study_verdicts(rows, relative: str) -> None:
     wrong = [f"{r.variant} {r.metric}: {r.verdict} vs {r.expect}" for r in mine if not r.consistent]
     assert not wrong, wrong
     assert all(r.explanation != "UNEXPLAINED" for r in mine)
+    from test_published import check_fits
+    check_fits(mine)
 
 
 def test_study_report_is_complete(tmp_path):

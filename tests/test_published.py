@@ -3,12 +3,13 @@ lives) against the run, with an honest verdict: a row expected to reproduce is w
 plus the model tolerance fixed in advance (at most 2 %); a row declared to deviate really is outside
 and names its cause; fitted rows name the fitted parameter; nothing is UNEXPLAINED."""
 
+import json
 import re
 
 import pytest
 
-from conftest import SCENARIOS, run_committed
-from cosim.report.published import Row, rows_for
+from conftest import ROOT, SCENARIOS, run_committed
+from cosim.report.published import Row, drifted_fits, fit_record, rows_for
 from cosim.scenario import load_scenario
 
 FILES = [f for f in sorted(SCENARIOS.rglob("*.yaml")) if load_scenario(f).spec.published]
@@ -47,6 +48,15 @@ def check_verdicts(relative: str) -> None:
     assert not wrong, wrong
     assert all(r.explanation != "UNEXPLAINED" for r in rows)
     assert all(r.tolerance <= 0.02 for r in rows)
+    check_fits(rows)
+
+
+def check_fits(rows: list[Row]) -> None:
+    """No fitted row has moved from its fit: its deviation is the one reports/verdicts.json recorded (the
+    last `cosim reproduce`), within the row's allowance."""
+    record = json.loads((ROOT / "reports" / "verdicts.json").read_text()).get("fits", {})
+    drifted = drifted_fits(rows, record)
+    assert not drifted, drifted
 
 
 @pytest.mark.parametrize("relative", [r for r in (str(f.relative_to(SCENARIOS)) for f in FILES)
@@ -72,6 +82,11 @@ def test_the_verdict_rules():
     assert stale.verdict == "reproduced" and not stale.consistent  # a stale deviation note is noticed
     healed = Row("s", "v", "m", 1.0, 1.001, 0.005, 0.015, "not reproducible", cause="contradicted once")
     assert not healed.consistent  # a 'not reproducible' value the model now reproduces is noticed too
+    record = fit_record([fitted])  # a least-squares fit may leave a row outside its allowance: held to that
+    assert drifted_fits([fitted], record) == []
+    moved = Row("s", "v", "m", 12.21, 12.9 + 0.02 * 12.21, 0.005, 0.015, "fitted", fitted="spring.preload")
+    assert "drifted from its fit" in drifted_fits([moved], record)[0]
+    assert "no recorded fit" in drifted_fits([fitted], {})[0]
 
 
 def test_default_rounding_is_half_a_unit_of_the_last_printed_digit():

@@ -146,5 +146,7 @@ def test_study_report_is_complete(tmp_path):
     assert savings["resonance-punching"].published == pytest.approx(250.3 - 238.8)
     assert all(r.consistent and r.explanation != "UNEXPLAINED" for r in computed), [
         (r.metric, r.simulated, r.verdict) for r in computed if not r.consistent]
+    from test_published import check_fits
+    check_fits(computed)
     narrow = next(r for r in computed if r.metric == "narrow_region_speed")
     assert f"{narrow.simulated:.2f} rad/s" in text  # the report's text is the computed number, not a fixed one

@@ -272,8 +272,8 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
          "and their verdicts (docs/scenarios.md, published). A value another table publishes too (`same_as`) is shown "
          "in both and counted once in the total.", "", total, "",
          *[line.replace("](#", "](index.html#") for line in _scoreboard_md(groups)]]) + "\n")
-    atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows}}, indent=0,
-                                                     sort_keys=True) + "\n")
+    atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows},
+                                                      "fits": fit_record(all_rows)}, indent=0, sort_keys=True) + "\n")
     atomic_write_text(out / "index.html", page)
     return out / "index.html"
 

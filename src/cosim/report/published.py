@@ -172,6 +172,29 @@ def row_key(r: Row) -> str:
     return f"{r.source}|{r.where}|{r.variant}|{r.metric}"
 
 
+def fit_record(rows: list[Row]) -> dict[str, float]:
+    """The deviation each fitted row had when its fit was made or last checked (row_key -> relative
+    deviation), kept in verdicts.json beside the verdicts: `drifted_fits` holds later runs to it."""
+    return {row_key(r): r.deviation for r in rows if r.verdict == "fitted" and r.deviation is not None}
+
+
+def drifted_fits(rows: list[Row], record: dict[str, float]) -> list[str]:
+    """The fitted rows that moved away from their fit: deviation now against the one recorded
+    (`fit_record`), by more than the row's allowance (relative to the published value); a fitted row with
+    no record is named too (its fit is not on file yet: `cosim reproduce` writes it)."""
+    problems = []
+    for r in rows:
+        if r.verdict != "fitted" or r.deviation is None:
+            continue
+        key = row_key(r)
+        if key not in record:
+            problems.append(f"{key}: fitted, but no recorded fit")
+        elif abs(r.deviation - float(record[key])) > r.allowance / abs(r.published):
+            problems.append(f"{key}: drifted from its fit ({100 * float(record[key]):+.3g} % then, "
+                            f"{100 * r.deviation:+.3g} % now, allowance {100 * r.allowance / abs(r.published):.3g} %)")
+    return problems
+
+
 def cells(r: Row, previous: dict[str, str] | None = None) -> list[str]:
     """A row's table cells; its verdict says what it was when `previous` (row_key -> verdict of the last
     report) had another one."""
