@@ -23,15 +23,24 @@ variants:
   d-conventional: {spring: null, mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
 published_tolerance: 0.015
+# ADAMS' bending and overlap terms, tried (issue 24): friction = mu (|F| + |T_bending| / overlap + |T_torsion| / arm)
+# in the translational and cylindrical joints (Table 3.2: B cylindrical, C spherical, D translational; Table 2.1's
+# 20 mm and 32 mm overlaps). With every joint in one plane the bending and torsion reactions vanish (no lever
+# arm out of the plane, and the rod force passes through the slider's joint marker), so these terms add
+# nothing to a planar reading. They act only if the rod's pin sits off the guide's marker: an offset e puts
+# T_z = F_Cx e on the guide, adding mu |F_Cx| e / 32 mm to its friction; closing the work gaps one at a time
+# (first order, from these runs) needs e = 1.50 (b-conv), 2.89 (b-res), 1.33 (d-conv) and 1.67 mm (d-res):
+# about 1.5 mm would bring three within their allowance, not b-res; the text gives no offset, so it would be
+# a fit on these very values: not taken.
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
   a-conventional: {torque_peak: {value: 1.79, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_peak},
                   torque_rms: {value: 1.07, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_rms}}
   a-resonance: {torque_peak: {value: 0.33, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005}}
   b-conventional: {torque_peak: {value: 2.35, rounding: 0.005}, torque_rms: {value: 1.14, rounding: 0.005},
-                   work_per_cycle: {value: 2.04, rounding: 0.005, expect: deviates, cause: "ADAMS joint friction also has the bending-reaction and friction arms of Table 2.1 (out-of-plane moments), absent in a planar model; sliding friction here uses the guide normal force alone"}}
+                   work_per_cycle: {value: 2.04, rounding: 0.005, expect: deviates, cause: &bending "2-7 % low: ADAMS' joint friction adds |bending moment| / overlap (Table 2.1: 32 mm translational, 20 mm cylindrical) and torsion / friction arm; with every joint in one plane those reactions vanish, and an offset of the rod's pin from the guide's marker (not given) would need 1.3-2.9 mm, a different one per row (the scenario file says how): the gap stays unexplained by the stated geometry"}}
   b-resonance: {torque_peak: {value: 0.50, rounding: 0.005},
-                torque_rms: {value: 0.25, rounding: 0.005, expect: deviates, cause: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"},
-                work_per_cycle: {value: 0.94, rounding: 0.005, expect: deviates, cause: "ADAMS friction also uses bending and friction arms (out-of-plane), absent in a planar model"}}
+                torque_rms: {value: 0.25, rounding: 0.005, expect: deviates, cause: *bending},
+                work_per_cycle: {value: 0.94, rounding: 0.005, expect: deviates, cause: *bending}}
   c-conventional: {torque_peak: {value: 1.99, rounding: 0.005}, torque_rms: {value: 1.09, rounding: 0.005},
                    work_per_cycle: {value: 1.01, rounding: 0.005}}
   c-resonance: {torque_peak: {value: 0.68, rounding: 0.005}, torque_rms: {value: 0.28, rounding: 0.005},
@@ -39,4 +48,4 @@ published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J],
   d-conventional: {torque_peak: {value: 2.57, rounding: 0.005}, torque_rms: {value: 1.23, rounding: 0.005},
                    work_per_cycle: {value: 3.08, rounding: 0.005}}
   d-resonance: {torque_peak: {value: 0.85, rounding: 0.005}, torque_rms: {value: 0.39, rounding: 0.005},
-                work_per_cycle: {value: 1.96, rounding: 0.005, expect: deviates, cause: "ADAMS joint friction also has the bending-reaction and friction arms of Table 2.1 (out-of-plane moments), absent in a planar model; sliding friction here uses the guide normal force alone"}}
+                work_per_cycle: {value: 1.96, rounding: 0.005, expect: deviates, cause: *bending}}

@@ -18,12 +18,12 @@ variants:   # the crank speed is the row's omega_r / 2.5
   spring: {}
 published:   # Table 5.3, row "w/o valves" (rod force on the sensor of Fig. 5.8b; negative pulls the slider)
   conventional:
-    rod_force_min: {value: "-99.84 N", source: "Table 5.3, w/o valves, w/o spring", expect: deviates, cause: &asym "the measured pulling and pushing forces are nearly equal (|F_min| / F_max = 1.07 w/o spring); the model's slider-crank, with Table 5.2's 50 mm crank and 168 mm rod (r / l = 0.30), pulls harder at TDC than it pushes at BDC (1.8 : 1): the prototype's rod, guide friction and sensor mounting are not given"}
-    rod_force_max: {value: "93.2 N", source: "Table 5.3, w/o valves, w/o spring", expect: deviates, cause: *asym}
-    rod_force_ptp: {value: "193.04 N", source: "Table 5.3, w/o valves, w/o spring", expect: deviates, cause: "4 % above: the swing of the slider's inertia force at the crank speed the assumed belt ratio 2.5 gives (2 M r w^2 = 199 N at 22.6 rad/s); the ratio is not given, and the same swing read at 56.5 rad/s of the crank would be 6.5 times the measured one"}
+    rod_force_min: {value: "-99.84 N", source: "Table 5.3", expect: deviates, cause: &asym "the measured pulling and pushing forces are nearly equal (|F_min| / F_max = 1.07 w/o spring); the model's slider-crank, with Table 5.2's 50 mm crank and 168 mm rod (r / l = 0.30), pulls harder at TDC than it pushes at BDC (1.8 : 1): the prototype's rod, guide friction and sensor mounting are not given"}
+    rod_force_max: {value: "93.2 N", source: "Table 5.3", expect: deviates, cause: *asym}
+    rod_force_ptp: {value: "193.04 N", source: "Table 5.3", expect: deviates, cause: "4 % above: the swing of the slider's inertia force at the crank speed the assumed belt ratio 2.5 gives (2 M r w^2 = 199 N at 22.6 rad/s); the ratio is not given, and the same swing read at 56.5 rad/s of the crank would be 6.5 times the measured one"}
   spring:
-    rod_force_min: {value: "-43.92 N", source: "Table 5.3, w/o valves, w/ spring", expect: deviates, cause: *asym}
-    rod_force_max: {value: "32.64 N", source: "Table 5.3, w/o valves, w/ spring", expect: deviates, cause: *asym}
-    rod_force_ptp: {value: "76.56 N", source: "Table 5.3, w/o valves, w/ spring", expect: deviates, cause: &offres "the model's resonance (least swing) is at 25.3 rad/s of the crank, the row's speed 22.6 rad/s (56.5 / 2.5): the spring setup is measured off the model's resonance"}
-    resonance_motor_speed: {value: 56.5, unit: rad/s, computed_by: compressor, source: "Table 5.3, w/o valves", expect: deviates, cause: "the model's least swing is at sqrt(k_eq / M) of the crank (25.3 rad/s), 63.3 rad/s of the motor with the assumed belt ratio 2.5; the measured 56.5 rad/s would need a ratio of 2.23, or a larger M or a softer k_eq than stated"}
-    rod_force_ptp_reduction: {value: "60.34 %", computed_by: compressor, source: "Table 5.3 and Section 5.1.3, w/o valves", expect: deviates, cause: *offres}
+    rod_force_min: {value: "-43.92 N", source: "Table 5.3", expect: deviates, cause: *asym}
+    rod_force_max: {value: "32.64 N", source: "Table 5.3", expect: deviates, cause: *asym}
+    rod_force_ptp: {value: "76.56 N", source: "Table 5.3", expect: deviates, cause: &offres "the model's resonance (least swing) is at 25.3 rad/s of the crank, the row's speed 22.6 rad/s (56.5 / 2.5): the spring setup is measured off the model's resonance"}
+    resonance_motor_speed: {value: 56.5, unit: rad/s, computed_by: compressor, source: "Table 5.3", expect: deviates, cause: "the model's least swing is at sqrt(k_eq / M) of the crank (25.3 rad/s), 63.3 rad/s of the motor with the assumed belt ratio 2.5; the measured 56.5 rad/s would need a ratio of 2.23, or a larger M or a softer k_eq than stated"}
+    rod_force_ptp_reduction: {value: "60.34 %", computed_by: compressor, source: "Table 5.3", expect: deviates, cause: *offres}

@@ -32,33 +32,33 @@ variants:   # the crank speed is the row's omega_r / 2.5
   1bar-141.8-spring: {drive: {speed: 56.72 rad/s}}
 published:   # Table 5.3, rows with the valves (rod force on the sensor of Fig. 5.8b; negative pulls the slider)
   0bar-conventional:
-    rod_force_min: {value: "-134.64 N", source: "Table 5.3, 0 bar, w/o spring"}
-    rod_force_max: {value: "106.08 N", source: "Table 5.3, 0 bar, w/o spring"}
-    rod_force_ptp: {value: "240.72 N", source: "Table 5.3, 0 bar, w/o spring"}
+    rod_force_min: {value: "-134.64 N", source: "Table 5.3"}
+    rod_force_max: {value: "106.08 N", source: "Table 5.3"}
+    rod_force_ptp: {value: "240.72 N", source: "Table 5.3"}
   0bar-spring:
-    rod_force_min: {value: "-92.08 N", source: "Table 5.3, 0 bar, w/ spring", expect: deviates, cause: &off0 "the spring setup at 23.44 rad/s of the crank (58.6 / 2.5) lies below the model's resonance (25.4 rad/s): the springs take less of the slider's inertia force there than the measurement shows"}
-    rod_force_max: {value: "98.32 N", source: "Table 5.3, 0 bar, w/ spring", expect: deviates, cause: *off0}
-    rod_force_ptp: {value: "190.4 N", source: "Table 5.3, 0 bar, w/ spring", expect: deviates, cause: *off0}
-    resonance_motor_speed: {value: 58.6, unit: rad/s, computed_by: compressor, source: "Table 5.3, 0 bar", expect: deviates, cause: "with the relief at 0 bar the air adds little stiffness: the model's least swing stays near sqrt(k_eq / M) of the crank (25.4 rad/s, 63.5 rad/s of the motor with the assumed belt ratio 2.5)"}
-    rod_force_ptp_reduction: {value: "20.90 %", computed_by: compressor, source: "Table 5.3 and Section 5.1.3, 0 bar", expect: deviates, cause: *off0}
+    rod_force_min: {value: "-92.08 N", source: "Table 5.3", expect: deviates, cause: &off0 "the spring setup at 23.44 rad/s of the crank (58.6 / 2.5) lies below the model's resonance (25.4 rad/s): the springs take less of the slider's inertia force there than the measurement shows"}
+    rod_force_max: {value: "98.32 N", source: "Table 5.3", expect: deviates, cause: *off0}
+    rod_force_ptp: {value: "190.4 N", source: "Table 5.3", expect: deviates, cause: *off0}
+    resonance_motor_speed: {value: 58.6, unit: rad/s, computed_by: compressor, source: "Table 5.3", expect: deviates, cause: "with the relief at 0 bar the air adds little stiffness: the model's least swing stays near sqrt(k_eq / M) of the crank (25.4 rad/s, 63.5 rad/s of the motor with the assumed belt ratio 2.5)"}
+    rod_force_ptp_reduction: {value: "20.90 %", computed_by: compressor, source: "Table 5.3", expect: deviates, cause: *off0}
   1bar-126.4-conventional:
-    rod_force_min: {value: "-133.28 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/o spring", expect: deviates, cause: &fast "at 1 bar the rows' speeds put the crank at 50.6 and 56.7 rad/s (belt ratio 2.5), where the slider's inertia force alone swings +-500 to +-630 N (M r w^2); the measured swings (401-504 N) need a slower crank or a lighter slider: the belt ratio, and the prototype's cylinder and valves (Table 5.1's are the simulation's), are not given"}
-    rod_force_max: {value: "295.04 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/o spring", expect: deviates, cause: *fast}
-    rod_force_ptp: {value: "428.32 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/o spring", expect: deviates, cause: *fast}
-    resonance_motor_speed: {value: 126.4, unit: rad/s, computed_by: compressor, source: "Table 5.3 and Section 5.1.3, 1 bar, w/o spring", expect: deviates, cause: &airspring "the model's air spring at 1 bar is weak: the springless swing is least near 12.6 rad/s of the crank, the spring setup's near 26.6; the measured 126.4 and 141.8 rad/s (50.6 and 56.7 of the crank at the assumed ratio 2.5) would need about 10 kN/m of air stiffness (M w^2 - k_eq)"}
+    rod_force_min: {value: "-133.28 N", source: "Table 5.3", expect: deviates, cause: &fast "at 1 bar the rows' speeds put the crank at 50.6 and 56.7 rad/s (belt ratio 2.5), where the slider's inertia force alone swings +-500 to +-630 N (M r w^2); the measured swings (401-504 N) need a slower crank or a lighter slider: the belt ratio, and the prototype's cylinder and valves (Table 5.1's are the simulation's), are not given"}
+    rod_force_max: {value: "295.04 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_ptp: {value: "428.32 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    resonance_motor_speed: {value: 126.4, unit: rad/s, computed_by: compressor, source: "Table 5.3", expect: deviates, cause: &airspring "the model's air spring at 1 bar is weak: the springless swing is least near 12.6 rad/s of the crank, the spring setup's near 26.6; the measured 126.4 and 141.8 rad/s (50.6 and 56.7 of the crank at the assumed ratio 2.5) would need about 10 kN/m of air stiffness (M w^2 - k_eq)"}
   1bar-126.4-spring:
-    rod_force_min: {value: "-84.08 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/ spring", expect: deviates, cause: *fast}
-    rod_force_max: {value: "317.44 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/ spring", expect: deviates, cause: *fast}
-    rod_force_ptp: {value: "401.52 N", source: "Table 5.3, 1 bar, 126.4 rad/s, w/ spring", expect: deviates, cause: *fast}
-    rod_force_ptp_reduction: {value: "6.26 %", computed_by: compressor, source: "Table 5.3 and Section 5.1.3, 1 bar, 126.4 rad/s", expect: deviates, cause: *fast}
+    rod_force_min: {value: "-84.08 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_max: {value: "317.44 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_ptp: {value: "401.52 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_ptp_reduction: {value: "6.26 %", computed_by: compressor, source: "Table 5.3", expect: deviates, cause: *fast}
   1bar-141.8-conventional:
-    rod_force_min: {value: "-181.68 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/o spring", expect: deviates, cause: *fast}
-    rod_force_max: {value: "321.84 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/o spring", expect: deviates, cause: *fast}
-    rod_force_ptp: {value: "503.52 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/o spring", expect: deviates, cause: *fast}
+    rod_force_min: {value: "-181.68 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_max: {value: "321.84 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_ptp: {value: "503.52 N", source: "Table 5.3", expect: deviates, cause: *fast}
   1bar-141.8-spring:
-    rod_force_min: {value: "-121.04 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/ spring", expect: deviates, cause: *fast}
-    rod_force_max: {value: "300.72 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/ spring", expect: deviates, cause: *fast}
-    rod_force_ptp: {value: "421.76 N", source: "Table 5.3, 1 bar, 141.8 rad/s, w/ spring", expect: deviates, cause: *fast}
-    resonance_motor_speed: {value: 141.8, unit: rad/s, computed_by: compressor, source: "Table 5.3, 1 bar, w/ spring", expect: deviates, cause: *airspring}
-    rod_force_ptp_reduction: {value: "16.24 %", computed_by: compressor, source: "Table 5.3 and Section 5.1.3, 1 bar, 141.8 rad/s", expect: deviates, cause: *fast}
+    rod_force_min: {value: "-121.04 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_max: {value: "300.72 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    rod_force_ptp: {value: "421.76 N", source: "Table 5.3", expect: deviates, cause: *fast}
+    resonance_motor_speed: {value: 141.8, unit: rad/s, computed_by: compressor, source: "Table 5.3", expect: deviates, cause: *airspring}
+    rod_force_ptp_reduction: {value: "16.24 %", computed_by: compressor, source: "Table 5.3", expect: deviates, cause: *fast}
     rod_force_ptp_vs_springless_at_its_resonance: {value: "1.53 %", computed_by: compressor, source: "Section 5.1.3 text (both setups at their own resonance, 1 bar)", expect: deviates, cause: *fast}

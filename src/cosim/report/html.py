@@ -23,8 +23,8 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
-from .published import (VERDICTS, Row, counts, distinct, html_table, markdown_table, noise_floor, published_rows,
-                        row_key, shown)
+from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, noise_floor,
+                        published_rows, row_key, shown)
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),

@@ -162,7 +162,7 @@ def table_5_3_quantities(progress: bool = False) -> tuple[dict[str, dict], dict[
     for _, name, springless, spring, resonating in TABLE_5_3_ROWS:
         setup = SweepSetup(SCENARIOS / f"{name}.yaml")
         variant = spring if resonating == "spring" else springless
-        found = tune(setup, variant, "drive.speed", TABLE_5_3_BOUNDS, objective="rod_force_ptp", xatol=1e-3)
+        found = tune(setup, variant, "drive.speed", TABLE_5_3_BOUNDS, objective="rod_force_ptp", xatol=4e-3)
         extra[name].setdefault(variant, {})["resonance_motor_speed"] = ratio * found["optimum"]
         ptp = {v: runs[name][v].metrics["rod_force_ptp"] for v in (springless, spring)}
         extra[name].setdefault(spring, {})["rod_force_ptp_reduction"] = 1.0 - ptp[spring] / ptp[springless]
