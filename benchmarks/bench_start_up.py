@@ -56,7 +56,7 @@ def main() -> None:
         gas = ROOT / "scenarios/compressor/fig-5.3-pressure-build-up.yaml"
         short = Path(out) / "gas.yaml"
         short.write_text(gas.read_text().replace("duration: 4 s", "duration: 0.05 s").replace(
-            "path: fmus/", f"path: {ROOT}/fmus/"))
+            "path: fmus/", f"path: {ROOT}/fmus/").replace("p_crack_relief: 8.7 bar}", "p_crack_relief: 8.7 bar}\n    gas: coolprop"))
         imports("run", str(short), "--out", str(Path(out) / "g"), "-q")  # fills the gas cache
         print("gas: coolprop run", imports("run", str(short), "--out", str(Path(out) / "g"), "-q"))
 

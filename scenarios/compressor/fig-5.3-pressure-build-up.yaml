@@ -4,7 +4,9 @@ description: >
   (crank 50 mm, rod 168 mm; crankshaft with rotor as the crank, crosshead + push rod + piston as
   the 1.5 kg slider) at a constant crank speed, from ambient pressure: the tank fills until the
   relief valve (8.7 bar gauge) regulates. Dead volume 62 cm^3: the 0.62 L of Table 5.1 cannot
-  reach 8.84 bar (see reports/compressor/README.md). No friction, no springs.
+  reach 8.84 bar (see reports/compressor/README.md). No friction, no springs. The gas is Table 5.1's
+  perfect gas (R = 287 J/kg/K, gamma = 1.4, the FMU's own values), as the dissertation's; the compressor
+  study shows CoolProp's cp(T) beside it (fmus.cylinder.gas: coolprop).
 reproduces: Fig. 5.3a (pressure build-up, maximum cylinder pressure), Fig. 5.3b (piston force cycle)
 mechanism:
   type: slider-crank
@@ -15,7 +17,6 @@ fmus:
   cylinder:
     path: fmus/CompressorStage.fmu
     parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 8.7 bar}
-    gas: coolprop
 connections:
   - [mechanism.slider_position, cylinder.x]
   - [mechanism.slider_velocity, cylinder.v]

@@ -43,17 +43,20 @@ def _figures_table(run) -> list[str]:
 
 
 def _gas_properties_section(build_up, exports) -> list[str]:
-    """Constant cp against CoolProp's cp(T) (the committed runs use the latter, gas: coolprop)."""
-    constant = load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(**{"fmus.cylinder.gas": "coolprop-constant"})
+    """Table 5.1's perfect gas (the Fig. 5.3 reproduction) beside CoolProp's cp(T), and the force-spline
+    points (exported with cp(T)) beside the constant-property model."""
+    coolprop = load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(**{"fmus.cylinder.gas": "coolprop"})
     splines = load(SCENARIOS / "force-splines.yaml")
-    rows = [("Fig. 5.3, relief 8.7 bar", build_up.metrics, constant.metrics)]
+    rows = [("Fig. 5.3, relief 8.7 bar", coolprop.metrics, build_up.metrics)]
     for variant in ("relief-2.5bar", "relief-5bar", "relief-7.5bar"):
         rows.append((f"force-spline point, {variant.removeprefix('relief-')}", exports[variant].metrics,
                      splines.run(variant, **{"fmus.cylinder.gas": "coolprop-constant"}).metrics))
     md = ["## Gas properties: constant cp against CoolProp's cp(T)", "",
-          "The cylinder reaches 450-600 K, where air's cp is 1.5-4.5 % above its value at 293 K. The FMUs take"
-          " cp(T) from CoolProp (`gas: coolprop`: a cubic fitted over 250-700 K, within 0.02 % of CoolProp's"
-          " shape); `gas: coolprop-constant` keeps the constant-property model. The difference, from runs of both:", "",
+          "The cylinder reaches 450-600 K, where air's cp is 1.5-4.5 % above its value at 293 K. Fig. 5.3 is"
+          " reproduced with Table 5.1's perfect gas (R = 287 J/kg/K, gamma = 1.4, constant cp), as Amesim's was;"
+          " `gas: coolprop` gives the FMU CoolProp's cp(T) (a cubic fitted over 250-700 K, within 0.02 % of"
+          " CoolProp's shape), and the force splines were exported with it (`gas: coolprop-constant` keeps the"
+          " constant-property model at CoolProp's R and gamma). The difference, from runs of both:", "",
           "| operating point | delivered per revolution, cp(T) / constant | indicated work | max gauge pressure |"
           " discharge temperature |", "| --- | --- | --- | --- | --- |"]
     for label, a, b in rows:
