@@ -195,13 +195,8 @@ class RealAccessor:
 
     def read(self) -> np.ndarray:
         """The variables' current values, in `values` (overwritten by the next read)."""
-        if self.n:  # the hot path: the call repeated through the checked one only to name a failure
-            try:
-                status = self._get(*self._args)
-            except OSError:
-                status = 4
-            if status > 1:
-                self.instance.check(self._get, self._args, self._get_what)
+        if self.n:
+            self._call(self._get, self._get_what)
         return self.values
 
     def get(self) -> np.ndarray:
@@ -210,12 +205,17 @@ class RealAccessor:
     def write(self) -> None:
         """Send `values` to the FMU."""
         if self.n:
-            try:
-                status = self._set(*self._args)
-            except OSError:
-                status = 4
-            if status > 1:
-                self.instance.check(self._set, self._args, self._set_what)
+            self._call(self._set, self._set_what)
+
+    def _call(self, function, what: str) -> None:
+        """The hot path: the C function called straight; only a failure (or a crash) is repeated through
+        the checked call, which names it."""
+        try:
+            status = function(*self._args)
+        except OSError:
+            status = 4
+        if status > 1:
+            self.instance.check(function, self._args, what)
 
     def set(self, values) -> None:
         if self.n:
