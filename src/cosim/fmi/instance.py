@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+from functools import cached_property
 from typing import Any, Callable
 
 import numpy as np
@@ -53,7 +54,8 @@ class Fmi2Calls(_Calls):
     def event_indicators(self, buffer, n: int) -> None:
         self.raw.fmi2GetEventIndicators(self.raw.component, buffer, n)
 
-    get_state, set_state, free_state = "getFMUstate", "setFMUstate", "freeFMUstate"
+    #: the C functions that get, set and free an FMU state
+    state_functions = ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate")
 
 
 class Fmi3Calls(_Calls):
@@ -76,7 +78,8 @@ class Fmi3Calls(_Calls):
     def event_indicators(self, buffer, n: int) -> None:
         self.raw.fmi3GetEventIndicators(self.raw.component, buffer, n)
 
-    get_state, set_state, free_state = "getFMUState", "setFMUState", "freeFMUState"
+    #: the C functions that get, set and free an FMU state
+    state_functions = ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState")
 
 
 class Instance:
@@ -444,11 +447,7 @@ class CoSimulationInstance(Instance):
                 raise FMUError(self.name, f"{what} returned early at t = {float(last) - offset:.6g} s although early "
                                           "return was not allowed")
             return None
-        try:
-            do_step = self._fmi2_do_step
-        except AttributeError:
-            do_step = self._fmi2_do_step = self.calls.c_function("fmi2DoStep")
-        status = do_step(self.component, t + offset, h, 1)
+        status = self._fmi2_do_step(self.component, t + offset, h, 1)
         if status == 0:
             return None
         what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
@@ -464,31 +463,30 @@ class CoSimulationInstance(Instance):
     def get_state(self):
         """A copy of the FMU's state (fmi2GetFMUstate / fmi3GetFMUState, a new one each call). The C
         functions are called directly: step doubling takes and frees one at every communication step."""
-        get = self._state_functions()[0]
+        get = self._state_c[0]
         state = ctypes.c_void_p()
         if get(self.component, ctypes.byref(state)) > 1:
             raise FMUError(self.name, f"{get.__name__} failed")
         return state
 
     def set_state(self, state) -> None:
-        set_ = self._state_functions()[1]
+        set_ = self._state_c[1]
         if set_(self.component, state) > 1:
             raise FMUError(self.name, f"{set_.__name__} failed")
 
     def free_state(self, state) -> None:
-        free = self._state_functions()[2]
+        free = self._state_c[2]
         if free(self.component, ctypes.byref(state)) > 1:
             raise FMUError(self.name, f"{free.__name__} failed")
 
-    def _state_functions(self) -> tuple:
+    @cached_property
+    def _state_c(self) -> tuple:
         """The FMU's get, set and free state C functions (with fmpy's argument types)."""
-        try:
-            return self._state_c
-        except AttributeError:
-            names = (("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState") if self.calls.version == "3" else
-                     ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate"))
-            self._state_c = tuple(self.calls.c_function(n) for n in names)
-            return self._state_c
+        return tuple(self.calls.c_function(n) for n in self.calls.state_functions)
+
+    @cached_property
+    def _fmi2_do_step(self):
+        return self.calls.c_function("fmi2DoStep")
 
 
 def model_exchange(fmu: FMU, instance_name: str | None = None) -> ModelExchangeInstance:

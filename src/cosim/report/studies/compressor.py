@@ -153,13 +153,14 @@ def belt_ratio() -> float:
     return float(load(SCENARIOS / "section-5.1.3-vfd-ramp.yaml").scenario.spec.fmus["motor"].parameters["ratio"])
 
 
-def table_5_3_quantities(progress: bool = False) -> tuple[dict[str, dict], dict[str, dict[str, dict[str, float]]]]:
+def table_5_3_quantities(ratio: float, progress: bool = False
+                         ) -> tuple[dict[str, dict], dict[str, dict[str, dict[str, float]]]]:
     """Table 5.3 from the constant-speed scenarios: their runs ({scenario: {variant: Run}}) and the quantities
     the study computes ({scenario: {variant: {quantity: value}}}): each row's resonance as the motor's
     speed (the belt ratio times the crank speed of the least rod-force swing, found by `tune`), the
     decrease of the swing with the springs at the row's speed, and Section 5.1.3's comparison of the two
-    setups each at its own resonance (1 - F_pp(spring, 141.8) / F_pp(springless, 126.4))."""
-    ratio = belt_ratio()
+    setups each at its own resonance (1 - F_pp(spring, 141.8) / F_pp(springless, 126.4)); `ratio` is
+    the belt's (`belt_ratio`)."""
     runs = {name: run(name, progress) for name in dict.fromkeys(row[1] for row in TABLE_5_3_ROWS)}
     extra: dict[str, dict[str, dict[str, float]]] = {name: {} for name in runs}
     for _, name, springless, spring, resonating in TABLE_5_3_ROWS:
@@ -175,13 +176,12 @@ def table_5_3_quantities(progress: bool = False) -> tuple[dict[str, dict], dict[
     return runs, extra
 
 
-def table_5_3(checks: Checks, progress: bool) -> list[str]:
+def table_5_3(checks: Checks, progress: bool, ratio: float) -> list[str]:
     """Table 5.3's section of the report: its rows beside the model's, the readings of its speeds, and the
-    rows into the verdict table."""
-    runs, extra = table_5_3_quantities(progress)
+    rows into the verdict table; `ratio` is the belt's (`belt_ratio`)."""
+    runs, extra = table_5_3_quantities(ratio, progress)
     for name, variants in runs.items():
         checks.add(name, variants, extra[name])
-    ratio = belt_ratio()
     md = ["## Table 5.3 at constant speed (`scenarios/compressor/table-5.3-*.yaml`)", "",
           f"Each row at its own speed, read as the motor's: the crank turns at omega_r / {ratio:g}. The model's"
           " resonance is the crank speed of the least rod-force swing (peak to peak), times the belt ratio.", "",
@@ -395,7 +395,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
 
     # Section 5.1.3: VFD ramp, and Table 5.3 at constant speed
     ramp = run("section-5.1.3-vfd-ramp", progress)
-    on_ramp = ramp_resonance(ramp)
+    on_ramp, ratio = ramp_resonance(ramp), belt_ratio()
     fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for variant, r in ramp.items():
         speed, peak_to_peak = per_revolution(r.series, "rod_force", np.ptp)
@@ -406,13 +406,13 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     ax.grid(alpha=0.3)
     ax.legend()
     md += ["## Induction motor on a VFD ramp (Section 5.1.3)", "", f"![Section 5.1.3]({save(fig, out / 'section-5.1.3.png')})", "",
-           f"M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio {belt_ratio():g} (not given), VFD 5-40 Hz at 2 Hz/s. The spring"
+           f"M = 3.9 kg, k_eq = 2.5 kN/m, belt ratio {ratio:g} (not given), VFD 5-40 Hz at 2 Hz/s. The spring"
            f" setup's rod force swings least at {on_ramp['resonance_speed_rod_force']:.1f} rad/s of the crank"
            f" ({100 * on_ramp['rod_force_ptp_reduction']:.1f} % less than the springless setup's there); sqrt(k_eq / M)"
            f" = {np.sqrt(2500 / 3.9):.1f} rad/s. Table 5.3's rows are compared at constant speed below. The induction"
            " motor's R_s, R_r, L_sigma, pole pairs, voltage and the belt ratio are assumptions"
            " (docs/drive-assumptions.md gives each with its datasheet range).", ""]
-    md += table_5_3(checks, progress)
+    md += table_5_3(checks, progress, ratio)
 
     md += _gas_properties_section(build_up, exports)
     md += _valve_forms_section(progress)
