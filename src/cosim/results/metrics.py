@@ -83,11 +83,17 @@ def cycle_metrics(series: dict[str, np.ndarray], joints: tuple[str, ...], window
     m |= _joint_metrics(series, sl, avg, joints)
     m["shaking_force_peak"] = m["joint_A_peak"]
     m["shaking_force_rms"] = m["joint_A_rms"]
-    rod = series["rod_force"][sl]  # the prototype's sensor (Tables 4.1-4.3, 5.3): + pushes the slider
-    m["rod_force_ptp"], m["rod_force_min"], m["rod_force_max"] = float(np.ptp(rod)), float(np.min(rod)), float(np.max(rod))
+    m |= _rod_force_metrics(series["rod_force"][sl])
     m["shaking_moment_peak"] = peak(series["shaking_moment"][sl])
     m["shaking_moment_rms"] = avg.rms(series["shaking_moment"][sl])
     return m
+
+
+def _rod_force_metrics(rod: np.ndarray, prefix: str = "") -> dict[str, float]:
+    """The axial rod force's swing, least and largest value [N] (+ pushes the slider): the prototype's
+    sensor of Tables 4.1-4.3 and 5.3."""
+    return {f"{prefix}rod_force_ptp": float(np.ptp(rod)), f"{prefix}rod_force_min": float(np.min(rod)),
+            f"{prefix}rod_force_max": float(np.max(rod))}
 
 
 def _drive_metrics(series: dict[str, np.ndarray], sl: slice, avg: "_Averages") -> dict[str, float]:
@@ -162,9 +168,7 @@ def machine_metrics(series: dict[str, np.ndarray], units: dict[str, tuple[str, .
     m = _drive_metrics(series, sl, avg)
     for name, joints in units.items():
         m |= _joint_metrics(series, sl, avg, joints, f"{name}.")
-        rod = series[f"{name}.rod_force"][sl]
-        m[f"{name}.rod_force_ptp"], m[f"{name}.rod_force_min"], m[f"{name}.rod_force_max"] = (
-            float(np.ptp(rod)), float(np.min(rod)), float(np.max(rod)))
+        m |= _rod_force_metrics(series[f"{name}.rod_force"][sl], f"{name}.")
         m[f"{name}.torque_peak"] = peak(series[f"{name}.torque"][sl])
         m[f"{name}.torque_rms"] = avg.rms(series[f"{name}.torque"][sl])
     m |= _vector_metrics(series, sl, avg, "main_bearing")
