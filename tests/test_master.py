@@ -334,8 +334,9 @@ def _on_the_master(monkeypatch, setup):
 
 def test_step_doubling_on_the_fixed_step_route_is_the_master_step_for_step(tmp_path, cs_motor_fmu, monkeypatch):
     """A prescribed drive feeding a CS FMU that can get and set its state (nothing to control but its
-    step doubling) runs in the fixed-step loop with the same doubling check: the same FMU outputs, bit for
-    bit, as the general master's loop, and the same step-control summary."""
+    step doubling) runs in the fixed-step loop with the same doubling check: the same FMU outputs as the
+    general master's loop (to 1e-12: the two clocks' times can differ by round-off), and the same
+    step-control summary."""
     import cosim
     path = tmp_path / "routed.yaml"
     path.write_text(ROUTED.format(fmu=cs_motor_fmu))
@@ -344,7 +345,9 @@ def test_step_doubling_on_the_fixed_step_route_is_the_master_step_for_step(tmp_p
     assert routed.complete and general.complete
     assert "passed its step-doubling check" in routed.info["communication"]["note"]
     for key in ("motor.tau", "motor.I_a", "motor.P_el"):
-        np.testing.assert_array_equal(routed.series[key], general.series[key])
+        # the same FMU calls with the same inputs; only the two loops' clocks (integer nanoseconds against an
+        # accumulated sum) can differ, by round-off, in the ramp's speed: compared far below the solver's tolerance
+        np.testing.assert_allclose(routed.series[key], general.series[key], rtol=1e-12, atol=1e-12)
     for key in ("step", "smallest_step", "halvings", "tolerance"):
         assert routed.info["communication"][key] == general.info["communication"][key]
     assert np.ptp(routed.series["motor.I_a"]) > 1.0  # the inductance's current follows the ramp: a real check
@@ -370,4 +373,4 @@ def test_a_step_its_doubling_would_halve_sends_the_run_back_to_the_master(tmp_pa
     step = routed.info["communication"]["step"]
     assert routed.info["communication"]["smallest_step"] == general.info["communication"]["smallest_step"] < step
     assert "doubling check" not in routed.info["communication"].get("note", "")
-    np.testing.assert_array_equal(routed.series["motor.I_a"], general.series["motor.I_a"])
+    np.testing.assert_allclose(routed.series["motor.I_a"], general.series["motor.I_a"], rtol=1e-12, atol=1e-12)
