@@ -4,9 +4,10 @@ description: >
   slider-crank at 84.69 rad/s with the relief valve at 2.5, 5, 7.5 and 10 bar (gauge). The tank
   starts at the relief setting, so the cycle is steady within a few revolutions. Run
   `cosim force-spline scenarios/compressor/force-splines.yaml --out scenarios/compressor/splines
-  --allow-no-delivery` to regenerate the committed force splines. At 10 bar the tank starts at 11
-  bar abs, above what the stage reaches from ambient with the 62 cm^3 dead volume, and the stage
-  delivers almost no air: that spline is a gas spring (the export refuses it without the flag).
+  --allow-no-delivery` to regenerate the committed force splines. Table 5.1's perfect gas (the FMU's
+  own R, gamma and constant cp), as Amesim's. At 10 bar the tank starts at 11 bar abs, the edge of what
+  the stage reaches from ambient with the 62 cm^3 dead volume, and the stage delivers almost no air:
+  that spline is a gas spring (the export refuses it without the flag).
 reproduces: Section 5.1.2 (force splines for Fig. 5.7), Fig. 5.3b
 mechanism:
   type: slider-crank
@@ -17,7 +18,6 @@ fmus:
   cylinder:
     path: fmus/CompressorStage.fmu
     parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 8.7 bar}
-    gas: coolprop
 connections:
   - [mechanism.slider_position, cylinder.x]
   - [mechanism.slider_velocity, cylinder.v]

@@ -18,7 +18,6 @@ fmus:
     path: fmus/CompressorStage.fmu
     parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 1 bar}
     start: {tank.p: 2.013 bar}
-    gas: coolprop
   motor:
     path: fmus/InductionMotorVFD.fmu
     parameters: {ratio: 2.5, f_start: 5 Hz, f_target: 40 Hz, ramp: 2 Hz/s}

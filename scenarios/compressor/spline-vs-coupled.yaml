@@ -20,7 +20,6 @@ variants:
         path: fmus/CompressorStage.fmu
         parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 5 bar}
         start: {tank.p: 6.013 bar}
-        gas: coolprop
     connections:
       - [mechanism.slider_position, cylinder.x]
       - [mechanism.slider_velocity, cylinder.v]

@@ -15,7 +15,6 @@ fmus:
   cylinder:
     path: fmus/CompressorStage.fmu
     parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 8.7 bar}
-    gas: coolprop
 connections:
   - [mechanism.slider_position, cylinder.x]
   - [mechanism.slider_velocity, cylinder.v]

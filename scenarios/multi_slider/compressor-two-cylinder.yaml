@@ -27,7 +27,6 @@ fmus:
     path: fmus/CompressorStage.fmu
     parameters: {V_dead: 62 cm^3, x_top: 218 mm, p_crack_relief: 5 bar}
     start: {tank.p: 6.013 bar}
-    gas: coolprop
   cyl2: *cylinder
 connections:
   - [mechanism.c1.slider_position, cyl1.x]

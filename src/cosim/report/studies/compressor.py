@@ -43,30 +43,66 @@ def _figures_table(run) -> list[str]:
 
 
 def _gas_properties_section(build_up, exports) -> list[str]:
-    """Table 5.1's perfect gas (the Fig. 5.3 reproduction) beside CoolProp's cp(T), and the force-spline
-    points (exported with cp(T)) beside the constant-property model."""
-    coolprop = load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(**{"fmus.cylinder.gas": "coolprop"})
+    """Table 5.1's perfect gas (the reproduction: Fig. 5.3 and the force-spline points) beside CoolProp's
+    cp(T) at the same operating points."""
+    coolprop = {"fmus.cylinder.gas": "coolprop"}
     splines = load(SCENARIOS / "force-splines.yaml")
-    rows = [("Fig. 5.3, relief 8.7 bar", coolprop.metrics, build_up.metrics)]
+    rows = [("Fig. 5.3, relief 8.7 bar", build_up.metrics,
+             load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(**coolprop).metrics)]
     for variant in ("relief-2.5bar", "relief-5bar", "relief-7.5bar"):
         rows.append((f"force-spline point, {variant.removeprefix('relief-')}", exports[variant].metrics,
-                     splines.run(variant, **{"fmus.cylinder.gas": "coolprop-constant"}).metrics))
-    md = ["## Gas properties: constant cp against CoolProp's cp(T)", "",
-          "The cylinder reaches 450-600 K, where air's cp is 1.5-4.5 % above its value at 293 K. Fig. 5.3 is"
-          " reproduced with Table 5.1's perfect gas (R = 287 J/kg/K, gamma = 1.4, constant cp), as Amesim's was;"
-          " `gas: coolprop` gives the FMU CoolProp's cp(T) (a cubic fitted over 250-700 K, within 0.02 % of"
-          " CoolProp's shape), and the force splines were exported with it (`gas: coolprop-constant` keeps the"
-          " constant-property model at CoolProp's R and gamma). The difference, from runs of both:", "",
-          "| operating point | delivered per revolution, cp(T) / constant | indicated work | max gauge pressure |"
+                     splines.run(variant, **coolprop).metrics))
+    md = ["## Gas properties: Table 5.1's perfect gas against CoolProp's cp(T)", "",
+          "The cylinder reaches 450-600 K, where air's cp is 1.5-4.5 % above its value at 293 K. The"
+          " reproduction uses Table 5.1's perfect gas (R = 287 J/kg/K, gamma = 1.4, constant cp), as Amesim's"
+          " did: Fig. 5.3, the force splines and everything driven by them. `gas: coolprop` gives the FMU"
+          " CoolProp's cp(T) (a cubic fitted over 250-700 K, within 0.02 % of CoolProp's shape). The"
+          " difference, from runs of both:", "",
+          "| operating point | delivered per revolution, constant cp / cp(T) | indicated work | max gauge pressure |"
           " discharge temperature |", "| --- | --- | --- | --- | --- |"]
     for label, a, b in rows:
         md.append(f"| {label} | {a['delivered_mass_per_cycle'] * 1e3:.4g} / {b['delivered_mass_per_cycle'] * 1e3:.4g} g"
-                  f" ({100 * (a['delivered_mass_per_cycle'] / b['delivered_mass_per_cycle'] - 1):+.1f} %) |"
+                  f" ({100 * (b['delivered_mass_per_cycle'] / a['delivered_mass_per_cycle'] - 1):+.1f} %) |"
                   f" {a['indicated_work_per_cycle']:.4g} / {b['indicated_work_per_cycle']:.4g} J |"
                   f" {a['cylinder_gauge_pressure_max'] / BAR:.4g} / {b['cylinder_gauge_pressure_max'] / BAR:.4g} bar |"
                   f" {a['discharge_temperature_max']:.0f} / {b['discharge_temperature_max']:.0f} K |")
     return md + ["", "The ideal-gas law itself is within 0.5 % of CoolProp's density over 1-11.2 bar and 290-650 K"
                  " (`tests/test_gas.py`); valve flows use gamma at 293 K.", ""]
+
+
+#: how long the 10 bar tank is given to fill from ambient, and the output step of that run
+CREEP_DURATION, CREEP_STEP = "14 s", "2 ms"
+
+
+def tank_creep_to_10_bar(gas: str) -> dict[str, float]:
+    """The Fig. 5.3 stage (84.69 rad/s, 62 cm^3 dead volume) filling its tank from ambient with the relief valve
+    at 10 bar: the highest tank gauge pressure [Pa] and when it first reaches 10 bar [s] (nan: never)."""
+    r = load(SCENARIOS / "fig-5.3-pressure-build-up.yaml").run(
+        **{"fmus.cylinder.parameters.p_crack_relief": "10 bar", "simulation.duration": CREEP_DURATION,
+           "simulation.output_step": CREEP_STEP, "fmus.cylinder.gas": gas})
+    gauge = r.series["cylinder.p_tank"] - P_AMB
+    reached = gauge >= 10 * BAR
+    return {"max_gauge": float(gauge.max()), "duration": float(r.series["time"][-1]),
+            "reached_at": float(r.series["time"][np.argmax(reached)]) if reached.any() else float("nan")}
+
+
+def _gas_spring_paragraph(exports) -> list[str]:
+    """Why the 10 bar spline is a gas spring, from runs: the tank from ambient, and the pre-charged export."""
+    def creep(gas: str) -> str:
+        c = tank_creep_to_10_bar(gas)
+        if np.isnan(c["reached_at"]):
+            return (f"creeps to {c['max_gauge'] / BAR:.2f} bar gauge after {c['duration']:.0f} s and the relief"
+                    " valve never opens")
+        return f"just reaches 10.0 bar after {c['reached_at']:.1f} s"
+    ten = exports["relief-10bar"].metrics
+    return ["", "**The 10 bar curve is a gas spring, not a compressor.** With the 62 cm^3 dead volume the stage"
+            f" barely reaches the 10 bar setting: from ambient at 84.69 rad/s the tank {creep('fmu')} with Table"
+            f" 5.1's perfect gas (with CoolProp's cp(T) it {creep('coolprop')}). The spline export therefore"
+            " pre-charges the tank to 11 bar absolute, and in that state the stage delivers"
+            f" {ten['delivered_mass_per_cycle'] * 1e3:.2g} g per revolution ({100 * ten['volumetric_efficiency']:.2g} %"
+            " volumetric efficiency, table above): the piston compresses and re-expands nearly the same gas. The"
+            " 10 bar panel of Fig. 5.7 shows the torque of that gas spring, which is why its springless resonance"
+            " lies highest.", ""]
 
 
 #: largest relative difference between the smooth and the switching valves' figures, fixed before running:
@@ -368,13 +404,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
                   f" {100 * m['volumetric_efficiency']:.2g} % | {m['indicated_work_per_cycle']:.3g} J |"
                   + (f" {m['discharge_temperature_max']:.0f} K |" if "discharge_temperature_max" in m
                      else " - (nothing discharged) |"))
-    md += ["", "**The 10 bar curve is a gas spring, not a compressor.** With the 62 cm^3 dead volume the stage"
-           " cannot reach the 10 bar setting: from ambient at 84.69 rad/s the tank creeps to 9.94 bar gauge after"
-           " 12 s and the relief valve never opens (with a constant cp it just reaches 10.0 bar after 10 s). The"
-           " spline export therefore pre-charges the tank to 11 bar absolute, and in that state the stage delivers"
-           " no air (table above): the"
-           " piston compresses and re-expands the same gas. The 10 bar panel of Fig. 5.7 shows the torque of that"
-           " gas spring, which is why its springless resonance lies highest.", ""]
+    md += _gas_spring_paragraph(exports)
 
     # the hand-off: spline vs coupled
     hand_off = run("spline-vs-coupled", progress)
