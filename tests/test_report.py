@@ -4,6 +4,7 @@ import json
 from html.parser import HTMLParser
 
 import matplotlib.image
+import numpy as np
 import pytest
 
 from conftest import SCENARIOS, run_cli
@@ -45,7 +46,10 @@ def test_html_references_only_existing_images_that_decode(report):
     folder, _ = report
     parser = _Collect()
     parser.feed((folder / "index.html").read_text())
-    assert len(parser.images) == 2
+    # each scenario's torque, and every quantity its published rows are statistics of (Table 3.1: five joints and
+    # the shaking moment; Tables 5.5-5.6: the joints A-D)
+    assert {"table-3.1-slider-crank-torque.png", "table-3.1-slider-crank-joint_A.png",
+            "table-5.5-5.6-constant-speed-torque.png"} <= set(parser.images)
     for src in parser.images:
         image = matplotlib.image.imread(folder / src)
         assert image.shape[0] > 100 and image.shape[1] > 100
@@ -206,3 +210,69 @@ def test_the_coverage_table_counts_a_value_shown_twice_once(tmp_path, scenario_o
     coverage = (tmp_path / "r" / "coverage.md").read_text()
     assert "2 more rows show one of them again in another table" in page and "2 more rows" in coverage
     assert "](index.html#verdicts-" in coverage
+
+
+def test_a_row_names_the_series_it_is_a_statistic_of():
+    from cosim.report.row_plots import published_level, quantity_of
+    header = ["time", "crank_angle", "torque", "joint_A_x", "joint_A_y", "crank_speed", "m1.P_el", "m2.P_el", "rod_force"]
+    assert quantity_of("joint_A_peak", header).columns == ("joint_A_x", "joint_A_y")
+    assert quantity_of("joint_A_x_rms", header).columns == ("joint_A_x",)
+    assert quantity_of("speed_min", header).columns == ("crank_speed",)
+    assert quantity_of("electrical_power_mean", header).columns == ("m1.P_el", "m2.P_el")
+    assert quantity_of("rod_force_ptp", header).name == "rod_force"
+    for not_a_series in ("work_per_cycle", "joint_B_peak", "resonance_speed", "rod_force_ptp @ 1 kg added, 215 rpm"):
+        assert quantity_of(not_a_series, header) is None
+    curve = np.array([1.0, -6.0, 2.0])
+    assert published_level("peak", 5.0, curve) == -5.0 and published_level("peak", 5.0, -curve) == 5.0
+    assert published_level("ptp", 7.0, curve) == 1.0 and published_level("min", -5.5, curve) == -5.5
+
+
+def test_each_row_links_to_the_plot_of_its_quantity_which_gives_its_simulated_value(tmp_path, scenario_output):
+    """A verdict row's link lands on the figure of the quantity it is a statistic of, and that quantity,
+    recomputed over the plotted window from the recorded series, gives the row's simulated value: the plot
+    shows what the row compares."""
+    from html.parser import HTMLParser
+    from cosim.report.html import build_report, last_cycle_series
+    from cosim.report.published import published_rows
+    from cosim.report.row_plots import anchor, quantity_of, split_metric
+    from cosim.results.files import open_timeseries, read_run
+
+    class Page(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.images, self.row_links, self.row = {}, [], None
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            if tag == "img" and "id" in a:
+                self.images[a["id"]] = a["src"]
+            if tag == "tr":
+                self.row = []
+            if tag == "a" and self.row is not None and not self.row:
+                self.row_links.append(a["href"])
+                self.row.append(a["href"])
+
+    folders = [scenario_output(s) for s in ("chapter3/table-3.1-scotch-yoke.yaml", "chapter3/table-3.4-slider-crank.yaml")]
+    page = Page()
+    page.feed(build_report(folders, tmp_path / "report").read_text())
+    checked = 0
+    for folder in folders:
+        run = read_run(folder)
+        name = run["summary"]["scenario"]
+        with open_timeseries(folder) as fh:
+            header = fh.readline().strip().split(",")
+        windows = {v: d["window"] for v, d in run["summary"]["variants"].items()}
+        series = last_cycle_series(folder, windows, header[1:])
+        for r in published_rows(run):
+            q = quantity_of(r.metric, header)
+            target = anchor(name, q.name if q else "torque")
+            assert f"#{target}" in page.row_links and (tmp_path / "report" / page.images[target]).is_file()
+            if q is None:
+                continue
+            t, x = series[r.variant]["time"], q.values(series[r.variant])
+            statistic = split_metric(r.metric)[1]
+            value = {"peak": np.max(np.abs(x)), "max": np.max(x), "min": np.min(x), "ptp": np.ptp(x),
+                     "rms": np.sqrt(np.trapezoid(x * x, t) / (t[-1] - t[0])), "mean": np.trapezoid(x, t) / (t[-1] - t[0])}[statistic]
+            assert value == pytest.approx(r.simulated, rel=1e-6, abs=1e-9 * max(1.0, abs(r.published))), r.metric
+            checked += 1
+    assert checked >= 20

@@ -23,14 +23,19 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
-from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, noise_floor,
-                        published_rows, row_key, shown)
+from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
+                        row_key, shown)
+from .row_plots import Quantity, anchor, quantity_figure, quantity_of
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
                 ("joint_A_peak", "N"), ("shaking_moment_rms", "N m"), ("speed_min", "rad/s"), ("speed_max", "rad/s"),
                 ("electrical_power_mean", "W"), ("cylinder_pressure_max", "Pa"), ("piston_force_peak", "N")]
 PACKAGES = ["cosim", "numpy", "scipy", "fmpy", "casadi", "pymoca", "pint", "pydantic", "CoolProp", "matplotlib", "dask"]
+
+
+#: relative slack on a window's ends when its samples are read back from timeseries.csv (10 significant digits)
+CSV_TIME_SLACK = 1e-9
 
 
 def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]) -> dict[str, dict[str, np.ndarray]]:
@@ -46,7 +51,9 @@ def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]
             if w is None:
                 continue
             t = float(row[index["time"]])
-            if w["start_time"] - 1e-12 <= t <= w["end_time"] + 1e-12:
+            # timeseries.csv keeps 10 significant digits: a window's end sample reads back up to 5e-10 of it away
+            slack = CSV_TIME_SLACK * max(1.0, abs(w["end_time"]))
+            if w["start_time"] - slack <= t <= w["end_time"] + slack:
                 bucket = out.setdefault(variant, {c: [] for c in index})
                 for c, i in index.items():
                     bucket[c].append(float(row[i]))
@@ -80,24 +87,29 @@ def provenance(runs: list[dict]) -> dict:
                                                 "wall_time_s": r["summary"]["provenance"]["wall_time_s"]} for r in runs}}
 
 
-def _torque_figure(run: dict, out: Path) -> str:
+def _quantity_figures(run: dict, rows: list[Row], out: Path) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """The run's input torque and every quantity its published rows are statistics of, each over the last
+    revolution with those rows' published values drawn on it: [(html id, image file)], and each row's link
+    (row_key -> '#id'; a row that is not a statistic of a recorded series links to the torque figure)."""
     summary = run["summary"]
+    name = summary["scenario"]
+    with open_timeseries(run["folder"]) as fh:
+        header = next(csv.reader(fh))
+    torque = Quantity("torque", ("torque",), "one")
+    quantities: dict[str, Quantity] = {"torque": torque}
+    on: dict[str, list[Row]] = {"torque": []}
+    for r in rows:
+        q = None if r.computed_by else quantity_of(r.metric, header)
+        if q is not None:
+            quantities.setdefault(q.name, q)
+            on.setdefault(q.name, []).append(r)
+    columns = list(dict.fromkeys(c for q in quantities.values() for c in q.columns))
     windows = {v: d["window"] for v, d in summary["variants"].items()}
-    series = last_cycle_series(run["folder"], windows, ["crank_angle", "torque"])
-    pyplot = plt()
-    fig, ax = pyplot.subplots(figsize=(7, 3.4))
-    scale = max((float(np.max(np.abs(s["torque"]))) for s in series.values() if len(s["torque"])), default=0.0)
-    for i, (variant, s) in enumerate(series.items()):
-        angle = np.degrees(s["crank_angle"] - s["crank_angle"][0])
-        torque, label = s["torque"], variant
-        if np.max(np.abs(torque), initial=0.0) <= noise_floor(scale):  # round-off, not data: drawn as the 0 it is
-            torque, label = np.zeros_like(torque), f"{variant}: 0 (below the {noise_floor(scale):.0e} N m noise floor)"
-        ax.plot(angle, torque, color=colour(variant, i), label=label)
-    ax.set(xlabel="crank angle over the last revolution [deg]", ylabel="input torque [N m]",
-           title=f"{summary['scenario']}: input torque")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    return save(fig, out / f"{safe_file_name(summary['scenario'])}-torque.png")
+    series = last_cycle_series(run["folder"], windows, ["crank_angle", *columns])
+    figures = [(anchor(name, q.name), quantity_figure(name, q, series, on[q.name], out)) for q in quantities.values()]
+    links = {row_key(r): f"#{anchor(name, 'torque')}" for r in rows if not r.computed_by}
+    links |= {row_key(r): f"#{anchor(name, q)}" for q, drawn in on.items() for r in drawn}
+    return figures, links
 
 
 def _time_figure(run: dict, out: Path) -> str | None:
@@ -205,11 +217,14 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     for run in runs:
         summary = run["summary"]
         name = summary["scenario"]
-        image = _torque_figure(run, out)
+        rows = published_rows(run)
+        figures, row_links = _quantity_figures(run, rows, out)
+        links |= row_links
         reproduces = summary.get("reproduces", "")
-        md += [f"## {name}", "", f"Reproduces: {reproduces}", "", f"![{name}]({image})", ""]
-        body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>",
-                 f'<img src="{html.escape(image)}" alt="{html.escape(name)} torque">']
+        md += [f"## {name}", "", f"Reproduces: {reproduces}", "", *(f"![{name}]({image})" for _, image in figures), ""]
+        body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>"]
+        body += [f'<img id="{html.escape(key)}" src="{html.escape(image)}" alt="{html.escape(name)}: {html.escape(key)}">'
+                 for key, image in figures]
         over_time = _time_figure(run, out)
         if over_time:
             md += [f"![{name} over time]({over_time})", ""]
@@ -229,11 +244,10 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
             body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
         body.append("</table>")
         md.append("")
-        rows = published_rows(run)
         all_rows += rows
         if rows:
             md += markdown_table(rows, previous) + [""]
-            body.append(html_table(rows, previous))
+            body.append(html_table(rows, previous, row_links))
     unique = distinct(all_rows)
     tally = ", ".join(f"{n} {v}" for v, n in counts(unique).items())
     again = len(all_rows) - len(unique)

@@ -217,13 +217,13 @@ def markdown_table(rows: list[Row], previous: dict[str, str] | None = None) -> l
 
 def html_table(rows: list[Row], previous: dict[str, str] | None = None, links: dict[str, str] | None = None) -> str:
     """The rows as an HTML table; a row whose verdict changed since `previous` is marked (class changed),
-    its source links to `links[source]` (the section with its plot) where given."""
+    its source links to `links[row_key]` (the plot of its quantity) or else `links[source]` (a study's report)."""
     head = "".join(f"<th>{html.escape(h)}</th>" for h in HEAD)
     body = []
     for r in rows:
         values = cells(r, previous)
         first = html.escape(values[0])
-        target = (links or {}).get(r.source)
+        target = (links or {}).get(row_key(r)) or (links or {}).get(r.source)
         if target:
             first = f'<a href="{html.escape(target)}">{first}</a>'
         changed = " class=\"changed\"" if "(changed: was" in values[8] else ""
