@@ -26,7 +26,7 @@ from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
-from ..scenario.loader import deep_merge, load_scenario
+from ..scenario.loader import deep_merge, load_scenario, merge_into
 from ..scenario.schema import key_dimension
 
 #: Short names accepted for the most swept keys.
@@ -76,13 +76,18 @@ def parse_values(text: str, limit: int | None = None) -> list[str]:
     return [f"{p} {unit}".strip() if unit and re.fullmatch(r"[-+0-9.eE]+", p) else p for p in parts]
 
 
-def set_path(tree: dict[str, Any], path: str, value: Any) -> dict[str, Any]:
-    """A copy of `tree` with the dotted key `path` set to `value` (missing mappings are created)."""
+def path_override(path: str, value: Any) -> dict[str, Any]:
+    """The dotted key `path` set to `value` as a nested override ({'drive': {'speed': value}})."""
     keys = path.split(".")
     override: dict[str, Any] = {keys[-1]: value}
     for key in reversed(keys[:-1]):
         override = {key: override}
-    return deep_merge(tree, override)
+    return override
+
+
+def set_path(tree: dict[str, Any], path: str, value: Any) -> dict[str, Any]:
+    """A copy of `tree` with the dotted key `path` set to `value` (missing mappings are created)."""
+    return deep_merge(tree, path_override(path, value))
 
 
 def get_path(tree: dict[str, Any], path: str) -> Any:
@@ -129,10 +134,10 @@ class SweepSetup:
         if "drive.speed" in overrides and tree.get("drive", {}).get("type") != "constant-speed":
             # a sweep point is a constant-speed steady-state run
             tree = {**tree, "drive": {"type": "constant-speed", "speed": overrides["drive.speed"]}}
-        for key, value in overrides.items():
+        for key, value in overrides.items():  # into the tree deep_merge made for this point
             if isinstance(value, float) and key_dimension(key) == "angle":
                 value = f"{value!r} rad"  # a computed value is SI; a placement angle must say its unit
-            tree = set_path(tree, key, value)
+            merge_into(tree, path_override(key, value))
         if tree.get("drive", {}).get("type") == "constant-speed" and not tree.get("fmus"):
             # a prescribed mechanism-only point runs whole revolutions (simulation.cycles); a coupled one
             # keeps its duration and output step, which its FMUs need to settle

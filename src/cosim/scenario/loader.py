@@ -53,12 +53,18 @@ class Scenario:
 def deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
     """Recursively apply `overrides` onto a copy of `base`; a None value replaces the whole key."""
     merged = copy.deepcopy(base)
-    for key, value in overrides.items():
-        if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = deep_merge(merged[key], value)
-        else:
-            merged[key] = copy.deepcopy(value)
+    merge_into(merged, overrides)
     return merged
+
+
+def merge_into(tree: dict[str, Any], overrides: dict[str, Any]) -> None:
+    """Recursively apply `overrides` onto `tree` itself (a tree of its own: deep_merge's copy); a None value
+    replaces the whole key; the values put in are copies."""
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(tree.get(key), dict):
+            merge_into(tree[key], value)
+        else:
+            tree[key] = copy.deepcopy(value)
 
 
 #: a validator's message that starts with this names the key below the validated one ("@units.c2: ...")

@@ -6,6 +6,7 @@ taken as SI. Every model forbids unknown keys, so a misspelt key is an error, no
 
 from __future__ import annotations
 
+import functools
 import re
 import typing
 from dataclasses import dataclass
@@ -831,6 +832,7 @@ def unit_key(path: str, units: list[str] | None = None) -> str:
     return ".".join(["mechanism", "units", *parts[3:]])
 
 
+@functools.lru_cache(maxsize=1024)
 def key_dimension(path: str) -> str | None:
     """The dimension of the scenario key `path` (e.g. 'drive.speed' -> 'angular_velocity'), None when the
     key is not a quantity of the schema (a name, a count, a mapping or no key at all)."""
