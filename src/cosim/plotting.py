@@ -26,9 +26,11 @@ def plt():
     return plt
 
 
-def save(fig, path: Path, dpi: int = 110) -> str:
-    """Write a figure atomically as PNG; returns its file name for the Markdown link."""
-    fig.tight_layout()
+def save(fig, path: Path, dpi: int = 110, tight: bool = True) -> str:
+    """Write a figure atomically as PNG (laid out tight, unless its own margins are set: `tight` False);
+    returns its file name for the Markdown link."""
+    if tight:
+        fig.tight_layout()
     tmp = path.with_name(f".{path.name}.tmp.png")
     fig.savefig(tmp, dpi=dpi)
     tmp.replace(path)

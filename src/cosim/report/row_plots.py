@@ -19,7 +19,7 @@ import numpy as np
 from ..plotting import colour, plt, save
 from ..results.files import safe_file_name
 from ..results.metrics import metric_unit
-from .published import Row, noise_floor
+from .published import Row, noise_floor, shown
 
 #: the statistics of results.metrics a metric name can end in
 STATISTICS = ("peak", "rms", "min", "max", "ptp", "mean")
@@ -115,7 +115,7 @@ def quantity_figure(scenario: str, quantity: Quantity, series: dict[str, dict[st
         for r in (r for r in rows if r.variant == panel):
             statistic = split_metric(r.metric)[1]
             level = published_level(statistic, r.published, curves.get(r.variant, np.zeros(0)))
-            simulated = "-" if r.simulated is None else f"{r.simulated:.4g}"
+            simulated = "-" if r.simulated is None else shown(r.simulated, max(abs(r.published), scale), "{:.4g}")
             ax.axhline(level, color=colours.get(r.variant, "black"), lw=0.9, ls=LINE_STYLES[statistic],
                        label=f"{r.metric}: published {r.published:.4g}, cosim {simulated}"
                              + (" (from the curve's minimum)" if statistic == "ptp" else ""))
@@ -128,4 +128,8 @@ def quantity_figure(scenario: str, quantity: Quantity, series: dict[str, dict[st
         ax.set_visible(False)
     if rows:
         fig.suptitle(f"{scenario}: {quantity.name}; published values as lines (peak/max dashed, min dash-dot, RMS dotted)", fontsize=10)
-    return save(fig, out / f"{safe_file_name(scenario)}-{safe_file_name(quantity.name)}.png", dpi=FIGURE_DPI)
+    # fixed margins (a tight layout measures every panel's text first: a third of the figure's time)
+    height = 3.4 * nrows
+    fig.subplots_adjust(left=0.9 / fig.get_figwidth(), right=0.98, bottom=0.55 / height,
+                        top=1 - (0.6 if rows else 0.35) / height, wspace=0.08, hspace=0.45)
+    return save(fig, out / f"{safe_file_name(scenario)}-{safe_file_name(quantity.name)}.png", dpi=FIGURE_DPI, tight=False)

@@ -71,7 +71,7 @@ def _gas_properties_section(build_up, exports) -> list[str]:
 
 
 #: how long the 10 bar tank is given to fill from ambient, and the output step of that run
-CREEP_DURATION, CREEP_STEP = "14 s", "2 ms"
+CREEP_DURATION, CREEP_STEP = "12 s", "2 ms"
 
 
 def tank_creep_to_10_bar(gas: str) -> dict[str, float]:
@@ -88,17 +88,16 @@ def tank_creep_to_10_bar(gas: str) -> dict[str, float]:
 
 def _gas_spring_paragraph(exports) -> list[str]:
     """Why the 10 bar spline is a gas spring, from runs: the tank from ambient, and the pre-charged export."""
-    def creep(gas: str) -> str:
-        c = tank_creep_to_10_bar(gas)
-        if np.isnan(c["reached_at"]):
-            return (f"creeps to {c['max_gauge'] / BAR:.2f} bar gauge after {c['duration']:.0f} s and the relief"
-                    " valve never opens")
-        return f"just reaches 10.0 bar after {c['reached_at']:.1f} s"
+    creep = tank_creep_to_10_bar("fmu")
+    if np.isnan(creep["reached_at"]):
+        filled = (f"creeps to {creep['max_gauge'] / BAR:.2f} bar gauge after {creep['duration']:.0f} s and the relief"
+                  " valve never opens")
+    else:
+        filled = f"just reaches 10.0 bar after {creep['reached_at']:.1f} s"
     ten = exports["relief-10bar"].metrics
     return ["", "**The 10 bar curve is a gas spring, not a compressor.** With the 62 cm^3 dead volume the stage"
-            f" barely reaches the 10 bar setting: from ambient at 84.69 rad/s the tank {creep('fmu')} with Table"
-            f" 5.1's perfect gas (with CoolProp's cp(T) it {creep('coolprop')}). The spline export therefore"
-            " pre-charges the tank to 11 bar absolute, and in that state the stage delivers"
+            f" barely reaches the 10 bar setting: from ambient at 84.69 rad/s the tank {filled}. The spline export"
+            " therefore pre-charges the tank to 11 bar absolute, and in that state the stage delivers"
             f" {ten['delivered_mass_per_cycle'] * 1e3:.2g} g per revolution ({100 * ten['volumetric_efficiency']:.2g} %"
             " volumetric efficiency, table above): the piston compresses and re-expands nearly the same gas. The"
             " 10 bar panel of Fig. 5.7 shows the torque of that gas spring, which is why its springless resonance"
