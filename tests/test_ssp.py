@@ -194,10 +194,46 @@ def test_one_level_of_nested_system_is_flattened(tmp_path, integrator_fmu, gain_
 
 # ---------------------------------------------------------------------------- peer engines
 
-def test_the_same_ssp_gives_libcosims_numbers(decay, tmp_path):
-    ours = cosim.run_ssp(decay)
-    theirs = libcosim_run(decay, 1.0, [("integrator", "x"), ("gain", "y")], tmp_path)
+def _real(name: str, value: float) -> str:
+    return f'<ssv:Parameter name="{name}"><ssv:Real value="{value!r}"/></ssv:Parameter>'
+
+
+def _integrator(name: str, x0: float) -> str:
+    return component(name, "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"), _real("x0", x0))
+
+
+def _gain(name: str, k: float) -> str:
+    return component(name, "resources/Gain.fmu", connector("u", "input") + connector("y", "output"), _real("k", k))
+
+
+#: systems of other shapes than the decay loop (libcosim 0.0.6 applies linear transformations but not SSP's unit
+#: conversion, so the mm -> m scaling is a transformation here, as in decay_system)
+SHAPES = {
+    "decay": decay_system(),
+    # one output into two inputs, a transformation with an offset into a second integrator that feeds nothing
+    "fan-out with an offset": ssd(
+        _integrator("i", 1.0) + _gain("g1", -1.0) + _gain("g2", 0.5) + _integrator("j", 0.0),
+        connection("i.x", "g1.u", 0.001) + connection("i.x", "g2.u", 0.001) + connection("g1.y", "i.u")
+        + '<ssd:Connection startElement="g2" startConnector="y" endElement="j" endConnector="u">'
+          '<ssc:LinearTransformation factor="2.0" offset="0.25"/></ssd:Connection>', stop=0.7, step=0.02),
+    # four components in a ring (an oscillator through two integrators), a finer step
+    "four in a ring": ssd(
+        _integrator("a", 1.0) + _gain("k1", -2.0) + _integrator("b", 0.5) + _gain("k2", 1.5),
+        connection("a.x", "k1.u", 0.001) + connection("k1.y", "b.u") + connection("b.x", "k2.u", 0.001)
+        + connection("k2.y", "a.u"), stop=2.0, step=0.005),
+}
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_the_same_ssp_gives_libcosims_numbers(shape, tmp_path, integrator_fmu, gain_fmu):
+    ssp = package(tmp_path / "system.ssp", SHAPES[shape],
+                  {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    ours = cosim.run_ssp(ssp)
+    recorded = [tuple(c.split(".")) for c in ours.series if c != "time"]
+    assert len(recorded) >= 2
+    theirs = libcosim_run(ssp, float(ours.series["time"][-1]), recorded, tmp_path)
     for (component_name, variable), (t, values) in theirs.items():
+        assert len(t) >= len(ours.series["time"]) - 1
         mine = ours.series[f"{component_name}.{variable}"]
         index = np.searchsorted(ours.series["time"], t - 1e-12)
         np.testing.assert_allclose(ours.series["time"][index], t, rtol=0, atol=1e-15)
