@@ -276,3 +276,28 @@ def test_each_row_links_to_the_plot_of_its_quantity_which_gives_its_simulated_va
             assert value == pytest.approx(r.simulated, rel=1e-6, abs=1e-9 * max(1.0, abs(r.published))), r.metric
             checked += 1
     assert checked >= 20
+
+
+def test_every_row_says_the_reading_it_uses(tmp_path):
+    """A row's reading: the metric's definition, then the scenario's published_reading (or the row's own
+    reading) where the text leaves a choice; summary.json records it, the report shows it in its column."""
+    from cosim.report.published import Row
+    from cosim.results.metrics import metric_definition
+    assert metric_definition("rod_force_ptp") == "largest minus least rod_force over the last full revolution"
+    assert metric_definition("joint_A_x_rms") == "time RMS of joint_A_x over the last full revolution"
+    assert metric_definition("work_positive_per_cycle").startswith("positive input work")
+    row = Row("s", "v", "torque_rms", 1.0, 1.0, 0.0, 0.01, "reproduced", reading="speeds as the motor's")
+    assert row.read_as == "time RMS of torque over the last full revolution; speeds as the motor's"
+    assert Row("s", "v", "optimum", 1.0, 1.0, 0.0, 0.01, "reproduced", computed_by="chapter2").read_as == \
+        "computed by the chapter2 study"
+    text = (SCENARIOS / "chapter3/table-3.1-slider-crank.yaml").read_text()
+    text = text.replace("published:", "published_reading: \"a reading for the test\"\npublished:", 1)
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert run_cli("run", str(path), "--out", str(out), "-q").returncode == 0
+    rows = json.loads((out / "summary.json").read_text())["published_rows"]
+    assert rows and all(r["reading"] == "a reading for the test" for r in rows)
+    assert run_cli("report", str(out), "--out", str(tmp_path / "r")).returncode == 0
+    page = (tmp_path / "r" / "index.html").read_text()
+    assert "<th>reading</th>" in page and "; a reading for the test</td>" in page

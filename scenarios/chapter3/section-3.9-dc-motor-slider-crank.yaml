@@ -21,6 +21,7 @@ simulation: {duration: 3 s, output_step: 0.5 ms, rtol: 1e-9}
 variants:
   conventional: {spring: null}
   resonance: {}
+published_reading: "speed range read off Fig. 3.24 (0.03 rad/s), RMS motor torque off Fig. 3.25"
 published:   # Fig. 3.24 speed range (0.03 rad/s), Fig. 3.25 RMS motor torque
   conventional: {speed_min: {value: 29.96, tolerance: 0.001}, speed_max: {value: 30.35, tolerance: 0.001},
                  torque_rms: {value: 1.49, expect: deviates, cause: "motor model inside ADAMS not documented"}}

@@ -18,6 +18,7 @@ variants:
   vertical: {mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
   horizontal: {mechanism: {gravity: [0, -9.81 m/s^2, 0]}}
   inclined: {mechanism: {gravity: [-6.9367 m/s^2, 0, -6.9367 m/s^2]}}
+published_reading: "horizontal: gravity along -y; inclined: gravity at 45 deg between -x and -z (fitted)"
 published_tolerance: 0.015
 published:   # Table 2.2 (two decimals printed)
   no-gravity: {torque_peak: {value: 1.79, rounding: 0.005, same_as: table-3.1-slider-crank/conventional/torque_peak},

@@ -25,6 +25,7 @@ variants:
   c-resonance: {mechanism: {slider: {damping: 5 N*s/m}}}
   d-conventional: {spring: null, mechanism: {slider: {damping: 5 N*s/m}}, friction: *joints}
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: *joints}
+published_reading: "friction in the joint types Table 3.2 names: A revolute and B cylindrical on the 10 mm pin radius (B also sliding), C in-line without friction, E translational sliding; work per cycle as the net input work"
 published_tolerance: 0.015
 published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J], two decimals printed)
   a-conventional: {torque_peak: {value: 1.56, rounding: 0.005, same_as: table-3.1-scotch-yoke/conventional/torque_peak},

@@ -22,6 +22,7 @@ variants:
   c-resonance: {mechanism: {slider: {damping: 5 N*s/m}}}
   d-conventional: {spring: null, mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
   d-resonance: {mechanism: {slider: {damping: 5 N*s/m}}, friction: {static: 0.5, dynamic: 0.25, pin_radius: 10 mm}}
+published_reading: "planar joints (ADAMS' bending and overlap terms vanish in one plane); work per cycle as the net input work"
 published_tolerance: 0.015
 # ADAMS' bending and overlap terms, tried (issue 24): friction = mu (|F| + |T_bending| / overlap + |T_torsion| / arm)
 # in the translational and cylindrical joints (Table 3.2: B cylindrical, C spherical, D translational; Table 2.1's

@@ -23,6 +23,7 @@ connections:
   - [cylinder.F_piston, mechanism.slider_force]
 drive: {type: constant-speed, speed: 84.69 rad/s}
 simulation: {duration: 4 s, output_step: 0.2 ms, rtol: 1e-7, atol: 1e-9}
+published_reading: "pressures gauge, against Amesim's 1.013 bar reference (Table 5.1 component 16); Table 5.1's perfect gas"
 published:   # Fig. 5.3 (gauge pressure, as Amesim's)
   base:
     # the dead volume was chosen on this value: it reads fitted

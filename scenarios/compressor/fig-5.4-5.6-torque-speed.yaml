@@ -19,6 +19,7 @@ variants:
   resonance: {}
 sweep: {parameters: {drive.speed: "10:150:1 rad/s"}, metrics: [torque_rms, torque_peak, power_positive_mean]}
 tune: {vary: drive.speed, bounds: [40 rad/s, 120 rad/s], minimise: torque_rms, variants: [resonance]}
+published_reading: "M = 1.5 kg as the whole slider (crosshead, rod end and piston), the two 6.25 kN/m springs in parallel; resonance as the RMS-torque minimum; the text's powers as the peak instantaneous positive power"
 published:   # Figs. 5.4-5.6 (the text: "approximately 300 W", "around 1400 W")
   resonance:
     resonant_speed: {value: 84.69, computed_by: compressor, source: "Fig. 5.4, text", expect: deviates,

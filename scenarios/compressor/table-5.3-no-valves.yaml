@@ -16,6 +16,7 @@ simulation: {cycles: 2, samples_per_cycle: 1440}
 variants:   # the crank speed is the row's omega_r / 2.5
   conventional: {spring: null}
   spring: {}
+published_reading: "the table's speeds as the motor's, the crank's through the belt ratio 2.5 (not given; the table's own forces support it over the crank's); rod force on the sensor of Fig. 5.8b, negative pulls the slider"
 published:   # Table 5.3, row "w/o valves" (rod force on the sensor of Fig. 5.8b; negative pulls the slider)
   conventional:
     rod_force_min: {value: "-99.84 N", source: "Table 5.3", expect: deviates, cause: &asym "the measured pulling and pushing forces are nearly equal (|F_min| / F_max = 1.07 w/o spring); the model's slider-crank, with Table 5.2's 50 mm crank and 168 mm rod (r / l = 0.30), pulls harder at TDC than it pushes at BDC (1.8 : 1): the prototype's rod, guide friction and sensor mounting are not given"}

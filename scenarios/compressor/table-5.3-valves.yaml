@@ -30,6 +30,7 @@ variants:   # the crank speed is the row's omega_r / 2.5
   1bar-126.4-spring: {}
   1bar-141.8-conventional: {spring: null, drive: {speed: 56.72 rad/s}}
   1bar-141.8-spring: {drive: {speed: 56.72 rad/s}}
+published_reading: "the table's speeds as the motor's, the crank's through the belt ratio 2.5 (not given; the table's own forces support it over the crank's); rod force on the sensor of Fig. 5.8b, negative pulls the slider"
 published:   # Table 5.3, rows with the valves (rod force on the sensor of Fig. 5.8b; negative pulls the slider)
   0bar-conventional:
     rod_force_min: {value: "-134.64 N", source: "Table 5.3"}

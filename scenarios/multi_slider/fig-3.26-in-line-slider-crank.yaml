@@ -22,6 +22,7 @@ simulation: {output_step: 1 ms, keep: [crank_angle, crank_speed, crank_accelerat
 variants:
   conventional: {mechanism: {layout: {unit: {spring: null}}}}
   resonance: {}
+published_reading: "resonance as the ramp speed of the narrowest per-revolution torque range (the figure's envelope)"
 published:   # Section 3.10's text on Fig. 3.26 (one value per kind; the opposed layout is in the study report)
   resonance:
     resonance_speed: {value: 32, rounding: 1, computed_by: multi_slider, source: "Section 3.10, text: approximately 32 rad/s (Fig. 3.26)",

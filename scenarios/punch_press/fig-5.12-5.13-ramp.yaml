@@ -19,6 +19,7 @@ variants:
   gravity-conventional: {spring: null, mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
   gravity-without-preload: {spring: {preload: 0 N}, mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
   gravity-with-preload: {mechanism: {gravity: [-9.81 m/s^2, 0, 0]}}
+published_reading: "the narrow region as the speed of the ramp's narrowest per-revolution torque range"
 published:   # Fig. 5.12, text: "a narrow region near 17.1 rad/s"
   resonance:
     narrow_region_speed: {value: 17.1, rounding: 0.05, computed_by: punch_press, source: "Fig. 5.12, text",

@@ -25,6 +25,7 @@ variants:
   # every one within 1.6 %, but its natural frequency sqrt(k / (m2 + m3)) is 18.5 rad/s, not the 17.1 rad/s
   # of the text and Fig. 5.12 (cosim study punch_press judges it against resonance-published's values)
   resonance-two-parameter: {spring: {stiffness: 15216.8 N/m, preload: 297.89 N}}
+published_reading: "the tables' x is cosim's y (across the slider axis) and their y cosim's x"
 published:   # Table 5.5, Table 5.6 (published x = cosim y, across the slider axis)
   # the crank's centre of mass (4.5 mm; Table 5.4 gives none) was chosen on joint A's force across the slider
   # axis: those two values are fitted, not reproduced

@@ -18,6 +18,7 @@ simulation: {cycles: 2, samples_per_cycle: 7200}
 variants:
   conventional: {spring: null}
   resonance: {}
+published_reading: "the table's rotational work per cycle as the positive-only work of Eq. 3.13"
 published:   # Table 5.8; its "rotational work per cycle" is the positive-only work of Eq. 3.13
   conventional:
     torque_peak: {value: 191.39, expect: deviates, cause: &blanking "the blanking curve of Fig. 5.17 is not given numerically; a 10.3 kN / 10 J curve acts over the last 1.9 mm before BDC, where the crank has little lever, so peak torque and work are lower"}

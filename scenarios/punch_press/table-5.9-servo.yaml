@@ -27,6 +27,7 @@ variants:
   resonance: {}
   conventional-punching: {spring: null, load: {type: blanking, peak_force: 10.3 kN, work: 10 J}}
   resonance-punching: {load: {type: blanking, peak_force: 10.3 kN, work: 10 J}}
+published_reading: "the meter's active power of phase L1 as the window average of u i (Eq. 5.10), compared with P_el / 3 (a balanced feed)"
 published:   # Table 5.9: measured active power of phase L1 (compared with P_el / 3, a balanced feed)
   conventional:
     electrical_power_per_phase_rms: {value: 243.2, expect: deviates, cause: &prototype "measured on the prototype: its motor, drive and friction losses (about 200 W) are not modelled, and the servo parameters are assumptions (docs/scenarios.md); the direction of the mean-power reduction is the comparable result"}

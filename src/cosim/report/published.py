@@ -37,6 +37,15 @@ class Row:
     computed_by: str = ""  # a study that computes the quantity (else a run metric)
     unit: str = ""  # the value's SI unit where the metric's name does not give it
     same_as: str = ""  # SCENARIO/VARIANT/METRIC of the same computation published in another table
+    reading: str = ""  # how the published number is read where the text leaves a choice
+
+    @property
+    def read_as(self) -> str:
+        """The reading a reader sees: what the metric is (a run metric's definition, or the study computing
+        it), and the declared reading of the published number."""
+        from ..results.metrics import metric_definition
+        what = f"computed by the {self.computed_by} study" if self.computed_by else metric_definition(self.metric)
+        return "; ".join(part for part in (what, self.reading) if part) or "-"
 
     @property
     def allowance(self) -> float:
@@ -101,7 +110,8 @@ def rows_for(source: str, published: dict[str, dict[str, dict[str, Any]]], defau
                             metrics.get(variant, {}).get(metric), float(entry.get("rounding") or 0.0),
                             float(default_tolerance if tolerance is None else tolerance),
                             entry.get("expect", "reproduced"), entry.get("cause", ""), entry.get("fitted"),
-                            entry.get("source", ""), study, entry.get("unit", ""), entry.get("same_as", "")))
+                            entry.get("source", ""), study, entry.get("unit", ""), entry.get("same_as", ""),
+                            entry.get("reading", "")))
     return rows
 
 
@@ -117,7 +127,7 @@ def scenario_rows(scenario, runs: dict, study: str = "", extra: dict[str, dict[s
 
 #: the fields of a Row as summary.json records them (`row_record`), besides its computed verdict
 _ROW_FIELDS = ("source", "variant", "metric", "published", "simulated", "rounding", "tolerance", "expect", "cause",
-               "fitted", "where", "computed_by", "unit", "same_as")
+               "fitted", "where", "computed_by", "unit", "same_as", "reading")
 
 
 def row_record(r: Row) -> dict[str, Any]:
@@ -163,7 +173,7 @@ def shown(value: float, scale: float, fmt: str = "{:.5g}") -> str:
 
 
 HEAD = ["source", "variant", "metric", "unit", "published", "cosim", "deviation", "allowance", "verdict",
-        "cause / fitted"]
+        "cause / fitted", "reading"]
 
 
 def row_key(r: Row) -> str:
@@ -207,7 +217,7 @@ def cells(r: Row, previous: dict[str, str] | None = None) -> list[str]:
             f"{r.published:.5g}",
             "-" if r.simulated is None else shown(r.simulated, r.published),
             "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
-            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", verdict, r.explanation]
+            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", verdict, r.explanation, r.read_as]
 
 
 def markdown_table(rows: list[Row], previous: dict[str, str] | None = None) -> list[str]:

@@ -18,11 +18,9 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import safe_file_name
-from ..results.metrics import metric_unit
+from ..results.metrics import metric_unit, split_metric
 from .published import Row, noise_floor, shown
 
-#: the statistics of results.metrics a metric name can end in
-STATISTICS = ("peak", "rms", "min", "max", "ptp", "mean")
 #: resolution of these figures: a reproduce writes about 70 of them, its whole output is held under 100 MB
 FIGURE_DPI = 90
 #: how a published statistic's level is drawn (the legend names each line too)
@@ -42,13 +40,6 @@ class Quantity:
         if self.combine == "magnitude":
             return np.hypot(parts[0], parts[1])
         return np.sum(parts, axis=0) if self.combine == "sum" else parts[0]
-
-
-def split_metric(metric: str) -> tuple[str, str] | None:
-    """(quantity name, statistic) of a run metric, or None when it is not a statistic of a series
-    (`work_per_cycle`, a study's quantity, a metric at an operating point)."""
-    base, _, statistic = metric.rpartition("_")
-    return (base, statistic) if base and statistic in STATISTICS and " " not in metric else None
 
 
 def quantity_of(metric: str, header: list[str]) -> Quantity | None:

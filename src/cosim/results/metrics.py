@@ -304,3 +304,29 @@ def metric_unit(name: str) -> str:
         if base == ending or base.endswith(ending) or base.startswith(ending):
             return unit
     return ""
+
+
+#: the statistics a metric name can end in (`<quantity>_<statistic>`), and what each takes of its quantity
+STATISTICS = {"peak": "largest |x| of", "rms": "time RMS of", "min": "least", "max": "largest", "ptp": "largest minus least",
+              "mean": "time mean of"}
+#: what the metrics that are not a statistic of one series are
+_DEFINITIONS = {"work_per_cycle": "input work over the last full revolution (the torque integrated over the angle)",
+                "work_positive_per_cycle": "positive input work over the last full revolution (Eq. 3.13's)",
+                "power_positive_mean": "mean of the positive part of the input power over the last full revolution",
+                "cycle_period": "duration of the last full revolution"}
+
+
+def split_metric(metric: str) -> tuple[str, str] | None:
+    """(quantity, statistic) of a run metric named `<quantity>_<statistic>`, or None when it is not a statistic of
+    one series (`work_per_cycle`, a study's quantity, a metric at an operating point)."""
+    base, _, statistic = metric.rpartition("_")
+    return (base, statistic) if base and statistic in STATISTICS and " " not in metric else None
+
+
+def metric_definition(metric: str) -> str:
+    """What a run metric is, in words ("" for a name that says no more than itself)."""
+    split = split_metric(metric)
+    if split is not None:
+        quantity, statistic = split
+        return f"{STATISTICS[statistic]} {quantity} over the last full revolution"
+    return _DEFINITIONS.get(metric.rsplit(".", 1)[-1], "")

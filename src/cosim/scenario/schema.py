@@ -715,6 +715,8 @@ class PublishedValue(Strict):
     unit: str = Field("", description="the SI unit of the value, where its name does not say it (a study's quantity)")
     same_as: str = Field("", description="SCENARIO/VARIANT/METRIC: the same computation published again in another "
                                          "table (shown and checked here, counted once)")
+    reading: str = Field("", description="how the published number is read where the text leaves a choice (whose "
+                                         "speed, which average, which axis); default the scenario's published_reading")
 
     @model_validator(mode="before")
     @classmethod
@@ -760,6 +762,25 @@ class ScenarioSpec(Strict):
         None, description="published values per variant and metric, for the report: a number or {value, tolerance, absolute, note}")
     published_tolerance: float = Field(0.015, ge=0, le=0.02,
                                        description="model tolerance of the published values (relative, at most 2 %)")
+    published_reading: str = Field("", description="the reading of every published value of this scenario that does "
+                                                   "not state its own (`reading`)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _readings(cls, data: Any) -> Any:
+        """Every published value without its own reading takes the scenario's `published_reading`."""
+        if not (isinstance(data, dict) and isinstance(data.get("published_reading"), str) and data["published_reading"]
+                and isinstance(data.get("published"), dict)):
+            return data
+        published = {}
+        for variant, values in data["published"].items():
+            if isinstance(values, dict):
+                values = {m: {"value": e} if isinstance(e, (int, float, str)) and not isinstance(e, bool) else e
+                          for m, e in values.items()}
+                values = {m: {**e, "reading": e.get("reading") or data["published_reading"]} if isinstance(e, dict) else e
+                          for m, e in values.items()}
+            published[variant] = values
+        return {**data, "published": published}
 
     @model_validator(mode="after")
     def _multi_slider(self) -> "ScenarioSpec":

@@ -69,7 +69,8 @@ def blanking_position(progress: bool) -> tuple[list, list[str]]:
                             "with the punch placed where the conventional peak torque is the published one, the other "
                             "values still differ: the blanking curve's shape of Fig. 5.17 is read off the figure, not "
                             "given, and the text does not say how its work is spread",
-                            where="Table 5.8, blanking position read off the conventional peak", computed_by="punch_press"))
+                            where="Table 5.8, blanking position read off the conventional peak", computed_by="punch_press",
+                            reading=p.reading))
     md = ["Where the punch breaks through is not given; the peak torques depend on it strongly (the crank's lever "
           "grows away from BDC), the net work not at all:", "",
           "| above BDC | conventional peak / RMS / work+ / net | resonance peak / RMS / work+ / net |", "| --- | --- | --- |"]
@@ -104,14 +105,14 @@ def two_parameter_rows(const: dict) -> list:
     for metric, p in scenario.spec.published["resonance-published"].items():
         rows.append(Row(scenario.name, "resonance-two-parameter", metric, p.value, run.metrics.get(metric),
                         p.rounding or 0.0, scenario.spec.published_tolerance, "fitted", fitted=fitted,
-                        where="Tables 5.5-5.6, two-parameter reading", computed_by="punch_press"))
+                        where="Tables 5.5-5.6, two-parameter reading", computed_by="punch_press", reading=p.reading))
     speed = ramp.spec.published["resonance"]["narrow_region_speed"]
     rows.append(Row(scenario.name, "resonance-two-parameter", "natural_frequency_estimate", speed.value, spring,
                     speed.rounding or 0.0, scenario.spec.published_tolerance, "not reproducible",
                     cause=("the spring that reproduces all 14 resonance values has its natural frequency at "
                            f"{spring:.2f} rad/s, the text and Fig. 5.12 put the resonance at 17.1 rad/s: the "
                            "published values contradict each other under this model"),
-                    where="Fig. 5.12 vs Tables 5.5-5.6", computed_by="punch_press"))
+                    where="Fig. 5.12 vs Tables 5.5-5.6", computed_by="punch_press", reading=speed.reading))
     return rows
 
 
@@ -139,7 +140,8 @@ def saving_rows(servo: dict) -> list:
                                "with the current: the motor's copper and the drive's conduction losses fall with the "
                                "smaller torque at resonance, and the servo model's loss parameters are assumptions "
                                "(docs/drive-assumptions.md)"),
-                        where="Table 5.9 (conventional minus resonance)", computed_by="punch_press"))
+                        where="Table 5.9 (conventional minus resonance)", computed_by="punch_press",
+                        reading=p_conv.reading))
     return rows
 
 
