@@ -39,25 +39,26 @@ CSV_TIME_SLACK = 1e-9
 
 
 def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]) -> dict[str, dict[str, np.ndarray]]:
-    """The given columns over each variant's summary window, from timeseries.csv."""
-    out: dict[str, dict[str, list]] = {}
+    """The given columns (those the run recorded) over each variant's summary window, from timeseries.csv
+    (parsed by numpy: variant names are plain names, every other field a number)."""
+    import io
     with open_timeseries(folder) as fh:
-        reader = csv.reader(fh)
-        header = next(reader)
-        index = {c: header.index(c) for c in ["time", *columns] if c in header}
-        for row in reader:
-            variant = row[0]
-            w = windows.get(variant)
-            if w is None:
-                continue
-            t = float(row[index["time"]])
-            # timeseries.csv keeps 10 significant digits: a window's end sample reads back up to 5e-10 of it away
-            slack = CSV_TIME_SLACK * max(1.0, abs(w["end_time"]))
-            if w["start_time"] - slack <= t <= w["end_time"] + slack:
-                bucket = out.setdefault(variant, {c: [] for c in index})
-                for c, i in index.items():
-                    bucket[c].append(float(row[i]))
-    return {v: {c: np.asarray(vals) for c, vals in cols.items()} for v, cols in out.items()}
+        header = fh.readline().rstrip("\r\n").split(",")
+        body = fh.read()
+    names = list(dict.fromkeys(c for c in ["time", *columns] if c in header))
+    if not body.strip() or not windows:
+        return {}
+    data = np.loadtxt(io.StringIO(body), delimiter=",", usecols=[header.index(c) for c in names], ndmin=2)
+    variants = np.array([line.split(",", 1)[0] for line in body.splitlines() if line])
+    t = data[:, 0]
+    out = {}
+    for variant, w in windows.items():
+        # timeseries.csv keeps 10 significant digits: a window's end sample reads back up to 5e-10 of it away
+        slack = CSV_TIME_SLACK * max(1.0, abs(w["end_time"]))
+        rows = (variants == variant) & (t >= w["start_time"] - slack) & (t <= w["end_time"] + slack)
+        if rows.any():
+            out[variant] = {c: data[rows, i] for i, c in enumerate(names)}
+    return out
 
 
 def _git_commit() -> str:
