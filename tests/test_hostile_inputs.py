@@ -131,7 +131,7 @@ def test_unreachable_dask_scheduler_fails_fast(tmp_path):
     started = time.monotonic()
     proc = run_cli("sweep", SWEEP, "--param", "drive.speed=20:30:5rad/s", "--scheduler", "tcp://127.0.0.1:1",
                    "--out", str(tmp_path / "o"), "-q")
-    assert time.monotonic() - started < 15
+    assert time.monotonic() - started < 4  # a refused port fails at once, not after the Client's 5 s of retries
     check_one_line(proc, 1, "cannot connect")
 
 

@@ -446,6 +446,7 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
             except ImportError:
                 raise InputError("--scheduler needs the dask extra: pip install 'cosim[dask]'") from None
             try:
+                _refused_at_once(scheduler)
                 client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT}s")
             except (OSError, TimeoutError) as exc:
                 raise RunError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
@@ -462,6 +463,22 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
     finally:
         bar.close()
     return [r for r in results if r is not None]
+
+
+def _refused_at_once(address: str) -> None:
+    """OSError when a plain-TCP scheduler address refuses the connection (nothing listens there): Dask's
+    Client would retry it for its whole connect timeout. Any other outcome is left to the Client."""
+    import socket
+    match = re.fullmatch(r"(?:tcp://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]+):(\d{1,5})", address)
+    if match is None:
+        return
+    host, port = match.group(1).strip("[]"), int(match.group(2))
+    try:
+        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
+    except ConnectionRefusedError:
+        raise
+    except OSError:
+        return  # unreachable or slow: the Client's own timeout decides
 
 
 def check_scheduler(address: str) -> None:
