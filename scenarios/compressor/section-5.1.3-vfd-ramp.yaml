@@ -28,7 +28,9 @@ connections:
   - [mechanism.crank_speed, motor.w]
   - [motor.tau, mechanism.crank_torque]
 drive: {type: torque, initial_speed: 0 rad/s}
-simulation: {duration: 18 s, output_step: 1 ms, rtol: 1e-7, atol: 1e-9,
+# rtol 1e-6: the ramp's least rod-force swing (26.774 rad/s, -11.92 %) is the same as with 1e-7 to 1e-6
+# relative (measured), at 0.7x the run time
+simulation: {duration: 18 s, output_step: 1 ms, rtol: 1e-6, atol: 1e-8,
              keep: [crank_angle, crank_speed, torque, drive_torque, rod_force, motor.P_el, cylinder.p_cyl]}
 variants:
   conventional: {spring: null}
