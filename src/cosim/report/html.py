@@ -14,6 +14,7 @@ import csv
 import html
 import json
 import platform
+import re
 import subprocess
 from datetime import datetime, timezone
 from importlib import metadata
@@ -155,15 +156,52 @@ def _shown(value: float, scale: float) -> str:
     return shown(value, scale, "{:.4g}")
 
 
+#: a table or figure named in a row's source text ("Fig. 5.6b, text", "Tables 5.5-5.6, two-parameter reading")
+_NAMED = re.compile(r"\b(Tables?|Figs?\.|Sections?)\s*(\d+(?:\.\d+)+)[a-z]?(?:\s*-\s*(\d+(?:\.\d+)+))?")
+#: ... or in a scenario's name (table-3.1-slider-crank, fig-5.12-5.13-ramp, design-table-3.3-..., chapter4-...)
+_NAMED_BY_FILE = re.compile(r"^(?:design-)?(table|fig|section)-(\d+(?:\.\d+)+)(?:-(\d+\.\d+)(?=-|$))?")
+_KINDS = {"table": "Table", "tables": "Table", "fig": "Fig.", "fig.": "Fig.", "figs.": "Fig.", "section": "Section",
+          "sections": "Section"}
+
+
+def _dissertation_item(r: Row) -> str:
+    """The dissertation's table or figure a row's value is published in: the first table or figure its source
+    text names (a section only when it names neither), else the one its scenario is named after, else the
+    scenario (or study) itself."""
+    found = [m for m in _NAMED.finditer(r.where)]
+    match = next((m for m in found if not m.group(1).startswith("Section")), found[0] if found else None)
+    if match is None:
+        match = _NAMED_BY_FILE.match(r.source)
+    if match is None:
+        return r.source
+    kind, first, last = _KINDS[match.group(1).lower()], match.group(2), match.group(3)
+    if not last:
+        return f"{kind} {first}"
+    return f"{'Tables' if kind == 'Table' else 'Figs.' if kind == 'Fig.' else 'Sections'} {first}-{last}"
+
+
+def _item_order(item: str) -> tuple:
+    """Dissertation order: by chapter and number, then by name; what names no number last."""
+    numbers = re.findall(r"\d+", item)
+    return (0, *map(int, numbers[:3]), item) if numbers else (1, item)
+
+
 def _group_of(r: Row) -> str:
-    """The table or figure a row belongs to: the scenario (or study) and its source where it names one."""
-    return f"{r.source} ({r.where})" if r.where else r.source
+    """The scoreboard's row of a value: the dissertation's table or figure, with the scenarios (or studies)
+    that give its values."""
+    return _dissertation_item(r)
 
 
 def _grouped(rows: list[Row]) -> dict[str, list[Row]]:
-    groups: dict[str, list[Row]] = {}
+    """Rows by the table or figure they are published in (`_dissertation_item`), in the dissertation's order;
+    each group named with the scenarios its rows come from."""
+    items: dict[str, list[Row]] = {}
     for r in rows:
-        groups.setdefault(_group_of(r), []).append(r)
+        items.setdefault(_group_of(r), []).append(r)
+    groups = {}
+    for item in sorted(items, key=_item_order):
+        sources = ", ".join(dict.fromkeys(r.source for r in items[item]))
+        groups[item if sources == item else f"{item} ({sources})"] = items[item]
     return groups
 
 
