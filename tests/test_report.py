@@ -188,7 +188,7 @@ def test_a_verdict_that_changed_since_the_last_report_is_marked(tmp_path, scenar
     import json
 
     from cosim.report.html import build_report
-    folders = [scenario_output("chapter3/table-3.1-slider-crank.yaml")]
+    folders = [scenario_output("chapter3/table-2.2-slider-crank.yaml")]  # its rows are all torque's: one figure
     out = tmp_path / "report"
     first = build_report(folders, out).read_text()
     assert "changed: was" not in first
