@@ -101,6 +101,22 @@ def test_default_rounding_is_half_a_unit_of_the_last_printed_digit():
         PublishedValue.model_validate({"value": 1.0, "tolerance": 0.05})
 
 
+def test_a_plain_number_keeps_the_digits_it_was_printed_with(tmp_path):
+    """YAML reads 62.50 as the float 62.5; the printed rounding is still half a unit of the second decimal
+    (a bare number, and a value without its own rounding), never the 10 times wider one of 62.5."""
+    text = (SCENARIOS / "chapter3/table-3.1-slider-crank.yaml").read_text().split("published:")[0] + (
+        "published:\n  conventional: {joint_A_peak: 93.750, joint_B_peak: {value: 78.10}, joint_C_peak: 41.7,\n"
+        "                 joint_D_peak: {value: 13.60, rounding: 0.1}, torque_peak: 2}\n")
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    published = load_scenario(path).variants[0].spec.published["conventional"]
+    assert published["joint_A_peak"].rounding == pytest.approx(0.0005)
+    assert published["joint_B_peak"].rounding == pytest.approx(0.005)
+    assert published["joint_C_peak"].rounding == pytest.approx(0.05)
+    assert published["joint_D_peak"].rounding == pytest.approx(0.1)  # its own, as written
+    assert published["torque_peak"].rounding == pytest.approx(0.5)
+
+
 def test_a_value_shown_again_names_its_one_computation():
     """`same_as` points at a published row of another scenario with the same printed value (the value lives
     in both tables of the dissertation; it is counted once)."""

@@ -173,7 +173,12 @@ def read_yaml(path: Path) -> tuple[str, dict[str, Any]]:
     except UnicodeDecodeError as exc:
         raise ScenarioError([f"{path}: the scenario file is not UTF-8 text (byte {exc.start})"]) from None
     try:
-        raw = yaml.load(text, Loader=_UniqueKeyLoader)
+        loader = _UniqueKeyLoader(text)
+        try:
+            node = loader.get_single_node()
+            raw = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f" line {mark.line + 1}" if mark else ""
@@ -184,7 +189,34 @@ def read_yaml(path: Path) -> tuple[str, dict[str, Any]]:
     if key is not None:
         raise ScenarioError([f"{path}: {key}: the scenario expands to more than {MAX_VALUES} values (YAML anchors "
                              "and aliases repeating each other?); a scenario is a few hundred"])
+    _keep_printed_rounding(node, raw)
     return text, raw
+
+
+def _keep_printed_rounding(node, raw: dict[str, Any]) -> None:
+    """A published number written as a plain YAML float with trailing zeros (62.50, 6.20) becomes the float
+    62.5 and would be read as printed to one decimal: its `rounding` (half a unit of the last printed digit)
+    is set here from the text as written, where the entry does not give its own."""
+    from .schema import printed_half_unit
+    published = next((v for k, v in node.value if isinstance(k, yaml.ScalarNode) and k.value == "published"), None)
+    if not isinstance(published, yaml.MappingNode) or not isinstance(raw.get("published"), dict):
+        return
+    for variant_key, values in published.value:
+        entries = raw["published"].get(variant_key.value)
+        if not isinstance(values, yaml.MappingNode) or not isinstance(entries, dict):
+            continue
+        for metric_key, entry in values.value:
+            metric = metric_key.value
+            written = entry
+            if isinstance(entry, yaml.MappingNode):
+                written = next((v for k, v in entry.value if isinstance(k, yaml.ScalarNode) and k.value == "value"), None)
+            if not (isinstance(written, yaml.ScalarNode) and written.tag == "tag:yaml.org,2002:float"):
+                continue
+            value = entries.get(metric)
+            if isinstance(value, float):
+                entries[metric] = {"value": value, "rounding": printed_half_unit(written.value)}
+            elif isinstance(value, dict) and value.get("rounding") is None:
+                entries[metric] = {**value, "rounding": printed_half_unit(written.value)}
 
 
 #: the most values (mapping entries and list items, counted through YAML aliases) a scenario may expand to
