@@ -21,18 +21,18 @@ published_tolerance: 0.015
 published:   # Table 3.1, Table 3.2, Section 3.3 (ADAMS' residuals of exact zeros given as absolute)
   # the yoke's guide C sits at its centre of mass, 75 mm from the slot (Table 2.1 gives the 150 mm length, Table 3.2
   # the joint types, neither where C is): chosen on joint C's forces, which the lever l1 / (l2 - r2) fixes
-  conventional: {torque_peak: {value: 1.56, rounding: 0.005}, torque_rms: {value: 1.10, rounding: 0.005},
-                 joint_A_peak: 78.13, joint_B_peak: 62.50, joint_D_peak: 32.55, joint_E_peak: 20.83,
-                 joint_C_peak: {value: 20.83, expect: fitted, fitted: &guide "mechanism.rod.com = 75 mm, the yoke's guide C (Table 2.1 and 3.2 do not place it)"},
-                 joint_C_rms: {value: 14.71, expect: fitted, fitted: *guide},
-                 joint_A_rms: 56.40, joint_B_rms: 44.25, joint_D_rms: 26.57, joint_E_rms: 14.71,
-                 shaking_moment_rms: {value: 2.27, rounding: 0.005}}
-  resonance: {joint_A_peak: 15.63, joint_D_peak: 31.25, joint_A_rms: 15.62, joint_D_rms: 22.11,
+  conventional: {torque_peak: {value: 1.56, source: "Table 3.1", rounding: 0.005}, torque_rms: {value: 1.10, source: "Table 3.1", rounding: 0.005},
+                 joint_A_peak: {value: 78.13, source: "Table 3.2"}, joint_B_peak: {value: 62.50, source: "Table 3.2"}, joint_D_peak: {value: 32.55, source: "Table 3.2"}, joint_E_peak: {value: 20.83, source: "Table 3.2"},
+                 joint_C_peak: {value: 20.83, source: "Table 3.2", expect: fitted, fitted: &guide "mechanism.rod.com = 75 mm, the yoke's guide C (Table 2.1 and 3.2 do not place it)"},
+                 joint_C_rms: {value: 14.71, source: "Table 3.2", expect: fitted, fitted: *guide},
+                 joint_A_rms: {value: 56.40, source: "Table 3.2"}, joint_B_rms: {value: 44.25, source: "Table 3.2"}, joint_D_rms: {value: 26.57, source: "Table 3.2"}, joint_E_rms: {value: 14.71, source: "Table 3.2"},
+                 shaking_moment_rms: {value: 2.27, source: "Section 3.3", rounding: 0.005}}
+  resonance: {joint_A_peak: {value: 15.63, source: "Table 3.2"}, joint_D_peak: {value: 31.25, source: "Table 3.2"}, joint_A_rms: {value: 15.62, source: "Table 3.2"}, joint_D_rms: {value: 22.11, source: "Table 3.2"},
               # exact zeros at resonance (Eq. 3.9: the spring carries the slider's whole inertia force), where
               # ADAMS printed its integrator's residue; rounding is half a unit of the printed last digit
-              joint_B_peak: {value: 0.020, rounding: 0.0005, expect: deviates,
+              joint_B_peak: {value: 0.020, source: "Table 3.2", rounding: 0.0005, expect: deviates,
                              cause: "numerical residue: the harmonic motion at resonance leaves joint B force-free (Eq. 3.9), cosim gives 0 to round-off (1e-14 N); ADAMS' 0.020 N is its integrator's residue"},
-              shaking_moment_rms: {value: 0.0013, rounding: 0.00005, expect: deviates,
+              shaking_moment_rms: {value: 0.0013, source: "Section 3.3", rounding: 0.00005, expect: deviates,
                                    cause: "numerical residue: with joint B force-free the guide carries no normal force at resonance, so the shaking moment is 0 to round-off; ADAMS' 0.0013 N m is its integrator's residue"}}
-  resonance-case2: {joint_A_peak: 46.88, joint_B_peak: 31.25, joint_C_peak: 10.40, joint_D_peak: 10.40,
-                    joint_A_rms: 34.95, joint_B_rms: 22.11, joint_C_rms: 7.34, shaking_moment_rms: {value: 1.13, rounding: 0.005}}
+  resonance-case2: {joint_A_peak: {value: 46.88, source: "Table 3.2"}, joint_B_peak: {value: 31.25, source: "Table 3.2"}, joint_C_peak: {value: 10.40, source: "Table 3.2"}, joint_D_peak: {value: 10.40, source: "Table 3.2"},
+                    joint_A_rms: {value: 34.95, source: "Table 3.2"}, joint_B_rms: {value: 22.11, source: "Table 3.2"}, joint_C_rms: {value: 7.34, source: "Table 3.2"}, shaking_moment_rms: {value: 1.13, source: "Section 3.3", rounding: 0.005}}

@@ -19,14 +19,14 @@ variants:
   resonance-case2: {spring: {stiffness: 625 N/m}}
 published_tolerance: 0.015
 published:   # Table 3.1, Table 3.2, Section 3.3 (two decimals printed: half a unit added as absolute)
-  conventional: {torque_peak: {value: 1.79, rounding: 0.005}, torque_rms: {value: 1.07, rounding: 0.005},
-                 joint_A_peak: 93.75, joint_B_peak: 78.13, joint_C_peak: 41.67, joint_D_peak: 13.66,
-                 joint_A_rms: 59.69, joint_B_rms: 46.69, joint_C_rms: 24.47, joint_D_rms: 7.06,
-                 shaking_moment_rms: {value: 1.25, rounding: 0.005}}
-  resonance: {torque_peak: {value: 0.33, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005},
-              joint_A_peak: 31.25, joint_B_peak: 15.63, joint_C_peak: 41.65, joint_D_peak: 9.78,
-              joint_A_rms: 21.86, joint_B_rms: 10.86, joint_C_rms: 23.84, joint_D_rms: 6.20,
-              shaking_moment_rms: {value: 0.81, rounding: 0.005}}
-  resonance-case2: {joint_A_peak: 62.5, joint_B_peak: 46.88, joint_C_peak: 10.43, joint_D_peak: 8.96,
-                    joint_A_rms: 38.77, joint_B_rms: 25.14, joint_C_rms: 8.26, joint_D_rms: 5.36,
-                    shaking_moment_rms: {value: 0.89, rounding: 0.005}}
+  conventional: {torque_peak: {value: 1.79, source: "Table 3.1", rounding: 0.005}, torque_rms: {value: 1.07, source: "Table 3.1", rounding: 0.005},
+                 joint_A_peak: {value: 93.75, source: "Table 3.2"}, joint_B_peak: {value: 78.13, source: "Table 3.2"}, joint_C_peak: {value: 41.67, source: "Table 3.2"}, joint_D_peak: {value: 13.66, source: "Table 3.2"},
+                 joint_A_rms: {value: 59.69, source: "Table 3.2"}, joint_B_rms: {value: 46.69, source: "Table 3.2"}, joint_C_rms: {value: 24.47, source: "Table 3.2"}, joint_D_rms: {value: 7.06, source: "Table 3.2"},
+                 shaking_moment_rms: {value: 1.25, source: "Section 3.3", rounding: 0.005}}
+  resonance: {torque_peak: {value: 0.33, source: "Table 3.1", rounding: 0.005}, torque_rms: {value: 0.19, source: "Table 3.1", rounding: 0.005},
+              joint_A_peak: {value: 31.25, source: "Table 3.2"}, joint_B_peak: {value: 15.63, source: "Table 3.2"}, joint_C_peak: {value: 41.65, source: "Table 3.2"}, joint_D_peak: {value: 9.78, source: "Table 3.2"},
+              joint_A_rms: {value: 21.86, source: "Table 3.2"}, joint_B_rms: {value: 10.86, source: "Table 3.2"}, joint_C_rms: {value: 23.84, source: "Table 3.2"}, joint_D_rms: {value: 6.20, source: "Table 3.2"},
+              shaking_moment_rms: {value: 0.81, source: "Section 3.3", rounding: 0.005}}
+  resonance-case2: {joint_A_peak: {value: 62.5, source: "Table 3.2"}, joint_B_peak: {value: 46.88, source: "Table 3.2"}, joint_C_peak: {value: 10.43, source: "Table 3.2"}, joint_D_peak: {value: 8.96, source: "Table 3.2"},
+                    joint_A_rms: {value: 38.77, source: "Table 3.2"}, joint_B_rms: {value: 25.14, source: "Table 3.2"}, joint_C_rms: {value: 8.26, source: "Table 3.2"}, joint_D_rms: {value: 5.36, source: "Table 3.2"},
+                    shaking_moment_rms: {value: 0.89, source: "Section 3.3", rounding: 0.005}}
