@@ -51,12 +51,19 @@ def check_verdicts(relative: str) -> None:
     check_fits(rows)
 
 
+#: how a fit says what it was fitted on
+FITTED_ON = re.compile(r"\b(?:fitted|chosen|least squares) on\b|\(on the ")
+
+
 def check_fits(rows: list[Row]) -> None:
     """No fitted row has moved from its fit: its deviation is the one reports/verdicts.json recorded (the
-    last `cosim reproduce`), within the row's allowance."""
+    last `cosim reproduce`), within the row's allowance; and every fit names the parameter chosen and the
+    values it was chosen on."""
     record = json.loads((ROOT / "reports" / "verdicts.json").read_text()).get("fits", {})
     drifted = drifted_fits(rows, record)
     assert not drifted, drifted
+    unnamed = sorted({r.fitted for r in rows if r.verdict == "fitted" and not FITTED_ON.search(r.fitted or "")})
+    assert not unnamed, f"fits that do not say what they were fitted on: {unnamed}"
 
 
 @pytest.mark.parametrize("relative", [r for r in (str(f.relative_to(SCENARIOS)) for f in FILES)

@@ -23,7 +23,7 @@ published:   # Table 3.1, Table 3.2, Section 3.3 (ADAMS' residuals of exact zero
   # the joint types, neither where C is): chosen on joint C's forces, which the lever l1 / (l2 - r2) fixes
   conventional: {torque_peak: {value: 1.56, source: "Table 3.1", rounding: 0.005}, torque_rms: {value: 1.10, source: "Table 3.1", rounding: 0.005},
                  joint_A_peak: {value: 78.13, source: "Table 3.2"}, joint_B_peak: {value: 62.50, source: "Table 3.2"}, joint_D_peak: {value: 32.55, source: "Table 3.2"}, joint_E_peak: {value: 20.83, source: "Table 3.2"},
-                 joint_C_peak: {value: 20.83, source: "Table 3.2", expect: fitted, fitted: &guide "mechanism.rod.com = 75 mm, the yoke's guide C (Table 2.1 and 3.2 do not place it)"},
+                 joint_C_peak: {value: 20.83, source: "Table 3.2", expect: fitted, fitted: &guide "mechanism.rod.com = 75 mm, the yoke's guide C, fitted on joint C's peak and RMS force (Tables 2.1 and 3.2 do not place it)"},
                  joint_C_rms: {value: 14.71, source: "Table 3.2", expect: fitted, fitted: *guide},
                  joint_A_rms: {value: 56.40, source: "Table 3.2"}, joint_B_rms: {value: 44.25, source: "Table 3.2"}, joint_D_rms: {value: 26.57, source: "Table 3.2"}, joint_E_rms: {value: 14.71, source: "Table 3.2"},
                  shaking_moment_rms: {value: 2.27, source: "Section 3.3", rounding: 0.005}}

@@ -27,6 +27,6 @@ published_reading: "pressures gauge, against Amesim's 1.013 bar reference (Table
 published:   # Fig. 5.3 (gauge pressure, as Amesim's)
   base:
     # the dead volume was chosen on this value: it reads fitted
-    cylinder_gauge_pressure_max: {value: "8.84 bar", source: "Fig. 5.3a", expect: fitted, fitted: "fmus.cylinder.parameters.V_dead = 62 cm^3 (Table 5.1 prints 0.62 L, which cannot exceed 1.71 bar abs)", cause: "Fig. 5.3b's 2500 N peak piston force is this pressure times the bore area, the same check"}
+    cylinder_gauge_pressure_max: {value: "8.84 bar", source: "Fig. 5.3a", expect: fitted, fitted: "fmus.cylinder.parameters.V_dead = 62 cm^3, fitted on this maximum gauge pressure (Table 5.1 prints 0.62 L, which cannot exceed 1.71 bar abs)", cause: "Fig. 5.3b's 2500 N peak piston force is this pressure times the bore area, the same check"}
     tank_fill_time: {value: 0.85, computed_by: compressor, source: "Fig. 5.3a, text", expect: deviates,
                      cause: "time to 8.6 bar gauge; the speed of Amesim's prime mover is not given (Table 5.1 footnote): at 84.69 rad/s the 1 L tank needs about 3 s"}

@@ -165,7 +165,10 @@ def build(out: Path, progress: bool = True) -> StudyReport:
         record = run_calibration(SCENARIOS / f"prototype-{kind}.yaml", progress=False)
         write_calibration(out / f"calibration-{kind}", record)
         p = record["parameters"]
-        fitted = ", ".join(f"{k} = {v['value']:.4g}" for k, v in p.items()) + " (chapter 4 calibration)"
+        fitted_on = ", ".join(dict.fromkeys(str(e.get("source", "")) for e in record["residuals"] if e.get("source")))
+        fitted = (", ".join(f"{k} = {v['value']:.4g}" for k, v in p.items())
+                  + f" (chapter 4 calibration: least squares on the {len(record['residuals'])} measured values of"
+                  f" {fitted_on}, this one among them)")
         for entry in record["residuals"]:
             rows.append(_row(kind, entry, entry["model"], fitted))
         radius = p["mechanism.crank.length"]["value"]
