@@ -21,7 +21,7 @@ def inverse_dynamics(system, mech: Mechanism, angle, speed, acceleration, extra_
     f_ext = external_force(system, mech, kin.angle, kin.slider_position, kin.slider_velocity)
     if not np.isscalar(extra_force) or extra_force != 0.0:
         f_ext = extra_force + np.broadcast_to(f_ext, np.shape(angle))
-    return mech.inverse_dynamics(angle, speed, acceleration, f_ext)
+    return mech.inverse_dynamics(angle, speed, acceleration, f_ext, kin=kin)  # the kinematics once, not twice
 
 
 def prescribed_motion(system) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
