@@ -115,6 +115,20 @@ def _free_port() -> int:
         return sock.getsockname()[1]
 
 
+def _wait_until_listening(port: int, timeout: float = 30.0) -> None:
+    """Until something accepts TCP connections on 127.0.0.1:port (the scheduler is up), at most `timeout` s."""
+    import socket
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=1.0).close()
+            return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.05)
+
+
 def test_sweep_on_a_real_dask_cluster_equals_embedded(tmp_path):
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
@@ -123,7 +137,7 @@ def test_sweep_on_a_real_dask_cluster_equals_embedded(tmp_path):
                                   "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     workers = []
     try:
-        time.sleep(2)
+        _wait_until_listening(port)
         workers = [subprocess.Popen([str(bin_dir / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
                                      "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
                    for _ in range(2)]
@@ -136,14 +150,15 @@ def test_sweep_on_a_real_dask_cluster_equals_embedded(tmp_path):
         assert remote.returncode == 0, remote.stderr
         assert local.returncode == 0, local.stderr
         assert (tmp_path / "remote/sweep.csv").read_text() == (tmp_path / "local/sweep.csv").read_text()
-    finally:
-        for p in workers + [scheduler]:
-            p.terminate()
-        for p in workers + [scheduler]:
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                p.kill()
+    finally:  # the workers first, while the scheduler they say goodbye to is still there, then the scheduler
+        for group in (workers, [scheduler]):
+            for p in group:
+                p.terminate()
+            for p in group:
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
 
 
 def test_a_coupled_sweep_keeps_its_duration_and_opens_each_fmu_once(tmp_path, monkeypatch):
