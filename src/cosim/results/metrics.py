@@ -307,7 +307,7 @@ def metric_unit(name: str) -> str:
 
 
 #: the statistics a metric name can end in (`<quantity>_<statistic>`), and what each takes of its quantity
-STATISTICS = {"peak": "largest |x| of", "rms": "time RMS of", "min": "least", "max": "largest", "ptp": "largest minus least",
+STATISTICS = {"peak": "largest magnitude of", "rms": "time RMS of", "min": "least", "max": "largest", "ptp": "largest minus least",
               "mean": "time mean of"}
 #: what the metrics that are not a statistic of one series are
 _DEFINITIONS = {"work_per_cycle": "input work over the last full revolution (the torque integrated over the angle)",
