@@ -297,7 +297,21 @@ def _bad(tmp_path, integrator_fmu, gain_fmu, case: str) -> Path:
         text = text.replace("</ssd:Elements>", deep + "</ssd:Elements>")
     elif case == "not valid":
         text = text.replace('kind="input"', 'kind="sideways"', 1)
+    elif case in EDITS:
+        text = EDITS[case](text)
     return package(tmp_path / "bad.ssp", text, files)
+
+
+#: more bad systems, each an edit of the decay system's SSD
+EDITS = {
+    "unknown parameter": lambda t: t.replace('name="k"', 'name="nope"'),
+    "output into output": lambda t: t.replace('endElement="gain" endConnector="u"', 'endElement="gain" endConnector="y"'),
+    "input fed twice": lambda t: t.replace("</ssd:Connections>", connection("gain.y", "gain.u") + "</ssd:Connections>"),
+    "stop before start": lambda t: t.replace('stopTime="1.0"', 'stopTime="-1.0"'),
+    "absolute source": lambda t: t.replace('source="resources/Gain.fmu"', 'source="file:///tmp/Gain.fmu"'),
+    "not a number": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="abc"/>'),
+    "negative step": lambda t: t.replace('baseStepSize="0.01"', 'baseStepSize="-0.01"'),
+}
 
 
 @pytest.mark.parametrize("case, words", [
@@ -310,6 +324,13 @@ def _bad(tmp_path, integrator_fmu, gain_fmu, case: str) -> Path:
     ("signal dictionary", "signal dictionar"),
     ("two levels of nesting", "more than one level"),
     ("not valid", "schema"),
+    ("unknown parameter", "no variable 'nope'"),
+    ("output into output", "gain.y is an output"),
+    ("input fed twice", "already driven"),
+    ("stop before start", "not after the start time"),
+    ("absolute source", "leaves the package"),
+    ("not a number", "'abc' is not a Real"),
+    ("negative step", "baseStepSize must be a positive"),
 ])
 def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, gain_fmu, case, words):
     ssp = _bad(tmp_path, integrator_fmu, gain_fmu, case)
@@ -320,7 +341,7 @@ def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, ga
     done = run_cli("run", str(ssp), "--out", str(out))
     lines = [x for x in done.stderr.splitlines() if x.strip()]
     assert done.returncode == 2 and len(lines) == 1 and words in lines[0], done.stderr
-    assert str(ssp) in lines[0]
+    assert lines[0].count(str(ssp)) == 1  # the file named once, then the element
     assert not out.exists() and not (tmp_path.parent / "escaped.txt").exists()
     assert not any(p.name == "escaped.txt" for p in tmp_path.parent.parent.rglob("escaped.txt"))
 

@@ -81,19 +81,19 @@ def plan_ssp(system: SspSystem) -> SspPlan:
             for p in c.parameters:
                 info = fmu.variables.get(p.name)
                 if info is None:
-                    raise SspError(f"{what}: {p.where}: component {c.name!r}'s FMU has no variable {p.name!r}")
+                    raise SspError(f"{p.where}: component {c.name!r}'s FMU has no variable {p.name!r}")
                 if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
-                    raise SspError(f"{what}: {p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                    raise SspError(f"{p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality} of {c.name!r}, which a parameter cannot set")
                 if info.kind not in _TAKES or p.type not in _TAKES[info.kind]:
-                    raise SspError(f"{what}: {p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
+                    raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
                                    f"{info.type} variable (a parameter of the wrong type)")
                 value = p.value
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
                     unit = system.units.get(p.unit)
                     definition = unit.definition if unit is not None else None
                     if not compatible(p.unit, info.unit, definition, info.unit_base):
-                        raise SspError(f"{what}: {p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
+                        raise SspError(f"{p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
                                        f"{info.unit!r}")
                     k, o = conversion(p.unit, info.unit, definition, info.unit_base)
                     value = float(value) * k + o
@@ -111,17 +111,17 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                                                   (conn.end, ("input", "parameter"))):
                 info = descriptions[component].variables.get(name)
                 if info is None:
-                    raise SspError(f"{what}: {conn.where}: component {component!r}'s FMU has no variable {name!r} "
+                    raise SspError(f"{conn.where}: component {component!r}'s FMU has no variable {name!r} "
                                    "(a connector that does not exist)")
                 if info.causality not in causality:
-                    raise SspError(f"{what}: {conn.where}: {component}.{name} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                    raise SspError(f"{conn.where}: {component}.{name} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality}, expected one of {list(causality)}")
                 if info.kind not in (FLOAT, INTEGER, BOOLEAN) or info.shape:
-                    raise SspError(f"{what}: {conn.where}: {component}.{name} is a {info.type} variable, which cosim "
+                    raise SspError(f"{conn.where}: {component}.{name} is a {info.type} variable, which cosim "
                                    "cannot connect")
                 ends.append(info)
             if conn.end in driven:
-                raise SspError(f"{what}: {conn.where}: {conn.end[0]}.{conn.end[1]} is already driven by {driven[conn.end]}")
+                raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is already driven by {driven[conn.end].removeprefix(what).lstrip(': ')}")
             driven[conn.end] = conn.where
             plan.connections.append(PlannedConnection(conn.start, conn.end, conn.factor, conn.offset))
     finally:
