@@ -301,3 +301,25 @@ def test_every_row_says_the_reading_it_uses(tmp_path):
     assert run_cli("report", str(out), "--out", str(tmp_path / "r")).returncode == 0
     page = (tmp_path / "r" / "index.html").read_text()
     assert "<th>reading</th>" in page and "; a reading for the test</td>" in page
+
+
+def test_the_scoreboard_groups_by_the_dissertations_table_or_figure():
+    """A row's scoreboard group is the table or figure its source text names (a section only when it names
+    neither), else the one its scenario is named after; the groups in the dissertation's order."""
+    from cosim.report.html import _dissertation_item, _item_order
+    from cosim.report.published import Row
+
+    def item(source, where=""):
+        return _dissertation_item(Row(source, "v", "m", 1.0, 1.0, 0.0, 0.01, "reproduced", where=where))
+    assert item("table-3.1-slider-crank") == "Table 3.1"
+    assert item("table-3.1-slider-crank", "Table 3.2") == "Table 3.2"
+    assert item("fig-5.4-5.6-torque-speed", "Fig. 5.6b, text: approximately 300 W") == "Fig. 5.6"
+    assert item("table-5.5-5.6-constant-speed") == "Tables 5.5-5.6"
+    assert item("fig-3.26-in-line-slider-crank", "Section 3.10, text: approximately 32 rad/s (Fig. 3.26)") == "Fig. 3.26"
+    assert item("design-table-3.3-strain-energy-slider-crank", "Section 3.4 text") == "Section 3.4"
+    assert item("chapter4-scotch-yoke", "Table 4.6 k = 4116.08 N/m") == "Table 4.6"
+    assert item("compressor-two-cylinder") == "compressor-two-cylinder"
+    items = ["compressor-two-cylinder", "Tables 5.5-5.6", "Table 5.5", "Section 5.3.1", "Table 5.3", "Fig. 3.26",
+             "Section 5.1.3", "Table 4.1"]
+    assert sorted(items, key=_item_order) == ["Fig. 3.26", "Table 4.1", "Section 5.1.3", "Table 5.3", "Section 5.3.1",
+                                              "Table 5.5", "Tables 5.5-5.6", "compressor-two-cylinder"]

@@ -182,8 +182,8 @@ def _dissertation_item(r: Row) -> str:
 
 def _item_order(item: str) -> tuple:
     """Dissertation order: by chapter and number, then by name; what names no number last."""
-    numbers = re.findall(r"\d+", item)
-    return (0, *map(int, numbers[:3]), item) if numbers else (1, item)
+    numbers = [int(n) for n in re.findall(r"\d+", item)[:3]]
+    return (0, tuple(numbers + [-1] * (3 - len(numbers))), item) if numbers else (1, (), item)
 
 
 def _group_of(r: Row) -> str:
