@@ -323,3 +323,16 @@ def test_the_scoreboard_groups_by_the_dissertations_table_or_figure():
              "Section 5.1.3", "Table 4.1"]
     assert sorted(items, key=_item_order) == ["Fig. 3.26", "Table 4.1", "Section 5.1.3", "Table 5.3", "Section 5.3.1",
                                               "Table 5.5", "Tables 5.5-5.6", "compressor-two-cylinder"]
+
+
+def test_a_quantity_with_rows_of_many_variants_gets_several_figures_of_bounded_size(tmp_path):
+    """At most MAX_PANELS panels a figure: the rows of more variants go to further figures, each row linking
+    to the one that draws it."""
+    from cosim.report.published import Row
+    from cosim.report.row_plots import MAX_PANELS, anchor, parts
+    rows = [Row("s", f"v{i}", m, 1.0, 1.0, 0.0, 0.01, "reproduced") for i in range(2 * MAX_PANELS + 3)
+            for m in ("torque_peak", "torque_rms")]
+    split = parts(rows)
+    assert [len({r.variant for r in p}) for p in split] == [MAX_PANELS, MAX_PANELS, 3]
+    assert sum(len(p) for p in split) == len(rows) and parts([]) == [[]]
+    assert anchor("s", "torque") == "plot-s-torque" and anchor("s", "torque", 2) == "plot-s-torque-3"

@@ -26,7 +26,7 @@ from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
                         row_key, shown)
-from .row_plots import Quantity, anchor, quantity_figure, quantity_of
+from .row_plots import Quantity, anchor, parts, quantity_figure, quantity_of
 
 #: metrics shown in every run's table, when present
 MAIN_METRICS = [("torque_peak", "N m"), ("torque_rms", "N m"), ("work_per_cycle", "J"), ("power_positive_mean", "W"),
@@ -108,9 +108,11 @@ def _quantity_figures(run: dict, rows: list[Row], out: Path) -> tuple[list[tuple
     columns = list(dict.fromkeys(c for q in quantities.values() for c in q.columns))
     windows = {v: d["window"] for v, d in summary["variants"].items()}
     series = last_cycle_series(run["folder"], windows, ["crank_angle", *columns])
-    figures = [(anchor(name, q.name), quantity_figure(name, q, series, on[q.name], out)) for q in quantities.values()]
-    links = {row_key(r): f"#{anchor(name, 'torque')}" for r in rows if not r.computed_by}
-    links |= {row_key(r): f"#{anchor(name, q)}" for q, drawn in on.items() for r in drawn}
+    figures, links = [], {row_key(r): f"#{anchor(name, 'torque')}" for r in rows if not r.computed_by}
+    for q in quantities.values():
+        for part, drawn in enumerate(parts(on[q.name])):
+            figures.append((anchor(name, q.name, part), quantity_figure(name, q, series, drawn, out, part)))
+            links |= {row_key(r): f"#{anchor(name, q.name, part)}" for r in drawn}
     return figures, links
 
 

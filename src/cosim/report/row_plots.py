@@ -69,9 +69,26 @@ def published_level(statistic: str, published: float, curve: np.ndarray) -> floa
     return published
 
 
-def anchor(scenario: str, quantity: str) -> str:
-    """The HTML id of a scenario's figure of one quantity."""
-    return f"plot-{safe_file_name(scenario)}-{safe_file_name(quantity)}"
+#: the most variants one figure has a panel for; a quantity with rows of more variants gets several figures
+MAX_PANELS = 12
+
+
+def figure_name(scenario: str, quantity: str, part: int = 0) -> str:
+    """A scenario's figure of one quantity: its file stem, and (prefixed 'plot-') its HTML id; `part` counts
+    the figures of a quantity with rows of more than MAX_PANELS variants."""
+    return f"{safe_file_name(scenario)}-{safe_file_name(quantity)}" + (f"-{part + 1}" if part else "")
+
+
+def anchor(scenario: str, quantity: str, part: int = 0) -> str:
+    """The HTML id of a scenario's figure of one quantity (its `part`-th, see MAX_PANELS)."""
+    return f"plot-{figure_name(scenario, quantity, part)}"
+
+
+def parts(rows: list[Row]) -> list[list[Row]]:
+    """The rows of one quantity split by variant into figures of at most MAX_PANELS panels ([[]]: no rows)."""
+    variants = list(dict.fromkeys(r.variant for r in rows))
+    chunks = [set(variants[i:i + MAX_PANELS]) for i in range(0, len(variants), MAX_PANELS)]
+    return [[r for r in rows if r.variant in chunk] for chunk in chunks] or [[]]
 
 
 def _curve_label(variant: str, curve: np.ndarray, floor: float, unit: str) -> tuple[np.ndarray, str]:
@@ -82,16 +99,17 @@ def _curve_label(variant: str, curve: np.ndarray, floor: float, unit: str) -> tu
 
 
 def quantity_figure(scenario: str, quantity: Quantity, series: dict[str, dict[str, np.ndarray]],
-                    rows: list[Row], out) -> str:
-    """Write <scenario>-<quantity>.png and return its file name: every variant's curve over the last
+                    rows: list[Row], out, part: int = 0) -> str:
+    """Write <scenario>-<quantity>[-part].png and return its file name: every variant's curve over the last
     revolution in one panel, or, where rows are published on the quantity, one panel per variant with
-    them: its curve and each row's published value as a line (LINE_STYLES), the simulated one in the legend."""
+    them (at most MAX_PANELS: `parts`): its curve and each row's published value as a line (LINE_STYLES),
+    the simulated one in the legend."""
     unit = metric_unit(f"{quantity.name}_peak")
     curves = {v: quantity.values(s) for v, s in series.items() if all(c in s for c in quantity.columns)}
     scale = max([float(np.max(np.abs(c), initial=0.0)) for c in curves.values()]
                 + [abs(r.published) for r in rows], default=0.0)
     colours = {v: colour(v, i) for i, v in enumerate(curves)}
-    panels = list(dict.fromkeys(r.variant for r in rows)) or [None]
+    panels = list(dict.fromkeys(r.variant for r in rows))[:MAX_PANELS] or [None]
     ncols = min(3, len(panels))
     nrows = -(-len(panels) // ncols)
     pyplot = plt()
@@ -123,4 +141,4 @@ def quantity_figure(scenario: str, quantity: Quantity, series: dict[str, dict[st
     height = 3.4 * nrows
     fig.subplots_adjust(left=0.9 / fig.get_figwidth(), right=0.98, bottom=0.55 / height,
                         top=1 - (0.6 if rows else 0.35) / height, wspace=0.08, hspace=0.45)
-    return save(fig, out / f"{safe_file_name(scenario)}-{safe_file_name(quantity.name)}.png", dpi=FIGURE_DPI, tight=False)
+    return save(fig, out / f"{figure_name(scenario, quantity.name, part)}.png", dpi=FIGURE_DPI, tight=False)
