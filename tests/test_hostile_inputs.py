@@ -33,6 +33,8 @@ MOTOR = "name: hostile-motor\n" + MECHANISM_YAML + textwrap.dedent(f"""\
 # (case, scenario text, expected exit code, fragment the one error line must contain)
 SCENARIO_CASES = [
     ("duplicate key", GOOD + "drive: {type: constant-speed, speed: 30 rad/s}\n", 2, "duplicate key 'drive'"),
+    ("a list as a key", GOOD + "published:\n  ? [a, b]\n  : {torque_peak: 1.50}\n", 2, "a list as a key"),
+    ("a mapping as a key", GOOD + "? {a: 1}\n: 1\n", 2, "a dict as a key"),
     ("power tower", GOOD.replace("speed: 25 rad/s", "speed: 9**9**9 rad/s"), 2, "drive.speed"),
     ("nan", GOOD.replace("speed: 25 rad/s", "speed: .nan"), 2, "drive.speed"),
     ("inf", GOOD.replace("slider: {mass: 1 kg}", "slider: {mass: .inf}"), 2, "mechanism.slider.mass"),

@@ -7,6 +7,7 @@ the CLI prints one line per problem and exits with code 2.
 
 from __future__ import annotations
 
+from collections.abc import Hashable
 import copy
 import hashlib
 from dataclasses import dataclass
@@ -146,6 +147,9 @@ def _unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool 
     seen: dict = {}
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)
+        if not isinstance(key, Hashable):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a {type(key).__name__} as a key (keys are names)", key_node.start_mark)
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r} (first on line {seen[key] + 1})", key_node.start_mark)
@@ -202,10 +206,14 @@ def _keep_printed_rounding(node, raw: dict[str, Any]) -> None:
     if not isinstance(published, yaml.MappingNode) or not isinstance(raw.get("published"), dict):
         return
     for variant_key, values in published.value:
+        if not (isinstance(variant_key, yaml.ScalarNode) and isinstance(values, yaml.MappingNode)):
+            continue  # a key that is no plain name, or no mapping of values: the schema names it
         entries = raw["published"].get(variant_key.value)
-        if not isinstance(values, yaml.MappingNode) or not isinstance(entries, dict):
+        if not isinstance(entries, dict):
             continue
         for metric_key, entry in values.value:
+            if not isinstance(metric_key, yaml.ScalarNode):
+                continue
             metric = metric_key.value
             written = entry
             if isinstance(entry, yaml.MappingNode):
