@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import read_timeseries
+from conftest import SCENARIOS, read_timeseries
 
 CONST = "punch_press/table-5.5-5.6-constant-speed.yaml"
 
@@ -68,6 +68,20 @@ def test_table_5_7_resonance_needs_less_work_with_friction(run_scenario):
         assert res["torque_rms"] < conv["torque_rms"]
         works.append(conv["work_per_cycle"])
     assert works[0] < works[1] < works[2]  # more friction, more work (Table 5.7)
+
+
+def test_table_5_7_contradicts_table_5_5_under_either_gravity_reading():
+    """Table 5.7's conventional torques with friction (17.35 N m peak, 8.42 N m RMS at mu 0.1) lie below what
+    the Table 5.5 press needs without any friction, with gravity along the slider axis (Table 5.5's, 34.5 N m)
+    and without gravity (the other reading: 21.2 N m): friction only adds, so 'not reproducible' holds for both."""
+    from cosim import load
+    from cosim.scenario import load_scenario
+    published = load_scenario(SCENARIOS / "punch_press/table-5.7-friction.yaml").variants[0].spec.published
+    peak, rms = (published["a-conventional"][m].value for m in ("torque_peak", "torque_rms"))
+    press = load(SCENARIOS / "punch_press/table-5.5-5.6-constant-speed.yaml")
+    for gravity in (None, [0, 0, 0]):
+        m = press.run("conventional", **({} if gravity is None else {"mechanism.gravity": gravity})).metrics
+        assert m["torque_peak"] > 1.2 * peak and m["torque_rms"] > 1.4 * rms, (gravity, m["torque_peak"], m["torque_rms"])
 
 
 def test_table_5_8_punching_work_definitions(run_scenario):

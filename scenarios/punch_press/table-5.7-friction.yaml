@@ -23,7 +23,7 @@ variants:
   c-resonance: {friction: {static: 0.6, dynamic: 0.3}}
 published:   # Table 5.7 (two decimals printed)
   a-conventional:
-    torque_peak: {value: 17.35, expect: not reproducible, cause: &contradiction "Table 5.7's conventional torques (17.35 N m peak at mu 0.1) lie below the frictionless conventional torque of Table 5.5 (34.48 N m) for the same press: the two tables cannot come from one model"}
+    torque_peak: {value: 17.35, expect: not reproducible, cause: &contradiction "Table 5.7's conventional torques (17.35 N m peak, 8.42 N m RMS at mu 0.1) lie below the frictionless conventional torque of Table 5.5 (34.48 / 20.14 N m) for the same press; read without gravity (the other reading), the frictionless press still needs 21.2 / 12.6 N m, and friction only adds: the two tables cannot come from one model"}
     torque_rms: {value: 8.42, expect: not reproducible, cause: *contradiction}
     work_per_cycle: {value: 6.18, expect: not reproducible, cause: *contradiction}
   a-resonance:
