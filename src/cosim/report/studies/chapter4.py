@@ -47,9 +47,12 @@ def _row(kind: str, entry: dict, simulated: float, fitted: str | None, extra_cau
     contradicted = (quantity == "force" and entry["variant"] == "resonance"
                     and measured < 2 * o.get("load.amplitude", BRAKE))
     if contradicted:
-        cause = (f"the stated brake force of {o.get('load.amplitude', BRAKE):g} N opposes the slider's motion, so the rod "
-                 f"carries at least twice it, {2 * o.get('load.amplitude', BRAKE):g} N peak-to-peak, where the spring "
-                 f"cancels the inertia; {measured:.4g} N are measured: the brake force and the rod forces contradict each other")
+        brake = o.get('load.amplitude', BRAKE)
+        cause = (f"the stated brake force amplitude of {brake:g} N opposes the slider's motion, so the rod carries at "
+                 f"least twice it, {2 * brake:g} N peak-to-peak, where the spring cancels the inertia; {measured:.4g} N "
+                 "are measured" + (f", below even {brake:g} N (the brake's own swing, were the stated value its "
+                                   "peak-to-peak)" if measured < brake else "")
+                 + ": the brake force and the rod forces contradict each other")
         return Row(f"chapter4-{kind}", entry["variant"], label, measured, simulated, 0.0, TOLERANCE[quantity],
                    "not reproducible", cause=cause, where=where, computed_by="chapter4")
     return Row(f"chapter4-{kind}", entry["variant"], label, measured, simulated, 0.0, TOLERANCE[quantity],
