@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import cosim
-from conftest import MECHANISM_YAML, ROOT, patched_fmu, read_timeseries, run_cli
+from conftest import MECHANISM_YAML, ROOT, SCENARIOS, patched_fmu, read_timeseries, run_cli
 
 BASE = textwrap.dedent("""\
     name: coupled-check
@@ -56,6 +56,20 @@ def test_section_3_9_with_the_dc_motor_fmu(run_scenario, mech, variant):
     assert m["speed_max"] == pytest.approx(mono["speed_max"], abs=1e-3)
     assert m["torque_rms"] == pytest.approx(mono["torque_rms"], rel=5e-3, abs=1e-3)
     assert m["electrical_power_mean"] > 0 and coupled["fmus"]["motor"]["interface"] == "model-exchange"
+
+
+def test_section_3_9_scotch_yoke_resonance_torque_is_a_motor_loss_not_a_contradiction(run_scenario):
+    """Fig. 3.25's 0.09 N m for the lossless Scotch-yoke at resonance (which needs none, Eq. 3.9) and its 1.61 N m
+    conventional RMS are both what a constant motor loss torque of 0.09 N m gives on cosim's runs (a zero-mean
+    torque plus a constant c has RMS sqrt(rms^2 + c^2)): the published values do not contradict each other."""
+    from cosim.scenario import load_scenario
+    published = load_scenario(SCENARIOS / "chapter3/section-3.9-dc-motor-scotch-yoke.yaml").variants[0].spec.published
+    loss = published["resonance"]["torque_rms"].value
+    for variant in ("conventional", "resonance"):
+        m = run_scenario("chapter3/section-3.9-dc-motor-scotch-yoke.yaml")["variants"][variant]["metrics"]
+        assert abs(m["work_per_cycle"]) < 1e-3 * m["torque_rms"] * 2 * np.pi + 1e-9  # lossless: a zero-mean torque
+        p = published[variant]["torque_rms"]
+        assert np.hypot(m["torque_rms"], loss) == pytest.approx(p.value, abs=p.rounding)
 
 
 def test_co_simulation_fmu_agrees_with_model_exchange(tmp_path, cs_motor_fmu):

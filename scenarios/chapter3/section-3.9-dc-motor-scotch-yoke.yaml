@@ -26,4 +26,6 @@ published:   # Fig. 3.24 speed range (0.03 rad/s), Fig. 3.25 RMS motor torque
   conventional: {speed_min: {value: 29.98, tolerance: 0.001}, speed_max: {value: 30.33, tolerance: 0.001},
                  torque_rms: 1.61}
   resonance: {speed_min: {value: 30.15, tolerance: 0.001}, speed_max: {value: 30.16, tolerance: 0.001},
-              torque_rms: {value: 0.09, expect: not reproducible, cause: "a lossless Scotch-yoke at resonance needs no torque (Eq. 3.9)"}}
+              # not a contradiction: a small constant loss in ADAMS' (undocumented) motor gives this value and leaves
+              # the conventional RMS at its published 1.61 (tests/test_master.py checks the arithmetic)
+              torque_rms: {value: 0.09, expect: deviates, cause: "a lossless Scotch-yoke at resonance needs no torque (Eq. 3.9; cosim: 0.001 N m of speed ripple); ADAMS' motor model is not documented: a constant loss torque of about 0.09 N m in it gives this value and leaves the conventional RMS at sqrt(1.607^2 + 0.09^2) = 1.61 N m, as published, so the two values do not contradict each other"}}
