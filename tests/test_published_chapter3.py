@@ -11,6 +11,11 @@ def test_table_3_4_documented_deviations_are_own_derivations(run_scenario):
     exact = 5.0 * 25.0 * 0.05 ** 2 * math.pi
     for variant in ("c-conventional", "c-resonance"):
         assert sy[variant]["metrics"]["work_per_cycle"] == pytest.approx(exact, rel=1e-6)
+    # the slider-crank's slider is not harmonic: c w pi r^2 (1 + (r/l)^2 / 4) to second order, the 1.01 J that
+    # Table 3.4 prints for both mechanisms (the Scotch-yoke's repeats it: its 'not reproducible')
+    sc = run_scenario("chapter3/table-3.4-slider-crank.yaml")["variants"]
+    for variant in ("c-conventional", "c-resonance"):
+        assert sc[variant]["metrics"]["work_per_cycle"] == pytest.approx(exact * (1 + (0.05 / 0.15) ** 2 / 4), rel=2e-3)
     # with friction the resonance setup still needs far less work, as Table 3.4 shows
     for case in ("b", "d"):
         for mech in ("slider-crank", "scotch-yoke"):

@@ -35,7 +35,7 @@ published:   # Table 3.4 (peak, RMS torque [N m], rotational work per cycle [J],
   b-resonance: {torque_peak: {value: 0.04, rounding: 0.005}, torque_rms: {value: 0.04, rounding: 0.005},
                 work_per_cycle: {value: 0.25, rounding: 0.005}}
   c-conventional: {torque_peak: {value: 1.73, rounding: 0.005}, torque_rms: {value: 1.12, rounding: 0.005},
-                   work_per_cycle: {value: 1.01, expect: deviates, cause: "exact viscous dissipation c w l1^2 pi = 0.982 J; 1.01 repeats the slider-crank value"}}
+                   work_per_cycle: {value: 1.01, expect: not reproducible, cause: "the row contradicts its own data: the stated 5 N s/m on the slider (the text: in the spring element's damper), 25 rad/s and the 50 mm crank fix a Scotch-yoke's viscous dissipation at c w pi l1^2 = 0.982 J whatever its masses, since its slider moves harmonically; 1.01 J is the slider-crank's c w pi l1^2 (1 + (l1 / l2)^2 / 4) = 1.009 J, repeated"}}
   c-resonance: {torque_peak: {value: 0.31, rounding: 0.005}, torque_rms: {value: 0.19, rounding: 0.005},
                 work_per_cycle: {value: 1.01, expect: not reproducible, cause: "the row contradicts itself: at resonance the harmonic motion leaves the damping torque c w^2 l1^2 sin^2 alpha alone, so the work is its peak times pi, 0.31 pi = 0.97 J (0.99 J at the rounding's edge 0.315 N m), never 1.01 J; the exact dissipation is c w l1^2 pi = 0.982 J"}}
   d-conventional: {torque_peak: {value: 2.99, rounding: 0.005}, torque_rms: {value: 1.58, rounding: 0.005},
