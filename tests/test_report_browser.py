@@ -14,8 +14,8 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = [pytest.mark.browser,
               pytest.mark.skipif(CHROMIUM is None, reason="no Chromium installed (apt-get install chromium)")]
 
-#: the scoreboard's badge colours (report/html.py): reproduced, deviates
-GREEN, RED = (0x2E, 0x7D, 0x32), (0xC6, 0x28, 0x28)
+#: the scoreboard's badge colours (report/html.py): reproduced, deviates, not reproducible
+GREEN, RED, BROWN = (0x2E, 0x7D, 0x32), (0xC6, 0x28, 0x28), (0x6D, 0x4C, 0x41)
 
 
 def _has_colour(image: np.ndarray, rgb: tuple[int, int, int], tolerance: int = 12) -> bool:
@@ -27,8 +27,11 @@ def test_the_report_renders_with_its_scoreboard_in_chromium(tmp_path, scenario_o
     from matplotlib.image import imread
 
     from cosim.report.html import build_report
-    index = build_report([scenario_output("chapter3/table-3.1-slider-crank.yaml"),
+    # Table 3.4: the slider-crank's friction works deviate, the Scotch-yoke's case c works are not reproducible
+    index = build_report([scenario_output("chapter3/table-3.4-slider-crank.yaml"),
                           scenario_output("chapter3/table-3.4-scotch-yoke.yaml")], tmp_path / "report")
+    page = index.read_text()
+    assert all(f'class="badge {kind}"' in page for kind in ("reproduced", "deviates", "not-reproducible"))
     shot = tmp_path / "shot.png"
     done = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                            "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -38,4 +41,5 @@ def test_the_report_renders_with_its_scoreboard_in_chromium(tmp_path, scenario_o
     image = imread(shot)
     assert image.shape[0] >= 1000 and image.shape[1] >= 1200
     assert float(np.std(image[..., :3])) > 0.05  # not a blank page
-    assert _has_colour(image, GREEN) and _has_colour(image, RED)  # the badges of reproduced and deviating rows
+    # the badges of reproduced, deviating and not reproducible rows
+    assert _has_colour(image, GREEN) and _has_colour(image, RED) and _has_colour(image, BROWN)
