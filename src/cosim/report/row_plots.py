@@ -6,8 +6,9 @@ A run metric is named `<quantity>_<statistic>` (results.metrics): `torque_peak`,
 magnitude of an `_x`/`_y` pair (`joint_A`), the crank speed (`speed_*`) or the sum of the FMUs'
 `.P_el` columns (`electrical_power_*`). A published value is drawn at the level it states on that
 curve: a maximum, minimum, mean or RMS at its value, a peak (largest |x|) on the side of the curve's
-own extreme, a peak-to-peak swing from the curve's minimum; each statistic has its line style. A curve that is zero up to
-round-off (below `published.noise_floor` of its scale) is drawn as 0, never as a wiggle.
+own extreme, a peak-to-peak swing from the curve's minimum; each statistic has its line style. A
+curve that is zero up to round-off (below `published.noise_floor` of its scale) is drawn as 0, never
+as a wiggle.
 """
 
 from __future__ import annotations
