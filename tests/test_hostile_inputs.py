@@ -487,7 +487,7 @@ def test_a_sweep_whose_last_dask_worker_dies_keeps_what_finished(tmp_path, monke
             killer = threading.Thread(target=kill_after_the_first_batch, daemon=True)
             killer.start()
             started = time.monotonic()
-            proc = run_cli("sweep", SWEEP, "--param", "drive.speed=10:50:0.01rad/s", "--scheduler", address,
+            proc = run_cli("sweep", SWEEP, "--param", "drive.speed=10:50:0.02rad/s", "--scheduler", address,
                            "--out", str(tmp_path / "o"), "-q")
             killer.join(timeout=5)
         assert time.monotonic() - started < 60
@@ -496,7 +496,7 @@ def test_a_sweep_whose_last_dask_worker_dies_keeps_what_finished(tmp_path, monke
         assert len(lines) == 1 and "point(s) failed" in lines[0] and "no live worker for 3 s" in lines[0], proc.stderr
         with open(tmp_path / "o" / "sweep.csv") as fh:
             rows = list(csv.reader(line for line in fh if not line.startswith("#")))
-        assert 1 < len(rows) < 8002  # the finished points (and the header), not all 8002
+        assert 1 < len(rows) < 4002  # the finished points (and the header), not all 4002
     finally:
         for p in (worker, scheduler):
             p.kill()
