@@ -61,7 +61,8 @@ def test_section_3_9_with_the_dc_motor_fmu(run_scenario, mech, variant):
 def test_section_3_9_scotch_yoke_resonance_torque_is_a_motor_loss_not_a_contradiction(run_scenario):
     """Fig. 3.25's 0.09 N m for the lossless Scotch-yoke at resonance (which needs none, Eq. 3.9) and its 1.61 N m
     conventional RMS are both what a constant motor loss torque of 0.09 N m gives on cosim's runs (a zero-mean
-    torque plus a constant c has RMS sqrt(rms^2 + c^2)): the published values do not contradict each other."""
+    torque plus a constant c has RMS sqrt(rms^2 + c^2)), and the speed it costs stays inside Fig. 3.24's
+    allowance: the published values do not contradict each other."""
     from cosim.scenario import load_scenario
     published = load_scenario(SCENARIOS / "chapter3/section-3.9-dc-motor-scotch-yoke.yaml").variants[0].spec.published
     loss = published["resonance"]["torque_rms"].value
@@ -70,6 +71,10 @@ def test_section_3_9_scotch_yoke_resonance_torque_is_a_motor_loss_not_a_contradi
         assert abs(m["work_per_cycle"]) < 1e-3 * m["torque_rms"] * 2 * np.pi + 1e-9  # lossless: a zero-mean torque
         p = published[variant]["torque_rms"]
         assert np.hypot(m["torque_rms"], loss) == pytest.approx(p.value, abs=p.rounding)
+    # the loss slows the motor by loss / (its torque line's slope), well inside Fig. 3.24's speed allowance
+    line = load_scenario(SCENARIOS / "chapter3/section-3.9-linear-motor-scotch-yoke.yaml").variants[0].spec.drive
+    speed = published["resonance"]["speed_min"]
+    assert loss * line.no_load_speed / line.stall_torque < 0.5 * (speed.rounding + speed.tolerance * speed.value)
 
 
 def test_co_simulation_fmu_agrees_with_model_exchange(tmp_path, cs_motor_fmu):
