@@ -221,6 +221,16 @@ def _observations(points: list[MeasuredPoint]):
     return [(p, ob) for p in points for ob in p.observations]
 
 
+def _as_given(path: Path) -> str:
+    """A scenario's path for the record: relative to the working folder when it lies below it (what a user
+    types, and the same on every clone of the project), else as it is."""
+    path = Path(path)
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def run_calibration(path: str | Path, workers: int | None = None, scheduler: str | None = None,
                     progress: bool = False) -> dict:
     """Fit the parameters, predict the held-out points; the record. CalibrationFailed when the fit did
@@ -304,7 +314,7 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
     on_bound = [bool(min(x, 1.0 - x) <= 1e-6) for x in u]
     model_values = (r * sigma) + measured
     record: dict[str, Any] = {
-        "scenario": prob.setup.scenario.name, "file": str(prob.setup.path), "units": "SI",
+        "scenario": prob.setup.scenario.name, "file": _as_given(prob.setup.path), "units": "SI",
         "method": "scipy.optimize.least_squares (trf, bounded), forward-difference Jacobian",
         "weights": "stated uncertainties" if absolute else "relative (|measured|) where no uncertainty is stated; "
                                                          "covariance scaled by the reduced chi^2",
