@@ -203,18 +203,12 @@ class MultiSlider:
         """The unit's own crank angle at shaft angle theta [rad]."""
         return theta + unit.phase
 
-    def slider_loads(self, angle, speed, acceleration) -> dict[str, np.ndarray | float]:
-        """Each unit's scenario slider load [N along its +x] on the motion (0 without a load)."""
-        out: dict[str, np.ndarray | float] = {}
-        for u in self.params.units:
-            if u.load is None:
-                out[u.name] = 0.0
-                continue
-            a = self.unit_angle(u, np.asarray(angle, dtype=float))
-            k = unit_kinematics(u.params, a).at(speed, acceleration)
-            out[u.name] = u.load(k.angle, k.slider_position, k.slider_velocity, u.params.mid_stroke,
-                                 u.params.crank.length)
-        return out
+    def _slider_load(self, unit: SliderUnit, kin) -> np.ndarray | float:
+        """A unit's scenario slider load [N along its +x] on its motion `kin` (0 without a load)."""
+        if unit.load is None:
+            return 0.0
+        return unit.load(kin.angle, kin.slider_position, kin.slider_velocity, unit.params.mid_stroke,
+                         unit.params.crank.length)
 
     def inverse_dynamics(self, angle, speed, acceleration,
                          external_forces: dict[str, np.ndarray | float] | None = None) -> MultiDynamics:
@@ -225,7 +219,6 @@ class MultiSlider:
         w = np.broadcast_to(np.asarray(speed, dtype=float), theta.shape).astype(float)
         e = np.broadcast_to(np.asarray(acceleration, dtype=float), theta.shape).astype(float)
         external_forces = external_forces or {}
-        loads = self.slider_loads(theta, w, e)
         units: dict[str, Dynamics] = {}
         torque = p.shaft_inertia * e
         bearing = np.zeros((theta.size, 2))
@@ -233,8 +226,10 @@ class MultiSlider:
         moment = np.zeros(theta.size)
         rocking = np.zeros((theta.size, 2))
         for u in p.units:
-            force = np.asarray(external_forces.get(u.name, 0.0), dtype=float) + loads[u.name]
-            d = self.mechanisms[u.name].inverse_dynamics(self.unit_angle(u, theta), w, e, force)
+            mech, own = self.mechanisms[u.name], self.unit_angle(u, theta)
+            kin = mech.kinematics(own, w, e)  # once: for its load and its dynamics
+            force = np.asarray(external_forces.get(u.name, 0.0), dtype=float) + self._slider_load(u, kin)
+            d = mech.inverse_dynamics(own, w, e, force, kin=kin)
             units[u.name] = d
             torque = torque + d.torque
             bearing += u.to_machine(d.joints["A"])
