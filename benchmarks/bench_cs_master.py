@@ -24,19 +24,15 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from conftest import build_cs_fmu, patched_fmu  # noqa: E402
+from conftest import MECHANISM_YAML, build_cs_fmu, patched_fmu  # noqa: E402
 
 import cosim  # noqa: E402
 from cosim.engine.run import run_system  # noqa: E402
 
 SPEED, DURATION, STEP = 20.0, 1.0, 1e-4
-SCENARIO = textwrap.dedent("""\
-    name: bench-cs
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
+#: the Table 2.1 slider-crank of conftest, braces doubled for str.format
+MECHANISM = MECHANISM_YAML.replace("{", "{{").replace("}", "}}")
+SCENARIO = "name: bench-cs\n" + MECHANISM + textwrap.dedent("""\
     fmus:
       motor: {{path: {fmu}, step: 0.1 ms}}
     connections:

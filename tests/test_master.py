@@ -327,13 +327,9 @@ def test_the_coupled_system_keeps_to_thirty_attributes(tmp_path):
         assert len(vars(coupled)) <= 30, sorted(vars(coupled))
 
 
-ROUTED = textwrap.dedent("""\
-    name: routed
-    mechanism:
-      type: slider-crank
-      crank:  {{length: 50 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 25 mm}}
-      rod:    {{length: 150 mm, mass: 1 kg, inertia: 1 kg*mm^2, com: 75 mm}}
-      slider: {{mass: 1 kg}}
+#: the Table 2.1 slider-crank of conftest, braces doubled for str.format
+MECHANISM = MECHANISM_YAML.replace("{", "{{").replace("}", "}}")
+ROUTED = "name: routed\n" + MECHANISM + textwrap.dedent("""\
     fmus:
       motor: {{path: {fmu}, step: 0.5 ms, parameters: {{L_a: 2 mH}}}}
     connections:
