@@ -31,13 +31,16 @@ HEAD = ('<ssd:SystemStructureDescription name="{name}" version="{version}" '
         'xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations">')
 
 
-def component(name: str, source: str, connectors: str, parameters: str = "") -> str:
+def component(name: str, source: str, connectors: str, parameters: str = "", hint: float | None = None) -> str:
+    """An FMU component; `hint`: libcosim's osp:StepSizeHint [s]."""
+    annotation = ('<ssd:Annotations><ssc:Annotation type="com.opensimulationplatform">'
+                  f'<osp:StepSizeHint value="{hint!r}"/></ssc:Annotation></ssd:Annotations>' if hint else "")
     bindings = (f"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>"
                 f'<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{parameters}</ssv:Parameters>'
                 f"</ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
                 if parameters else "")
     return (f'<ssd:Component name="{name}" source="{source}"><ssd:Connectors>{connectors}</ssd:Connectors>'
-            f"{bindings}</ssd:Component>")
+            f"{bindings}{annotation}</ssd:Component>")
 
 
 def connector(name: str, kind: str, unit: str | None = None, type_: str = "Real") -> str:
@@ -198,12 +201,13 @@ def _real(name: str, value: float) -> str:
     return f'<ssv:Parameter name="{name}"><ssv:Real value="{value!r}"/></ssv:Parameter>'
 
 
-def _integrator(name: str, x0: float) -> str:
-    return component(name, "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"), _real("x0", x0))
+def _integrator(name: str, x0: float, hint: float | None = None) -> str:
+    return component(name, "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"), _real("x0", x0),
+                     hint)
 
 
-def _gain(name: str, k: float) -> str:
-    return component(name, "resources/Gain.fmu", connector("u", "input") + connector("y", "output"), _real("k", k))
+def _gain(name: str, k: float, hint: float | None = None) -> str:
+    return component(name, "resources/Gain.fmu", connector("u", "input") + connector("y", "output"), _real("k", k), hint)
 
 
 #: systems of other shapes than the decay loop (libcosim 0.0.6 applies linear transformations but not SSP's unit
@@ -221,6 +225,13 @@ SHAPES = {
         _integrator("a", 1.0) + _gain("k1", -2.0) + _integrator("b", 0.5) + _gain("k2", 1.5),
         connection("a.x", "k1.u", 0.001) + connection("k1.y", "b.u") + connection("b.x", "k2.u", 0.001)
         + connection("k2.y", "a.u"), stop=2.0, step=0.005),
+    # the ring multirate (libcosim's osp:StepSizeHint): a steps 2 base steps at a time, b 3 (connections between
+    # them pass at multiples of 6), k2 2 from a hint of 0.012 s that is no multiple of the 0.005 s base step; the
+    # stop (0.997 s) is on no component's grid, so the last steps of a, b and k2 run past it
+    "multirate ring": ssd(
+        _integrator("a", 1.0, 0.01) + _gain("k1", -2.0) + _integrator("b", 0.5, 0.015) + _gain("k2", 1.5, 0.012),
+        connection("a.x", "k1.u", 0.001) + connection("k1.y", "b.u") + connection("b.x", "k2.u", 0.001)
+        + connection("k2.y", "a.u"), stop=0.997, step=0.005),
 }
 
 
@@ -232,12 +243,33 @@ def test_the_same_ssp_gives_libcosims_numbers(shape, tmp_path, integrator_fmu, g
     recorded = [tuple(c.split(".")) for c in ours.series if c != "time"]
     assert len(recorded) >= 2
     theirs = libcosim_run(ssp, float(ours.series["time"][-1]), recorded, tmp_path)
+    steps = ours.info["master"]["component_steps"]
     for (component_name, variable), (t, values) in theirs.items():
-        assert len(t) >= len(ours.series["time"]) - 1
+        # libcosim samples a component at its own communication points: every n-th base step
+        n = steps[component_name]["steps"] if component_name in steps else 1
+        assert len(t) >= (len(ours.series["time"]) - 1) // n
         mine = ours.series[f"{component_name}.{variable}"]
         index = np.searchsorted(ours.series["time"], t - 1e-12)
         np.testing.assert_allclose(ours.series["time"][index], t, rtol=0, atol=1e-15)
         np.testing.assert_allclose(mine[index], values, rtol=1e-12, atol=1e-12 * np.max(np.abs(values)))
+        # between its communication points a component's series holds the last one's values (zero-order hold)
+        held = mine[:len(mine) - 1].reshape(-1, n) if (len(mine) - 1) % n == 0 else mine[:(len(mine) - 1) // n * n].reshape(-1, n)
+        assert (held == held[:, :1]).all()
+
+
+@pytest.mark.parametrize("order", ["jacobi", "gauss-seidel"])
+def test_every_component_at_twice_the_base_step_is_the_run_at_that_step(order, tmp_path, integrator_fmu, gain_fmu):
+    """Both components hinted at 0.02 s on a 0.01 s base step step and pass values as the run at a 0.02 s
+    step does: the same numbers at its points, held in between."""
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+    text = ssd(_integrator("integrator", 2.0, 0.02) + _gain("gain", -2.0, 0.02),
+               connection("integrator.x", "gain.u", 0.001) + connection("gain.y", "integrator.u"), stop=0.5)
+    hinted = cosim.run_ssp(package(tmp_path / "hinted.ssp", text, files), master=order)
+    coarse = cosim.run_ssp(package(tmp_path / "coarse.ssp", decay_system(), files), step=0.02, stop=0.5, master=order)
+    assert hinted.info["master"]["component_steps"]["gain"] == {"hint": 0.02, "steps": 2, "step": 0.02}
+    for name in ("integrator.x", "gain.y"):
+        np.testing.assert_array_equal(hinted.series[name][::2], coarse.series[name])
+        np.testing.assert_array_equal(hinted.series[name][1::2], coarse.series[name][:-1])
 
 
 def test_a_single_fmu_gives_simulate_fmus_co_simulation_numbers(tmp_path, integrator_fmu):
@@ -311,6 +343,9 @@ EDITS = {
     "absolute source": lambda t: t.replace('source="resources/Gain.fmu"', 'source="file:///tmp/Gain.fmu"'),
     "not a number": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="abc"/>'),
     "negative step": lambda t: t.replace('baseStepSize="0.01"', 'baseStepSize="-0.01"'),
+    "zero step-size hint": lambda t: t.replace("</ssd:Component>", '<ssd:Annotations><ssc:Annotation type="com.'
+                                               'opensimulationplatform"><osp:StepSizeHint value="0"/></ssc:Annotation>'
+                                               "</ssd:Annotations></ssd:Component>", 1),
 }
 
 
@@ -331,6 +366,7 @@ EDITS = {
     ("absolute source", "leaves the package"),
     ("not a number", "'abc' is not a Real"),
     ("negative step", "baseStepSize must be a positive"),
+    ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),
 ])
 def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, gain_fmu, case, words):
     ssp = _bad(tmp_path, integrator_fmu, gain_fmu, case)
@@ -544,3 +580,36 @@ def test_a_bad_system_key_is_one_line(tmp_path, decay, gain_fmu):
         with pytest.raises(ScenarioError) as info:
             cosim.load(scenario)
         assert len(info.value.problems) == 1 and words in str(info.value), str(info.value)
+
+
+def test_a_scenario_takes_an_ssp_components_step_size_hint(tmp_path, integrator_fmu, gain_fmu):
+    """A component's osp:StepSizeHint is its communication step in a scenario, as a scenario FMU's `step`:
+    the error-controlled master's communication step is the least of them (0.02 s, above the 10 ms output
+    step); the scenario's fixed-step master, which steps every FMU at the output step, refuses it in one
+    line naming the hint."""
+    text = ssd(_integrator("integrator", 2.0, 0.02) + _gain("gain", -0.01, 0.04),
+               connection("integrator.x", "gain.u", 0.001) + connection("gain.y", "integrator.u"))
+    package(tmp_path / "hinted.ssp", text, {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    scenario = tmp_path / "hinted.yaml"
+    body = textwrap.dedent("""\
+        name: hinted
+        mechanism:
+          type: slider-crank
+          crank:  {length: 50 mm, mass: 1 kg}
+          rod:    {length: 150 mm, mass: 1 kg}
+          slider: {mass: 1 kg}
+        system: hinted.ssp
+        drive: {type: constant-speed, speed: 25 rad/s}
+        simulation: {duration: 0.2 s, output_step: 10 ms, master: MASTER}
+        """)
+    scenario.write_text(body.replace("MASTER", "error-controlled"))
+    run = cosim.load(scenario).run()
+    assert run.complete, run.message
+    assert run.info["communication"]["step"] == pytest.approx(0.02)
+    scenario.write_text(body.replace("MASTER", "fixed-step"))
+    from cosim.errors import ScenarioError
+    with pytest.raises(ScenarioError) as info:
+        cosim.load(scenario)
+    assert len(info.value.problems) == 2, info.value.problems
+    assert ("system: component 'integrator': its osp:StepSizeHint is 0.02 s; the fixed-step master of a scenario "
+            "steps every FMU at simulation.output_step (0.01 s)") in str(info.value), str(info.value)

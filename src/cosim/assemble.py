@@ -172,9 +172,10 @@ def _ssp_system(file: str, base_dir: Path):
         return None, [f"system: {exc}"]
 
 
-def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
+def _fixed_step_problems(spec: ScenarioSpec, plan, step_hints: dict[str, float]) -> list[str]:
     """What the fixed-step master cannot run: Model Exchange FMUs (it steps Co-Simulation ones), a child
-    process (isolation), FMU steps other than its one step (simulation.output_step)."""
+    process (isolation), FMU steps other than its one step (simulation.output_step): a scenario FMU's
+    `step`, an SSP component's osp:StepSizeHint (`step_hints`)."""
     from .drives import integrated_output_step
     problems = []
     h = integrated_output_step(spec.simulation, drive_from_spec(spec.drive))
@@ -182,9 +183,12 @@ def _fixed_step_problems(spec: ScenarioSpec, plan) -> list[str]:
         if f.interface.value != "co-simulation":
             problems.append(f"fmus.{f.name}: simulation.master: fixed-step steps Co-Simulation FMUs; this one runs "
                             "as Model Exchange (give interface: co-simulation, or master: error-controlled)")
-        step = spec.fmus[f.name].step if f.name in spec.fmus else None  # a system: component has no step key
+        imported = f.name not in spec.fmus  # a system: component, whose step is its hint
+        step = step_hints.get(f.name) if imported else spec.fmus[f.name].step
         if step is not None and abs(step - h) > 1e-12 * h:
-            problems.append(f"fmus.{f.name}.step: {step:g} s; the fixed-step master steps every FMU at "
+            given = (f"system: component {f.name!r}: its osp:StepSizeHint is {step:g} s" if imported
+                     else f"fmus.{f.name}.step: {step:g} s")
+            problems.append(f"{given}; the fixed-step master of a scenario steps every FMU at "
                             f"simulation.output_step ({h:g} s)")
     if spec.simulation.isolation == "process":
         problems.append("simulation.isolation: process runs the error-controlled master only")
@@ -212,10 +216,9 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
         load = None if multi else _load(spec.load, base_dir, mechanism)
     except LoadFileError as exc:
         return None, problems + [str(exc) if multi else f"load.file: {exc}"]
-    plan = None
+    plan, system = None, None
     if spec.fmus or spec.connections or spec.system:
         from .fmi.plan import build_plan
-        system = None
         if spec.system:
             system, found = _ssp_system(spec.system, base_dir)
             problems += found
@@ -223,7 +226,7 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
             plan, found = build_plan(spec, base_dir, system)
             problems += found
     if spec.simulation.master == "fixed-step":
-        problems += _fixed_step_problems(spec, plan)
+        problems += _fixed_step_problems(spec, plan, system.step_hints if system is not None else {})
     drive = drive_from_spec(spec.drive)
     # an FMU-coupled run samples on the integrator's grid whatever its drive
     samples = (integrated_sample_count(spec.simulation, drive) if plan is not None

@@ -10,6 +10,13 @@ are passed on after each step; samples are the communication points. Two orders:
   list first names them (then the rest in element order); each reads its inputs from the outputs as
   they are at that moment, so an FMU later in the order sees this step's outputs of the earlier ones.
 
+Multirate (libcosim's `osp:StepSizeHint`): an FMU of decimation factor n steps n h at every n-th
+communication point, t_k with k a multiple of n; its series shows the values of its last communication
+point, t_(k+n) once that is reached (a zero-order hold). Under Jacobi a connection is transferred at the
+points that are multiples of the least common multiple of its two ends' factors (libcosim's
+`fixed_step_algorithm::transfer_variables`); under Gauss-Seidel an FMU takes its sources' latest outputs
+when it steps. A last step that runs past the stop is taken (as libcosim takes it) but never shown.
+
 Initialisation as libcosim does it: start values and parameters set in the instantiated state, then
 setup and initialisation mode, then as many passes of (set transferred inputs, read outputs, transfer)
 as there are FMUs, so that initial values propagate through chains; then initialisation mode is left,
@@ -20,6 +27,7 @@ better answer: docs/fmi.md.
 from __future__ import annotations
 
 import ctypes
+import math
 from contextlib import ExitStack
 from dataclasses import dataclass
 
@@ -59,6 +67,13 @@ def step_count(start: float, stop: float, step: float) -> int:
     return max(0, -(-span // h))
 
 
+def decimation_factor(hint: float, step: float) -> int:
+    """The whole number of base steps `step` a component of step-size hint `hint` [s] takes at a time:
+    libcosim's `calculate_decimation_factor`, the quotient of the two in integer nanoseconds, at least 1
+    (a hint that is not a multiple of the base step gives the multiple below it)."""
+    return max(1, nanoseconds(hint) // nanoseconds(step))
+
+
 def nanoseconds(t: float) -> int:
     """A time [s] as libcosim holds it (cosim::to_duration: rounded to integer nanoseconds)."""
     return int(round(t * 1e9))
@@ -73,20 +88,25 @@ class _Block:
     """One CS FMU: its instance, the C functions of a step, its connected inputs and read outputs."""
 
     __slots__ = ("name", "instance", "inputs", "outputs", "in_values", "out_values", "do_step", "step_args",
-                 "fmi3", "sources", "pending")
+                 "fmi3", "sources", "pending", "factor", "span", "shown")
 
-    def __init__(self, name: str, instance, inputs: list[str], outputs: list[str]):
+    def __init__(self, name: str, instance, inputs: list[str], outputs: list[str], factor: int = 1):
         self.name = name
+        #: decimation factor: the FMU steps `factor` communication steps at a time
+        self.factor = factor
+        self.span = 0.0  # its step [s], factor base steps (set by the run)
         self.instance = instance
         self.inputs = instance.values(inputs)
         self.outputs = instance.values(outputs)
         self.in_values = self.inputs.values
         self.out_values = self.outputs.values
+        #: the outputs its samples show (those of its last communication point; read ones when factor is 1)
+        self.shown = self.out_values
         self.fmi3 = instance.calls.version == "3"
         self.do_step = None if self.fmi3 else instance.calls.c_function("fmi2DoStep")
         self.step_args = instance.component
-        #: per input: (source block, source output index, factor, offset)
-        self.sources: list[tuple["_Block", int, float, float]] = []
+        #: per input: (source block, source output index, factor, offset, transfer period in steps)
+        self.sources: list[tuple["_Block", int, float, float, int]] = []
         self.pending = False  # whether transferred inputs wait to be set
 
     def step(self, t: float, h: float) -> None:
@@ -100,22 +120,27 @@ class _Block:
             self.instance.do_step(t, h) if status == 2 else None  # a terminate request is named by the checked call
             raise FMUError(self.name, f"step from t = {t:.6g} s (h = {h:.3g} s) failed with status {status}")
 
-    def transfer_in(self) -> None:
-        """This block's inputs from its sources' last read outputs (transformations applied)."""
+    def transfer_in(self, point: int = 0) -> None:
+        """This block's inputs from its sources' last read outputs (transformations applied): those whose
+        transfer period divides the communication point's number `point` (all at 0)."""
         values = self.in_values
-        for i, (source, j, k, o) in enumerate(self.sources):
-            values[i] = source.out_values[j] * k + o
+        for i, (source, j, k, o, period) in enumerate(self.sources):
+            if point % period == 0:
+                values[i] = source.out_values[j] * k + o
         self.pending = bool(self.sources)
 
 
 def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, object]],
                    connections: list[FixedStepConnection], record: dict[str, list[str]], start: float, stop: float,
-                   step: float, order: str = JACOBI, time_offset: bool = False):
+                   step: float, order: str = JACOBI, time_offset: bool = False,
+                   factors: dict[str, int] | None = None):
     """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns (time [s], series
-    "FMU.variable" -> array over the communication points, the FMUs' final parameters). `parameters`
-    are set in the instantiated state (in each variable's own unit and type); `record` names the
-    outputs kept per FMU; `time_offset`: whether an FMU's default-experiment start shifts its time (a
-    scenario's FMUs; an SSP's run on the SSD's own time)."""
+    "FMU.variable" -> array over the communication points). `parameters` are set in the instantiated
+    state (in each variable's own unit and type); `record` names the outputs kept per FMU;
+    `time_offset`: whether an FMU's default-experiment start shifts its time (a scenario's FMUs; an
+    SSP's run on the SSD's own time); `factors`: decimation factors (FMU -> whole number of steps,
+    default 1; see the module's text)."""
+    factors = factors or {}
     n_steps = step_count(start, stop, step)
     if n_steps > MAX_STEPS:
         raise ValueError(f"{n_steps} communication steps exceed {MAX_STEPS}; lengthen the step")
@@ -132,13 +157,14 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                 instance.time_offset = 0.0
             inputs = [c.destination[1] for c in connections if c.destination[0] == name]
             outputs = list(dict.fromkeys(record.get(name, []) + [c.source[1] for c in connections if c.source[0] == name]))
-            blocks[name] = _Block(name, instance, inputs, outputs)
+            blocks[name] = _Block(name, instance, inputs, outputs, factors.get(name, 1))
         for block in blocks.values():
             block.sources = []
             for c in connections:
                 if c.destination[0] == block.name:
                     source = blocks[c.source[0]]
-                    block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset))
+                    block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset,
+                                          math.lcm(source.factor, block.factor)))
         ordered = [blocks[n] for n in order_names]
         _initialize(ordered, parameters, start, stop)
         kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
@@ -146,37 +172,54 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         data = np.empty((n_steps + 1, len(columns)))
         t0 = nanoseconds(start)
         h_ns = nanoseconds(step)
-        h = seconds(h_ns)
         _sample(data, 0, columns)
+        # a step of n base steps is seconds(n h) (libcosim passes seconds(t_(k+n)) - seconds(t_k), the same to
+        # round-off; the constant keeps these numbers bit for bit the scenario master's and simulate_fmu's)
+        for b in ordered:
+            b.span = seconds(b.factor * h_ns)
+            if b.factor > 1:  # its samples: the outputs of its last communication point
+                b.shown = b.out_values.copy()
+        decimated = [b for b in ordered if b.factor > 1]
         if order == GAUSS_SEIDEL:
             for k in range(n_steps):
                 t = seconds(t0 + k * h_ns)
                 for b in ordered:
-                    b.transfer_in()
-                    if b.pending:
-                        b.inputs.write()
-                    b.step(t, h)
-                    b.outputs.read()
+                    if k % b.factor == 0:
+                        b.transfer_in()
+                        if b.pending:
+                            b.inputs.write()
+                        b.step(t, b.span)
+                        b.outputs.read()
+                _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
         else:
             for k in range(n_steps):
                 t = seconds(t0 + k * h_ns)
                 for b in ordered:
-                    if b.pending:
-                        b.inputs.write()
-                    b.step(t, h)
-                    b.outputs.read()
+                    if k % b.factor == 0:
+                        if b.pending:
+                            b.inputs.write()
+                        b.step(t, b.span)
+                        b.outputs.read()
                 for b in ordered:
-                    b.transfer_in()
+                    b.transfer_in(k + 1)
+                _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
         time = np.array([seconds(t0 + k * h_ns) for k in range(n_steps + 1)])
         series = {label: data[:, j].copy() for j, (_, label, _) in enumerate(columns)}
         return time, series
 
 
+def _show(decimated: list[_Block], point: int) -> None:
+    """The outputs of the decimated blocks whose step ends at communication point `point` become their samples."""
+    for b in decimated:
+        if point % b.factor == 0:
+            b.shown[:] = b.out_values
+
+
 def _sample(data: np.ndarray, row: int, columns) -> None:
     for j, (block, _, i) in enumerate(columns):
-        data[row, j] = block.out_values[i]
+        data[row, j] = block.shown[i]
 
 
 def _order(names: list[str], connections: list[FixedStepConnection]) -> list[str]:
@@ -239,13 +282,17 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     if not stop > system.start_time:
         raise ValueError(f"{system.path}: the stop time {stop:g} s is not after the start time {system.start_time:g} s")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
+    factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()
     time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
-                                  stop, step, order)
+                                  stop, step, order, factors=factors)
     window = Window(0, len(time) - 1, float(time[0]), float(time[-1]), 0.0, 0.0, False)
     info = {"units": {k: v for k, v in plan.units.items() if k in series},
             "master": {"kind": "fixed-step", "order": order, "step": step, "start": system.start_time, "stop": stop,
-                       "steps": len(time) - 1, "wall_time_s": round(clock.perf_counter() - started, 6)},
+                       "steps": len(time) - 1, "wall_time_s": round(clock.perf_counter() - started, 6),
+                       # the components that step more than one base step at a time (osp:StepSizeHint)
+                       "component_steps": {name: {"hint": plan.step_hints[name], "steps": n, "step": n * step}
+                                           for name, n in factors.items()}},
             "system": {"name": system.name, "ssp_version": system.version,
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}

@@ -381,8 +381,11 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
     loaded: dict[str, FMU] = {}
     fixed_steps: dict[str, float] = {}  # CS FMUs that cannot change their communication step
     interface = "co-simulation" if spec.simulation.master == "fixed-step" else "auto"
-    imported = {} if system is None else {name: FMUSpec(path=str(path), interface=interface)
-                                          for name, path in system.fmus.items()}
+    # a component's osp:StepSizeHint is its communication step: it is co-simulated at that step
+    imported = {} if system is None else {
+        name: FMUSpec(path=str(path), interface="co-simulation" if name in system.step_hints else interface,
+                      step=system.step_hints.get(name))
+        for name, path in system.fmus.items()}
     for name in imported:
         if name in spec.fmus or "." in name or name == "mechanism":
             problems.append(f"system: component {name!r} " + (f"clashes with fmus.{name}" if name in spec.fmus else

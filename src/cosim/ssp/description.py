@@ -83,6 +83,7 @@ class SspComponent:
     path: Path
     connectors: dict[str, SspConnector]
     parameters: tuple[SspParameter, ...] = ()
+    #: libcosim's osp:StepSizeHint [s]: the component's own communication step (a multiple of the base step)
     step_hint: float | None = None
 
 
@@ -356,7 +357,11 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         hint = None
         osp = _annotation(e, OSP_ANNOTATION)
         if osp is not None and osp.find("osp:StepSizeHint", NS) is not None:
-            hint = _float(osp.find("osp:StepSizeHint", NS), "value", None, where)
+            node = osp.find("osp:StepSizeHint", NS)
+            hint = _float(node, "value", None, f"{where}: {_where(node)}")
+            if hint is None or not hint > 0:
+                raise SspError(f"{where}: {_where(node)}: value must be a positive number of seconds (the "
+                               "component's communication step)")
         flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint))
     # a system's own bindings name "Element.variable" below it
     for p in system_parameters:

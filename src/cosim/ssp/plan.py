@@ -42,6 +42,8 @@ class SspPlan:
     record: dict[str, list[str]] = field(default_factory=dict)
     units: dict[str, str] = field(default_factory=dict)
     fmi_versions: dict[str, str] = field(default_factory=dict)
+    #: the components' osp:StepSizeHint [s], where given
+    step_hints: dict[str, float] = field(default_factory=dict)
 
 
 def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
@@ -72,6 +74,8 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 raise SspError(f"{what}: component {c.name!r} ({c.source}) has no Co-Simulation interface; the "
                                "fixed-step master steps Co-Simulation FMUs")
             plan.fmus[c.name] = c.path
+            if c.step_hint is not None:
+                plan.step_hints[c.name] = c.step_hint
             plan.fmi_versions[c.name] = fmu.fmi_version
             for name, connector in c.connectors.items():
                 if name not in fmu.variables:
