@@ -55,8 +55,8 @@ def connection(a: str, b: str, factor: float | None = None, extra: str = "") -> 
 
 
 def ssd(elements: str, connections: str, stop: float = 1.0, step: float | None = 0.01, units: str = "",
-        name: str = "decay", version: str = "1.0") -> str:
-    experiment = (f'<ssd:DefaultExperiment startTime="0" stopTime="{stop!r}">'
+        name: str = "decay", version: str = "1.0", start: float = 0.0) -> str:
+    experiment = (f'<ssd:DefaultExperiment startTime="{start!r}" stopTime="{stop!r}">'
                   + (f'<ssd:Annotations><ssc:Annotation type="com.opensimulationplatform"><osp:Algorithm>'
                      f'<osp:FixedStepAlgorithm baseStepSize="{step!r}"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>'
                      if step else "") + "</ssd:DefaultExperiment>")
@@ -113,8 +113,14 @@ def libcosim_run(ssp: Path, stop: float, variables: list[tuple[str, str]], workd
     execution.simulate_until(int(round(stop * 1e9)))
     out = {}
     for key, (index, ref) in refs.items():
-        times, _, values = observer.time_series_real_samples(index, ref, 0, 1_000_000)
-        out[key] = (np.array(times) / 1e9, np.array(values))
+        # a read from step s gives the samples of steps s .. last - 1 (libcosimpy 0.0.6): the last one comes
+        # from a second read from step 1
+        samples = {}
+        for first in (0, 1):
+            times, steps, values = observer.time_series_real_samples(index, ref, first, 1_000_000)
+            samples.update(zip(steps, zip(times, values)))
+        ordered = [samples[k] for k in sorted(samples)]
+        out[key] = (np.array([t for t, _ in ordered]) / 1e9, np.array([v for _, v in ordered]))
     return out
 
 
@@ -270,6 +276,23 @@ def test_every_component_at_twice_the_base_step_is_the_run_at_that_step(order, t
     for name in ("integrator.x", "gain.y"):
         np.testing.assert_array_equal(hinted.series[name][::2], coarse.series[name])
         np.testing.assert_array_equal(hinted.series[name][1::2], coarse.series[name][:-1])
+
+
+@pytest.mark.parametrize("stop, last", [(1.25004, 1.25), (1.2504, 1.26)])
+def test_start_and_stop_are_libcosims(stop, last, tmp_path, integrator_fmu, gain_fmu):
+    """A default experiment from 0.25 s: both tools step from there, and stop as libcosim's execution does,
+    when the time left is under 1 % of a step: 4e-5 s past a communication point ends there, 4e-4 s past
+    it takes one more whole step."""
+    text = ssd(_integrator("integrator", 2.0) + _gain("gain", -2.0),
+               connection("integrator.x", "gain.u", 0.001) + connection("gain.y", "integrator.u"), start=0.25, stop=stop)
+    ssp = package(tmp_path / "late.ssp", text, {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    ours = cosim.run_ssp(ssp)
+    assert ours.series["time"][0] == 0.25 and ours.series["time"][-1] == pytest.approx(last, abs=1e-12)
+    theirs = libcosim_run(ssp, stop, [("integrator", "x")], tmp_path)
+    t, values = theirs[("integrator", "x")]
+    np.testing.assert_allclose(t, ours.series["time"][-len(t):], rtol=0, atol=1e-12)
+    assert t[-1] == pytest.approx(last, abs=1e-12)
+    np.testing.assert_allclose(values, ours.series["integrator.x"][-len(t):], rtol=1e-12)
 
 
 def test_a_single_fmu_gives_simulate_fmus_co_simulation_numbers(tmp_path, integrator_fmu):

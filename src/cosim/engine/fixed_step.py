@@ -59,12 +59,18 @@ class FixedStepConnection:
 
 
 def step_count(start: float, stop: float, step: float) -> int:
-    """Communication steps from start to stop in libcosim's time (integer nanoseconds)."""
+    """Communication steps from start to stop in libcosim's time (integer nanoseconds), as libcosim's
+    `execution::simulate_until` takes them: steps until the time left is under 1 % of a step
+    (`timed_out`), so a stop a little past a communication point (under a hundredth of a step) ends
+    there, and one further on takes a last whole step past it."""
     h = nanoseconds(step)
     if h <= 0:
         raise ValueError(f"the communication step {step!r} s is below a nanosecond")
     span = nanoseconds(stop) - nanoseconds(start)
-    return max(0, -(-span // h))
+    if span <= 0:
+        return 0
+    n, left = divmod(span, h)
+    return n if 100 * left < h and n > 0 else n + 1
 
 
 def decimation_factor(hint: float, step: float) -> int:
