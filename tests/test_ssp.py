@@ -95,7 +95,9 @@ def decay(tmp_path, integrator_fmu, gain_fmu) -> Path:
 
 
 def libcosim_run(ssp: Path, stop: float, variables: list[tuple[str, str]], workdir: Path) -> dict:
-    """The SSP in libcosim (its fixed-step algorithm, time series observer): {(component, variable): (t, v)}."""
+    """The SSP in libcosim (its fixed-step algorithm, time series observer): {(component, variable): (t, v)}
+    for Real and Integer variables; a Boolean one (libcosimpy keeps no Boolean series) gives its last value
+    at the stop as ([stop], [value])."""
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
@@ -103,21 +105,29 @@ def libcosim_run(ssp: Path, stop: float, variables: list[tuple[str, str]], workd
     zipfile.ZipFile(ssp).extractall(folder)
     execution = CosimExecution.from_ssp_file(str(folder))
     observer = CosimObserver.create_time_series()
+    last = CosimObserver.create_last_value()
     execution.add_observer(observer)
+    execution.add_observer(last)
     refs = {}
     for component_name, variable in variables:
         index = execution.slave_index_from_instance_name(component_name)
-        ref = next(v.reference for v in execution.slave_variables(index) if v.name.decode() == variable)
-        observer.start_time_series(index, ref, CosimVariableType.REAL)
-        refs[(component_name, variable)] = (index, ref)
+        v = next(v for v in execution.slave_variables(index) if v.name.decode() == variable)
+        kind = CosimVariableType(v.type)
+        if kind in (CosimVariableType.REAL, CosimVariableType.INTEGER):
+            observer.start_time_series(index, v.reference, kind)
+        refs[(component_name, variable)] = (index, v.reference, kind)
     execution.simulate_until(int(round(stop * 1e9)))
     out = {}
-    for key, (index, ref) in refs.items():
+    for key, (index, ref, kind) in refs.items():
+        if kind == CosimVariableType.BOOLEAN:
+            out[key] = (np.array([execution.status().current_time / 1e9]), np.array(last.last_boolean_values(index, [ref])))
+            continue
+        read = observer.time_series_real_samples if kind == CosimVariableType.REAL else observer.time_series_integer_samples
         # a read from step s gives the samples of steps s .. last - 1 (libcosimpy 0.0.6): the last one comes
         # from a second read from step 1
         samples = {}
         for first in (0, 1):
-            times, steps, values = observer.time_series_real_samples(index, ref, first, 1_000_000)
+            times, steps, values = read(index, ref, first, 1_000_000)
             samples.update(zip(steps, zip(times, values)))
         ordered = [samples[k] for k in sorted(samples)]
         out[key] = (np.array([t for t, _ in ordered]) / 1e9, np.array([v for _, v in ordered]))
@@ -293,6 +303,49 @@ def test_start_and_stop_are_libcosims(stop, last, tmp_path, integrator_fmu, gain
     np.testing.assert_allclose(t, ours.series["time"][-len(t):], rtol=0, atol=1e-12)
     assert t[-1] == pytest.approx(last, abs=1e-12)
     np.testing.assert_allclose(values, ours.series["integrator.x"][-len(t):], rtol=1e-12)
+
+
+def test_integer_and_boolean_connections_and_parameters_give_libcosims_numbers(tmp_path, tally_fmu):
+    """A whole-second counter's Integer count, Boolean odd and Real clock into the tally's n, gate and r
+    (tests/data/tally_cs), the tally's Integer offset and Boolean invert set by an .ssv: cosim and libcosim
+    agree on every Real and Integer sample and on the Boolean at the stop, and the tally follows its
+    closed form (Jacobi: each step adds the count and clock of the step before)."""
+    counter = (connector("count", "output", type_="Integer") + connector("odd", "output", type_="Boolean")
+               + connector("clock", "output"))
+    tally = (connector("n", "input", type_="Integer") + connector("gate", "input", type_="Boolean")
+             + connector("r", "input") + connector("area", "output") + connector("total", "output", type_="Integer")
+             + connector("open", "output", type_="Boolean"))
+    text = ssd(component("counter", "resources/Counter.fmu", counter)
+               + component("tally", "resources/Tally.fmu", tally,
+                           '<ssv:Parameter name="offset"><ssv:Integer value="3"/></ssv:Parameter>'
+                           '<ssv:Parameter name="invert"><ssv:Boolean value="true"/></ssv:Parameter>'),
+               connection("counter.count", "tally.n") + connection("counter.odd", "tally.gate")
+               + connection("counter.clock", "tally.r"), stop=4.5, step=0.25)
+    ssp = package(tmp_path / "typed.ssp", text, {"resources/Counter.fmu": tally_fmu[1], "resources/Tally.fmu": tally_fmu[0]})
+    ours = cosim.run_ssp(ssp)
+    t = ours.series["time"]
+    h = 0.25
+    count = np.floor(t + 1e-9)  # the counter at each point; the tally steps from t with the values at t
+    np.testing.assert_array_equal(ours.series["tally.total"], 3 + np.concatenate([[0], np.cumsum(count[:-1])]))
+    open_ = (count % 2 == 0)  # inverted: open while the count is even
+    np.testing.assert_allclose(ours.series["tally.area"], np.concatenate([[0], np.cumsum(np.where(open_, t, 0)[:-1] * h)]),
+                               rtol=1e-14)
+    theirs = libcosim_run(ssp, 4.5, [("tally", "area"), ("tally", "total"), ("tally", "open"), ("counter", "count")],
+                          tmp_path)
+    for (component_name, variable), (times, values) in theirs.items():
+        index = np.searchsorted(t, times - 1e-12)
+        np.testing.assert_allclose(t[index], times, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(ours.series[f"{component_name}.{variable}"][index], values, rtol=1e-12, atol=1e-12)
+    assert len(theirs[("tally", "total")][0]) == len(t)
+
+
+@pytest.fixture(scope="session")
+def tally_fmu(tmp_path_factory):
+    """The tally (tests/data/tally_cs) and the whole-second counter (tests/data/counter_cs)."""
+    from conftest import build_c_fmu
+    folder = tmp_path_factory.mktemp("typed")
+    return (build_c_fmu("tally_cs", "tally_cs", folder / "Tally.fmu"),
+            build_c_fmu("counter_cs", "counter_cs", folder / "Counter.fmu"))
 
 
 def test_a_single_fmu_gives_simulate_fmus_co_simulation_numbers(tmp_path, integrator_fmu):
