@@ -136,6 +136,11 @@ def libcosim_run(ssp: Path, stop: float, variables: list[tuple[str, str]], workd
 
 # ---------------------------------------------------------------------------- closed forms
 
+def test_the_ssp_test_fmus_are_valid(integrator_fmu, gain_fmu):
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(integrator_fmu)) == [] and validate_fmu(str(gain_fmu)) == []
+
+
 def test_jacobi_and_gauss_seidel_follow_their_recurrences(decay):
     """Jacobi passes outputs on after the step: x(n+1) = x(n) + h k x(n-1) (the gain's output is one step
     old); Gauss-Seidel in connection order (integrator, then gain) sees the integrator's new output:
@@ -321,6 +326,8 @@ def test_integer_and_boolean_connections_and_parameters_give_libcosims_numbers(t
                            '<ssv:Parameter name="invert"><ssv:Boolean value="true"/></ssv:Parameter>'),
                connection("counter.count", "tally.n") + connection("counter.odd", "tally.gate")
                + connection("counter.clock", "tally.r"), stop=4.5, step=0.25)
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(tally_fmu[0])) == []
     ssp = package(tmp_path / "typed.ssp", text, {"resources/Counter.fmu": tally_fmu[1], "resources/Tally.fmu": tally_fmu[0]})
     ours = cosim.run_ssp(ssp)
     t = ours.series["time"]
