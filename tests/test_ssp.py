@@ -426,6 +426,8 @@ EDITS = {
     "absolute source": lambda t: t.replace('source="resources/Gain.fmu"', 'source="file:///tmp/Gain.fmu"'),
     "not a number": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="abc"/>'),
     "negative step": lambda t: t.replace('baseStepSize="0.01"', 'baseStepSize="-0.01"'),
+    "model exchange asked for": lambda t: t.replace('<ssd:Component name="gain"', '<ssd:Component name="gain" '
+                                                    'implementation="ModelExchange"'),
     "zero step-size hint": lambda t: t.replace("</ssd:Component>", '<ssd:Annotations><ssc:Annotation type="com.'
                                                'opensimulationplatform"><osp:StepSizeHint value="0"/></ssc:Annotation>'
                                                "</ssd:Annotations></ssd:Component>", 1),
@@ -449,6 +451,7 @@ EDITS = {
     ("absolute source", "leaves the package"),
     ("not a number", "'abc' is not a Real"),
     ("negative step", "baseStepSize must be a positive"),
+    ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),
 ])
 def test_a_bad_ssp_gets_one_line_naming_the_element(tmp_path, integrator_fmu, gain_fmu, case, words):
@@ -696,3 +699,21 @@ def test_a_scenario_takes_an_ssp_components_step_size_hint(tmp_path, integrator_
     assert len(info.value.problems) == 2, info.value.problems
     assert ("system: component 'integrator': its osp:StepSizeHint is 0.02 s; the fixed-step master of a scenario "
             "steps every FMU at simulation.output_step (0.01 s)") in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("implementation, co_simulated", [("any", False), ("CoSimulation", True)])
+def test_a_scenario_honours_a_components_implementation(implementation, co_simulated, tmp_path, bouncing_ball_fmu):
+    """The bouncing ball has both interfaces: SSP's default ("any") leaves the choice to cosim, which
+    integrates a Model Exchange FMU in its solve; implementation="CoSimulation" must be co-simulated."""
+    text = ssd(component("ball", "resources/Ball.fmu", connector("h", "output")).replace(
+        '<ssd:Component name="ball"', f'<ssd:Component name="ball" implementation="{implementation}"'), "", stop=0.5)
+    package(tmp_path / "ball.ssp", text, {"resources/Ball.fmu": bouncing_ball_fmu})
+    scenario = tmp_path / "ball.yaml"
+    scenario.write_text("name: ball\n" + MECHANISM_YAML + textwrap.dedent("""\
+        system: ball.ssp
+        drive: {type: constant-speed, speed: 25 rad/s}
+        simulation: {duration: 0.5 s, output_step: 10 ms}
+        """))
+    run = cosim.load(scenario).run()
+    assert run.complete, run.message
+    assert bool(run.info.get("communication")) is co_simulated, run.info.get("communication")

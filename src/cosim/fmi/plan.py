@@ -381,9 +381,9 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
     loaded: dict[str, FMU] = {}
     fixed_steps: dict[str, float] = {}  # CS FMUs that cannot change their communication step
     interface = "co-simulation" if spec.simulation.master == "fixed-step" else "auto"
-    # a component's osp:StepSizeHint is its communication step: it is co-simulated at that step
+    # a component with implementation="CoSimulation" is co-simulated, one with an osp:StepSizeHint too, at that step
     imported = {} if system is None else {
-        name: FMUSpec(path=str(path), interface="co-simulation" if name in system.step_hints else interface,
+        name: FMUSpec(path=str(path), interface="co-simulation" if name in system.co_simulated else interface,
                       step=system.step_hints.get(name))
         for name, path in system.fmus.items()}
     for name in imported:

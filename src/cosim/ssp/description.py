@@ -85,6 +85,8 @@ class SspComponent:
     parameters: tuple[SspParameter, ...] = ()
     #: libcosim's osp:StepSizeHint [s]: the component's own communication step (a multiple of the base step)
     step_hint: float | None = None
+    #: the FMU implementation the SSD asks for: "any", "ModelExchange" or "CoSimulation"
+    implementation: str = "any"
 
 
 @dataclass(frozen=True)
@@ -362,7 +364,10 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
             if hint is None or not hint > 0:
                 raise SspError(f"{where}: {_where(node)}: value must be a positive number of seconds (the "
                                "component's communication step)")
-        flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint))
+        implementation = e.get("implementation", "any")
+        if implementation not in ("any", "ModelExchange", "CoSimulation"):
+            raise SspError(f"{where}: implementation {implementation!r}; expected any, ModelExchange or CoSimulation")
+        flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint, implementation))
     # a system's own bindings name "Element.variable" below it
     for p in system_parameters:
         element, dot, variable = p.name.rpartition(".")
@@ -373,7 +378,7 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         i = flat.components.index(owner)
         flat.components[i] = SspComponent(owner.name, owner.source, owner.path, owner.connectors,
                                           owner.parameters + (SspParameter(variable, p.type, p.value, p.unit, p.where),),
-                                          owner.step_hint)
+                                          owner.step_hint, owner.implementation)
     for c in system.findall("ssd:Connections/ssd:Connection", NS):
         where = f"{what}: {_where(c)}"
         for child in c:

@@ -44,6 +44,8 @@ class SspPlan:
     fmi_versions: dict[str, str] = field(default_factory=dict)
     #: the components' osp:StepSizeHint [s], where given
     step_hints: dict[str, float] = field(default_factory=dict)
+    #: the components to be co-simulated whatever else their FMU offers (implementation="CoSimulation", a hint)
+    co_simulated: set[str] = field(default_factory=set)
 
 
 def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
@@ -70,12 +72,17 @@ def plan_ssp(system: SspSystem) -> SspPlan:
             except FMUError as exc:
                 raise SspError(f"{what}: component {c.name!r} ({c.source}): {exc}") from None
             descriptions[c.name] = fmu
+            if c.implementation == "ModelExchange":
+                raise SspError(f"{what}: component {c.name!r} ({c.source}) asks for implementation=\"ModelExchange\"; "
+                               "cosim runs an SSP system's FMUs as Co-Simulation ones")
             if not fmu.supports_co_simulation:
                 raise SspError(f"{what}: component {c.name!r} ({c.source}) has no Co-Simulation interface; the "
                                "fixed-step master steps Co-Simulation FMUs")
             plan.fmus[c.name] = c.path
             if c.step_hint is not None:
                 plan.step_hints[c.name] = c.step_hint
+            if c.step_hint is not None or c.implementation == "CoSimulation":
+                plan.co_simulated.add(c.name)
             plan.fmi_versions[c.name] = fmu.fmi_version
             for name, connector in c.connectors.items():
                 if name not in fmu.variables:
