@@ -368,6 +368,22 @@ def test_a_single_fmu_gives_simulate_fmus_co_simulation_numbers(tmp_path, integr
     np.testing.assert_allclose(ours.series["integrator.x"], 1000 * (0.5 + 3.0 * ours.series["time"]), rtol=1e-12)
 
 
+def test_a_non_finite_output_ends_the_run_incomplete(tmp_path, integrator_fmu, gain_fmu):
+    """An infinite gain (a value SSP allows) makes the loop's signals infinite, then NaN: the run is
+    reported incomplete at the first one, the samples before it kept, exit 1 with one line."""
+    text = decay_system(k=-2.0).replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="-INF"/>')
+    ssp = package(tmp_path / "inf.ssp", text, {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    run = cosim.run_ssp(ssp)
+    assert not run.complete and "FMU 'gain': output 'y' is not finite at t = 0 s" in run.message, run.message
+    out = tmp_path / "out"
+    done = run_cli("run", str(ssp), "--out", str(out), "-q")
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 1 and len(lines) == 1 and "is not finite" in lines[0], done.stderr
+    import json
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "incomplete" and "not finite" in summary["error"]
+
+
 def test_cosim_run_writes_the_series_and_units(decay, tmp_path):
     out = tmp_path / "out"
     done = run_cli("run", str(decay), "--out", str(out), "--master", "gauss-seidel", "--stop", "0.5")
@@ -426,6 +442,12 @@ EDITS = {
     "absolute source": lambda t: t.replace('source="resources/Gain.fmu"', 'source="file:///tmp/Gain.fmu"'),
     "not a number": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="abc"/>'),
     "negative step": lambda t: t.replace('baseStepSize="0.01"', 'baseStepSize="-0.01"'),
+    "not UTF-8": lambda t: t.replace('name="loop"', 'name="l\xe9"').encode("latin-1"),
+    "connector type mismatch": lambda t: t.replace('<ssd:Connector name="x" kind="output"><ssc:Real/>',
+                                                   '<ssd:Connector name="x" kind="output"><ssc:Integer/>'),
+    "connector kind mismatch": lambda t: t.replace('<ssd:Connector name="x" kind="output">',
+                                                   '<ssd:Connector name="x" kind="input">'),
+    "NaN parameter": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="NaN"/>'),
     "model exchange asked for": lambda t: t.replace('<ssd:Component name="gain"', '<ssd:Component name="gain" '
                                                     'implementation="ModelExchange"'),
     "zero step-size hint": lambda t: t.replace("</ssd:Component>", '<ssd:Annotations><ssc:Annotation type="com.'
@@ -451,6 +473,10 @@ EDITS = {
     ("absolute source", "leaves the package"),
     ("not a number", "'abc' is not a Real"),
     ("negative step", "baseStepSize must be a positive"),
+    ("not UTF-8", "not well-formed XML: Invalid bytes in character encoding"),
+    ("connector type mismatch", "connector 'x' is ssc:Integer, its FMU's variable is Real (a type mismatch)"),
+    ("connector kind mismatch", "connector 'x' is an input, its FMU's variable an output"),
+    ("NaN parameter", "'NaN' is not a Real"),
     ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),
 ])

@@ -93,9 +93,14 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
             run = run_ssp(plan, args.stop, args.step, args.master)
         except ValueError as exc:
             raise InputError(str(exc)) from None
-        summary = {"ssp_file": str(path), "status": "complete", "kind": "ssp", **run.info,
+        summary = {"ssp_file": str(path), "status": "complete" if run.complete else "incomplete", "kind": "ssp",
+                   **({} if run.complete else {"error": run.message}), **run.info,
                    "provenance": {"wall_time_s": round(time.perf_counter() - started, 3)}}
         write_results(out_dir, summary, [run])
+    if not run.complete:
+        _error(f"{path}: stopped at t = {run.series['time'][-1] if len(run.series['time']) else 0.0:.6g} s: "
+               f"{run.message}; the partial time series is in {out_dir}/ (summary.json says incomplete)")
+        return EXIT_FAILED
     if not args.quiet:
         print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
               f"({args.master}); results in {out_dir}/ (summary.json, timeseries.csv)")

@@ -292,7 +292,15 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     started = clock.perf_counter()
     time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
                                   stop, step, order, factors=factors)
-    window = Window(0, len(time) - 1, float(time[0]), float(time[-1]), 0.0, 0.0, False)
+    status, message = 0, "complete"
+    bad = _first_non_finite(series)
+    if bad is not None:  # the run is incomplete there: the samples before it are kept
+        row, name = bad
+        component, variable = name.rsplit(".", 1)
+        status, message = -1, f"FMU {component!r}: output {variable!r} is not finite at t = {time[row]:.6g} s"
+        time, series = time[:row], {k: v[:row] for k, v in series.items()}
+    window = Window(0, max(len(time) - 1, 0), float(time[0]) if len(time) else system.start_time,
+                    float(time[-1]) if len(time) else system.start_time, 0.0, 0.0, False)
     info = {"units": {k: v for k, v in plan.units.items() if k in series},
             "master": {"kind": "fixed-step", "order": order, "step": step, "start": system.start_time, "stop": stop,
                        "steps": len(time) - 1, "wall_time_s": round(clock.perf_counter() - started, 6),
@@ -302,7 +310,19 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
             "system": {"name": system.name, "ssp_version": system.version,
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}
-    return Run(system.name or "system", {"time": time, **series}, {}, window, info)
+    return Run(system.name or "system", {"time": time, **series}, {}, window, info, status, message)
+
+
+def _first_non_finite(series: dict[str, np.ndarray]) -> tuple[int, str] | None:
+    """The first sample (row, series name) holding a NaN or an infinity, or None."""
+    if not series:
+        return None
+    names = list(series)
+    bad = ~np.isfinite(np.column_stack([series[n] for n in names]))
+    if not bad.any():
+        return None
+    row = int(np.argmax(bad.any(axis=1)))
+    return row, names[int(np.argmax(bad[row]))]
 
 
 def integrate_fixed_step(system, progress: bool = True, error_controlled: bool = False):

@@ -81,10 +81,10 @@ def parse_xml(path: Path, what: str):
         raise SspError(f"{what}: {path.stat().st_size} bytes; an SSP's XML file is at most {MAX_XML_BYTES} bytes")
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
                              huge_tree=False, remove_comments=True)
-    try:
-        tree = etree.parse(str(path), parser)
+    try:  # from the bytes: an encoding error is then a syntax error too (lxml's parse of a file raises OSError)
+        tree = etree.fromstring(path.read_bytes(), parser).getroottree()
     except etree.XMLSyntaxError as exc:
-        raise SspError(f"{what}: not well-formed XML: {exc}") from None
+        raise SspError(f"{what}: not well-formed XML: {exc.msg}") from None
     if tree.docinfo.internalDTD is not None or tree.docinfo.doctype:
         raise SspError(f"{what}: declares a DTD (<!DOCTYPE ...>); an SSP file has none, and its entities are "
                        "never expanded (an entity bomb or an external entity)")

@@ -221,6 +221,8 @@ def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
         try:
             if type_ in FLOAT_TYPES:
                 value: float | int | bool | str = float(text)
+                if math.isnan(value):  # an infinity is a value (a limit left open); NaN never is
+                    raise ValueError(text)
             elif type_ in INTEGER_TYPES or type_ == "Enumeration" and text.lstrip("-").isdigit():
                 value = int(text)
             elif type_ == "Boolean":

@@ -85,9 +85,17 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 plan.co_simulated.add(c.name)
             plan.fmi_versions[c.name] = fmu.fmi_version
             for name, connector in c.connectors.items():
-                if name not in fmu.variables:
+                info = fmu.variables.get(name)
+                if info is None:
                     raise SspError(f"{what}: component {c.name!r}: connector {name!r} is no variable of its FMU "
                                    f"({c.source})")
+                if connector.type and info.kind in _TAKES and connector.type not in _TAKES[info.kind]:
+                    raise SspError(f"{what}: component {c.name!r}: connector {name!r} is ssc:{connector.type}, its "
+                                   f"FMU's variable is {info.type} (a type mismatch)")
+                if connector.kind in ("input", "output") and info.causality in ("input", "output") \
+                        and connector.kind != info.causality:
+                    raise SspError(f"{what}: component {c.name!r}: connector {name!r} is an {connector.kind}, its "
+                                   f"FMU's variable an {info.causality}")
             values: dict[str, object] = {}
             for p in c.parameters:
                 info = fmu.variables.get(p.name)
