@@ -448,6 +448,10 @@ EDITS = {
     "connector kind mismatch": lambda t: t.replace('<ssd:Connector name="x" kind="output">',
                                                    '<ssd:Connector name="x" kind="input">'),
     "NaN parameter": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="NaN"/>'),
+    "into a fixed parameter": lambda t: t.replace(
+        '<ssd:Connector name="x" kind="output">', '<ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>'
+        '<ssd:Connector name="x" kind="output">', 1).replace("</ssd:Connections>", connection("gain.y", "integrator.x0")
+                                                              + "</ssd:Connections>"),
     "model exchange asked for": lambda t: t.replace('<ssd:Component name="gain"', '<ssd:Component name="gain" '
                                                     'implementation="ModelExchange"'),
     "zero step-size hint": lambda t: t.replace("</ssd:Component>", '<ssd:Annotations><ssc:Annotation type="com.'
@@ -477,6 +481,7 @@ EDITS = {
     ("connector type mismatch", "connector 'x' is ssc:Integer, its FMU's variable is Real (a type mismatch)"),
     ("connector kind mismatch", "connector 'x' is an input, its FMU's variable an output"),
     ("NaN parameter", "'NaN' is not a Real"),
+    ("into a fixed parameter", "integrator.x0 is a fixed parameter; a connection sets its end at every step"),
     ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),
 ])

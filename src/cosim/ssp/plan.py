@@ -139,6 +139,11 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                     raise SspError(f"{conn.where}: {component}.{name} is a {info.type} variable, which cosim "
                                    "cannot connect")
                 ends.append(info)
+            end = ends[1]
+            if end.causality == "parameter" and end.variability != "tunable":
+                raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is a {end.variability} parameter; a "
+                               "connection sets its end at every step, which FMI allows for inputs and tunable "
+                               "parameters only")
             if conn.end in driven:
                 raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is already driven by {driven[conn.end].removeprefix(what).lstrip(': ')}")
             driven[conn.end] = conn.where
