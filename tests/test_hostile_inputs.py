@@ -501,3 +501,19 @@ def test_a_sweep_whose_last_dask_worker_dies_keeps_what_finished(tmp_path, monke
         for p in (worker, scheduler):
             p.kill()
             p.wait(timeout=10)
+
+
+def test_an_atomic_write_leaves_the_users_permissions(tmp_path):
+    """A file written whole-or-not-at-all (reports, calibration.json, an exported .ssp) gets the mode the
+    user's umask gives a new file, not the temporary file's private 0600; an old file is replaced."""
+    import os
+    from cosim.atomic import atomic_write_text
+    target = tmp_path / "report.md"
+    target.write_text("old")
+    old = os.umask(0o027)
+    try:
+        atomic_write_text(target, "new")
+    finally:
+        os.umask(old)
+    assert target.read_text() == "new" and target.stat().st_mode & 0o777 == 0o640
+    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]  # no temporary file left

@@ -610,6 +610,10 @@ def test_an_export_reads_back_to_the_same_scenario_and_results(loop_scenario, tm
     out = tmp_path / "loop.ssp"
     done = run_cli("export-ssp", str(loop_scenario), "--variant", "other", "--out", str(out))
     assert done.returncode == 0, done.stderr
+    import os
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask  # as any file the user writes (not mkstemp's 0600)
     original = cosim.load(loop_scenario).run("other")
     back = cosim.load(out)
     assert back.variants == ["other"] and back.name == "loop"

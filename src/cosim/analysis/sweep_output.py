@@ -9,6 +9,7 @@ import os
 import tempfile
 from pathlib import Path
 
+from ..atomic import publish
 from ..plotting import VARIANT_COLOURS, plt, save
 from ..results.files import atomic_write_text
 from .sweep import PointResult
@@ -47,7 +48,7 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
         os.close(fd)
         try:
             pq.write_table(pa.Table.from_pylist(rows), name)
-            os.replace(name, out_dir / "sweep.parquet")
+            publish(name, out_dir / "sweep.parquet")
         except BaseException:
             Path(name).unlink(missing_ok=True)
             raise

@@ -22,6 +22,7 @@ from typing import Iterable
 
 import numpy as np
 
+from ..atomic import atomic_write_text, publish  # noqa: F401 (re-exported: the writers of results)
 from ..version import __version__
 from ..errors import InputError, ResultsError
 from ..mechanism.registry import JOINT_DESCRIPTIONS
@@ -47,21 +48,6 @@ def staged_files(out: Path, names: tuple[str, ...]):
                 (out / name).unlink()
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write `text` to `path` so that `path` is either the old file or the complete new one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:

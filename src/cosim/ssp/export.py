@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import escape, quoteattr
 
+from ..atomic import publish
 from .archive import SspError
 from .description import COSIM_ANNOTATION, OSP_ANNOTATION
 
@@ -182,7 +183,7 @@ def export_ssp(raw: dict[str, Any], variant: str, spec, plan, base_dir: Path, ou
                     raise SspError(f"{content}: file not found (for {name})")
                 else:
                     zf.write(content, name)
-        os.replace(tmp, out)
+        publish(tmp, out)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
