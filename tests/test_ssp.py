@@ -644,6 +644,20 @@ def test_an_export_without_the_mechanism_runs_in_libcosim(loop_scenario, tmp_pat
     np.testing.assert_allclose(system.series["integrator.x"], ours.series["integrator.x"], rtol=1e-12)
 
 
+def test_export_says_which_fmus_libcosim_cannot_run(loop_scenario, tmp_path):
+    """The loop's FMI 2 CS FMUs export without a word; the Section 3.9 motor (the project's FMI 3 Model
+    Exchange FMU) is named in one note on stderr, and the package is written all the same."""
+    done = run_cli("export-ssp", str(loop_scenario), "--out", str(tmp_path / "loop.ssp"))
+    assert done.returncode == 0 and done.stderr == "", done.stderr
+    from conftest import ROOT
+    out = tmp_path / "motor.ssp"
+    done = run_cli("export-ssp", str(ROOT / "scenarios/chapter3/section-3.9-dc-motor-slider-crank.yaml"), "--out", str(out))
+    assert done.returncode == 0 and out.is_file(), done.stderr
+    assert done.stderr.strip().splitlines() == [
+        "cosim: note: libcosim runs FMI 2 Co-Simulation FMUs only; 'motor' (FMI 3, Model Exchange) need another SSP "
+        "tool there (cosim reads the package back either way)"], done.stderr
+
+
 def test_export_refuses_what_it_cannot_write(loop_scenario, tmp_path):
     done = run_cli("export-ssp", str(loop_scenario), "--variant", "nope", "--out", str(tmp_path / "x.ssp"))
     assert done.returncode == 2 and "no variant named 'nope'" in done.stderr

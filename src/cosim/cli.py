@@ -126,7 +126,25 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
     spec = next(v.spec for v in scenario.variants if v.name == variant)
     export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
     print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")
+    others = _not_fmi2_co_simulation(system.plan.fmus if system.plan else [])
+    if others:
+        print(f"cosim: note: libcosim runs FMI 2 Co-Simulation FMUs only; {', '.join(others)} "
+              "need another SSP tool there (cosim reads the package back either way)", file=sys.stderr)
     return EXIT_OK
+
+
+def _not_fmi2_co_simulation(fmus) -> list[str]:
+    """The planned FMUs that are not FMI 2 Co-Simulation ones, each as "name (FMI v, interfaces)"."""
+    from .fmi.description import FMU
+    out = []
+    for f in fmus:
+        with FMU(f.path, f.name) as fmu:
+            if fmu.fmi_version.startswith("2") and fmu.supports_co_simulation:
+                continue
+            kinds = [k for k, has in (("Model Exchange", fmu.supports_model_exchange),
+                                      ("Co-Simulation", fmu.supports_co_simulation)) if has]
+            out.append(f"{f.name!r} (FMI {fmu.fmi_version}, {' and '.join(kinds)})")
+    return out
 
 
 def cmd_run(args: argparse.Namespace) -> int:
