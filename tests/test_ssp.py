@@ -654,7 +654,7 @@ def test_export_says_which_fmus_libcosim_cannot_run(loop_scenario, tmp_path):
     done = run_cli("export-ssp", str(ROOT / "scenarios/chapter3/section-3.9-dc-motor-slider-crank.yaml"), "--out", str(out))
     assert done.returncode == 0 and out.is_file(), done.stderr
     assert done.stderr.strip().splitlines() == [
-        "cosim: note: libcosim runs FMI 2 Co-Simulation FMUs only; 'motor' (FMI 3, Model Exchange) need another SSP "
+        "cosim: note: libcosim runs FMI 2 Co-Simulation FMUs only; 'motor' (FMI 3, Model Exchange) needs another SSP "
         "tool there (cosim reads the package back either way)"], done.stderr
 
 

@@ -129,7 +129,8 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
     others = _not_fmi2_co_simulation(system.plan.fmus if system.plan else [])
     if others:
         print(f"cosim: note: libcosim runs FMI 2 Co-Simulation FMUs only; {', '.join(others)} "
-              "need another SSP tool there (cosim reads the package back either way)", file=sys.stderr)
+              f"{'needs' if len(others) == 1 else 'need'} another SSP tool there (cosim reads the package back "
+              "either way)", file=sys.stderr)
     return EXIT_OK
 
 
