@@ -196,6 +196,25 @@ def test_parameters_from_an_ssv_file_with_their_units(tmp_path, integrator_fmu, 
     assert r.series["integrator.x"][0] == pytest.approx(2500.0)  # 2.5 m in the FMU, read back in mm
 
 
+def test_an_ssp_2_0_file_gives_the_ssp_1_0_numbers(tmp_path, integrator_fmu, gain_fmu):
+    """SSP 2.0 (the same namespaces, version 2.0, FMI 3's type names: ssc:Float64 connectors, ssv:Float64
+    and ssv:Int32 values, a 2.0 parameter set): the decay loop gives the numbers of its SSP 1.0 form."""
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+    one = decay_system()
+    two = (one.replace('name="decay" version="1.0"', 'name="decay" version="2.0"')
+           .replace('<ssv:ParameterSet version="1.0"', '<ssv:ParameterSet version="2.0"')
+           .replace("<ssc:Real", "<ssc:Float64").replace("<ssv:Real", "<ssv:Float64"))
+    assert two.count('version="1.0"') == 1 and "Real" not in two  # the XML declaration's
+    first = cosim.run_ssp(package(tmp_path / "one.ssp", one, files))
+    second = cosim.run_ssp(package(tmp_path / "two.ssp", two, files))
+    assert second.info["system"]["ssp_version"] == "2.0"
+    for name in ("integrator.x", "gain.y"):
+        np.testing.assert_array_equal(second.series[name], first.series[name])
+    wrong = two.replace('<ssv:Float64 value="-2.0"/>', '<ssv:Int32 value="-2"/>')
+    with pytest.raises(InputError, match="a Int32 value for gain.k, which is a Real variable"):
+        cosim.run_ssp(package(tmp_path / "wrong.ssp", wrong, files))
+
+
 def test_one_level_of_nested_system_is_flattened(tmp_path, integrator_fmu, gain_fmu):
     """The gain inside a subsystem whose connectors relay its input and output: the same numbers."""
     inner = ('<ssd:System name="controller"><ssd:Connectors>' + connector("e", "input") + connector("f", "output")
