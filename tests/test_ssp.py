@@ -785,3 +785,47 @@ def test_a_scenario_honours_a_components_implementation(implementation, co_simul
     run = cosim.load(scenario).run()
     assert run.complete, run.message
     assert bool(run.info.get("communication")) is co_simulated, run.info.get("communication")
+
+
+def test_a_scenario_with_a_system_exports_and_reads_back(tmp_path, decay, gain_fmu):
+    """A scenario whose `system:` is an SSP exports with that SSP packed whole (it crashed with an
+    internal KeyError); read back it gives identical numbers, and `cosim run` of the package names the
+    package, not its temporary extraction, in summary.json and in its messages. A bare .ssd system is
+    refused in one line."""
+    scenario = tmp_path / "with-system.yaml"
+    scenario.write_text(textwrap.dedent(f"""\
+        name: with-system
+        mechanism:
+          type: slider-crank
+          crank:  {{length: 50 mm, mass: 1 kg}}
+          rod:    {{length: 150 mm, mass: 1 kg}}
+          slider: {{mass: 1 kg}}
+        system: {decay.name}
+        fmus:
+          probe: {{path: {gain_fmu}, parameters: {{k: 3}}}}
+        connections:
+          - [integrator.x, probe.u]
+        drive: {{type: constant-speed, speed: 25 rad/s}}
+        simulation: {{duration: 0.3 s, output_step: 10 ms, master: fixed-step}}
+        """))
+    out = tmp_path / "exported.ssp"
+    done = run_cli("export-ssp", str(scenario), "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    assert "resources/system/decay.ssp" in zipfile.ZipFile(out).namelist()
+    original, back = cosim.load(scenario).run(), cosim.load(out).run()
+    assert set(back.series) == set(original.series)
+    for key, values in original.series.items():
+        np.testing.assert_array_equal(back.series[key], values, err_msg=key)
+    done = run_cli("run", str(out), "--out", str(tmp_path / "run"), "-q")
+    assert done.returncode == 0, done.stderr
+    assert str(out) + " (its cosim scenario): variant 'base': cycle metrics omitted" in done.stderr, done.stderr
+    import json
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["scenario_file"] == str(out)
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    zipfile.ZipFile(decay).extractall(bare)
+    scenario.write_text(scenario.read_text().replace(f"system: {decay.name}", "system: bare/SystemStructure.ssd"))
+    done = run_cli("export-ssp", str(scenario), "--out", str(tmp_path / "bare.ssp"))
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1 and "is a bare SSD" in lines[0], done.stderr
+    assert not (tmp_path / "bare.ssp").exists()

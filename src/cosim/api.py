@@ -99,9 +99,10 @@ def load(path: str | Path) -> LoadedScenario:
     """Parse and assemble a scenario file (ScenarioError listing every problem if it is not valid). An
     SSP package cosim exported (`cosim export-ssp`) loads as the scenario it keeps; another tool's SSP
     runs with `run_ssp`."""
+    package = None
     if Path(path).suffix.lower() in (".ssp", ".ssd"):
-        path = _ssp_scenario(Path(path))
-    scenario = load_scenario(path)
+        package, path = Path(path), _ssp_scenario(Path(path))
+    scenario = load_scenario(path, package)
     return LoadedScenario(scenario, assemble_scenario(scenario))
 
 

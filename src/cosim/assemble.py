@@ -264,7 +264,7 @@ def build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[Sy
 def assemble_scenario(scenario: Scenario) -> list[System]:
     """Every variant of a parsed scenario as a system; ScenarioError listing every problem at once.
     A problem of the base file is reported once, under its own key."""
-    where = f"{scenario.path}: "
+    where = f"{scenario.label}: "
     base_raw = {k: v for k, v in scenario.raw.items() if k != "variants"}
     _, _, base_problems = build_variant("base", base_raw, scenario.path.parent)
     problems = [where + m for m in base_problems]
@@ -286,5 +286,5 @@ def with_overrides(scenario: Scenario, variant: str, overrides: dict[str, Any]) 
                                  scenario.variant_overrides()[variant]), overrides)
     spec, problems = parse_variant(tree)
     if spec is None:
-        raise ScenarioError([f"{scenario.path}: variants.{variant} with overrides: {m}" for m in problems])
+        raise ScenarioError([f"{scenario.label}: variants.{variant} with overrides: {m}" for m in problems])
     return VariantSpec(variant, spec, scenario.path.parent)

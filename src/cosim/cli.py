@@ -37,12 +37,13 @@ def _start_up_done() -> None:
         gc.enable()
 
 
-def _load(path: str):
-    """Parse and assemble a scenario file: every problem is found before any work starts."""
+def _load(path: str, package: Path | None = None):
+    """Parse and assemble a scenario file (extracted from the SSP `package`, when given): every problem
+    is found before any work starts."""
     from .assemble import assemble_scenario
     from .scenario.loader import load_scenario
     try:
-        scenario = load_scenario(path)
+        scenario = load_scenario(path, package)
         return scenario, assemble_scenario(scenario)
     finally:
         _start_up_done()
@@ -59,7 +60,7 @@ def _run_all(scenario, systems, progress: bool):
             bar.set_postfix_str(system.name)
             results.append(run_system(system, progress=progress))
     except SimulationError as exc:
-        raise SimulationError(f"{scenario.path}: {exc}") from None
+        raise SimulationError(f"{scenario.label}: {exc}") from None
     finally:
         bar.close()
     return results
@@ -67,7 +68,7 @@ def _run_all(scenario, systems, progress: bool):
 
 def _inputs(scenario, systems) -> list[Path]:
     """The files a scenario's runs read: the scenario, its force-spline CSVs, its FMUs."""
-    files = [Path(scenario.path)]
+    files = [Path(scenario.path)] + ([scenario.package] if scenario.package is not None else [])
     for system in systems:
         loads = [u.load for u in system.mechanism.units] if system.multi_slider else [system.load]
         files += [load.source for load in loads if getattr(load, "source", None) is not None]
@@ -148,8 +149,8 @@ def _not_fmi2_co_simulation(fmus) -> list[str]:
     return out
 
 
-def cmd_run(args: argparse.Namespace) -> int:
-    if Path(args.scenario).suffix.lower() in (".ssp", ".ssd"):
+def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
+    if package is None and Path(args.scenario).suffix.lower() in (".ssp", ".ssd"):
         from contextlib import ExitStack
 
         from .ssp import embedded_scenario, open_ssp
@@ -158,15 +159,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             scenario = embedded_scenario(system)
             if scenario is None:
                 return cmd_ssp_run(args, system)
-            args.scenario = str(scenario)
-            return cmd_run(args)
+            package, args.scenario = Path(args.scenario), str(scenario)
+            return cmd_run(args, package)
     if args.stop is not None or args.step is not None:
         raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
                          "simulation.duration and its steps")
     from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)
-    scenario, systems = _load(args.scenario)
+    scenario, systems = _load(args.scenario, package)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], _inputs(scenario, systems))
     with exclusive(out_dir):  # held from before the run until its files are in place
@@ -181,13 +182,13 @@ def cmd_run(args: argparse.Namespace) -> int:
             return EXIT_FAILED
     failed = [r for r in results if not r.complete]
     for r in failed:
-        _error(f"{scenario.path}: variant {r.name!r} stopped at t = {r.series['time'][-1]:.6g} s: {r.error}; "
+        _error(f"{scenario.label}: variant {r.name!r} stopped at t = {r.series['time'][-1]:.6g} s: {r.error}; "
                f"the partial time series is in {out_dir}/ (summary.json says incomplete)")
     if failed:
         return EXIT_FAILED
     for r in results:  # never a silently missing metric: said even with -q
         if "cycle_metrics" in r.info:
-            print(f"cosim: warning: {scenario.path}: variant {r.name!r}: cycle metrics {r.info['cycle_metrics']}",
+            print(f"cosim: warning: {scenario.label}: variant {r.name!r}: cycle metrics {r.info['cycle_metrics']}",
                   file=sys.stderr)
     if not args.quiet:
         for r in results:
@@ -393,11 +394,11 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
     scenario, systems = _load(args.scenario)
     if any(s.multi_slider for s in systems):
-        raise InputError(f"{scenario.path}: force-spline exports one slider's force; a multi-slider machine's "
+        raise InputError(f"{scenario.label}: force-spline exports one slider's force; a multi-slider machine's "
                          "units each take theirs (export a unit's single-mechanism scenario)")
     selected = [s for s in systems if not args.variant or s.name in args.variant]
     if args.variant and len(selected) != len(set(args.variant)):
-        raise InputError(f"{scenario.path}: --variant: no such variant; have {[s.name for s in systems]}")
+        raise InputError(f"{scenario.label}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = check_out_dir(Path(args.out))
     refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected], _inputs(scenario, systems))
     with exclusive(out_dir):
@@ -412,18 +413,18 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
         try:
             result = run_system(system, progress=not args.quiet)
         except SimulationError as exc:
-            raise SimulationError(f"{scenario.path}: {exc}") from None
+            raise SimulationError(f"{scenario.label}: {exc}") from None
         if not result.complete:
-            _error(f"{scenario.path}: variant {system.name!r} stopped early: {result.error}")
+            _error(f"{scenario.label}: variant {system.name!r} stopped early: {result.error}")
             return EXIT_FAILED
         warning = no_delivery(result)
         if warning and not args.allow_no_delivery:
-            raise InputError(f"{scenario.path}: variant {system.name!r}: {warning}; this operating point is a gas "
+            raise InputError(f"{scenario.label}: variant {system.name!r}: {warning}; this operating point is a gas "
                              "spring, not a compressor: give --allow-no-delivery to export it anyway")
         angles, forces = cycle_force(result, args.step)
         w = result.window
         comment = (f"slider force along +x [N] vs crank angle [deg, 0 = TDC], last full revolution "
-                   f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.path} variant {system.name} "
+                   f"t = {w.start_time:.6g}-{w.end_time:.6g} s\nfrom {scenario.label} variant {system.name} "
                    f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline"
                    + (f"\nWARNING: {warning} (exported with --allow-no-delivery)" if warning else ""))
         tables.append((out_dir / f"{system.name}.csv", angles, forces, comment))

@@ -60,7 +60,7 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
     return {
         "scenario": scenario.name,
         "status": "complete" if complete else "incomplete",
-        "scenario_file": str(scenario.path),
+        "scenario_file": str(scenario.package or scenario.path),
         "scenario_sha256": scenario.sha256,
         "reproduces": spec.reproduces,
         "description": spec.description,

@@ -41,6 +41,14 @@ class Scenario:
     spec: ScenarioSpec
     variants: list[VariantSpec]
     raw: dict[str, Any]
+    #: the SSP package (cosim export-ssp) the scenario was read from, extracted to `path`; None for a YAML file
+    package: Path | None = None
+
+    @property
+    def label(self) -> str:
+        """The file as its messages and records name it: the package for a scenario read from one (its
+        extracted copy is a temporary file)."""
+        return f"{self.package} (its cosim scenario)" if self.package is not None else str(self.path)
 
     @property
     def base_raw(self) -> dict[str, Any]:
@@ -249,12 +257,13 @@ def _oversized(raw: dict, limit: int) -> str | None:
     return None
 
 
-def load_scenario(path: str | Path) -> Scenario:
+def load_scenario(path: str | Path, package: Path | None = None) -> Scenario:
     """Parse and validate a scenario file into its variants; raises ScenarioError listing all problems.
+    `package`: the SSP package the file was extracted from (the problems name it).
 
     A problem the base file already has is reported once, under its own key."""
     path = Path(path)
-    where = f"{path}: "
+    where = f"{package} (its cosim scenario): " if package is not None else f"{path}: "
     text, raw = read_yaml(path)
     base, problems = parse_variant(raw)
     if base is None:
@@ -278,7 +287,7 @@ def load_scenario(path: str | Path) -> Scenario:
             variants.append(VariantSpec(str(name), spec, path.parent))
     if problems:
         raise ScenarioError(list(dict.fromkeys(problems)))
-    return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants, raw)
+    return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants, raw, package)
 
 
 __all__ = ["ScenarioError", "Scenario", "VariantSpec", "load_scenario", "parse_variant", "deep_merge", "read_yaml"]

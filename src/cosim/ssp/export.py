@@ -94,7 +94,10 @@ def scenario_tree(raw: dict[str, Any], variant: str, fmu_names: list[str], base_
     overrides = (raw.get("variants") or {}).get(variant) or {}
     tree = copy.deepcopy(deep_merge(base, overrides))
     for name in fmu_names:
-        tree["fmus"][name]["path"] = f"resources/{name}.fmu"
+        if name in (tree.get("fmus") or {}):  # the others are the `system:` SSP's components
+            tree["fmus"][name]["path"] = f"resources/{name}.fmu"
+    if tree.get("system"):
+        tree["system"] = _packed_system(str(tree["system"]), base_dir, files)
     loads = [tree.get("load")] + [u.get("load") for u in (tree.get("mechanism", {}).get("units") or {}).values()
                                   if isinstance(u, dict)]
     layout = (tree.get("mechanism") or {}).get("layout")
@@ -110,6 +113,28 @@ def scenario_tree(raw: dict[str, Any], variant: str, fmu_names: list[str], base_
     tree["name"] = str(tree.get("name", "scenario"))
     tree["variants"] = {variant: {}}  # the variant keeps its name
     return tree
+
+
+def _packed_system(file: str, base_dir: Path, files: dict[str, Path]) -> str:
+    """The scenario's `system:` SSP packed whole into the archive (resources/system/NAME.ssp, with any
+    component FMU it takes from beside itself next to it), so that the scenario read back brings in the
+    same system; returns its archive name. A bare .ssd (its FMUs and parameter files loose in a folder)
+    is refused."""
+    from ..fmi.plan import resolve_path
+    from .plan import extracted_ssp
+    path = resolve_path(file, base_dir)
+    if path is None:
+        raise SspError(f"system: SSP file not found: {file}")
+    if path.suffix.lower() != ".ssp":
+        raise SspError(f"system: {file} is a bare SSD; export-ssp packs a scenario's system whole, so give it "
+                       "as an .ssp package")
+    name = f"resources/system/{path.name}"
+    files[name] = path
+    system = extracted_ssp(path)
+    for c in system.components:
+        if not c.path.resolve().is_relative_to(system.folder.resolve()):  # taken from beside the archive
+            files[f"resources/system/{c.source}"] = c.path
+    return name
 
 
 def export_ssp(raw: dict[str, Any], variant: str, spec, plan, base_dir: Path, out: Path,
