@@ -403,6 +403,23 @@ def test_a_non_finite_output_ends_the_run_incomplete(tmp_path, integrator_fmu, g
     assert summary["status"] == "incomplete" and "not finite" in summary["error"]
 
 
+@pytest.mark.parametrize("args, words", [
+    (["--step", "0"], "the step 0 s is not a positive time of at least 1 ns"),
+    (["--step", "1e-12"], "the step 1e-12 s is not a positive time"),
+    (["--step", "nan"], "argument --step: expected a finite time in seconds, got 'nan'"),
+    (["--stop", "inf"], "argument --stop: expected a finite time in seconds, got 'inf'"),
+    (["--stop", "soon"], "argument --stop: expected a time in seconds, got 'soon'"),
+])
+def test_bad_stop_and_step_are_one_line(args, words, decay, tmp_path):
+    """A zero, sub-nanosecond or non-finite step and a non-finite stop were internal errors (a division by
+    zero, an overflow) or a line naming nothing."""
+    out = tmp_path / "out"
+    done = run_cli("run", str(decay), "--out", str(out), *args)
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1 and words in lines[0], done.stderr
+    assert not out.exists()
+
+
 def test_cosim_run_writes_the_series_and_units(decay, tmp_path):
     out = tmp_path / "out"
     done = run_cli("run", str(decay), "--out", str(out), "--master", "gauss-seidel", "--stop", "0.5")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import math
 import sys
 import time
 from pathlib import Path
@@ -563,6 +564,17 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _seconds(text: str) -> float:
+    """A finite time [s] (argparse type of --stop and --step)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a time in seconds, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite time in seconds, got {text!r}")
+    return value
+
+
 def _angle_step(text: str) -> float:
     try:
         step = float(text)
@@ -587,8 +599,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", help="scenario YAML file, or an SSP system (.ssp archive or .ssd)")
     run.add_argument("--out", help="output directory (default: out/<scenario name>)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
-    run.add_argument("--stop", type=float, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
-    run.add_argument("--step", type=float, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
+    run.add_argument("--stop", type=_seconds, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
+    run.add_argument("--step", type=_seconds, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
     run.add_argument("--master", choices=("jacobi", "gauss-seidel"), default="jacobi",
                      help="SSP: the fixed-step master's order (default jacobi, libcosim's)")
     run.set_defaults(func=cmd_run, loads_scenario=True)

@@ -287,6 +287,11 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
         raise ValueError(f"{system.path}: no step: the SSD has no osp:FixedStepAlgorithm baseStepSize; give --step")
     if not stop > system.start_time:
         raise ValueError(f"{system.path}: the stop time {stop:g} s is not after the start time {system.start_time:g} s")
+    if not math.isfinite(stop):
+        raise ValueError(f"{system.path}: the stop time {stop:g} s is not finite")
+    if not (math.isfinite(step) and nanoseconds(step) >= 1):
+        raise ValueError(f"{system.path}: the step {step:g} s is not a positive time of at least 1 ns (libcosim's "
+                         "time resolution)")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()
