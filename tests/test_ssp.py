@@ -430,6 +430,11 @@ def test_cosim_run_writes_the_series_and_units(decay, tmp_path):
     assert summary["units"]["integrator.x"] == "mm"
     header = (out / "timeseries.csv").read_text().splitlines()[0]
     assert header == "variant,time,integrator.x,gain.y"
+    # every value exactly (the shortest decimal of each float), to be compared with another tool's to 1e-12
+    assert summary["timeseries_digits"] == "exact"
+    written = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1, usecols=(1, 2, 3))
+    run = cosim.run_ssp(decay, stop=0.5, master="gauss-seidel")
+    np.testing.assert_array_equal(written, np.column_stack([run.series[k] for k in ("time", "integrator.x", "gain.y")]))
 
 
 # ---------------------------------------------------------------------------- bad SSP files

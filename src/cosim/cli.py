@@ -98,7 +98,7 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
         summary = {"ssp_file": str(path), "status": "complete" if run.complete else "incomplete", "kind": "ssp",
                    **({} if run.complete else {"error": run.message}), **run.info,
                    "provenance": {"wall_time_s": round(time.perf_counter() - started, 3)}}
-        write_results(out_dir, summary, [run])
+        write_results(out_dir, summary, [run], digits=None)  # exact: to be compared with another tool's
     if not run.complete:
         _error(f"{path}: stopped at t = {run.series['time'][-1] if len(run.series['time']) else 0.0:.6g} s: "
                f"{run.message}; the partial time series is in {out_dir}/ (summary.json says incomplete)")

@@ -27,7 +27,7 @@ from ..version import __version__
 from ..errors import InputError, ResultsError
 from ..mechanism.registry import JOINT_DESCRIPTIONS
 from .run import Run
-from .timeseries import timeseries_csv_blocks
+from .timeseries import CSV_DIGITS, timeseries_csv_blocks
 
 
 @contextmanager
@@ -210,8 +210,10 @@ def open_timeseries(folder: Path, binary: bool = False):
     return gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")
 
 
-def write_results(out_dir: Path, summary: dict, results: list[Run], compress: bool = False) -> None:
-    """Write timeseries.csv and summary.json into `out_dir` (a symlink is followed, never replaced).
+def write_results(out_dir: Path, summary: dict, results: list[Run], compress: bool = False,
+                  digits: int | None = CSV_DIGITS) -> None:
+    """Write timeseries.csv and summary.json into `out_dir` (a symlink is followed, never replaced);
+    the series' values to `digits` significant digits (None: exactly; summary.json says which).
 
     Both files are written in full to temporaries inside the folder and fsynced, then moved into place
     with os.replace, timeseries.csv first and summary.json last: a failed or interrupted run leaves the
@@ -232,13 +234,14 @@ def write_results(out_dir: Path, summary: dict, results: list[Run], compress: bo
                 import gzip
                 sink = stack.enter_context(gzip.GzipFile(filename="", mode="wb", fileobj=fh, compresslevel=1,
                                                          mtime=0))
-            for block in timeseries_csv_blocks(results):
+            for block in timeseries_csv_blocks(results, digits):
                 digest.update(block)
                 sink.write(block)
             stack.close()  # the gzip trailer, before the file is synced
             fh.flush()
             os.fsync(fh.fileno())
-        summary = {**summary, "timeseries_sha256": digest.hexdigest()}
+        summary = {**summary, "timeseries_digits": digits if digits is not None else "exact",
+                   "timeseries_sha256": digest.hexdigest()}
         with open(summary_tmp, "x") as fh:
             fh.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
             fh.flush()

@@ -60,12 +60,13 @@ def _kept(run: Run) -> Run:
     return replace(run, series={k: v for k, v in run.series.items() if k == "time" or k in keep})
 
 
-def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
+def timeseries_csv_blocks(results: Iterable[Run], digits: int | None = CSV_DIGITS) -> Iterator[bytes]:
     """The long-format CSV of all variants, block by block: the header, then each variant's rows
     (a `variant` column, then SI-unit columns).
 
-    Every value is rounded to 10 significant digits (as `%.10g`; below 1e-13 or from 1e32 in
-    magnitude, written in full) and written as the shortest decimal of that float (25.0, 0.00006981317008), `nan` where
+    Every value is rounded to `digits` significant digits, 10 by default (as `%.10g`; below 1e-13 or
+    from 1e32 in magnitude, written in full; None: not rounded, every float read back exactly) and
+    written as the shortest decimal of that float (25.0, 0.00006981317008), `nan` where
     a variant lacks a column. orjson formats the numbers (Ryu, in C: Table 3.1's 560,000 values in
     ~15 ms, where Python's own formatting takes ~150 ms); a block holding an infinity, which JSON
     cannot write, is formatted with Python's repr."""
@@ -85,7 +86,8 @@ def timeseries_csv_blocks(results: Iterable[Run]) -> Iterator[bytes]:
             data = np.empty((stop - start, len(columns)))
             for j, c in enumerate(columns):
                 data[:, j] = r.series[c][start:stop] if c in r.series else np.nan
-            data = round_significant(data, CSV_DIGITS)
+            if digits is not None:
+                data = round_significant(data, digits)
             if np.isinf(data).any():
                 yield b"".join(prefix + ",".join(map(repr, row)).encode() + b"\n" for row in data.tolist())
                 continue
