@@ -215,6 +215,22 @@ def test_an_ssp_2_0_file_gives_the_ssp_1_0_numbers(tmp_path, integrator_fmu, gai
         cosim.run_ssp(package(tmp_path / "wrong.ssp", wrong, files))
 
 
+def test_an_fmi_3_component_gives_simulate_fmus_numbers(tmp_path, bouncing_ball3_fmu):
+    """SSP 2.0 with an FMI 3 Co-Simulation FMU (the hand-written bouncing ball, its ssv:Float64 height
+    set): the fixed-step master gives fmpy's simulate_fmu Co-Simulation numbers through the bounces."""
+    import fmpy
+    text = ssd(component("ball", "resources/Ball3.fmu", connector("h", "output", type_="Float64"),
+                         '<ssv:Parameter name="h0"><ssv:Float64 value="2.0"/></ssv:Parameter>'), "", stop=2.0,
+               version="2.0").replace('<ssv:ParameterSet version="1.0"', '<ssv:ParameterSet version="2.0"')
+    ours = cosim.run_ssp(package(tmp_path / "ball.ssp", text, {"resources/Ball3.fmu": bouncing_ball3_fmu}))
+    theirs = fmpy.simulate_fmu(str(bouncing_ball3_fmu), fmi_type="CoSimulation", stop_time=2.0, step_size=0.01,
+                               output_interval=0.01, start_values={"h0": 2.0}, output=["h", "v"])
+    np.testing.assert_allclose(ours.series["time"], theirs["time"], rtol=0, atol=1e-14)
+    for name in ("h", "v"):
+        np.testing.assert_allclose(ours.series[f"ball.{name}"], theirs[name], rtol=1e-12, atol=1e-12)
+    assert ours.series["ball.bounces"][-1] >= 1  # through at least one bounce
+
+
 def test_one_level_of_nested_system_is_flattened(tmp_path, integrator_fmu, gain_fmu):
     """The gain inside a subsystem whose connectors relay its input and output: the same numbers."""
     inner = ('<ssd:System name="controller"><ssd:Connectors>' + connector("e", "input") + connector("f", "output")
