@@ -17,6 +17,11 @@ from cosim.mechanism import JointFriction, Link, MechanismParameters, Spring
 import os  # noqa: E402
 
 os.environ.setdefault("COSIM_WORKERS", "1")
+# the suite's cache (pint's and CoolProp's numbers, the SSP extractions of its many test systems) in the
+# temporary folder, shared by its runs, never in the user's own ~/.cache/cosim
+import tempfile  # noqa: E402
+
+os.environ.setdefault("COSIM_CACHE_DIR", str(Path(tempfile.gettempdir()) / f"cosim-test-cache-{os.getuid()}"))
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"

@@ -119,3 +119,38 @@ def test_a_one_shot_process_collects_garbage_again_once_started(tmp_path):
     bad = subprocess.run([sys.executable, "-c", GC_PROBE, "run", str(tmp_path / "missing.yaml")],
                          capture_output=True, text=True, cwd=ROOT)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "missing.yaml" in bad.stderr
+
+
+def test_the_cache_folder_is_bounded(tmp_path, monkeypatch):
+    """One use keeps at most MAX_FILES_PER_USE files (a new install's file removes the least recently
+    written; another use's files are untouched), and the SSP extractions at most MAX_EXTRACTIONS, the
+    least recently used removed."""
+    import os
+    import zipfile
+
+    from cosim import cache
+    from cosim.ssp import plan
+    monkeypatch.setenv("COSIM_CACHE_DIR", str(tmp_path))
+    for i in range(6):
+        (tmp_path / f"units-pint-old{i}.json").write_text("{}")
+        os.utime(tmp_path / f"units-pint-old{i}.json", (1000 + i, 1000 + i))
+    (tmp_path / "gas-CoolProp-other.json").write_text("{}")
+    cache.DiskCache("units", "pint-new").put("1 mm", [0.001, 0.0])
+    kept = sorted(p.name for p in tmp_path.glob("units-*.json"))
+    assert kept == ["units-pint-new.json", "units-pint-old3.json", "units-pint-old4.json", "units-pint-old5.json"]
+    assert (tmp_path / "gas-CoolProp-other.json").is_file()
+    monkeypatch.setattr(plan, "MAX_EXTRACTIONS", 2)
+    ssd = ('<?xml version="1.0" encoding="UTF-8"?><ssd:SystemStructureDescription name="s{}" version="1.0" '
+           'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"><ssd:System name="s"/>'
+           '</ssd:SystemStructureDescription>')
+    archives = []
+    for i in range(3):
+        archives.append(tmp_path / f"s{i}.ssp")
+        with zipfile.ZipFile(archives[-1], "w") as zf:
+            zf.writestr("SystemStructure.ssd", ssd.format(i))
+    first = plan.extracted_ssp(archives[0]).folder
+    second = plan.extracted_ssp(archives[1]).folder
+    os.utime(second, (2000, 2000))  # the second is now the least recently used ...
+    plan.extracted_ssp(archives[0])  # ... the first used again
+    third = plan.extracted_ssp(archives[2]).folder
+    assert first.is_dir() and third.is_dir() and not second.exists()

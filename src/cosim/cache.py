@@ -6,7 +6,9 @@ fit (its import costs 2.5 s and 70 MiB for a few constants). Each cache is one J
 use and the library's install (`library_version`), under $COSIM_CACHE_DIR, else $XDG_CACHE_HOME/cosim, else ~/.cache/cosim.
 A missing, unreadable or foreign file is an empty cache, a folder that cannot be written is no cache:
 the value is computed again, never guessed. Files are replaced atomically and hold at most
-`MAX_ENTRIES` values, so a cache can neither be half-written nor grow without bound.
+`MAX_ENTRIES` values, so a cache can neither be half-written nor grow without bound; and at most
+`MAX_FILES_PER_USE` files of one use are kept (another install of the library is another file: the
+least recently written are removed when a new one is made), so the folder does not grow either.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from typing import Any
 MAX_ENTRIES = 5000
 #: a cache file larger than this is ignored
 MAX_BYTES = 2_000_000
+#: the most cache files of one use (one per library install) kept in the folder
+MAX_FILES_PER_USE = 4
 
 
 def cache_dir() -> Path:
@@ -30,6 +34,26 @@ def cache_dir() -> Path:
     if base:
         return Path(base)
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "cosim"
+
+
+def prune(folder: Path, keep: int, matches, spare: Path | None = None) -> None:
+    """Remove all but the `keep` most recently modified entries (files or folders) of `folder` whose
+    name `matches` (a predicate), never `spare`; best effort (an entry another process removes or holds
+    is left to it)."""
+    import shutil
+    try:
+        entries = [e for e in os.scandir(folder) if matches(e.name) and Path(e.path) != spare]
+        entries.sort(key=lambda e: e.stat(follow_symlinks=False).st_mtime_ns, reverse=True)
+    except OSError:
+        return
+    for entry in entries[max(keep - (spare is not None), 0):]:
+        try:
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path, ignore_errors=True)
+            else:
+                os.unlink(entry.path)
+        except OSError:
+            pass
 
 
 def library_version(module: str) -> str:
@@ -49,6 +73,7 @@ class DiskCache:
     """JSON values by string key, in `<cache_dir>/<name>-<version>.json`."""
 
     def __init__(self, name: str, version: str):
+        self.name = name
         self.path = cache_dir() / f"{name}-{version}.json"
         self._data: dict[str, Any] | None = None
 
@@ -76,10 +101,15 @@ class DiskCache:
         data[key] = value
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            new = not self.path.exists()
             fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.stem}.", suffix=".tmp")
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 json.dump(data, f)
             os.replace(tmp, self.path)
+            if new:  # another install's files of this use: the oldest beyond the bound go
+                prefix = f"{self.name}-"
+                prune(self.path.parent, MAX_FILES_PER_USE,
+                      lambda n: n.startswith(prefix) and n.endswith(".json"), spare=self.path)
         except OSError:
             try:
                 os.unlink(tmp)

@@ -164,6 +164,10 @@ def embedded_scenario(system: SspSystem) -> Path | None:
     return path
 
 
+#: the most SSP extractions kept in the cache folder (the least recently used beyond it are removed)
+MAX_EXTRACTIONS = 32
+
+
 def extracted_ssp(path: Path) -> SspSystem:
     """An SSP read for a scenario's `system:` key: extracted once into cosim's cache folder, by the
     archive's SHA-256 (`ssp/<digest>/`, moved into place whole), so that its FMUs stay where the runs,
@@ -172,7 +176,7 @@ def extracted_ssp(path: Path) -> SspSystem:
     import os
     import shutil
 
-    from ..cache import cache_dir
+    from ..cache import cache_dir, prune
     path = Path(path)
     if not path.is_file():
         raise SspError(f"{path}: no such SSP file")
@@ -180,7 +184,12 @@ def extracted_ssp(path: Path) -> SspSystem:
         return read_ssd(path, path, str(path))
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     folder = cache_dir() / "ssp" / digest
-    if not (folder / "SystemStructure.ssd").is_file():
+    if (folder / "SystemStructure.ssd").is_file():
+        try:
+            os.utime(folder)  # used now: the least recently used extractions are the ones removed
+        except OSError:
+            pass
+    else:
         folder.parent.mkdir(parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(prefix=f".{digest[:12]}-", dir=folder.parent))
         try:
@@ -192,4 +201,6 @@ def extracted_ssp(path: Path) -> SspSystem:
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
+        prune(folder.parent, MAX_EXTRACTIONS, lambda n: len(n) == 64 and all(c in "0123456789abcdef" for c in n),
+              spare=folder)
     return read_ssd(folder / "SystemStructure.ssd", path, f"{path}: SystemStructure.ssd")
