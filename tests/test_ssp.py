@@ -48,8 +48,13 @@ def connector(name: str, kind: str, unit: str | None = None, type_: str = "Real"
 
 
 def connection(a: str, b: str, factor: float | None = None, extra: str = "") -> str:
+    """A connection; with `factor`, a linear transformation that stands instead of the unit conversion
+    (suppressUnitConversion: the integrator's mm into the gain's m is the transformation's 0.001 alone, as
+    in libcosim, which converts no units)."""
     (ea, ca), (eb, cb) = a.split("."), b.split(".")
     body = f'<ssc:LinearTransformation factor="{factor!r}" offset="0"/>' if factor is not None else ""
+    if factor is not None and "suppressUnitConversion" not in extra:
+        extra += ' suppressUnitConversion="true"'
     return (f'<ssd:Connection startElement="{ea}" startConnector="{ca}" endElement="{eb}" endConnector="{cb}"{extra}>'
             f"{body}</ssd:Connection>")
 
@@ -179,6 +184,19 @@ def test_units_are_converted_where_the_connectors_differ(tmp_path, integrator_fm
     assert raw.series["gain.y"][1] == pytest.approx(-1000.0)  # k = -1 on 1000 mm taken as metres
 
 
+def test_a_connector_without_a_unit_has_its_fmu_variables(tmp_path, integrator_fmu, gain_fmu):
+    """SSP: a connector without a unit has the unit of its FMU variable. The integrator's x is in mm and
+    the gain's u in m, so with no units on the connectors and no transformation the mm are converted to
+    m, the decay loop's 0.001 again (it went through unconverted: 1000 times the value)."""
+    files = {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+    plain = decay_system(k=-1.0, x0=1.0, factor=None)
+    assert "Transformation" not in plain and "unit=" not in plain
+    converted = cosim.run_ssp(package(tmp_path / "plain.ssp", plain, files))
+    transformed = cosim.run_ssp(package(tmp_path / "linear.ssp", decay_system(k=-1.0, x0=1.0), files))
+    np.testing.assert_allclose(converted.series["integrator.x"], transformed.series["integrator.x"], rtol=1e-15)
+    assert converted.series["gain.y"][0] == pytest.approx(-1.0)  # -1/s times 1 m, not 1000 m
+
+
 def test_parameters_from_an_ssv_file_with_their_units(tmp_path, integrator_fmu, gain_fmu):
     text = decay_system().replace(
         '<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p">'
@@ -249,6 +267,16 @@ def test_one_level_of_nested_system_is_flattened(tmp_path, integrator_fmu, gain_
     flat = cosim.run_ssp(package(tmp_path / "flat.ssp", decay_system(), files))
     np.testing.assert_array_equal(nested.series["integrator.x"], flat.series["integrator.x"])
     assert "controller.gain.y" in nested.series
+    # without the transformation the subsystem's unitless connector passes the integrator's mm on, and they
+    # are converted to the gain's m where they arrive: the same numbers again
+    relayed = text.replace('<ssd:Connection startElement="integrator" startConnector="x" endElement="controller" '
+                           'endConnector="e" suppressUnitConversion="true"><ssc:LinearTransformation factor="0.001" '
+                           'offset="0"/></ssd:Connection>',
+                           '<ssd:Connection startElement="integrator" startConnector="x" endElement="controller" '
+                           'endConnector="e"/>')
+    assert relayed != text
+    converted = cosim.run_ssp(package(tmp_path / "relayed.ssp", relayed, files))
+    np.testing.assert_allclose(converted.series["integrator.x"], flat.series["integrator.x"], rtol=1e-15)
 
 
 # ---------------------------------------------------------------------------- peer engines
@@ -494,7 +522,8 @@ def _bad(tmp_path, integrator_fmu, gain_fmu, case: str) -> Path:
 EDITS = {
     "unknown parameter": lambda t: t.replace('name="k"', 'name="nope"'),
     "output into output": lambda t: t.replace('endElement="gain" endConnector="u"', 'endElement="gain" endConnector="y"'),
-    "input fed twice": lambda t: t.replace("</ssd:Connections>", connection("gain.y", "gain.u") + "</ssd:Connections>"),
+    "input fed twice": lambda t: t.replace("</ssd:Connections>", connection("integrator.x", "gain.u", 0.001)
+                                           + "</ssd:Connections>"),
     "stop before start": lambda t: t.replace('stopTime="1.0"', 'stopTime="-1.0"'),
     "absolute source": lambda t: t.replace('source="resources/Gain.fmu"', 'source="file:///tmp/Gain.fmu"'),
     "not a number": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="abc"/>'),
@@ -507,8 +536,10 @@ EDITS = {
     "NaN parameter": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="NaN"/>'),
     "into a fixed parameter": lambda t: t.replace(
         '<ssd:Connector name="x" kind="output">', '<ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>'
-        '<ssd:Connector name="x" kind="output">', 1).replace("</ssd:Connections>", connection("gain.y", "integrator.x0")
-                                                              + "</ssd:Connections>"),
+        '<ssd:Connector name="x" kind="output">', 1).replace("</ssd:Connections>", connection("integrator.x", "integrator.x0",
+                                                                                             0.001) + "</ssd:Connections>"),
+    "unit mismatch of the FMUs' units": lambda t: t.replace(  # connectors without units: the FMUs' mm into m/s
+        connection("gain.y", "integrator.u"), connection("integrator.x", "integrator.u")),
     "model exchange asked for": lambda t: t.replace('<ssd:Component name="gain"', '<ssd:Component name="gain" '
                                                     'implementation="ModelExchange"'),
     "zero step-size hint": lambda t: t.replace("</ssd:Component>", '<ssd:Annotations><ssc:Annotation type="com.'
@@ -538,6 +569,7 @@ EDITS = {
     ("connector type mismatch", "connector 'x' is ssc:Integer, its FMU's variable is Real (a type mismatch)"),
     ("connector kind mismatch", "connector 'x' is an input, its FMU's variable an output"),
     ("NaN parameter", "'NaN' is not a Real"),
+    ("unit mismatch of the FMUs' units", "unit mismatch, integrator.x is in 'mm' and integrator.u in 'm/s'"),
     ("into a fixed parameter", "integrator.x0 is a fixed parameter; a connection sets its end at every step"),
     ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),

@@ -418,7 +418,7 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
     flat = _Flat()
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
     units = _units(root)
-    connections = _resolve(flat, units, what)
+    connections = _resolve(flat, units, _fmu_units(flat.components), what)
     experiment = root.find("ssd:DefaultExperiment", NS)
     start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
     stop = _float(experiment, "stopTime", None, what) if experiment is not None else None
@@ -431,10 +431,30 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
                      units, start, stop, _step(root, what), scenario)
 
 
-def _resolve(flat: _Flat, units: dict[str, SspUnit], what: str) -> list[SspConnection]:
+def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
+    """Each component's FMU variable units (unit, the FMU's definition of it): a connector without a
+    unit has its variable's (SSP 1.0/2.0, ssc:Real `unit`: "for FMU components, the unit of the
+    underlying variable would be used"). An FMU that cannot be read has none here (its problem is
+    named when the system is planned)."""
+    from ..errors import FMUError
+    from ..fmi.description import FMU
+    out = {}
+    for c in components:
+        try:
+            with FMU(c.path, c.name) as fmu:
+                out[c.name] = {n: (v.unit, v.unit_base) for n, v in fmu.variables.items() if v.unit}
+        except FMUError:
+            out[c.name] = {}
+    return out
+
+
+def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[str, tuple[str, tuple | None]]],
+             what: str) -> list[SspConnection]:
     """Component-to-component connections: each edge from a component's connector followed through the
     systems' own connectors (one level: at most three hops) to components' connectors, the linear
-    transformations and unit conversions of each hop composed into one."""
+    transformations and unit conversions of each hop composed into one. A connector's unit is its own,
+    else (a component's) its FMU variable's, else (a system's) that of the value flowing into it (none
+    when that hop suppresses the unit conversion)."""
     from ..fmi.plan import compatible, conversion
     components = {c.name: c for c in flat.components}
 
@@ -448,11 +468,13 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], what: str) -> list[SspConne
             raise SspError(f"{where}: {owner} has no connector {name!r} (a connector that does not exist)")
         return table[name]
 
-    def unit_of(c: SspConnector) -> tuple[str, tuple | None]:
-        if not c.unit:
-            return "", None
-        u = units.get(c.unit)
-        return c.unit, (u.definition if u is not None else None)
+    def unit_of(end: tuple[str, str], c: SspConnector) -> tuple[str, tuple | None] | None:
+        if c.unit:
+            u = units.get(c.unit)
+            return c.unit, (u.definition if u is not None else None)
+        if end[0] in components:
+            return fmu_units.get(end[0], {}).get(end[1], ("", None))
+        return None  # a system's connector without a unit: see the traversal
 
     outgoing: dict[tuple[str, str], list] = {}
     for start, end, factor, offset, suppress, where in flat.edges:
@@ -460,25 +482,31 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], what: str) -> list[SspConne
         if a.type and b.type and (a.type in FLOAT_TYPES) != (b.type in FLOAT_TYPES) and not (
                 a.type in INTEGER_TYPES + ("Boolean",) and b.type in FLOAT_TYPES):
             raise SspError(f"{where}: {start[0]}.{start[1]} is {a.type}, {end[0]}.{end[1]} is {b.type}: a type mismatch")
-        scale, shift = 1.0, 0.0
-        (ua, da), (ub, db) = unit_of(a), unit_of(b)
-        if not suppress and ua and ub and ua != ub:
-            if not compatible(ua, ub, da, db):
-                raise SspError(f"{where}: unit mismatch, {start[0]}.{start[1]} is in {ua!r} and {end[0]}.{end[1]} "
-                               f"in {ub!r}, which no conversion joins (suppressUnitConversion is not set)")
-            scale, shift = conversion(ua, ub, da, db)
-        # the linear transformation in the start connector's unit, then the unit conversion
-        outgoing.setdefault(start, []).append((end, factor * scale, offset * scale + shift, where))
+        outgoing.setdefault(start, []).append((end, b, factor, offset, suppress, where))
     out = []
-    for start in [e[0] for e in flat.edges]:
-        if start[0] not in components or start not in outgoing:
+    for start in dict.fromkeys(e[0] for e in flat.edges):
+        if start[0] not in components:
             continue
-        stack = [(end, k, o, where, 0) for end, k, o, where in outgoing.pop(start)]
+        # (connector reached, the unit of the value there, the composed factor and offset, hops)
+        stack = [(start, unit_of(start, components[start[0]].connectors[start[1]]), 1.0, 0.0, 0)]
         while stack:
-            end, k, o, where, hops = stack.pop(0)
-            if end[0] in components:
-                out.append(SspConnection(start, end, k, o, where))
-            elif hops < 3:
-                for nxt, k2, o2, where2 in outgoing.get(end, []):
-                    stack.append((nxt, k2 * k, k2 * o + o2, where2, hops + 1))
+            node, (ua, da), k, o, hops = stack.pop(0)
+            for end, b, factor, offset, suppress, where in outgoing.get(node, []):
+                # a system's connector without a unit holds the start's unit, or none after a hop that
+                # suppresses the conversion (its value is then in no known unit)
+                ub, db = unit_of(end, b) or (("", None) if suppress else (ua, da))
+                scale, shift = 1.0, 0.0
+                if not suppress and ua and ub and ua != ub:
+                    if not compatible(ua, ub, da, db):
+                        raise SspError(f"{where}: unit mismatch, {node[0]}.{node[1]} is in {ua!r} and "
+                                       f"{end[0]}.{end[1]} in {ub!r}, which no conversion joins "
+                                       "(suppressUnitConversion is not set)")
+                    scale, shift = conversion(ua, ub, da, db)
+                # the linear transformation in the start connector's unit, then the unit conversion
+                k_hop, o_hop = factor * scale, offset * scale + shift
+                k_all, o_all = k_hop * k, k_hop * o + o_hop
+                if end[0] in components:
+                    out.append(SspConnection(start, end, k_all, o_all, where))
+                elif hops < 3:
+                    stack.append((end, (ub, db), k_all, o_all, hops + 1))
     return out
