@@ -534,6 +534,8 @@ EDITS = {
     "connector kind mismatch": lambda t: t.replace('<ssd:Connector name="x" kind="output">',
                                                    '<ssd:Connector name="x" kind="input">'),
     "NaN parameter": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="NaN"/>'),
+    "connector in another unit than its variable": lambda t: t.replace(
+        '<ssd:Connector name="x" kind="output"><ssc:Real/>', '<ssd:Connector name="x" kind="output"><ssc:Real unit="m"/>'),
     "into a fixed parameter": lambda t: t.replace(
         '<ssd:Connector name="x" kind="output">', '<ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>'
         '<ssd:Connector name="x" kind="output">', 1).replace("</ssd:Connections>", connection("integrator.x", "integrator.x0",
@@ -570,6 +572,7 @@ EDITS = {
     ("connector kind mismatch", "connector 'x' is an input, its FMU's variable an output"),
     ("NaN parameter", "'NaN' is not a Real"),
     ("unit mismatch of the FMUs' units", "unit mismatch, integrator.x is in 'mm' and integrator.u in 'm/s'"),
+    ("connector in another unit than its variable", "connector 'x' is in 'm', its FMU's variable in 'mm'"),
     ("into a fixed parameter", "integrator.x0 is a fixed parameter; a connection sets its end at every step"),
     ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),

@@ -92,6 +92,14 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if connector.type and info.kind in _TAKES and connector.type not in _TAKES[info.kind]:
                     raise SspError(f"{what}: component {c.name!r}: connector {name!r} is ssc:{connector.type}, its "
                                    f"FMU's variable is {info.type} (a type mismatch)")
+                if connector.unit and info.unit and connector.unit != info.unit and info.kind == FLOAT:
+                    unit = system.units.get(connector.unit)
+                    definition = unit.definition if unit is not None else None
+                    if conversion(connector.unit, info.unit, definition, info.unit_base) != (1.0, 0.0) \
+                            or not compatible(connector.unit, info.unit, definition, info.unit_base):
+                        raise SspError(f"{what}: component {c.name!r}: connector {name!r} is in "
+                                       f"{connector.unit!r}, its FMU's variable in {info.unit!r}; give the "
+                                       "connector its variable's unit (cosim converts between connectors)")
                 if connector.kind in ("input", "output") and info.causality in ("input", "output") \
                         and connector.kind != info.causality:
                     raise SspError(f"{what}: component {c.name!r}: connector {name!r} is an {connector.kind}, its "
