@@ -497,6 +497,8 @@ def _bad(tmp_path, integrator_fmu, gain_fmu, case: str) -> Path:
                   '<ssd:Connector name="u" kind="input"><ssc:Real unit="s"/></ssd:Connector><ssd:Connector name="y"')
         text = text.replace("</ssd:System>", "</ssd:System><ssd:Units><ssc:Unit name=\"mm\"><ssc:BaseUnit m=\"1\" "
                             "factor=\"0.001\"/></ssc:Unit><ssc:Unit name=\"s\"><ssc:BaseUnit s=\"1\"/></ssc:Unit></ssd:Units>")
+    elif case == "corrupt FMU":
+        files["resources/Gain.fmu"] = b"not a zip"
     elif case == "zip-slip":
         files["../../escaped.txt"] = b"outside"
     elif case == "entity bomb":
@@ -536,6 +538,7 @@ EDITS = {
     "NaN parameter": lambda t: t.replace('<ssv:Real value="-2.0"/>', '<ssv:Real value="NaN"/>'),
     "connector in another unit than its variable": lambda t: t.replace(
         '<ssd:Connector name="x" kind="output"><ssc:Real/>', '<ssd:Connector name="x" kind="output"><ssc:Real unit="m"/>'),
+    "too many steps": lambda t: t.replace('stopTime="1.0"', 'stopTime="1e12"'),
     "into a fixed parameter": lambda t: t.replace(
         '<ssd:Connector name="x" kind="output">', '<ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>'
         '<ssd:Connector name="x" kind="output">', 1).replace("</ssd:Connections>", connection("integrator.x", "integrator.x0",
@@ -573,6 +576,8 @@ EDITS = {
     ("NaN parameter", "'NaN' is not a Real"),
     ("unit mismatch of the FMUs' units", "unit mismatch, integrator.x is in 'mm' and integrator.u in 'm/s'"),
     ("connector in another unit than its variable", "connector 'x' is in 'm', its FMU's variable in 'mm'"),
+    ("too many steps", "100000000000000 communication steps of 0.01 s exceed 50000000"),
+    ("corrupt FMU", "component 'gain' (resources/Gain.fmu): FMU 'gain': cannot read resources/Gain.fmu"),
     ("into a fixed parameter", "integrator.x0 is a fixed parameter; a connection sets its end at every step"),
     ("model exchange asked for", "component 'gain' (resources/Gain.fmu) asks for implementation=\"ModelExchange\""),
     ("zero step-size hint", "osp:StepSizeHint (line 2): value must be a positive number"),

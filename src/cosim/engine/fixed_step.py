@@ -292,6 +292,9 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     if not (math.isfinite(step) and nanoseconds(step) >= 1):
         raise ValueError(f"{system.path}: the step {step:g} s is not a positive time of at least 1 ns (libcosim's "
                          "time resolution)")
+    if (n := step_count(system.start_time, stop, step)) > MAX_STEPS:
+        raise ValueError(f"{system.path}: {n} communication steps of {step:g} s exceed {MAX_STEPS}; lengthen the "
+                         "step (--step) or shorten the run (--stop)")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()

@@ -69,8 +69,9 @@ def plan_ssp(system: SspSystem) -> SspPlan:
         for c in system.components:
             try:
                 fmu = FMU(c.path, c.name)
-            except FMUError as exc:
-                raise SspError(f"{what}: component {c.name!r} ({c.source}): {exc}") from None
+            except FMUError as exc:  # named by its source in the package, not the temporary extraction
+                raise SspError(f"{what}: component {c.name!r} ({c.source}): "
+                               f"{str(exc).replace(str(c.path), c.source)}") from None
             descriptions[c.name] = fmu
             if c.implementation == "ModelExchange":
                 raise SspError(f"{what}: component {c.name!r} ({c.source}) asks for implementation=\"ModelExchange\"; "
