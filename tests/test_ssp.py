@@ -765,10 +765,9 @@ def test_export_refuses_what_it_cannot_write(loop_scenario, tmp_path):
 
 # ---------------------------------------------------------------------------- system: FILE.ssp in a scenario
 
-def test_a_scenario_brings_in_an_ssp_system(tmp_path, decay, gain_fmu):
-    """`system: decay.ssp` adds its FMUs, connections (with their linear transformation) and parameter
-    sets beside the scenario's own FMU, which reads the SSP's integrator; with the fixed-step master the
-    SSP's loop gives the numbers of the SSP run alone."""
+def with_system(tmp_path: Path, ssp: Path, probe_fmu: Path, duration: str) -> Path:
+    """A scenario whose `system:` is `ssp` (beside it) and whose own FMU, a gain of 3, reads the SSP's
+    integrator; the fixed-step master."""
     scenario = tmp_path / "with-system.yaml"
     scenario.write_text(textwrap.dedent(f"""\
         name: with-system
@@ -777,14 +776,22 @@ def test_a_scenario_brings_in_an_ssp_system(tmp_path, decay, gain_fmu):
           crank:  {{length: 50 mm, mass: 1 kg}}
           rod:    {{length: 150 mm, mass: 1 kg}}
           slider: {{mass: 1 kg}}
-        system: {decay.name}
+        system: {ssp.name}
         fmus:
-          probe: {{path: {gain_fmu}, parameters: {{k: 3}}}}
+          probe: {{path: {probe_fmu}, parameters: {{k: 3}}}}
         connections:
           - [integrator.x, probe.u]
         drive: {{type: constant-speed, speed: 25 rad/s}}
-        simulation: {{duration: 1 s, output_step: 10 ms, master: fixed-step}}
+        simulation: {{duration: {duration}, output_step: 10 ms, master: fixed-step}}
         """))
+    return scenario
+
+
+def test_a_scenario_brings_in_an_ssp_system(tmp_path, decay, gain_fmu):
+    """`system: decay.ssp` adds its FMUs, connections (with their linear transformation) and parameter
+    sets beside the scenario's own FMU, which reads the SSP's integrator; with the fixed-step master the
+    SSP's loop gives the numbers of the SSP run alone."""
+    scenario = with_system(tmp_path, decay, gain_fmu, "1 s")
     run = cosim.load(scenario).run()
     assert run.complete, run.message
     alone = cosim.run_ssp(decay)
@@ -870,22 +877,7 @@ def test_a_scenario_with_a_system_exports_and_reads_back(tmp_path, decay, gain_f
     internal KeyError); read back it gives identical numbers, and `cosim run` of the package names the
     package, not its temporary extraction, in summary.json and in its messages. A bare .ssd system is
     refused in one line."""
-    scenario = tmp_path / "with-system.yaml"
-    scenario.write_text(textwrap.dedent(f"""\
-        name: with-system
-        mechanism:
-          type: slider-crank
-          crank:  {{length: 50 mm, mass: 1 kg}}
-          rod:    {{length: 150 mm, mass: 1 kg}}
-          slider: {{mass: 1 kg}}
-        system: {decay.name}
-        fmus:
-          probe: {{path: {gain_fmu}, parameters: {{k: 3}}}}
-        connections:
-          - [integrator.x, probe.u]
-        drive: {{type: constant-speed, speed: 25 rad/s}}
-        simulation: {{duration: 0.3 s, output_step: 10 ms, master: fixed-step}}
-        """))
+    scenario = with_system(tmp_path, decay, gain_fmu, "0.3 s")
     out = tmp_path / "exported.ssp"
     done = run_cli("export-ssp", str(scenario), "--out", str(out))
     assert done.returncode == 0, done.stderr
