@@ -8,6 +8,9 @@ The hand-written FMI 2 CS DC motor of the tests (tests/data/dc_motor_cs) is driv
      halves kept; no step needs halving here, so the run takes the fixed-step loop, engine.run._uncontrolled);
   c. the same with an FMU that cannot get and set its state (nothing to control at all).
 The issue's bound: b and c at most 1.0x a. Ratios only, each the fastest of five interleaved runs.
+  d. a and b again with a costly doStep (L_a = 10 mH: the armature current integrated by 1000 RK4
+     sub-steps a step, about 30 us): step doubling takes three doSteps a step where simulate_fmu takes
+     one, so the master's own cost no longer hides it; shown, not bounded.
 Run: python benchmarks/bench_cs_master.py
 """
 
@@ -42,12 +45,16 @@ SCENARIO = "name: bench-cs\n" + MECHANISM + textwrap.dedent("""\
     """)
 
 
-def fmpy_alone(fmu: Path) -> float:
+#: d's motor: an armature inductance, integrated in 0.1 us RK4 sub-steps (1000 a communication step)
+COSTLY = {"L_a": 0.01, "h_internal": 1e-7}
+
+
+def fmpy_alone(fmu: Path, parameters: dict | None = None) -> float:
     from fmpy import simulate_fmu
     table = np.array([(0.0, SPEED), (DURATION, SPEED)], dtype=[("time", float), ("w", float)])
     t0 = time.perf_counter()
     simulate_fmu(str(fmu), stop_time=DURATION, output_interval=STEP, step_size=STEP, input=table,
-                 output=["tau", "I_a", "P_el"])
+                 start_values=parameters or {}, output=["tau", "I_a", "P_el"])
     return time.perf_counter() - t0
 
 
@@ -72,6 +79,9 @@ def main(rounds: int = 5) -> None:
             scenario = tmp / f"{name}.yaml"
             scenario.write_text(SCENARIO.format(fmu=path))
             systems.append(scenario)
+        costly = tmp / "costly.yaml"
+        costly.write_text(SCENARIO.format(fmu=fmu).replace(
+            "step: 0.1 ms}", "step: 0.1 ms, parameters: {L_a: 0.01, h_internal: 1e-7}}", 1))
         times: list[list[float]] = [[], [], []]
         fmpy_alone(fmu)  # warm-up: imports, extraction
         for s in systems:
@@ -84,6 +94,12 @@ def main(rounds: int = 5) -> None:
         print(f"a. fmpy simulate_fmu                  {a:6.3f} s")
         print(f"b. cosim, step doubling on every step {b:6.3f} s  {b / a:.2f}x simulate_fmu (bound 1.0x)")
         print(f"c. cosim, nothing to control          {c:6.3f} s  {c / a:.2f}x simulate_fmu (bound 1.0x)")
+        fmpy_alone(fmu, COSTLY)
+        cosim_run(costly)
+        a2 = min(fmpy_alone(fmu, COSTLY) for _ in range(3))
+        b2 = min(cosim_run(costly) for _ in range(3))
+        print(f"d. a costly doStep: simulate_fmu {a2:.3f} s, cosim with step doubling {b2:.3f} s: {b2 / a2:.2f}x "
+              "(three doSteps a step against one)")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 /* DC shunt motor (Eqs. 3.19-3.22 of the dissertation) as a minimal FMI 2.0 Co-Simulation FMU.
  * With L_a = 0 the armature current is algebraic, I_a = (E_s - K_phi w) / R_a; with L_a > 0 it is a
- * state integrated over each communication step by RK4 sub-steps with the input held. The FMU can
+ * state integrated over each communication step by RK4 sub-steps (h_internal, 10 us) with the input held. The FMU can
  * get and set its state (a copy of the instance), so a master can control the step by doubling.
  * Built by the tests (gcc + fmpy's FMI 2 headers); it exists to exercise cosim's CS path. */
 #include <math.h>
@@ -8,14 +8,14 @@
 #include <string.h>
 #include "fmi2Functions.h"
 
-#define NVARS 11
+#define NVARS 12
 typedef struct {
-    double v[NVARS]; /* z, poles, a, phi, R_a, L_a, E_s, w, tau, I_a, P_el */
+    double v[NVARS]; /* z, poles, a, phi, R_a, L_a, E_s, w, tau, I_a, P_el, h_internal */
     double time;
     int initialized;
 } Model;
 
-enum { Z, POLES, A, PHI, RA, LA, ES, W, TAU, IA, PEL };
+enum { Z, POLES, A, PHI, RA, LA, ES, W, TAU, IA, PEL, HI };
 
 static double k_phi(const Model *m) { return m->v[Z] * m->v[POLES] * m->v[PHI] / (2.0 * M_PI * m->v[A]); }
 
@@ -36,7 +36,7 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
                               const fmi2CallbackFunctions *cb, fmi2Boolean visible, fmi2Boolean logging) {
     if (type != fmi2CoSimulation) return NULL;
     Model *m = calloc(1, sizeof(Model));
-    double start[NVARS] = {100, 8, 2, 0.025, 0.2, 0, 48, 0, 0, 0, 0};
+    double start[NVARS] = {100, 8, 2, 0.025, 0.2, 0, 48, 0, 0, 0, 0, 1e-5};
     memcpy(m->v, start, sizeof(start));
     return m;
 }
@@ -48,7 +48,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol
 fmi2Status fmi2EnterInitializationMode(fmi2Component c) { return fmi2OK; }
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Model *m = c;
-    if (m->v[RA] <= 0.0) return fmi2Error;
+    if (m->v[RA] <= 0.0 || !(m->v[HI] > 0.0)) return fmi2Error;
     if (m->v[LA] > 0.0) m->v[IA] = 0.0;
     m->initialized = 1;
     outputs(m);
@@ -69,7 +69,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real value[]) {
     Model *m = c;
     for (size_t i = 0; i < n; i++) {
-        if (vr[i] >= TAU) return fmi2Error;
+        if (vr[i] >= NVARS || (vr[i] >= TAU && vr[i] != HI)) return fmi2Error;
         m->v[vr[i]] = value[i];
     }
     return fmi2OK;
@@ -105,7 +105,7 @@ fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
     Model *m = c;
     if (m->v[LA] > 0.0) {
-        int n = (int)ceil(h / 1e-5);
+        int n = (int)ceil(h / m->v[HI]);
         double dt = h / n, i = m->v[IA];
         for (int k = 0; k < n; k++) {
             double k1 = didt(m, i), k2 = didt(m, i + dt / 2 * k1), k3 = didt(m, i + dt / 2 * k2), k4 = didt(m, i + dt * k3);

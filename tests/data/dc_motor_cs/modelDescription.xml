@@ -6,7 +6,7 @@
     canGetAndSetFMUstate="true" canNotUseMemoryManagementFunctions="true"/>
   <UnitDefinitions>
     <Unit name="1"/><Unit name="Wb"/><Unit name="Ohm"/><Unit name="H"/><Unit name="V"/><Unit name="A"/>
-    <Unit name="rad/s"/><Unit name="N.m"/><Unit name="W"/>
+    <Unit name="rad/s"/><Unit name="N.m"/><Unit name="W"/><Unit name="s"/>
   </UnitDefinitions>
   <ModelVariables>
     <ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed" description="number of conductors"><Real start="100" unit="1"/></ScalarVariable>
@@ -20,6 +20,7 @@
     <ScalarVariable name="tau" valueReference="8" causality="output" variability="continuous" initial="calculated" description="shaft torque"><Real unit="N.m"/></ScalarVariable>
     <ScalarVariable name="I_a" valueReference="9" causality="output" variability="continuous" initial="calculated" description="armature current"><Real unit="A"/></ScalarVariable>
     <ScalarVariable name="P_el" valueReference="10" causality="output" variability="continuous" initial="calculated" description="electrical power"><Real unit="W"/></ScalarVariable>
+    <ScalarVariable name="h_internal" valueReference="11" causality="parameter" variability="fixed" description="RK4 sub-step of the armature current (L_a > 0)"><Real start="1e-05" unit="s"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
