@@ -50,8 +50,12 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size
 fmi2Status fmi2Terminate(fmi2Component c) { return fmi2OK; }
 fmi2Status fmi2Reset(fmi2Component c) { return fmi2OK; }
 void fmi2FreeInstance(fmi2Component c) { free(c); }
-/* a Co-Simulation-only FMU defines COSIM_FMU_CS_ONLY: the Model Exchange functions fail */
+/* a Co-Simulation-only FMU defines COSIM_FMU_CS_ONLY: the Model Exchange functions fail, and so do the
+ * Co-Simulation ones such an FMU does not offer (input and output derivatives, cancelling a step) */
 #ifdef COSIM_FMU_CS_ONLY
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], const fmi2Real v[]) { return fmi2Error; }
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], fmi2Real v[]) { return fmi2Error; }
+fmi2Status fmi2CancelStep(fmi2Component c) { return fmi2Error; }
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) { return fmi2Error; }
 fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) { return fmi2Error; }
 fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) { return fmi2Error; }

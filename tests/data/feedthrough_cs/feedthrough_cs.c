@@ -31,7 +31,4 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
     for (size_t k = 0; k < n; k++) { if (vr[k] != U) return fmi2Error; ((Model *)c)->r[U] = value[k]; }
     return fmi2OK;
 }
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], const fmi2Real v[]) { return fmi2Error; }
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer o[], fmi2Real v[]) { return fmi2Error; }
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) { ((Model *)c)->time = t + h; return fmi2OK; }
-fmi2Status fmi2CancelStep(fmi2Component c) { return fmi2Error; }
