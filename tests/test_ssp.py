@@ -409,6 +409,46 @@ def test_integer_and_boolean_connections_and_parameters_give_libcosims_numbers(t
     assert len(theirs[("tally", "total")][0]) == len(t)
 
 
+def _texts(name: str, label: str | None = None) -> str:
+    """A tally with String connectors only, its label set by a parameter when given."""
+    return component(name, "resources/Tally.fmu", connector("label", "input", type_="String")
+                     + connector("echo", "output", type_="String"),
+                     f'<ssv:Parameter name="label"><ssv:String value="{label}"/></ssv:Parameter>' if label else "")
+
+
+def test_string_connections_give_libcosims_texts(tmp_path, tally_fmu):
+    """A String parameter ('hello', an ssv:String) passed along a chain of String connections a -> b -> c
+    (each tally echoes its label): cosim's texts at the stop, in summary.json's `strings`, are libcosim's."""
+    text = ssd(_texts("a", "hello") + _texts("b") + _texts("c"),
+               connection("a.echo", "b.label") + connection("b.echo", "c.label"), stop=0.5, step=0.1)
+    ssp = package(tmp_path / "texts.ssp", text, {"resources/Tally.fmu": tally_fmu[0]})
+    ours = cosim.run_ssp(ssp)
+    assert ours.complete and ours.info["strings"] == {"a.echo": "hello", "b.echo": "hello"}
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    folder = tmp_path / "libcosim-texts"
+    zipfile.ZipFile(ssp).extractall(folder)
+    execution = CosimExecution.from_ssp_file(str(folder))
+    last = CosimObserver.create_last_value()
+    execution.add_observer(last)
+    execution.simulate_until(int(0.5e9))
+    for name in ("a", "b"):
+        index = execution.slave_index_from_instance_name(name)
+        ref = next(v.reference for v in execution.slave_variables(index) if v.name.decode() == "echo")
+        assert last.last_string_values(index, [ref])[0].decode() == ours.info["strings"][f"{name}.echo"]
+    wrong = text.replace(connection("b.echo", "c.label"), connection("b.echo", "c.label", 2.0))
+    with pytest.raises(InputError, match="a linear transformation on a String connection"):
+        cosim.run_ssp(package(tmp_path / "wrong.ssp", wrong, {"resources/Tally.fmu": tally_fmu[0]}))
+    # a scenario's engine connects numbers: the same system in a scenario is refused, named
+    scenario = tmp_path / "texts.yaml"
+    scenario.write_text("name: texts\n" + MECHANISM_YAML + "system: texts.ssp\n"
+                        "drive: {type: constant-speed, speed: 25 rad/s}\nsimulation: {duration: 0.5 s}\n")
+    from cosim.errors import ScenarioError
+    with pytest.raises(ScenarioError) as info:
+        cosim.load(scenario)
+    assert "the String connection a.echo -> b.label runs in `cosim run` of the SSP alone" in str(info.value)
+
+
 @pytest.fixture(scope="session")
 def tally_fmu(tmp_path_factory):
     """The tally (tests/data/tally_cs) and the whole-second counter (tests/data/counter_cs)."""

@@ -36,6 +36,7 @@ import numpy as np
 from ..errors import CouplingError, FMUError
 from ..fmi.description import FMU
 from ..fmi.instance import co_simulation
+from ..fmi.types import STRING
 
 #: the master's orders
 JACOBI, GAUSS_SEIDEL = "jacobi", "gauss-seidel"
@@ -94,9 +95,10 @@ class _Block:
     """One CS FMU: its instance, the C functions of a step, its connected inputs and read outputs."""
 
     __slots__ = ("name", "instance", "inputs", "outputs", "in_values", "out_values", "do_step", "step_args",
-                 "fmi3", "sources", "pending", "factor", "span", "shown")
+                 "fmi3", "sources", "pending", "factor", "span", "shown", "texts", "text_sources")
 
-    def __init__(self, name: str, instance, inputs: list[str], outputs: list[str], factor: int = 1):
+    def __init__(self, name: str, instance, inputs: list[str], outputs: list[str], factor: int = 1,
+                 text_outputs: list[str] = ()):
         self.name = name
         #: decimation factor: the FMU steps `factor` communication steps at a time
         self.factor = factor
@@ -114,6 +116,10 @@ class _Block:
         #: per input: (source block, source output index, factor, offset, transfer period in steps)
         self.sources: list[tuple["_Block", int, float, float, int]] = []
         self.pending = False  # whether transferred inputs wait to be set
+        #: String outputs read after each step (name -> text), and String inputs: (name, source block,
+        #: its output, transfer period); passed beside the numbers, by the FMU's own get/set calls
+        self.texts: dict[str, str] = dict.fromkeys(text_outputs, "")
+        self.text_sources: list[tuple[str, "_Block", str, int]] = []
 
     def step(self, t: float, h: float) -> None:
         if self.fmi3:
@@ -128,24 +134,41 @@ class _Block:
 
     def transfer_in(self, point: int = 0) -> None:
         """This block's inputs from its sources' last read outputs (transformations applied): those whose
-        transfer period divides the communication point's number `point` (all at 0)."""
+        transfer period divides the communication point's number `point` (all at 0); String inputs are
+        set in the FMU at once."""
         values = self.in_values
         for i, (source, j, k, o, period) in enumerate(self.sources):
             if point % period == 0:
                 values[i] = source.out_values[j] * k + o
         self.pending = bool(self.sources)
+        if self.text_sources:
+            texts = {name: source.texts[output] for name, source, output, period in self.text_sources
+                     if point % period == 0}
+            if texts:
+                refs = [self.instance.fmu.variables[n].value_reference for n in texts]
+                self.instance.call(self.instance.raw.setString, refs, list(texts.values()),
+                                   what=f"set String inputs {list(texts)}")
+
+    def read_texts(self) -> None:
+        """The FMU's String outputs as they are now."""
+        names = list(self.texts)
+        refs = [self.instance.fmu.variables[n].value_reference for n in names]
+        values = self.instance.call(self.instance.raw.getString, refs, what=f"get String outputs {names}")
+        for n, v in zip(names, values):
+            self.texts[n] = v.decode("utf-8") if isinstance(v, bytes) else (v or "")
 
 
 def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, object]],
                    connections: list[FixedStepConnection], record: dict[str, list[str]], start: float, stop: float,
                    step: float, order: str = JACOBI, time_offset: bool = False,
-                   factors: dict[str, int] | None = None):
+                   factors: dict[str, int] | None = None, texts: dict[str, str] | None = None):
     """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns (time [s], series
     "FMU.variable" -> array over the communication points). `parameters` are set in the instantiated
     state (in each variable's own unit and type); `record` names the outputs kept per FMU;
     `time_offset`: whether an FMU's default-experiment start shifts its time (a scenario's FMUs; an
     SSP's run on the SSD's own time); `factors`: decimation factors (FMU -> whole number of steps,
-    default 1; see the module's text)."""
+    default 1; see the module's text); `texts`, when given, receives the connected String outputs
+    ("FMU.variable") as they are at the stop."""
     factors = factors or {}
     n_steps = step_count(start, stop, step)
     if n_steps > MAX_STEPS:
@@ -161,16 +184,24 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
             stack.callback(instance.close)
             if not time_offset:
                 instance.time_offset = 0.0
-            inputs = [c.destination[1] for c in connections if c.destination[0] == name]
-            outputs = list(dict.fromkeys(record.get(name, []) + [c.source[1] for c in connections if c.source[0] == name]))
-            blocks[name] = _Block(name, instance, inputs, outputs, factors.get(name, 1))
+            def text(variable: str, fmu=fmu) -> bool:
+                return fmu.variables[variable].kind == STRING
+            inputs = [c.destination[1] for c in connections if c.destination[0] == name and not text(c.destination[1])]
+            outputs = list(dict.fromkeys(record.get(name, []) + [c.source[1] for c in connections
+                                                                  if c.source[0] == name and not text(c.source[1])]))
+            text_outputs = list(dict.fromkeys(c.source[1] for c in connections if c.source[0] == name and text(c.source[1])))
+            blocks[name] = _Block(name, instance, inputs, outputs, factors.get(name, 1), text_outputs)
         for block in blocks.values():
             block.sources = []
             for c in connections:
                 if c.destination[0] == block.name:
                     source = blocks[c.source[0]]
-                    block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset,
-                                          math.lcm(source.factor, block.factor)))
+                    period = math.lcm(source.factor, block.factor)
+                    if c.source[1] in source.texts:
+                        block.text_sources.append((c.destination[1], source, c.source[1], period))
+                    else:
+                        block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset,
+                                              period))
         ordered = [blocks[n] for n in order_names]
         _initialize(ordered, parameters, start, stop)
         kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
@@ -196,6 +227,8 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                             b.inputs.write()
                         b.step(t, b.span)
                         b.outputs.read()
+                        if b.texts:
+                            b.read_texts()
                 _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
         else:
@@ -207,12 +240,16 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                             b.inputs.write()
                         b.step(t, b.span)
                         b.outputs.read()
+                        if b.texts:
+                            b.read_texts()
                 for b in ordered:
                     b.transfer_in(k + 1)
                 _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
         time = np.array([seconds(t0 + k * h_ns) for k in range(n_steps + 1)])
         series = {label: data[:, j].copy() for j, (_, label, _) in enumerate(columns)}
+        if texts is not None:
+            texts.update({f"{b.name}.{n}": v for b in ordered for n, v in b.texts.items()})
         return time, series
 
 
@@ -258,6 +295,8 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
             if b.pending:
                 b.inputs.write()
             b.outputs.read()
+            if b.texts:
+                b.read_texts()
         for b in blocks:
             b.transfer_in()
     for b in blocks:
@@ -266,6 +305,8 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
             b.pending = False
         b.instance.call(b.instance.raw.exitInitializationMode, what="exit initialisation mode")
         b.outputs.read()
+        if b.texts:
+            b.read_texts()
     for b in blocks:
         b.transfer_in()
 
@@ -298,8 +339,9 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()
+    texts: dict[str, str] = {}
     time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
-                                  stop, step, order, factors=factors)
+                                  stop, step, order, factors=factors, texts=texts)
     status, message = 0, "complete"
     bad = _first_non_finite(series)
     if bad is not None:  # the run is incomplete there: the samples before it are kept
@@ -315,6 +357,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                        # the components that step more than one base step at a time (osp:StepSizeHint)
                        "component_steps": {name: {"hint": plan.step_hints[name], "steps": n, "step": n * step}
                                            for name, n in factors.items()}},
+            **({"strings": texts} if texts else {}),  # the connected String outputs at the stop
             "system": {"name": system.name, "ssp_version": system.version,
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}

@@ -17,7 +17,7 @@ from pathlib import Path
 from ..errors import FMUError
 from ..units import parse_quantity, registry
 from .description import FMU, file_sha256
-from .types import BOOLEAN, FLOAT, INTEGER, scenario_value
+from .types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
 
 #: the kinds of variables cosim records and connects (as floats)
 NUMERIC = (FLOAT, INTEGER, BOOLEAN)
@@ -543,6 +543,11 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
 
     for c in (system.connections if system is not None else []):  # the SSP's own, with their transformations
         source, destination = Endpoint(*c.source), Endpoint(*c.destination)
+        info = loaded[source.owner].variables.get(source.variable) if source.owner in loaded else None
+        if info is not None and info.kind == STRING:
+            problems.append(f"system: the String connection {source} -> {destination} runs in `cosim run` of the SSP "
+                            "alone (the fixed-step master); a scenario connects numbers")
+            continue
         if str(destination) in destinations:
             problems.append(f"system: {destination} is driven by the SSP and by connections[{destinations[str(destination)]}]")
             continue

@@ -144,10 +144,15 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if info.causality not in causality:
                     raise SspError(f"{conn.where}: {component}.{name} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality}, expected one of {list(causality)}")
-                if info.kind not in (FLOAT, INTEGER, BOOLEAN) or info.shape:
+                if info.kind not in (FLOAT, INTEGER, BOOLEAN, STRING) or info.shape:
                     raise SspError(f"{conn.where}: {component}.{name} is a {info.type} variable, which cosim "
                                    "cannot connect")
                 ends.append(info)
+            if (ends[0].kind == STRING) != (ends[1].kind == STRING):
+                raise SspError(f"{conn.where}: {conn.start[0]}.{conn.start[1]} is {ends[0].type}, "
+                               f"{conn.end[0]}.{conn.end[1]} is {ends[1].type}: a type mismatch")
+            if ends[0].kind == STRING and (conn.factor, conn.offset) != (1.0, 0.0):
+                raise SspError(f"{conn.where}: a linear transformation on a String connection")
             end = ends[1]
             if end.causality == "parameter" and end.variability != "tunable":
                 raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is a {end.variability} parameter; a "

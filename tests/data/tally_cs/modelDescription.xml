@@ -13,9 +13,11 @@
     <ScalarVariable name="gate" valueReference="0" causality="input" variability="discrete" description="open while true (unless inverted)"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="invert" valueReference="1" causality="parameter" variability="fixed" description="open while the gate is false"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="open" valueReference="2" causality="output" variability="discrete" initial="calculated" description="gate xor invert"><Boolean/></ScalarVariable>
+    <ScalarVariable name="label" valueReference="0" causality="input" variability="discrete" description="a text"><String start=""/></ScalarVariable>
+    <ScalarVariable name="echo" valueReference="1" causality="output" variability="discrete" initial="calculated" description="the label when the last step began"><String/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="2" dependencies=""/><Unknown index="5" dependencies=""/><Unknown index="8" dependencies="6 7"/></Outputs>
-    <InitialUnknowns><Unknown index="5" dependencies="4"/><Unknown index="8" dependencies="6 7"/></InitialUnknowns>
+    <Outputs><Unknown index="2" dependencies=""/><Unknown index="5" dependencies=""/><Unknown index="8" dependencies="6 7"/><Unknown index="10" dependencies=""/></Outputs>
+    <InitialUnknowns><Unknown index="5" dependencies="4"/><Unknown index="8" dependencies="6 7"/><Unknown index="10" dependencies="9"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,8 +1,9 @@
 /* A tally of typed inputs as an FMI 2.0 Co-Simulation FMU: every step adds the Integer input `n` to the
  * Integer output `total` (from the Integer parameter `offset`) and, while the Boolean input `gate` is true
  * (false if the Boolean parameter `invert` is set), the Real input `r` times the step to the Real output
- * `area`; the Boolean output `open` is the gate's state at once (feed-through). Inputs are held over a step.
- * Built by the tests: Integer and Boolean connections and parameters of an SSP, compared with libcosim. */
+ * `area`; the Boolean output `open` is the gate's state at once (feed-through); the String output `echo` is
+ * the String input `label` as it was when the last step began. Inputs are held over a step.
+ * Built by the tests: Integer, Boolean and String connections and parameters of an SSP, against libcosim. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,7 +15,9 @@
 enum { R, AREA, NREALS };           /* Real value references */
 enum { N, OFFSET, TOTAL, NINTS };   /* Integer value references */
 enum { GATE, INVERT, OPEN, NBOOLS };  /* Boolean value references */
-typedef struct { double r[NREALS]; int i[NINTS]; int b[NBOOLS]; int initialised; } Model;
+enum { LABEL, ECHO, NSTRINGS };       /* String value references */
+#define MAX_TEXT 256
+typedef struct { double r[NREALS]; int i[NINTS]; int b[NBOOLS]; char s[NSTRINGS][MAX_TEXT]; int initialised; } Model;
 
 static int is_open(const Model *m) { return m->b[GATE] != m->b[INVERT]; }
 fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String location,
@@ -26,6 +29,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Model *m = c;
     m->i[TOTAL] = m->i[OFFSET];
+    strcpy(m->s[ECHO], m->s[LABEL]);
     m->initialised = 1;
     return fmi2OK;
 }
@@ -67,11 +71,21 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     }
     return fmi2OK;
 }
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) { return n ? fmi2Error : fmi2OK; }
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) { return n ? fmi2Error : fmi2OK; }
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
+    for (size_t k = 0; k < n; k++) { if (vr[k] >= NSTRINGS) return fmi2Error; v[k] = ((Model *)c)->s[vr[k]]; }
+    return fmi2OK;
+}
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
+    for (size_t k = 0; k < n; k++) {
+        if (vr[k] != LABEL || v[k] == NULL || strlen(v[k]) >= MAX_TEXT) return fmi2Error;
+        strcpy(((Model *)c)->s[LABEL], v[k]);
+    }
+    return fmi2OK;
+}
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
     Model *m = c;
     if (is_open(m)) m->r[AREA] += m->r[R] * h;
     m->i[TOTAL] += m->i[N];
+    strcpy(m->s[ECHO], m->s[LABEL]);
     return fmi2OK;
 }
