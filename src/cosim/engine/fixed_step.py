@@ -132,6 +132,15 @@ class _Block:
             self.instance.do_step(t, h) if status == 2 else None  # a terminate request is named by the checked call
             raise FMUError(self.name, f"step from t = {t:.6g} s (h = {h:.3g} s) failed with status {status}")
 
+    def advance(self, t: float) -> None:
+        """One step of this block's span from t: the transferred inputs set, the step, the outputs read."""
+        if self.pending:
+            self.inputs.write()
+        self.step(t, self.span)
+        self.outputs.read()
+        if self.texts:
+            self.read_texts()
+
     def transfer_in(self, point: int = 0) -> None:
         """This block's inputs from its sources' last read outputs (transformations applied): those whose
         transfer period divides the communication point's number `point` (all at 0); String inputs are
@@ -223,12 +232,7 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                 for b in ordered:
                     if k % b.factor == 0:
                         b.transfer_in()
-                        if b.pending:
-                            b.inputs.write()
-                        b.step(t, b.span)
-                        b.outputs.read()
-                        if b.texts:
-                            b.read_texts()
+                        b.advance(t)
                 _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
         else:
@@ -236,12 +240,7 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                 t = seconds(t0 + k * h_ns)
                 for b in ordered:
                     if k % b.factor == 0:
-                        if b.pending:
-                            b.inputs.write()
-                        b.step(t, b.span)
-                        b.outputs.read()
-                        if b.texts:
-                            b.read_texts()
+                        b.advance(t)
                 for b in ordered:
                     b.transfer_in(k + 1)
                 _show(decimated, k + 1)
