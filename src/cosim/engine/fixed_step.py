@@ -137,6 +137,10 @@ class _Block:
         if self.pending:
             self.inputs.write()
         self.step(t, self.span)
+        self.read()
+
+    def read(self) -> None:
+        """The FMU's outputs as they are now: the numbers, and the texts when it has String outputs."""
         self.outputs.read()
         if self.texts:
             self.read_texts()
@@ -181,7 +185,8 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
     factors = factors or {}
     n_steps = step_count(start, stop, step)
     if n_steps > MAX_STEPS:
-        raise ValueError(f"{n_steps} communication steps exceed {MAX_STEPS}; lengthen the step")
+        raise ValueError(f"{n_steps} communication steps of {step:g} s exceed {MAX_STEPS}; lengthen the step "
+                         "(--step) or shorten the run (--stop)")
     with ExitStack() as stack:
         blocks: dict[str, _Block] = {}
         order_names = _order(list(fmus), connections) if order == GAUSS_SEIDEL else list(fmus)
@@ -193,12 +198,11 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
             stack.callback(instance.close)
             if not time_offset:
                 instance.time_offset = 0.0
-            def text(variable: str, fmu=fmu) -> bool:
-                return fmu.variables[variable].kind == STRING
-            inputs = [c.destination[1] for c in connections if c.destination[0] == name and not text(c.destination[1])]
-            outputs = list(dict.fromkeys(record.get(name, []) + [c.source[1] for c in connections
-                                                                  if c.source[0] == name and not text(c.source[1])]))
-            text_outputs = list(dict.fromkeys(c.source[1] for c in connections if c.source[0] == name and text(c.source[1])))
+            strings = {n for n, v in fmu.variables.items() if v.kind == STRING}
+            inputs = [c.destination[1] for c in connections if c.destination[0] == name and c.destination[1] not in strings]
+            sources = [c.source[1] for c in connections if c.source[0] == name]
+            outputs = list(dict.fromkeys(record.get(name, []) + [n for n in sources if n not in strings]))
+            text_outputs = list(dict.fromkeys(n for n in sources if n in strings))
             blocks[name] = _Block(name, instance, inputs, outputs, factors.get(name, 1), text_outputs)
         for block in blocks.values():
             block.sources = []
@@ -293,9 +297,7 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
         for b in blocks:
             if b.pending:
                 b.inputs.write()
-            b.outputs.read()
-            if b.texts:
-                b.read_texts()
+            b.read()
         for b in blocks:
             b.transfer_in()
     for b in blocks:
@@ -303,9 +305,7 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
             b.inputs.write()
             b.pending = False
         b.instance.call(b.instance.raw.exitInitializationMode, what="exit initialisation mode")
-        b.outputs.read()
-        if b.texts:
-            b.read_texts()
+        b.read()
     for b in blocks:
         b.transfer_in()
 
@@ -318,6 +318,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
 
     from ..results.metrics import Window
     from ..results.run import Run
+    from .samples import first_non_finite
     system = plan.system
     stop = system.stop_time if stop is None else stop
     step = system.step if step is None else step
@@ -332,20 +333,21 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
     if not (math.isfinite(step) and nanoseconds(step) >= 1):
         raise ValueError(f"{system.path}: the step {step:g} s is not a positive time of at least 1 ns (libcosim's "
                          "time resolution)")
-    if (n := step_count(system.start_time, stop, step)) > MAX_STEPS:
-        raise ValueError(f"{system.path}: {n} communication steps of {step:g} s exceed {MAX_STEPS}; lengthen the "
-                         "step (--step) or shorten the run (--stop)")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()
     texts: dict[str, str] = {}
-    time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
-                                  stop, step, order, factors=factors, texts=texts)
+    try:
+        time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
+                                      stop, step, order, factors=factors, texts=texts)
+    except ValueError as exc:  # a bound of the run (its step count): the file named
+        raise ValueError(f"{system.path}: {exc}") from None
     status, message = 0, "complete"
-    bad = _first_non_finite(series)
+    names = list(series)
+    bad = first_non_finite(np.column_stack([series[n] for n in names])) if names else None
     if bad is not None:  # the run is incomplete there: the samples before it are kept
-        row, name = bad
-        component, variable = name.rsplit(".", 1)
+        row, column = bad
+        component, variable = names[column].rsplit(".", 1)
         status, message = -1, f"FMU {component!r}: output {variable!r} is not finite at t = {time[row]:.6g} s"
         time, series = time[:row], {k: v[:row] for k, v in series.items()}
     window = Window(0, max(len(time) - 1, 0), float(time[0]) if len(time) else system.start_time,
@@ -362,17 +364,6 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                                       for c in system.components}}}
     return Run(system.name or "system", {"time": time, **series}, {}, window, info, status, message)
 
-
-def _first_non_finite(series: dict[str, np.ndarray]) -> tuple[int, str] | None:
-    """The first sample (row, series name) holding a NaN or an infinity, or None."""
-    if not series:
-        return None
-    names = list(series)
-    bad = ~np.isfinite(np.column_stack([series[n] for n in names]))
-    if not bad.any():
-        return None
-    row = int(np.argmax(bad.any(axis=1)))
-    return row, names[int(np.argmax(bad[row]))]
 
 
 def integrate_fixed_step(system, progress: bool = True, error_controlled: bool = False):

@@ -86,15 +86,24 @@ def assemble_run(system, samples: Samples, error: str | None, steps: int, rhs_ca
                       terminated, _defect_at_samples(clock, time), events.summary() if events is not None else {})
 
 
+def first_non_finite(values: np.ndarray) -> tuple[int, int] | None:
+    """(row, column) of the first row of `values` (samples by recorded outputs) holding a NaN or an
+    infinity, its first such column; None when every value is finite."""
+    bad = ~np.isfinite(values)
+    if not bad.any():
+        return None
+    row = int(np.argmax(bad.any(axis=1)))
+    return row, int(np.argmax(bad[row]))
+
+
 def truncate_at_non_finite(record_keys: list[str], samples: Samples) -> bool:
     """End the samples before the first one with a NaN or infinite recorded output (the run is then
     incomplete there; `samples.non_finite` names the FMU, the output and the time); True if it did."""
-    recorded = samples.recorded[:samples.count]
-    bad = ~np.isfinite(recorded)
-    if not bad.any():
+    bad = first_non_finite(samples.recorded[:samples.count])
+    if bad is None:
         return False
-    row = int(np.argmax(bad.any(axis=1)))
-    fmu, name = record_keys[int(np.argmax(bad[row]))].split(".", 1)
+    row, column = bad
+    fmu, name = record_keys[column].split(".", 1)
     samples.non_finite = f"FMU {fmu!r}: recorded output {name!r} is not finite at t = {samples.time[row]:.6g} s"
     samples.count = row
     return True

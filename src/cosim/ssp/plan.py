@@ -94,8 +94,7 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                     raise SspError(f"{what}: component {c.name!r}: connector {name!r} is ssc:{connector.type}, its "
                                    f"FMU's variable is {info.type} (a type mismatch)")
                 if connector.unit and info.unit and connector.unit != info.unit and info.kind == FLOAT:
-                    unit = system.units.get(connector.unit)
-                    definition = unit.definition if unit is not None else None
+                    definition = _definition(system, connector.unit)
                     if conversion(connector.unit, info.unit, definition, info.unit_base) != (1.0, 0.0) \
                             or not compatible(connector.unit, info.unit, definition, info.unit_base):
                         raise SspError(f"{what}: component {c.name!r}: connector {name!r} is in "
@@ -118,8 +117,7 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                                    f"{info.type} variable (a parameter of the wrong type)")
                 value = p.value
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
-                    unit = system.units.get(p.unit)
-                    definition = unit.definition if unit is not None else None
+                    definition = _definition(system, p.unit)
                     if not compatible(p.unit, info.unit, definition, info.unit_base):
                         raise SspError(f"{p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
                                        f"{info.unit!r}")
@@ -166,6 +164,12 @@ def plan_ssp(system: SspSystem) -> SspPlan:
         for fmu in descriptions.values():
             fmu.close()
     return plan
+
+
+def _definition(system: SspSystem, unit: str) -> tuple | None:
+    """The SSD's definition of `unit` (ssd:Units), None when it gives none (the unit is then known by name)."""
+    u = system.units.get(unit)
+    return u.definition if u is not None else None
 
 
 def embedded_scenario(system: SspSystem) -> Path | None:
