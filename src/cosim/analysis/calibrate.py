@@ -10,8 +10,11 @@ workers, or a Dask cluster); the Jacobian is a forward difference, all of its co
 Standard errors come from the covariance C = (J^T J)^-1 of the weighted residuals, scaled by the
 reduced chi^2 unless every measured value states its uncertainty (then C is taken as it is, as
 curve_fit's absolute_sigma). A parameter the data cannot determine is named as such and gets no
-standard error: one along a singular direction of J (singular value below 1e-6 of the largest), one
-correlated above 0.99 with another, or one whose standard error exceeds its bounds' span.
+standard error: one along a singular direction of J (singular value below 1e-6 of the largest; the
+record names each such combination), one correlated above 0.99 with another, or one whose standard
+error exceeds its bounds' span. With n measured values for p parameters, n < p is refused before any
+run; n = p (no degree of freedom) is "exactly determined, no uncertainty": the values are found but
+no residual is left to estimate their errors, so none is given (and the reduced chi^2 is null).
 """
 
 from __future__ import annotations
@@ -141,9 +144,11 @@ def problem(path: str | Path) -> Problem:
             _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)
             if problems:
                 raise InputError(f"{base / point.file}: row {point.row}: {problems[0]}")
-    if sum(len(p.observations) for p in data) < len(params):
-        raise InputError(f"{where}: calibration.data: {sum(len(p.observations) for p in data)} measured values cannot "
-                         f"determine {len(params)} parameters")
+    values = sum(len(p.observations) for p in data)
+    if values < len(params):
+        raise InputError(f"{where}: calibration.data: {', '.join(section.data_files)} give {values} measured "
+                         f"value{'s' if values != 1 else ''} for {len(params)} parameters; expected at least one "
+                         "value per parameter (more, for standard errors)")
     return Problem(setup, params, data, predict, section.resonance_search, section.max_evaluations, applies)
 
 
@@ -231,6 +236,80 @@ def _as_given(path: Path) -> str:
         return str(path)
 
 
+@dataclass
+class Identification:
+    """Which parameters the data determine, from the Jacobian J of the weighted residuals (on the
+    parameters scaled to [0, 1] over their bounds) at the solution, and why the others are not."""
+
+    #: along a direction J (nearly) maps to zero: a singular value below SINGULAR of the largest
+    singular: np.ndarray
+    #: as many measured values as parameters (no degree of freedom): no residual is left for an uncertainty
+    exact: bool
+    #: per parameter index, why it gets no standard error
+    notes: dict[int, str]
+    #: the undetermined directions, each a unit vector over the scaled parameters
+    directions: list[np.ndarray]
+
+    def combinations(self, params: list[Parameter]) -> list[dict[str, float]]:
+        """Each undetermined direction as {parameter: coefficient} over the parameters it moves
+        (coefficients of the parameters as fractions of their bounds' spans)."""
+        return [{params[j].path: float(v[j]) for j in np.flatnonzero(_involved(v))} for v in self.directions]
+
+
+def _involved(v: np.ndarray) -> np.ndarray:
+    """The parameters a direction moves appreciably (at least a tenth of its largest component)."""
+    return np.abs(v) >= 0.1 * np.max(np.abs(v))
+
+
+def _combination(v: np.ndarray, params: list[Parameter]) -> str:
+    terms = [f"{'-' if v[j] < 0 else '+'} {abs(v[j]):.3g} {params[j].path}" for j in np.flatnonzero(_involved(v))]
+    return " ".join(terms).removeprefix("+ ")
+
+
+def identification(J: np.ndarray, dof: int, params: list[Parameter] | None = None) -> Identification:
+    """The parameters J (n values x k parameters, weighted, scaled parameters) cannot determine: every
+    direction with a singular value below SINGULAR of the largest (a zero Jacobian: every direction),
+    found again on the columns left until those are well conditioned (at most k passes; each removes a
+    parameter); and with dof = n - k = 0 every parameter is exactly determined, without uncertainty."""
+    n, k = J.shape
+    singular = np.zeros(k, dtype=bool)
+    notes: dict[int, str] = {}
+    directions: list[np.ndarray] = []
+    finite = bool(np.isfinite(J).all())
+    top = float(np.linalg.svd(J, compute_uv=False)[0]) if finite and k else 0.0
+    for _ in range(k):
+        idx = np.flatnonzero(~singular)
+        if idx.size == 0:
+            break
+        if not finite or top <= 0.0:
+            singular[:] = True
+            for i in range(k):
+                notes[i] = ("the measured values do not change with it at all (a zero or non-finite Jacobian): "
+                            "not determined by these data")
+            break
+        _, sv, vt = np.linalg.svd(J[:, idx], full_matrices=False)
+        null = [vt[m] for m in range(len(sv)) if sv[m] < SINGULAR * top]
+        if not null:
+            break
+        for w in null:
+            v = np.zeros(k)
+            v[idx] = w / np.max(np.abs(w)) * np.sign(w[np.argmax(np.abs(w))])
+            v /= np.linalg.norm(v)
+            directions.append(v)
+            for j in np.flatnonzero(_involved(v)):
+                singular[j] = True
+                if params is not None:
+                    notes.setdefault(j, "not determined by these data: along " + _combination(v, params)
+                                     + " (fractions of the bounds' spans) the fit does not change, so its value is "
+                                     "only one of many that fit as well")
+    exact = dof == 0
+    if exact:
+        for i in range(k):
+            notes.setdefault(i, f"exactly determined: {n} measured values for {k} parameters leave no residual, "
+                                "so its uncertainty cannot be estimated (measure more points)")
+    return Identification(singular, exact, notes, directions)
+
+
 def run_calibration(path: str | Path, workers: int | None = None, scheduler: str | None = None,
                     progress: bool = False) -> dict:
     """Fit the parameters, predict the held-out points; the record. CalibrationFailed when the fit did
@@ -279,38 +358,36 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
     r, J = fit.fun, fit.jac  # at the solution, as the fit left them (no second batch)
     values = physical(u)
     spans = np.array([q.high - q.low for q in params])
-    dof = max(n - k, 1)
+    dof = n - k  # >= 0: fewer values than parameters are refused by problem()
     chi2 = float(r @ r)
     absolute = bool(stated.all())
-    scale = 1.0 if absolute else chi2 / dof
-    sv = np.linalg.svd(J, compute_uv=True, full_matrices=False)
-    singular = sv[1]
-    weak = np.zeros(k, dtype=bool)
-    if singular.size and singular[0] > 0:
-        for i, s in enumerate(singular):
-            if s < SINGULAR * singular[0]:
-                weak |= np.abs(sv[2][i]) > 0.3
-    else:
-        weak[:] = True
+    scale = 1.0 if absolute else (chi2 / dof if dof > 0 else math.nan)
+    identified = identification(J, dof, params)
+    weak = identified.singular | identified.exact
     cov_u = np.full((k, k), np.nan)
-    if not weak.all():
-        good = ~weak
-        Jg = J[:, good]
-        try:
-            cov_g = np.linalg.inv(Jg.T @ Jg) * scale
-            idx = np.flatnonzero(good)
-            cov_u[np.ix_(idx, idx)] = cov_g
-        except np.linalg.LinAlgError:
-            weak[:] = True
+    shape_u = np.full((k, k), np.nan)  # (J^T J)^-1 unscaled: the correlation, whatever the scale
+    if not identified.singular.all():
+        idx = np.flatnonzero(~identified.singular)
+        inv = np.linalg.inv(J[:, idx].T @ J[:, idx])  # well conditioned: identification() checked it
+        shape_u[np.ix_(idx, idx)] = inv
+        if dof > 0:
+            cov_u[np.ix_(idx, idx)] = inv * scale
     cov = cov_u * np.outer(spans, spans)
     std = np.sqrt(np.diag(cov))
-    corr = cov / np.outer(std, std)
+    d = np.sqrt(np.diag(shape_u))
+    corr = shape_u / np.outer(d, d)
+    notes = dict(identified.notes)
     for i in range(k):
         if np.isfinite(std[i]) and std[i] > spans[i]:
             weak[i] = True  # the data do not narrow it within its bounds
+            notes.setdefault(i, f"its standard error ({std[i]:.3g}) exceeds its bounds' span: the data do not "
+                                "narrow it within them")
         for j in range(k):
             if i != j and np.isfinite(corr[i, j]) and abs(corr[i, j]) > CORRELATED:
                 weak[i] = weak[j] = True
+                for a, b in ((i, j), (j, i)):
+                    notes.setdefault(a, f"correlated {corr[i, j]:+.4f} with {params[b].path}: not determined "
+                                        "separately from it, its value only one of many that fit almost as well")
     on_bound = [bool(min(x, 1.0 - x) <= 1e-6) for x in u]
     model_values = (r * sigma) + measured
     record: dict[str, Any] = {
@@ -320,18 +397,17 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
                                                          "covariance scaled by the reduced chi^2",
         "status": "converged" if fit.status > 0 else "not converged",
         "message": str(fit.message), "optimizer_status": int(fit.status),
-        "evaluations": model.evaluations, "runs": model.runs, "observations": n, "degrees_of_freedom": n - k,
-        "chi2": chi2, "reduced_chi2": chi2 / dof,
+        "evaluations": model.evaluations, "runs": model.runs, "observations": n, "degrees_of_freedom": dof,
+        "chi2": chi2, "reduced_chi2": chi2 / dof if dof > 0 else None,
         "parameters": {}, "correlation": {}, "residuals": [], "predictions": [],
     }
     for i, q in enumerate(params):
         entry = {"value": values[i], "standard_error": None if weak[i] or not np.isfinite(std[i]) else float(std[i]),
                  "on_bound": on_bound[i], "identifiable": not weak[i], "bounds": [q.low, q.high], "start": q.start}
         if weak[i]:
-            partners = [params[j].path for j in range(k) if j != i and (weak[j])]
-            entry["note"] = ("not determined by these data" + (f" separately from {', '.join(partners)}" if partners else "")
-                             + ": no standard error is given, and its value is only one of many that fit as well")
+            entry["note"] = notes.get(i, "not determined by these data") + "; no standard error is given"
         record["parameters"][q.path] = entry
+    record["unidentified_combinations"] = identified.combinations(params)
     record["correlation"] = {"parameters": [q.path for q in params],
                              "matrix": [[None if not np.isfinite(c) else float(c) for c in row] for row in corr]}
     for (point, ob), y, f, s, res in zip(obs, measured, model_values, sigma, r):
@@ -344,7 +420,9 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
     if fit.status <= 0:
         raise CalibrationFailed(f"{prob.setup.path}: calibration did not converge after {model.evaluations} "
                                 f"evaluations ({fit.message}); the values found so far are in the record", record)
-    if weak.any():
+    if identified.exact and not identified.singular.any():
+        record["status"] = "exactly determined, no uncertainty"
+    elif weak.any():
         record["status"] = "converged, not identifiable"
     return record
 
