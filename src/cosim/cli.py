@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import CosimError, InputError, SimulationError
+from .errors import CosimError, InputError, ScenarioError, SimulationError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -92,7 +92,7 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     with exclusive(out_dir):
         started = time.perf_counter()
         try:
-            run = run_ssp(plan, args.stop, args.step, args.master)
+            run = run_ssp(plan, args.stop, args.step, args.master or "jacobi")
         except ValueError as exc:
             raise InputError(str(exc)) from None
         summary = {"ssp_file": str(path), "status": "complete" if run.complete else "incomplete", "kind": "ssp",
@@ -105,7 +105,7 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
         return EXIT_FAILED
     if not args.quiet:
         print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
-              f"({args.master}); results in {out_dir}/ (summary.json, timeseries.csv)")
+              f"({args.master or 'jacobi'}); results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
 
 
@@ -150,6 +150,27 @@ def _not_fmi2_co_simulation(fmus) -> list[str]:
     return out
 
 
+def _run_package_fixed_step(args: argparse.Namespace, package: Path, scenario: Path) -> int:
+    """`cosim run PACKAGE.ssp --master ORDER` on a package cosim export-ssp wrote: its scenario with the
+    fixed-step master in that order (set in the scenario cosim extracted, a file of its own), or one line
+    naming the option and why the package cannot run so."""
+    import yaml
+    original = scenario.read_text(encoding="utf-8")
+    tree = yaml.safe_load(original)
+    tree["simulation"] = {**(tree.get("simulation") or {}), "master": "fixed-step", "order": args.master}
+    scenario.write_text(yaml.safe_dump(tree, sort_keys=False, allow_unicode=True), encoding="utf-8")
+    try:
+        return cmd_run(args, package)
+    except ScenarioError as exc:
+        scenario.write_text(original, encoding="utf-8")
+        _load(str(scenario), package)  # the package's own problems first, as they are
+        prefix = f"{package} (its cosim scenario): "
+        first = exc.problems[0].removeprefix(prefix)
+        raise InputError(f"{package}: --master {args.master}: the package's scenario cannot run with the fixed-step "
+                         f"master ({first}); run it without --master (its own master: "
+                         f"{(yaml.safe_load(original).get('simulation') or {}).get('master', 'error-controlled')})") from None
+
+
 def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
     if package is None and Path(args.scenario).suffix.lower() in (".ssp", ".ssd"):
         from contextlib import ExitStack
@@ -160,11 +181,18 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
             scenario = embedded_scenario(system)
             if scenario is None:
                 return cmd_ssp_run(args, system)
+            if args.stop is not None or args.step is not None:
+                raise InputError(f"{args.scenario}: --stop and --step set an SSP system's experiment; this package "
+                                 "is a cosim scenario (export-ssp), which runs its own simulation.duration and "
+                                 "output_step: export it again with them changed")
             package, args.scenario = Path(args.scenario), str(scenario)
-            return cmd_run(args, package)
-    if args.stop is not None or args.step is not None:
-        raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
-                         "simulation.duration and its steps")
+            if args.master is None:
+                return cmd_run(args, package)
+            return _run_package_fixed_step(args, package, scenario)
+    if package is None and (args.stop is not None or args.step is not None or args.master is not None):
+        option = "--stop" if args.stop is not None else "--step" if args.step is not None else "--master"
+        raise InputError(f"{args.scenario}: {option} is for an SSP system; a scenario sets simulation.duration, "
+                         "output_step, master and order itself")
     from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)
@@ -606,8 +634,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
     run.add_argument("--stop", type=_seconds, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
     run.add_argument("--step", type=_seconds, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
-    run.add_argument("--master", choices=("jacobi", "gauss-seidel"), default="jacobi",
-                     help="SSP: the fixed-step master's order (default jacobi, libcosim's)")
+    run.add_argument("--master", choices=("jacobi", "gauss-seidel"),
+                     help="SSP: the fixed-step master's order (default jacobi, libcosim's); a package cosim "
+                          "export-ssp wrote runs its scenario with the fixed-step master in this order")
     run.set_defaults(func=cmd_run, loads_scenario=True)
 
     sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")

@@ -386,8 +386,13 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
         name: FMUSpec(path=str(path), interface="co-simulation" if name in system.co_simulated else interface,
                       step=system.step_hints.get(name))
         for name, path in system.fmus.items()}
+    units = getattr(spec.mechanism, "units", None) or {}
     for name in imported:
-        if name in spec.fmus or "." in name or name == "mechanism":
+        if name in units:  # both prefix series and metrics (NAME.slider_force): one namespace
+            problems.append(f"system: component {name!r} of {spec.system} clashes with mechanism.units.{name} of the "
+                            f"multi-slider machine (a unit and an FMU both named {name!r} prefix the same series "
+                            "and metrics); rename the component or the unit")
+        elif name in spec.fmus or "." in name or name == "mechanism":
             problems.append(f"system: component {name!r} " + (f"clashes with fmus.{name}" if name in spec.fmus else
                             "cannot be an FMU name here (a nested system's component, or 'mechanism')"))
     if problems:

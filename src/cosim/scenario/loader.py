@@ -285,6 +285,10 @@ def load_scenario(path: str | Path, package: Path | None = None) -> Scenario:
         problems += [where + prefix + m for m in found if m not in base_problems]
         if spec is not None:
             variants.append(VariantSpec(str(name), spec, path.parent))
+    if not problems:  # a key that cannot act in the variants it is in (cosim.scenario.conditional)
+        from .conditional import idle_key_problems
+        given = {v.name: (raw.get("variants") or {}).get(v.name) or {} for v in variants}
+        problems += [where + m for m in idle_key_problems(given, {v.name: v.spec for v in variants})]
     if problems:
         raise ScenarioError(list(dict.fromkeys(problems)))
     return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants, raw, package)

@@ -289,6 +289,10 @@ def layout_units(layout: dict[str, Any]) -> dict[str, dict[str, Any]]:
     if not UNIT_NAME.fullmatch(f"{spec.prefix}{n}"):
         raise ValueError(f"prefix: expected letters, digits, '_' or '-' starting with a letter, got {spec.prefix!r}")
     deg = 180 / 3.141592653589793
+    if spec.angle is not None and not angle0:
+        raise ValueError(f"angle: the angle between banks of a V or W layout; an {spec.type} layout has none"
+                         if spec.type == "in-line" else
+                         f"angle: the angle between banks of a V or W layout; a {spec.type} layout has none")
     included = (spec.angle if spec.angle is not None else to_si(angle0, "angle")) if angle0 else 0.0
     b0 = spec.bank
     if spec.type == "opposed" and n % 2:
@@ -575,7 +579,13 @@ class DesignTolerancesSpec(Strict):
     speed: Fraction = Field(0.01, description="of the drive speed")
     method: Literal["grid", "lhs"] = "grid"
     samples: int = Field(3, ge=2, le=200, description="levels per axis (grid) or points (lhs)")
-    seed: int = 1
+    seed: int = Field(1, description="of the Latin hypercube (method: lhs only)")
+
+    @model_validator(mode="after")
+    def _seed(self) -> "DesignTolerancesSpec":
+        if "seed" in self.model_fields_set and self.method != "lhs":
+            raise ValueError("@seed: seeds the Latin hypercube (method: lhs); a grid has no randomness")
+        return self
 
 
 class DesignWindowSpec(Strict):
@@ -602,6 +612,10 @@ class BeamSectionSpec(Strict):
         missing = [k for k in need if getattr(self, k) is None]
         if missing:
             raise ValueError(f"a {self.shape} section needs {', '.join(missing)}")
+        unused = [k for k in ("width", "height", "diameter", "flange_thickness", "web_thickness")
+                  if k not in need and getattr(self, k) is not None]
+        if unused:  # a dimension the shape has not: it cannot act
+            raise ValueError(f"@{unused[0]}: a {self.shape} section has no {unused[0]} (it takes {', '.join(need)})")
         if self.shape == "I" and (2 * self.flange_thickness >= self.height or self.web_thickness >= self.width):
             raise ValueError("an I section needs 2 flange_thickness < height and web_thickness < width")
         return self
