@@ -41,6 +41,13 @@ CASES = [
     ("record without FMUs", PRESCRIBED + "record: [motor.tau]\n", "record", "no FMUs"),
     ("sharpness of a linear profile", PRESCRIBED + "load: {type: profile, shape: linear, amplitude: 10 N, sharpness: 2}\n",
      "load.sharpness", "a linear one has none"),
+    ("cycles of a run with FMUs", MOTOR.replace("output_step: 1 ms}", "output_step: 1 ms, cycles: 3}"),
+     "simulation.cycles", "runs simulation.duration"),
+    ("output_step of a constant-speed run without duration", PRESCRIBED + "simulation: {output_step: 1 ms}\n",
+     "simulation.output_step", "samples_per_cycle"),
+    ("no_load_speed without stall_torque", MOTOR.replace("{type: torque, initial_speed: 0 rad/s}",
+                                                         "{type: torque, no_load_speed: 30 rad/s}"),
+     "drive.no_load_speed", "stall_torque is 0"),
     ("a variant's own idle key", GOOD.replace("resonance: {}", "resonance: {simulation: {rtol: 1e-9}}"),
      "variants.resonance.simulation.rtol", "no integrator"),
     ("angle of an in-line layout", "name: keys\n" + textwrap.dedent("""\
@@ -57,6 +64,20 @@ CASES = [
               slider: {mass: 1 kg}
         drive: {type: constant-speed, speed: 25 rad/s}
         """), "mechanism.layout.angle", "V or W layout"),
+    ("pitch of a radial layout", "name: keys\n" + textwrap.dedent("""\
+        mechanism:
+          type: multi-slider
+          layout:
+            type: radial
+            count: 3
+            pitch: 40 mm
+            unit:
+              type: slider-crank
+              crank:  {length: 50 mm, mass: 1 kg}
+              rod:    {length: 150 mm, mass: 1 kg}
+              slider: {mass: 1 kg}
+        drive: {type: constant-speed, speed: 25 rad/s}
+        """), "mechanism.layout.pitch", "one crank pin"),
 ]
 
 

@@ -38,6 +38,18 @@ def idle_keys(spec: ScenarioSpec) -> dict[str, str]:
             if key in given:
                 out[f"simulation.{key}"] = ("sets the error-controlled integrator; the fixed-step master steps the "
                                             "mechanism by classical Runge-Kutta at simulation.output_step")
+    if coupled:
+        for key in ("cycles", "samples_per_cycle"):
+            if key in given:
+                out[f"simulation.{key}"] = ("sets a prescribed run's revolutions and samples; a run with FMUs "
+                                            "runs simulation.duration at simulation.output_step")
+    elif spec.drive.type == "constant-speed" and sim.duration is None and "output_step" in given:
+        out["simulation.output_step"] = ("a constant-speed run without simulation.duration samples "
+                                         "simulation.cycles x samples_per_cycle; give the samples_per_cycle")
+    if (spec.drive.type == "torque" and "no_load_speed" in spec.drive.model_fields_set
+            and spec.drive.stall_torque == 0.0):
+        out["drive.no_load_speed"] = ("the speed where the line stall_torque * (1 - speed / no_load_speed) "
+                                      "reaches zero; stall_torque is 0, so the line is 0 at every speed")
     if "isolation" in given and "simulation.isolation" not in out and not coupled:
         out["simulation.isolation"] = "runs the FMUs in a child process; this run has no FMUs"
     if "fmu_timeout" in given and (sim.isolation != "process" or not coupled):

@@ -290,9 +290,9 @@ def layout_units(layout: dict[str, Any]) -> dict[str, dict[str, Any]]:
         raise ValueError(f"prefix: expected letters, digits, '_' or '-' starting with a letter, got {spec.prefix!r}")
     deg = 180 / 3.141592653589793
     if spec.angle is not None and not angle0:
-        raise ValueError(f"angle: the angle between banks of a V or W layout; an {spec.type} layout has none"
-                         if spec.type == "in-line" else
-                         f"angle: the angle between banks of a V or W layout; a {spec.type} layout has none")
+        raise ValueError(f"angle: the angle between the banks of a V or W layout; the {spec.type} layout has none")
+    if spec.type == "radial" and "pitch" in spec.model_fields_set:
+        raise ValueError("pitch: a radial layout's units share one crank pin, at one place along the crank axis")
     included = (spec.angle if spec.angle is not None else to_si(angle0, "angle")) if angle0 else 0.0
     b0 = spec.bank
     if spec.type == "opposed" and n % 2:
