@@ -155,20 +155,24 @@ def _run_package_fixed_step(args: argparse.Namespace, package: Path, scenario: P
     fixed-step master in that order (set in the scenario cosim extracted, a file of its own), or one line
     naming the option and why the package cannot run so."""
     import yaml
-    original = scenario.read_text(encoding="utf-8")
-    tree = yaml.safe_load(original)
-    tree["simulation"] = {**(tree.get("simulation") or {}), "master": "fixed-step", "order": args.master}
+
+    from .scenario.loader import read_yaml
+    original, tree = read_yaml(scenario)  # cosim's own reading (unique keys, bounded); a problem names it
+    simulation = tree.get("simulation") or {}
+    if not isinstance(simulation, dict):
+        _load(str(scenario), package)  # the schema names it
+        raise InputError(f"{package}: its cosim scenario's simulation is not a mapping")
+    own = simulation.get("master", "error-controlled")
+    tree["simulation"] = {**simulation, "master": "fixed-step", "order": args.master}
     scenario.write_text(yaml.safe_dump(tree, sort_keys=False, allow_unicode=True), encoding="utf-8")
     try:
         return cmd_run(args, package)
     except ScenarioError as exc:
         scenario.write_text(original, encoding="utf-8")
         _load(str(scenario), package)  # the package's own problems first, as they are
-        prefix = f"{package} (its cosim scenario): "
-        first = exc.problems[0].removeprefix(prefix)
+        first = exc.problems[0].removeprefix(f"{package} (its cosim scenario): ")
         raise InputError(f"{package}: --master {args.master}: the package's scenario cannot run with the fixed-step "
-                         f"master ({first}); run it without --master (its own master: "
-                         f"{(yaml.safe_load(original).get('simulation') or {}).get('master', 'error-controlled')})") from None
+                         f"master ({first}); run it without --master (its own master: {own})") from None
 
 
 def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
