@@ -37,6 +37,10 @@ CASES = [
      "simulation.fmu_timeout", "isolation: process"),
     ("max_speed of a prescribed drive", PRESCRIBED + "simulation: {max_speed: 100 rad/s}\n", "simulation.max_speed",
      "torque drive"),
+    ("max_speed under the fixed-step master",
+     MOTOR.replace("output_step: 1 ms}", "output_step: 1 ms, master: fixed-step, max_speed: 100 rad/s}")
+     .replace("DCShuntMotor.fmu}", "DCShuntMotor.fmu, interface: co-simulation}"), "simulation.max_speed",
+     "non-finite state only"),
     ("gas without a CoolProp FMU", MOTOR + "gas: {temperature: 300 K}\n", "gas", "coolprop"),
     ("record without FMUs", PRESCRIBED + "record: [motor.tau]\n", "record", "no FMUs"),
     ("sharpness of a linear profile", PRESCRIBED + "load: {type: profile, shape: linear, amplitude: 10 N, sharpness: 2}\n",

@@ -47,9 +47,11 @@ def idle_keys(spec: ScenarioSpec) -> dict[str, str]:
         out["simulation.output_step"] = ("a constant-speed run without simulation.duration samples "
                                          "simulation.cycles x samples_per_cycle; give the samples_per_cycle")
     if (spec.drive.type == "torque" and "no_load_speed" in spec.drive.model_fields_set
-            and spec.drive.stall_torque == 0.0):
+            and spec.drive.stall_torque == 0.0 and sim.output_step is not None):
+        # (without output_step it acts: the default output step resolves its speed, drives.integrated_output_step)
         out["drive.no_load_speed"] = ("the speed where the line stall_torque * (1 - speed / no_load_speed) "
-                                      "reaches zero; stall_torque is 0, so the line is 0 at every speed")
+                                      "reaches zero; stall_torque is 0, so the line is 0 at every speed (and "
+                                      "simulation.output_step is given)")
     if "isolation" in given and "simulation.isolation" not in out and not coupled:
         out["simulation.isolation"] = "runs the FMUs in a child process; this run has no FMUs"
     if "fmu_timeout" in given and (sim.isolation != "process" or not coupled):
@@ -57,6 +59,9 @@ def idle_keys(spec: ScenarioSpec) -> dict[str, str]:
     if "max_speed" in given and spec.drive.type != "torque":
         out["simulation.max_speed"] = ("bounds the crank speed a torque drive integrates; this drive prescribes "
                                        f"it ({spec.drive.type})")
+    elif "max_speed" in given and sim.master == "fixed-step":
+        out["simulation.max_speed"] = ("bounds the crank speed of the error-controlled integrator; the fixed-step "
+                                       "master stops at a non-finite state only")
     if "gas" in spec.model_fields_set and not any(f.gas.startswith("coolprop") for f in spec.fmus.values()):
         out["gas"] = ("the ambient state of CoolProp air for FMUs with gas: coolprop or coolprop-constant; "
                       "no FMU here asks for it")
