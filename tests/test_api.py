@@ -27,7 +27,7 @@ def test_load_run_and_overrides():
     a = scenario.run("resonance", **{"drive.speed": "30 rad/s"})
     b = scenario.run("resonance", drive__speed=30.0)
     assert a.metrics == b.metrics and a.metrics["torque_rms"] != run.metrics["torque_rms"]
-    c = scenario.run("conventional", spring={"stiffness": "1250 N/m", "preload": "auto"})
+    c = scenario.run("resonance", spring={"stiffness": "1250 N/m", "preload": "auto"})
     assert c.metrics["torque_rms"] == pytest.approx(run.metrics["torque_rms"], rel=1e-12)
 
 

@@ -18,7 +18,8 @@ from .mechanism.loads import ConstantForce, ForceSpline, LoadFileError, SliderLo
 from .mechanism.multi_slider import MultiSliderParameters, RotatingMass, SliderUnit, rotate_gravity
 from .mechanism.parameters import JointFriction, Link, MechanismParameters, Spring, auto_preload
 from .mechanism.registry import JOINTS, kind_of
-from .scenario.loader import Scenario, VariantSpec, deep_merge, parse_variant
+from .scenario.loader import (Scenario, VariantSpec, deep_merge, leaf_keys, parse_variant, removed_message,
+                              removed_section)
 from .scenario.schema import MultiSliderSpec, ScenarioSpec, SimulationSpec
 
 if TYPE_CHECKING:  # the FMU stack is imported only by a scenario with FMUs
@@ -281,9 +282,16 @@ def assemble_scenario(scenario: Scenario) -> list[System]:
 
 
 def with_overrides(scenario: Scenario, variant: str, overrides: dict[str, Any]) -> VariantSpec:
-    """A variant of `scenario` with scenario keys overridden (nested mappings merged)."""
-    tree = deep_merge(deep_merge({k: v for k, v in scenario.raw.items() if k != "variants"},
-                                 scenario.variant_overrides()[variant]), overrides)
+    """A variant of `scenario` with scenario keys overridden (nested mappings merged). A key inside a
+    section the variant removes (`spring.stiffness` under `spring: null`) is refused: it does not apply."""
+    written = deep_merge({k: v for k, v in scenario.raw.items() if k != "variants"},
+                         scenario.variant_overrides()[variant])
+    removed = [(key, section) for key, value in leaf_keys(overrides)
+               if (section := removed_section(written, key, into=isinstance(value, dict))) is not None]
+    if removed:
+        raise ScenarioError([f"{scenario.label}: variants.{variant}: {removed_message(key, section)}; "
+                             f"run a variant that has it" for key, section in removed])
+    tree = deep_merge(written, overrides)
     spec, problems = parse_variant(tree)
     if spec is None:
         raise ScenarioError([f"{scenario.label}: variants.{variant} with overrides: {m}" for m in problems])

@@ -242,7 +242,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
-    from .analysis.sweep_output import write_sweep
+    from .analysis.sweep_output import not_applicable_notes, write_sweep
     from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, safe_file_name
     from .assemble import assemble_scenario
     from .analysis.sweep import check_workers
@@ -267,6 +267,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],
                               _inputs(setup.scenario, systems))
+    for line in [] if args.quiet else not_applicable_notes(points):
+        print(f"{setup.path}: {line}")
     started = time.perf_counter()
     with exclusive(out_dir):
         results = run_points(setup, points, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -289,7 +291,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
-    from .analysis.sweep import SweepSetup
+    from .analysis.sweep import SweepSetup, canonical
     from .analysis.sweep_output import write_tune
     from .analysis.tune import tune
     from .assemble import assemble_scenario
@@ -309,6 +311,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     unknown = [v for v in variants if v not in setup.variants]
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
+    setup.check_applies(canonical(vary), variants, "--vary")
     try:
         results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
     except CosimError:
@@ -318,6 +321,9 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if args.out:
         write_tune(Path(args.out), setup.scenario.name, results)
     for v, r in results.items():
+        if r["optimum"] is None:
+            print(f"{v}: no optimum: {r['not_applicable']}")
+            continue
         est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
         print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
               f"Eq. 2.3 estimate {est}")

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..assemble import build_variant
 from ..errors import InputError, RunError
-from ..scenario.loader import deep_merge
+from ..scenario.loader import removed_message
 from ..scenario.schema import key_dimension
 from ..units import example_unit, to_si
 from .measurements import MeasuredPoint, read_points
@@ -83,21 +83,6 @@ def _bound(where: str, key: str, which: str, value: Any, dimension: str) -> floa
         raise InputError(f"{where}: calibration.parameters.{key}.{which}: {exc}") from None
 
 
-def _takes(tree: dict, path: str) -> bool:
-    """Does a variant's tree have a place for `path` (no parent on the way is null, e.g. spring: null)?"""
-    node: Any = tree
-    keys = path.split(".")
-    for key in keys[:-1]:
-        if not isinstance(node, dict):
-            return False
-        if key not in node:
-            return True  # a mapping the schema fills with defaults
-        node = node[key]
-        if node is None:
-            return False
-    return isinstance(node, dict)
-
-
 def problem(path: str | Path) -> Problem:
     """Parse the scenario's calibration section and its CSV files: every input problem before any run."""
     setup = SweepSetup(path)
@@ -130,12 +115,16 @@ def problem(path: str | Path) -> Problem:
     applies = {}
     for label, points in (("data", data), ("predict", predict)):
         for point in points:
-            tree = deep_merge(setup.base, setup.variants[point.variant])
-            takes = [_takes(tree, q.path) for q in params]
+            takes = [setup.removed(point.variant, q.path) is None for q in params]
             clash = [k for k, _ in point.overrides if k in {q.path for q in params}]
             if clash:
                 raise InputError(f"{base / point.file}: row {point.row}: column {clash[0]!r} is a "
                                  f"calibrated parameter; a measured point cannot also set it")
+            for key, _ in point.overrides:
+                removed = setup.removed(point.variant, key)
+                if removed is not None:
+                    raise InputError(f"{base / point.file}: row {point.row}: column {key!r}: variant "
+                                     f"{point.variant!r}: {removed_message(key, removed)}")
             applies[_key(label, point)] = takes
             sp = _sweep_point(params, [q.start for q in params], point, takes, section.resonance_search, None)
             _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)

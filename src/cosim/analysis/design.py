@@ -25,6 +25,7 @@ from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
 from ..mechanism.registry import JOINTS
 from ..results.metrics import metric_names
+from ..scenario.loader import removed_message
 from ..progress import progress_bar
 from ..spring_materials import rate_tolerance
 from .spring import Duty, Limits, SpringDesign, choose, search
@@ -74,6 +75,11 @@ def _problem(path: str | Path, variant: str | None) -> _Problem:
     if chosen not in setup.variants:
         key = "--variant" if variant else "design.variant"
         raise InputError(f"{where}: {key}: no variant named {chosen!r}; have {names}")
+    removed = setup.removed(chosen, "spring.stiffness")
+    if removed is not None:
+        key = "--variant" if variant else "design.variant" if section.variant else "design"
+        raise InputError(f"{where}: {key}: variant {chosen!r}: {removed_message('spring.stiffness', removed)}; a "
+                         f"design sizes the spring of a variant that keeps one")
     vspec = next(v.spec for v in setup.scenario.variants if v.name == chosen)
     speed = section.speed
     if speed is None:

@@ -26,7 +26,7 @@ from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
-from ..scenario.loader import deep_merge, load_scenario, merge_into
+from ..scenario.loader import deep_merge, load_scenario, merge_into, removed_message, removed_section
 from ..scenario.schema import key_dimension
 
 #: Short names accepted for the most swept keys.
@@ -100,11 +100,14 @@ def get_path(tree: dict[str, Any], path: str) -> Any:
 class SweepPoint:
     """One run: a variant of the scenario with parameter overrides (quantity strings or SI numbers).
     With `resonance` = (metric, low, high), the point is the constant speed in [low, high] rad/s at
-    which `metric` is least (found by bounded Brent; its metrics, plus `resonance_speed`)."""
+    which `metric` is least (found by bounded Brent; its metrics, plus `resonance_speed`).
+    `not_applicable`: the swept keys that do not apply to the variant, each with the section the variant
+    removes (`(("spring.stiffness", "spring"),)`); they are not in `overrides`, the variant runs without them."""
 
     variant: str
     overrides: tuple[tuple[str, Any], ...]
     resonance: tuple[str, float, float] | None = None
+    not_applicable: tuple[tuple[str, str], ...] = ()
 
 
 @dataclass
@@ -127,10 +130,32 @@ class SweepSetup:
         self.base = self.scenario.base_raw
         self.variants = self.scenario.variant_overrides()
         self.max_points = MAX_POINTS
+        self._written: dict[str, dict[str, Any]] = {}
+
+    def removed(self, variant: str, key: str) -> str | None:
+        """The section `variant` removes on the way to the dotted key `key` (scenario.loader.removed_section:
+        `spring` for `spring.stiffness` under `spring: null`), or None when the key applies to it."""
+        if variant not in self._written:
+            self._written[variant] = deep_merge(self.base, self.variants[variant])
+        return removed_section(self._written[variant], key)
+
+    def check_applies(self, key: str, variants: Iterable[str], option: str = "--param") -> None:
+        """ScenarioError when `key` applies to none of `variants` (each removes its section): it could not act."""
+        names = list(variants)
+        removed = {v: self.removed(v, key) for v in names}
+        if names and all(removed.values()):
+            which = ", ".join(f"{v} ({s}: null)" for v, s in removed.items())
+            raise ScenarioError([f"{self.path}: {option} {key}: applies to none of the selected variants; each "
+                                 f"removes its section: {which}"])
 
     def variant_raw(self, point: SweepPoint) -> dict[str, Any]:
+        """The merged tree of the point's variant with its overrides, as the schema reads it. ScenarioError
+        for an override inside a section the variant removes (the callers leave those out: `points`)."""
         tree = deep_merge(self.base, self.variants[point.variant])
         overrides = dict(point.overrides)
+        removed = [(k, s) for k in overrides if (s := removed_section(tree, k)) is not None]
+        if removed:
+            raise ScenarioError([f"{self.path}: variants.{point.variant}: {removed_message(k, s)}" for k, s in removed])
         if "drive.speed" in overrides and tree.get("drive", {}).get("type") != "constant-speed":
             # a sweep point is a constant-speed steady-state run
             tree = {**tree, "drive": {"type": "constant-speed", "speed": overrides["drive.speed"]}}
@@ -186,16 +211,29 @@ class SweepSetup:
         raise ScenarioError(lines[:10] or [f"{self.path}: no points to run"])
 
     def points(self, grid: dict[str, list[Any]], variants: Iterable[str] | None = None) -> list[SweepPoint]:
+        """Every variant at every combination of the grid's values, in grid order. A swept key inside a
+        section a variant removes does not apply to it: the variant runs at the combinations of its other
+        keys only (once, as written, when none applies), its points naming the key in `not_applicable`.
+        ScenarioError for a key that applies to no selected variant."""
         names = list(variants) if variants else list(self.variants)
         unknown = [v for v in names if v not in self.variants]
         if unknown:
             raise ScenarioError([f"{self.path}: variants: no variant named {u!r}; have {list(self.variants)}" for u in unknown])
         keys = [canonical(k) for k in grid]
-        count = len(names) * int(np.prod([len(v) for v in grid.values()]))
+        values = dict(zip(keys, grid.values()))
+        for key in keys:
+            self.check_applies(key, names)
+        removed = {v: {k: s for k in keys if (s := self.removed(v, k)) is not None} for v in names}
+        count = sum(int(np.prod([len(values[k]) for k in keys if k not in removed[v]])) for v in names)
         if count > self.max_points:
             raise ScenarioError([f"{self.path}: the grid has {count} points (variants x values); at most "
                                  f"{self.max_points} run without --force"])
-        return [SweepPoint(v, tuple(zip(keys, combo))) for v in names for combo in itertools.product(*grid.values())]
+        points = []
+        for v in names:
+            taken = [k for k in keys if k not in removed[v]]
+            for combo in itertools.product(*(values[k] for k in taken)):
+                points.append(SweepPoint(v, tuple(zip(taken, combo)), not_applicable=tuple(removed[v].items())))
+        return points
 
 
 def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> PointResult:

@@ -12,19 +12,48 @@ from pathlib import Path
 from ..atomic import publish
 from ..plotting import VARIANT_COLOURS, plt, save
 from ..results.files import atomic_write_text
+from ..scenario.loader import removed_message
 from .sweep import PointResult
 
 
 def swept_parameters(results: list[PointResult]) -> list[str]:
-    """The parameters the successful points set, in grid order."""
-    return list(dict.fromkeys(k for r in results if r.error is None for k in r.parameters))
+    """The parameters the successful points set, in grid order (with those that did not apply to a variant)."""
+    return list(dict.fromkeys(k for r in results if r.error is None
+                              for k in (*r.parameters, *(key for key, _ in r.point.not_applicable))))
+
+
+#: the column of a sweep's table naming, per row, the swept keys that do not apply to its variant
+NOT_APPLICABLE = "not_applicable"
+
+
+def not_applicable_text(point) -> str:
+    """What a row's NOT_APPLICABLE cell says: 'spring.stiffness (the variant removes spring)', '' if none."""
+    return "; ".join(f"{key} (the variant removes {section})" for key, section in point.not_applicable)
+
+
+def not_applicable_notes(points) -> list[str]:
+    """One line per variant with swept keys that do not apply to it, for the sweep's printed output."""
+    seen = dict.fromkeys((p.variant, key, section) for p in points for key, section in p.not_applicable)
+    return [f"{variant}: {removed_message(key, section)}; it runs without it, its rows leave {key} empty "
+            f"and say so in {NOT_APPLICABLE}" for variant, key, section in seen]
 
 
 def sweep_rows(results: list[PointResult]) -> tuple[list[str], list[dict]]:
+    """The table's columns and one row per successful point. A swept key that does not apply to a row's
+    variant is None there (an empty CSV cell, a Parquet null: never the grid value it did not take), and
+    the NOT_APPLICABLE column, present when any row has one, names it. Every row holds every column."""
     ok = [r for r in results if r.error is None]
     metrics = list(dict.fromkeys(k for r in ok for k in r.metrics))
-    rows = [{"variant": r.point.variant, **r.parameters, **r.metrics} for r in ok]
-    return ["variant", *swept_parameters(results), *metrics], rows
+    params = swept_parameters(results)
+    marked = [NOT_APPLICABLE] if any(r.point.not_applicable for r in ok) else []
+    columns = ["variant", *params, *marked, *metrics]
+    rows = []
+    for r in ok:
+        row = {"variant": r.point.variant, **r.parameters, **r.metrics}
+        if marked:
+            row[NOT_APPLICABLE] = not_applicable_text(r.point)
+        rows.append({c: row.get(c) for c in columns})
+    return columns, rows
 
 
 def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[str]) -> list[Path]:
@@ -69,10 +98,19 @@ def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[st
         groups.setdefault((row["variant"], row.get(group_key) if group_key else None), []).append(row)
     for ax, metric in zip(axes[:, 0], metrics):
         for (variant, g), grp in groups.items():
+            grp = [r for r in grp if r.get(metric) is not None]
+            if not grp:
+                continue
+            if grp[0][x_key] is None:  # x does not apply to the variant: its run as written, level across x
+                ax.axhline(grp[0][metric], linestyle="--", color=VARIANT_COLOURS.get(variant),
+                           label=f"{variant} ({x_key} does not apply)")
+                continue
             grp = sorted(grp, key=lambda r: r[x_key])
-            label = variant if g is None else f"{variant}, {group_key} = {g:.4g}"
+            label = (variant if group_key is None else f"{variant} ({group_key} does not apply)" if g is None
+                     else f"{variant}, {group_key} = {g:.4g}")
             ax.plot([r[x_key] for r in grp], [r[metric] for r in grp], marker=".", label=label,
-                    color=VARIANT_COLOURS.get(variant) if g is None else None)
+                    color=VARIANT_COLOURS.get(variant) if group_key is None else None,
+                    linestyle="--" if group_key is not None and g is None else "-")
         ax.set_ylabel(f"{metric} [{unit_of(metric)}]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)

@@ -14,6 +14,7 @@ from scipy.optimize import minimize_scalar
 
 from ..assemble import build_variant
 from ..errors import RunError, ScenarioError
+from ..scenario.loader import removed_message
 from ..scenario.schema import unit_key
 from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
 
@@ -54,8 +55,14 @@ def estimate(setup: SweepSetup, variant: str, path: str, optimum: float,
 def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any],
          objective: str = "torque_rms", xatol: float = 1e-6, fixed: tuple[tuple[str, Any], ...] = ()) -> dict:
     """Minimise `objective` over `parameter` within `bounds` for one variant, with the other scenario
-    keys `fixed` set as given (key, value) pairs; xatol is relative to the span."""
+    keys `fixed` set as given (key, value) pairs; xatol is relative to the span. A variant that removes
+    the parameter's section (`spring: null` for spring.stiffness) has no optimum: the record then holds
+    `optimum` None and `not_applicable`, saying why, and nothing runs."""
     path = canonical(parameter)
+    section = setup.removed(variant, path)
+    if section is not None:
+        return {"parameter": path, "optimum": None, "objective": objective, "value": None, "estimate": None,
+                "not_applicable": removed_message(path, section)}
     lo, hi = (si_value(setup, variant, path, b) for b in bounds)
     if not lo < hi:
         raise ScenarioError([f"{setup.path}: tune bounds: expected lower < upper, got {bounds}"])

@@ -76,6 +76,50 @@ def merge_into(tree: dict[str, Any], overrides: dict[str, Any]) -> None:
             tree[key] = copy.deepcopy(value)
 
 
+def removed_section(tree: dict[str, Any], key: str, into: bool = False) -> str | None:
+    """The section on the way to the dotted scenario key `key` that the variant tree `tree` (base and
+    variant merged, before any other override) sets to null, as a dotted key: `spring` for
+    `spring.stiffness` or `spring.preload` under `spring: null`, `mechanism.layout.unit.spring` for a
+    multi-slider unit's. None when `key` applies to the variant. With `into`, `key` itself is a section
+    the caller writes a mapping into (`spring={}`), so it counts as one on the way.
+
+    This is the one rule of every path that sets keys on a variant (a sweep's grid, a tune's parameter, a
+    calibration's parameters and measured columns, a design's spring, the API's keyword overrides): a
+    variant that removes a section keeps it removed, so a key inside it does not apply (it is never
+    merged in to add the section back). A section the tree does not mention is not removed (the schema
+    fills its defaults, or the key adds it); a path through a value (drive.speed.x) is left to the
+    schema, which refuses it."""
+    node: Any = tree
+    parts = key.split(".")
+    for depth, part in enumerate(parts if into else parts[:-1]):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+        if node is None:
+            return ".".join(parts[:depth + 1])
+    return None
+
+
+def removed_message(key: str, section: str) -> str:
+    """The one wording of a key that does not apply to a variant (removed_section found `section`); the
+    caller names the variant."""
+    return f"{key} does not apply: the variant removes the {section} section ({section}: null)"
+
+
+def leaf_keys(overrides: dict[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    """The dotted keys a nested override tree sets, with their values ({'spring': {'stiffness': 1}} ->
+    [('spring.stiffness', 1)]); a non-empty mapping is walked into, any other value (an empty mapping,
+    null) is a leaf."""
+    keys: list[tuple[str, Any]] = []
+    for key, value in overrides.items():
+        dotted = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            keys += leaf_keys(value, dotted + ".")
+        else:
+            keys.append((dotted, value))
+    return keys
+
+
 #: a validator's message that starts with this names the key below the validated one ("@units.c2: ...")
 SUBKEY = "@"
 #: the names pydantic gives the members of a union in an error location
@@ -290,4 +334,5 @@ def load_scenario(path: str | Path, package: Path | None = None) -> Scenario:
     return Scenario(base.name, path, hashlib.sha256(text.encode()).hexdigest(), base, variants, raw, package)
 
 
-__all__ = ["ScenarioError", "Scenario", "VariantSpec", "load_scenario", "parse_variant", "deep_merge", "read_yaml"]
+__all__ = ["ScenarioError", "Scenario", "VariantSpec", "load_scenario", "parse_variant", "deep_merge", "read_yaml",
+           "removed_section", "removed_message", "leaf_keys"]
