@@ -59,16 +59,18 @@ def test_the_readme_sweep_gives_the_conventional_rows_the_spring_free_values(tmp
     assert len(resonance) == 4 and all(r[NOT_APPLICABLE] == "" for r in resonance.values())
     assert float(resonance[25.0, 1250.0]["torque_rms"]) == pytest.approx(RESONANCE_RMS, abs=1e-3)
     assert len(rows) == 2 + 2 * 4
+    assert (out / "sweep.png").stat().st_size > 1000  # conventional drawn dashed, "does not apply" in its label
 
 
 def test_the_api_sweep_marks_the_points_and_a_key_no_variant_takes_is_refused():
-    points = cosim.sweep(SC, {"spring.stiffness": "625,1250 N/m"}, variants=["conventional", "resonance"])
+    points = cosim.sweep(SC, {"spring.stiffness": "625,1250 N/m", "drive.speed": "25 rad/s"},
+                         variants=["conventional", "resonance"])
     conventional = [p for p in points if p.point.variant == "conventional"]
     assert len(conventional) == 1 and conventional[0].point.not_applicable == (("spring.stiffness", "spring"),)
-    assert "spring.stiffness" not in conventional[0].parameters
+    assert conventional[0].parameters == {"drive.speed": 25.0}
     assert conventional[0].metrics["torque_rms"] == pytest.approx(CONVENTIONAL_RMS, abs=1e-3)
     columns, rows = sweep_rows(points)
-    assert columns[:3] == ["variant", "spring.stiffness", NOT_APPLICABLE]
+    assert columns[:4] == ["variant", "spring.stiffness", "drive.speed", NOT_APPLICABLE]  # the grid's order
     assert rows[0]["spring.stiffness"] is None and set(rows[0]) == set(columns) == set(rows[1])
     with pytest.raises(ScenarioError, match=r"spring\.stiffness: applies to none of the selected variants"):
         cosim.sweep(SC, {"spring.stiffness": "625,1250 N/m"}, variants=["conventional"])

@@ -17,9 +17,11 @@ from .sweep import PointResult
 
 
 def swept_parameters(results: list[PointResult]) -> list[str]:
-    """The parameters the successful points set, in grid order (with those that did not apply to a variant)."""
-    return list(dict.fromkeys(k for r in results if r.error is None
-                              for k in (*r.parameters, *(key for key, _ in r.point.not_applicable))))
+    """The parameters the successful points set, in grid order (a point every key applies to gives it),
+    with those that did not apply to a variant."""
+    ok = [r for r in results if r.error is None]
+    whole = next((list(r.parameters) for r in ok if not r.point.not_applicable), [])
+    return list(dict.fromkeys([*whole, *(k for r in ok for k in (*r.parameters, *(key for key, _ in r.point.not_applicable)))]))
 
 
 #: the column of a sweep's table naming, per row, the swept keys that do not apply to its variant
@@ -88,7 +90,9 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
 
 
 def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[str]) -> Path:
-    """Metric vs the first swept parameter, one line per variant (and per value of a second parameter)."""
+    """Metric vs the first swept parameter, one line per variant (and per value of a second parameter).
+    A variant a swept key does not apply to (None in its rows) is drawn dashed and its label says so: level
+    across the x range when the key is the first parameter (its run does not depend on it)."""
     pyplot = plt()
     x_key, group_key = params[0], (params[1] if len(params) > 1 else None)
     metrics = [m for m in metrics if m in rows[0]] or ["torque_rms"]
@@ -96,21 +100,22 @@ def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[st
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["variant"], row.get(group_key) if group_key else None), []).append(row)
+    xs = [r[x_key] for r in rows if r[x_key] is not None]
+    span = (min(xs), max(xs)) if xs else (0.0, 1.0)
     for ax, metric in zip(axes[:, 0], metrics):
         for (variant, g), grp in groups.items():
-            grp = [r for r in grp if r.get(metric) is not None]
+            grp = sorted((r for r in grp if r.get(metric) is not None),
+                         key=lambda r: r[x_key] if r[x_key] is not None else 0.0)
             if not grp:
                 continue
-            if grp[0][x_key] is None:  # x does not apply to the variant: its run as written, level across x
-                ax.axhline(grp[0][metric], linestyle="--", color=VARIANT_COLOURS.get(variant),
-                           label=f"{variant} ({x_key} does not apply)")
-                continue
-            grp = sorted(grp, key=lambda r: r[x_key])
-            label = (variant if group_key is None else f"{variant} ({group_key} does not apply)" if g is None
-                     else f"{variant}, {group_key} = {g:.4g}")
-            ax.plot([r[x_key] for r in grp], [r[metric] for r in grp], marker=".", label=label,
+            inert = [key for key, value in ((x_key, grp[0][x_key]), (group_key, g)) if key and value is None]
+            label = variant if group_key is None or g is None else f"{variant}, {group_key} = {g:.4g}"
+            label += f" ({' and '.join(inert)} does not apply)" if inert else ""
+            x, y = ((list(span), [grp[0][metric]] * 2) if grp[0][x_key] is None
+                    else ([r[x_key] for r in grp], [r[metric] for r in grp]))
+            ax.plot(x, y, marker="" if grp[0][x_key] is None else ".", label=label,
                     color=VARIANT_COLOURS.get(variant) if group_key is None else None,
-                    linestyle="--" if group_key is not None and g is None else "-")
+                    linestyle="--" if inert else "-")
         ax.set_ylabel(f"{metric} [{unit_of(metric)}]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
