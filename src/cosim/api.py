@@ -72,8 +72,9 @@ class LoadedScenario:
 
     def run(self, variant: str | None = None, progress: bool = False, **overrides: Any) -> Run:
         """Simulate one variant; keyword overrides set scenario keys (``**{"drive.speed": "30 rad/s"}``,
-        ``spring={"stiffness": 1000}`` or ``drive__speed=30``). Returns the `Run` (status 0 complete,
-        -1 failed part-way with its samples)."""
+        ``spring={"stiffness": 1000}`` or ``drive__speed=30``); a key inside a section the variant removes
+        (``spring.stiffness`` under ``spring: null``) is refused (ScenarioError). Returns the `Run` (status 0
+        complete, -1 failed part-way with its samples)."""
         if not overrides:
             return self.run_all(progress)[self._variant(variant)]
         return run_system(self.system(variant, **overrides), progress)

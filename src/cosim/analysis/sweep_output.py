@@ -21,7 +21,8 @@ def swept_parameters(results: list[PointResult]) -> list[str]:
     with those that did not apply to a variant."""
     ok = [r for r in results if r.error is None]
     whole = next((list(r.parameters) for r in ok if not r.point.not_applicable), [])
-    return list(dict.fromkeys([*whole, *(k for r in ok for k in (*r.parameters, *(key for key, _ in r.point.not_applicable)))]))
+    found = (k for r in ok for k in (*r.parameters, *(key for key, _ in r.point.not_applicable)))
+    return list(dict.fromkeys([*whole, *found]))
 
 
 #: the column of a sweep's table naming, per row, the swept keys that do not apply to its variant
