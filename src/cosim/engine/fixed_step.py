@@ -279,20 +279,12 @@ def _order(names: list[str], connections: list[FixedStepConnection]) -> list[str
 
 
 def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], start: float, stop: float) -> None:
-    """libcosim's initialisation: parameters and start values in the instantiated state, setup and
-    initialisation mode, one pass per FMU of (set transferred inputs, read outputs, transfer), leave
-    initialisation mode, read and transfer."""
+    """libcosim's initialisation: each FMU's experiment, parameters and start values and initialisation
+    mode in the one calling sequence of every master (`Instance.enter_initialization`: FMI 2 setup
+    experiment, values, enter; FMI 3 values, enter), one pass per FMU of (set transferred inputs, read
+    outputs, transfer), leave initialisation mode (the values set read back), read and transfer."""
     for b in blocks:
-        inst = b.instance
-        values = parameters.get(b.name, {})
-        if inst.calls.version == "3":
-            inst.call(inst.raw.enterInitializationMode, None, start + inst.time_offset, None,
-                      what="fmi3EnterInitializationMode")
-            inst.set_values(values)
-        else:
-            inst.set_values(values)
-            inst.call(inst.raw.setupExperiment, None, start + inst.time_offset, None, what="fmi2SetupExperiment")
-            inst.call(inst.raw.enterInitializationMode, what="fmi2EnterInitializationMode")
+        b.instance.enter_initialization(start, parameters.get(b.name, {}))
     for _ in range(len(blocks)):
         for b in blocks:
             if b.pending:
@@ -304,7 +296,7 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
         if b.pending:
             b.inputs.write()
             b.pending = False
-        b.instance.call(b.instance.raw.exitInitializationMode, what="exit initialisation mode")
+        b.instance.exit_initialization()
         b.read()
     for b in blocks:
         b.transfer_in()

@@ -51,6 +51,8 @@ class VariableInfo:
     #: the variable's range (its own min/max, else its declared type's), in the FMU's unit; None if open
     min: float | None = None
     max: float | None = None
+    #: FMI's initial (exact, approx, calculated; the standard's default where the description gives none)
+    initial: str | None = None
 
     @property
     def is_float64(self) -> bool:
@@ -217,7 +219,8 @@ class FMU:
                                                   v.variability or "continuous", unit,
                                                   v.description or "", start, v.type or "Real",
                                                   _shape(v, by_reference), items, definitions.get(unit),
-                                                  *(_bound(v, declared, side) for side in ("min", "max")))
+                                                  *(_bound(v, declared, side) for side in ("min", "max")),
+                                                  getattr(v, "initial", None))
         #: direct feed-through from the model structure: output -> the inputs it depends on directly, or
         #: None when the FMU does not say (then every input, conservatively)
         inputs = {n for n, v in self.variables.items() if v.causality == "input"}

@@ -41,11 +41,12 @@ class Fmi2Calls(_Calls):
     get_name, set_name = "fmi2GetReal", "fmi2SetReal"
     continuous = ("fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetContinuousStates", "fmi2GetDerivatives")
 
-    def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
-        set_values()
+    def enter_initialization(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
+        """simulate_fmu's and libcosim's order: fmi2SetupExperiment right after instantiation (an FMU may
+        reset its parameters there), then the parameters and start values, then fmi2EnterInitializationMode."""
         self.raw.setupExperiment(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
+        set_values()
         self.raw.enterInitializationMode()
-        self.raw.exitInitializationMode()
 
     def event_update(self):
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
@@ -66,10 +67,11 @@ class Fmi3Calls(_Calls):
     continuous = ("fmi3SetTime", "fmi3SetContinuousStates", "fmi3GetContinuousStates",
                   "fmi3GetContinuousStateDerivatives")
 
-    def initialize(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
-        self.raw.enterInitializationMode(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
+    def enter_initialization(self, set_values: Callable[[], None], tolerance, start_time, stop_time) -> None:
+        """simulate_fmu's order: the parameters and start values in the instantiated state, then
+        fmi3EnterInitializationMode with the experiment (FMI 3 has no fmi3SetupExperiment)."""
         set_values()
-        self.raw.exitInitializationMode()
+        self.raw.enterInitializationMode(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
 
     def event_update(self):
         """(update again, terminate, nominals changed, states changed, next time defined, next time)"""
@@ -147,11 +149,34 @@ class Instance:
     def get_reals(self, names: list[str]) -> np.ndarray:
         return self.reals(names).get()
 
-    def initialize(self, start_time: float, parameters: dict[str, float], tolerance: float | None = None,
+    def initialize(self, start_time: float, parameters: dict[str, object], tolerance: float | None = None,
                    stop_time: float | None = None) -> None:
-        """Set parameters and start values, and run the initialisation mode."""
-        self.call(self.calls.initialize, lambda: self.set_values(parameters), tolerance, start_time + self.time_offset,
-                  None if stop_time is None else stop_time + self.time_offset, what="initialisation failed")
+        """Set parameters and start values and run the initialisation mode (`enter_initialization`, then
+        `exit_initialization`, which checks that the values held)."""
+        self.enter_initialization(start_time, parameters, tolerance, stop_time)
+        self.exit_initialization()
+
+    def enter_initialization(self, start_time: float, values: dict[str, object], tolerance: float | None = None,
+                             stop_time: float | None = None) -> None:
+        """The one calling sequence up to initialisation mode, for every master (`Fmi2Calls` and `Fmi3Calls`
+        give the order of the FMI version): the experiment (the run's start and stop time [s], shifted to
+        the FMU's time) and `values` (parameters, start values and connected inputs, by name, in each
+        variable's own unit and type). The values the FMU must keep are remembered for
+        `exit_initialization`'s read-back."""
+        self._held = _HeldValues(self, values)
+        self.call(self.calls.enter_initialization, lambda: self.set_values(values), tolerance,
+                  start_time + self.time_offset, None if stop_time is None else stop_time + self.time_offset,
+                  what="initialisation failed")
+
+    def exit_initialization(self) -> None:
+        """Leave initialisation mode, then read back every parameter and start value the FMU must keep
+        (`_HeldValues`): one that did not hold is an FMUError naming the variable, the value set and the
+        value held, so no run goes on with a value the FMU replaced (issue 34: a 20-sim FMU resets its
+        parameters in fmi2SetupExperiment)."""
+        self.call(self.raw.exitInitializationMode, what="initialisation failed")
+        held, self._held = self._held, None
+        if held is not None:
+            held.check()
 
     def close(self) -> None:
         try:
@@ -234,7 +259,7 @@ class ValueAccessor:
     array (a String variable is set from a str)."""
 
     def __init__(self, instance: Instance, infos: list):
-        from .types import STRING, c_access, kind
+        from .types import BOOLEAN, STRING, c_access, kind
         self.instance = instance
         self.names = [i.name for i in infos]
         offsets, total = [], 0
@@ -253,6 +278,8 @@ class ValueAccessor:
         for index, info in enumerate(infos):
             by_type.setdefault(info.type, []).append(index)
         self._groups = []
+        self._arrays = [bool(i.shape) for i in infos]
+        self._boolean = [kind(i.type) == BOOLEAN for i in infos]  # FMI 2 passes a Boolean as an int
         for type_name, indices in by_type.items():
             get_name, set_name, ctype = c_access(version, type_name)
             count = sum(infos[i].size for i in indices)
@@ -284,8 +311,15 @@ class ValueAccessor:
 
     def set(self, values) -> None:
         """Set the variables from Python values in `names` order (a flat list of its elements for an array)."""
+        self.fill(values)
+        for *_, put, args, _, set_what in self._groups:
+            self.instance.check(put, args, set_what)
+
+    def fill(self, values) -> None:
+        """Put Python values (in `names` order, a list for an array) into the C buffers, converted to each
+        variable's C type, without calling the FMU (`set` then sends them)."""
         values = list(values)
-        for indices, places, buffer, is_string, ctype, _, put, args, _, set_what in self._groups:
+        for indices, places, buffer, is_string, ctype, _, _, _, _, set_what in self._groups:
             for index, (position, _, size) in zip(indices, places):
                 elements = values[index] if isinstance(values[index], (list, tuple)) else [values[index]]
                 if len(elements) != size:
@@ -294,7 +328,25 @@ class ValueAccessor:
                 for k, v in enumerate(elements):
                     buffer[position + k] = (v.encode() if is_string else float(v) if ctype in (ctypes.c_double, ctypes.c_float)
                                             else bool(v) if ctype is ctypes.c_bool else int(v))
-            self.instance.check(put, args, set_what)
+
+    def fetch(self) -> None:
+        """Get the variables' values from the FMU into the C buffers (`typed` reads them)."""
+        for _, _, _, _, _, get, _, args, get_what, _ in self._groups:
+            self.instance.check(get, args, get_what)
+
+    def typed(self) -> list:
+        """The C buffers' values as Python values of their own type (float, int, bool, str; a list for an
+        array) in `names` order: what `fill` converted, or what `fetch` got, bit for bit."""
+        out: list = [None] * len(self.names)
+        for indices, places, buffer, is_string, ctype, *_ in self._groups:
+            for index, (position, _, size) in zip(indices, places):
+                elements = []
+                for k in range(size):
+                    v = buffer[position + k]
+                    elements.append((v or b"").decode("utf-8", "replace") if is_string
+                                    else bool(v) if ctype is ctypes.c_bool or self._boolean[index] else v)
+                out[index] = elements if self._arrays[index] else elements[0]
+        return out
 
     def write(self) -> int:
         """Send `values` (floats) to the FMU; returns 0 (a failure raises, naming the call)."""
@@ -309,6 +361,74 @@ class ValueAccessor:
     def raw_setter(self) -> tuple:
         """(the float buffer, a setter returning a status, its arguments), as `RealAccessor.raw_setter`."""
         return (self._buf, self.write, ()) if self.n else (None, None, None)
+
+
+class _HeldValues:
+    """The parameters and start values an FMU must keep through initialisation, read back after it.
+
+    FMI 2.0 (section 2.2.7) and 3.0 give a parameter (causality parameter, variability fixed or tunable) the
+    value the environment set until the environment sets another; a start value with initial = exact is the
+    variable's value at the end of initialisation. Checked: every parameter cosim set, and every start value
+    of a continuous variable with initial = exact that is not an input. Not checked: inputs (the master sets
+    them, a connected one changes), initial = approx (an iteration guess the FMU may change) and discrete
+    variables (the initial event iteration of exitInitializationMode may change them, as it may in
+    Model Exchange). The comparison is exact: the values go through the FMI calls as the variables' own C
+    types (double, int, bool, char *), so a value that held comes back bit for bit (a Float32's is the value
+    as converted to float on the way in)."""
+
+    def __init__(self, instance: Instance, values: dict[str, object]):
+        self.instance = instance
+        variables = instance.fmu.variables
+        names = [n for n in values if self.must_hold(variables[n])]
+        self.names = names
+        self.accessor = ValueAccessor(instance, [variables[n] for n in names]) if names else None
+        self.expected: list = []
+        if self.accessor is not None:
+            self.accessor.fill([values[n] for n in names])
+            self.expected = self.accessor.typed()
+
+    @staticmethod
+    def must_hold(info) -> bool:
+        """Whether the FMU must keep the value set for this variable through initialisation."""
+        if info.causality == "parameter":
+            return info.variability in ("fixed", "tunable")
+        return (info.causality in ("local", "output") and info.variability == "continuous"
+                and info.initial == "exact")
+
+    def check(self) -> None:
+        """Read the values back; an FMUError in one line naming the FMU's file and every value that did not hold."""
+        if self.accessor is None:
+            return
+        self.accessor.fetch()
+        held = self.accessor.typed()
+        wrong = [(n, want, got) for n, want, got in zip(self.names, self.expected, held) if not _same(want, got)]
+        if wrong:
+            variables = self.instance.fmu.variables
+            what = "; ".join(f"{'parameter' if variables[n].causality == 'parameter' else 'start value of'} {n} "
+                             f"was set to {_shown(want)} but holds {_shown(got)}" for n, want, got in wrong)
+            raise FMUError(self.instance.name, f"{what} after initialisation: {self.instance.fmu.path.name} "
+                                               "ignored, clamped or reset the value cosim set, so the run would "
+                                               "not be the one asked for")
+
+
+def _same(a, b) -> bool:
+    """Equal values (NaN equal to NaN; an array element by element)."""
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(_same, a, b))
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def _shown(value) -> str:
+    """A value as the one line shows it: a float's shortest exact form, a string quoted."""
+    if isinstance(value, list):
+        return "[" + ", ".join(map(_shown, value)) + "]"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if not value.is_integer() or abs(value) >= 1e16 else str(int(value))
+    return repr(value) if isinstance(value, str) else str(value)
 
 
 class ModelExchangeInstance(Instance):
