@@ -14,6 +14,7 @@ call (1 instantiate, 2 setup experiment, 3 set, 4 enter initialisation mode, 5 e
 
 from __future__ import annotations
 
+import re
 import textwrap
 
 import numpy as np
@@ -22,9 +23,10 @@ import pytest
 import cosim
 from conftest import MECHANISM_YAML, _c_fmu_fixture, run_cli
 from cosim.errors import FMUError, SimulationError
-from test_ssp import component, connector, libcosim_run, package, ssd
+from test_ssp import component, connection, connector, gain_fmu, integrator_fmu, libcosim_run, package, ssd
 
 reset_fmu = _c_fmu_fixture("reset_cs", "reset_cs", "Reset.fmu")
+reset3_fmu = _c_fmu_fixture("reset3", "reset3", "Reset3.fmu")
 
 #: simulate_fmu's and cosim's FMI 2 sequence: instantiate, setup experiment, set, enter, exit, step
 SEQUENCE = 123456
@@ -81,14 +83,14 @@ def test_an_ssp_parameter_holds_as_in_simulate_fmu_and_libcosim(tmp_path, reset_
     assert list(theirs[("crane", "calls")][1]) == [132435] + [1324356] * 4
 
 
-def scenario(tmp_path, fmu, parameters: str, start: str = "{x: 1.5}", more: str = "", name: str = "crane"):
+def scenario(tmp_path, fmu, parameters: str, start: str = "{x: 1.5}", more: str = "", name: str = "crane",
+             connections: str = "[[mechanism.slider_position, crane.u]]"):
     """A scenario of the reset FMU beside the slider-crank (its input u the slider position), 1 s."""
     path = tmp_path / f"{name}.yaml"
     path.write_text(f"name: {name}\n" + MECHANISM_YAML + textwrap.dedent(f"""\
         fmus:
           crane: {{path: {fmu}, parameters: {parameters}, start: {start}}}
-        connections:
-          - [mechanism.slider_position, crane.u]
+        connections: {connections}
         drive: {{type: constant-speed, speed: 10 rad/s}}
         simulation: {{duration: 1 s, output_step: 0.25 s{more}}}
         """))
@@ -156,3 +158,62 @@ def test_the_guard_catches_the_old_order(tmp_path, reset_fmu, monkeypatch):
     assert "parameter mt0_init was set to 69 but holds 0" in message
     assert "start value of x was set to 1.5 but holds 0" in message
     assert "parameter gain was set to 2 but holds 1" in message and "parameter tag was set to 'abc' but holds ''" in message
+
+
+# ---------------------------------------------------------------------------- FMI 3
+
+BIG = 2 ** 60 + 1  #: beyond a double's 53 bits: an Int64 compared as a float would not see a change of 1
+
+
+def test_fmi3_values_are_set_before_fmi3_enter_initialization_mode_as_simulate_fmu_does(tmp_path, reset3_fmu):
+    """FMI 3 has no setup experiment: cosim sets the values in the instantiated state, then calls
+    fmi3EnterInitializationMode with the experiment (the log 1 3 4 5, simulate_fmu's). The read-back holds a
+    Float32 set from a double (0.1 as a float), an Int64 beyond 2^53 and a Float64 array."""
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(reset3_fmu)) == []
+    values = {"p": 69.0, "f": 0.1, "big": BIG, "w": [0.5, 0.25]}
+    reference = simulate_fmu(str(reset3_fmu), stop_time=1.0, step_size=0.25, output_interval=0.25,
+                             start_values=values, output=["y", "calls", "big_mod", "f_out"])
+    for more in ("", ", master: fixed-step"):
+        run = cosim.load(scenario(tmp_path, reset3_fmu, "{p: 69, f: 0.1, big: %d, w: [0.5, 0.25]}" % BIG, "{}",
+                                  more, connections="[]")).run()
+        assert run.complete, run.message
+        s = run.series
+        assert s["crane.calls"][0] == reference["calls"][0] == 1345
+        assert s["crane.calls"][-1] == reference["calls"][-1] == 13456
+        np.testing.assert_array_equal(s["crane.y"], 69.0)
+        np.testing.assert_array_equal(s["crane.big_mod"], BIG % 1000003)
+        np.testing.assert_array_equal(s["crane.f_out"], np.float32(0.1))
+        np.testing.assert_array_equal(reference["f_out"], np.float32(0.1))
+
+
+@pytest.mark.parametrize("values, line", [
+    ("{f: 2}", "parameter f was set to 2 but holds 1"),
+    ("{big: %d}" % (2 ** 62 + 1), "parameter big was set to 4611686018427387905 but holds 4611686018427387904"),
+    ("{w: [0.5, 3]}", "parameter w was set to [0.5, 3] but holds [0.5, 1]"),
+])
+def test_a_clamped_fmi3_value_ends_the_run(tmp_path, reset3_fmu, values, line):
+    """The FMI 3 FMU clamps f, big and w's elements at fmi3EnterInitializationMode: the read-back names
+    each, with the value set and the value held (an Int64 exactly, an array element by element)."""
+    loaded = cosim.load(scenario(tmp_path, reset3_fmu, values, "{}", connections="[]"))
+    with pytest.raises(SimulationError, match=re.escape(f"FMU 'crane': {line} after initialisation: Reset3.fmu")):
+        loaded.run()
+
+
+def test_a_connected_tunable_parameter_is_not_read_back_against_its_binding(tmp_path, integrator_fmu, gain_fmu):
+    """An SSP may connect an output into a tunable parameter that an ssv also binds: the master sets the
+    connected value in initialisation mode, so the read-back leaves it out (it is not the value the FMU must
+    keep). The integrator's x (x0 = 2 m, held: its rate u is 0; 2000 mm, times the transformation's 0.001)
+    drives the gain's k, bound to -2: the run completes and y = k u = 2 at every point (u bound to 1)."""
+    text = ssd(component("integrator", "resources/Integrator.fmu", connector("u", "input") + connector("x", "output"),
+                         '<ssv:Parameter name="x0"><ssv:Real value="2.0"/></ssv:Parameter>')
+               + component("gain", "resources/Gain.fmu",
+                           connector("k", "parameter") + connector("u", "input") + connector("y", "output"),
+                           '<ssv:Parameter name="k"><ssv:Real value="-2.0"/></ssv:Parameter>'
+                           '<ssv:Parameter name="u"><ssv:Real value="1.0"/></ssv:Parameter>'),
+               connection("integrator.x", "gain.k", 0.001), stop=0.5, step=0.25)
+    ssp = package(tmp_path / "tuned.ssp", text, {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    run = cosim.run_ssp(ssp)
+    assert run.complete, run.message
+    np.testing.assert_array_equal(run.series["gain.y"], 2.0)

@@ -284,7 +284,8 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
     experiment, values, enter; FMI 3 values, enter), one pass per FMU of (set transferred inputs, read
     outputs, transfer), leave initialisation mode (the values set read back), read and transfer."""
     for b in blocks:
-        b.instance.enter_initialization(start, parameters.get(b.name, {}))
+        b.instance.enter_initialization(start, parameters.get(b.name, {}),
+                                        connected=[*b.inputs.names, *(name for name, *_ in b.text_sources)])
     for _ in range(len(blocks)):
         for b in blocks:
             if b.pending:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import ctypes
 import math
 from functools import cached_property
-from typing import Any, Callable
+from typing import Any, Callable, Iterable
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
@@ -157,13 +157,15 @@ class Instance:
         self.exit_initialization()
 
     def enter_initialization(self, start_time: float, values: dict[str, object], tolerance: float | None = None,
-                             stop_time: float | None = None) -> None:
+                             stop_time: float | None = None, connected: Iterable[str] = ()) -> None:
         """The one calling sequence up to initialisation mode, for every master (`Fmi2Calls` and `Fmi3Calls`
         give the order of the FMI version): the experiment (the run's start and stop time [s], shifted to
         the FMU's time) and `values` (parameters, start values and connected inputs, by name, in each
         variable's own unit and type). The values the FMU must keep are remembered for
-        `exit_initialization`'s read-back."""
-        self._held = _HeldValues(self, values)
+        `exit_initialization`'s read-back, except those of `connected` (variables the master sets again
+        from a connection in initialisation mode: an SSP's connected tunable parameter)."""
+        skip = set(connected)
+        self._held = _HeldValues(self, {k: v for k, v in values.items() if k not in skip})
         self.call(self.calls.enter_initialization, lambda: self.set_values(values), tolerance,
                   start_time + self.time_offset, None if stop_time is None else stop_time + self.time_offset,
                   what="initialisation failed")
@@ -379,7 +381,7 @@ class _HeldValues:
     def __init__(self, instance: Instance, values: dict[str, object]):
         self.instance = instance
         variables = instance.fmu.variables
-        names = [n for n in values if self.must_hold(variables[n])]
+        names = [n for n in values if n in variables and self.must_hold(variables[n])]  # set_values names the rest
         self.names = names
         self.accessor = ValueAccessor(instance, [variables[n] for n in names]) if names else None
         self.expected: list = []
