@@ -134,11 +134,15 @@ def test_a_clamped_ssp_parameter_ends_the_run_in_one_line(tmp_path, reset_fmu, v
 
 @pytest.mark.parametrize("more", ["", ", master: fixed-step", ", isolation: process"])
 def test_a_clamped_scenario_value_fails_the_run_in_both_masters(tmp_path, reset_fmu, more):
-    """gain 12 in a scenario: no run is reported, the one line names the FMU, the variable and both values."""
-    loaded = cosim.load(scenario(tmp_path, reset_fmu, "{mt0_init: 69, gain: 12}", more=more))
-    with pytest.raises(SimulationError, match="FMU 'crane': parameter gain was set to 12 but holds 10 after "
-                                              "initialisation: Reset.fmu ignored, clamped or reset"):
-        loaded.run()
+    """gain 12 in a scenario: no run is reported, the one line names the FMU, the variable and both values;
+    `cosim run` exits 1 with that line and writes nothing."""
+    path = scenario(tmp_path, reset_fmu, "{mt0_init: 69, gain: 12}", more=more)
+    line = "FMU 'crane': parameter gain was set to 12 but holds 10 after initialisation: Reset.fmu ignored, clamped or reset"
+    with pytest.raises(SimulationError, match=line):
+        cosim.load(path).run()
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 1 and len(proc.stderr.strip().splitlines()) == 1 and line in proc.stderr, proc.stderr
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_guard_catches_the_old_order(tmp_path, reset_fmu, monkeypatch):

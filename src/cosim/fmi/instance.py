@@ -301,8 +301,8 @@ class ValueAccessor:
 
     def read(self) -> np.ndarray:
         """The variables' current values as floats (a String reads as NaN)."""
-        for _, places, buffer, is_string, _, get, _, args, get_what, _ in self._groups:
-            self.instance.check(get, args, get_what)
+        self.fetch()
+        for _, places, buffer, is_string, *_ in self._groups:
             for position, offset, size in places:
                 for k in range(size):
                     self.values[offset + k] = math.nan if is_string else float(buffer[position + k])
