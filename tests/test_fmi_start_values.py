@@ -74,6 +74,11 @@ def test_an_ssp_parameter_holds_as_in_simulate_fmu_and_libcosim(tmp_path, reset_
     np.testing.assert_array_equal(ours.series["crane.x"], 1.5 + 2.0 * t)
     np.testing.assert_array_equal(ours.series["crane.n_out"], 3)
     assert list(ours.series["crane.calls"]) == [12345] + [SEQUENCE] * 4
+    from fmpy import simulate_fmu
+    reference = simulate_fmu(str(reset_fmu), stop_time=1.0, step_size=0.25, output_interval=0.25,
+                             start_values=HOLDING, output=["limit", "x", "calls", "n_out"])
+    for name in ("limit", "x", "calls", "n_out"):
+        np.testing.assert_array_equal(ours.series[f"crane.{name}"], reference[name])
     theirs = libcosim_run(ssp, 1.0, [("crane", "limit"), ("crane", "calls")], tmp_path)
     times, limit = theirs[("crane", "limit")]
     np.testing.assert_array_equal(times, t)
