@@ -693,14 +693,14 @@ def test_fixed_step_torque_drive_converges_to_the_error_controlled_master(tmp_pa
     assert seidel["torque_rms"] == pytest.approx(fine["torque_rms"], rel=0.01)
 
 
-@pytest.mark.parametrize("extra, words", [
-    (", isolation: process", "simulation.isolation"),
+@pytest.mark.parametrize("parameters, words", [
+    (", step: 2 ms", "fmus.motor.step: 0.002 s; the fixed-step master of a scenario steps every FMU at"),
 ])
-def test_fixed_step_refuses_what_it_cannot_run(tmp_path, cs_motor_fmu, extra, words):
+def test_fixed_step_refuses_what_it_cannot_run(tmp_path, cs_motor_fmu, parameters, words):
     from cosim.errors import ScenarioError
     path = tmp_path / "bad.yaml"
     path.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: torque}", step="1 ms", master="fixed-step",
-                                          extra=extra, parameters="", duration="0.4 s"))
+                                          extra="", parameters=parameters, duration="0.4 s"))
     with pytest.raises(ScenarioError, match=words):
         cosim.load(path)
 

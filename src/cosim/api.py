@@ -149,11 +149,14 @@ def sweep(path: str | Path, grid: dict[str, Any], variants: list[str] | None = N
     return run_points(setup, points, workers=workers, scheduler=scheduler, progress=progress)
 
 
-def run_ssp(path: str | Path, stop: float | None = None, step: float | None = None, master: str = "jacobi") -> Run:
+def run_ssp(path: str | Path, stop: float | None = None, step: float | None = None, master: str = "jacobi",
+            isolation: str = "none", fmu_timeout: float = 60.0) -> Run:
     """Run an SSP system (`.ssp` archive or bare `.ssd`) on its own with the fixed-step master: every
     component's outputs as "Component.variable" series. `stop` and `step` [s] override the SSD's default
     experiment and libcosim's fixed-step annotation; `master` is "jacobi" (libcosim's order) or
-    "gauss-seidel" (in connection order). Bad SSP input raises `cosim.ssp.SspError` (an InputError)."""
+    "gauss-seidel" (in connection order); `isolation` "process" runs the FMUs in a watched child process
+    (a crash, or a call not returning within `fmu_timeout` [s], ends the run incomplete). Bad SSP input
+    raises `cosim.ssp.SspError` (an InputError)."""
     from contextlib import ExitStack
 
     from .engine.fixed_step import GAUSS_SEIDEL, JACOBI, run_ssp as run_plan
@@ -164,7 +167,7 @@ def run_ssp(path: str | Path, stop: float | None = None, step: float | None = No
     with ExitStack() as stack:
         plan = plan_ssp(open_ssp(Path(path), stack))
         try:
-            return run_plan(plan, stop, step, master)
+            return run_plan(plan, stop, step, master, isolation, fmu_timeout)
         except ValueError as exc:
             raise InputError(str(exc)) from None
 

@@ -174,8 +174,8 @@ def _ssp_system(file: str, base_dir: Path):
 
 
 def _fixed_step_problems(spec: ScenarioSpec, plan, step_hints: dict[str, float]) -> list[str]:
-    """What the fixed-step master cannot run: Model Exchange FMUs (it steps Co-Simulation ones), a child
-    process (isolation), FMU steps other than its one step (simulation.output_step): a scenario FMU's
+    """What the fixed-step master cannot run: Model Exchange FMUs (it steps Co-Simulation ones), FMU
+    steps other than its one step (simulation.output_step): a scenario FMU's
     `step`, an SSP component's osp:StepSizeHint (`step_hints`)."""
     from .drives import integrated_output_step
     problems = []
@@ -191,8 +191,6 @@ def _fixed_step_problems(spec: ScenarioSpec, plan, step_hints: dict[str, float])
                      else f"fmus.{f.name}.step: {step:g} s")
             problems.append(f"{given}; the fixed-step master of a scenario steps every FMU at "
                             f"simulation.output_step ({h:g} s)")
-    if spec.simulation.isolation == "process":
-        problems.append("simulation.isolation: process runs the error-controlled master only")
     return problems
 
 

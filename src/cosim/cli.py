@@ -92,7 +92,8 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     with exclusive(out_dir):
         started = time.perf_counter()
         try:
-            run = run_ssp(plan, args.stop, args.step, args.master)
+            run = run_ssp(plan, args.stop, args.step, args.master, args.isolation or "none",
+                          60.0 if args.fmu_timeout is None else args.fmu_timeout)
         except ValueError as exc:
             raise InputError(str(exc)) from None
         summary = {"ssp_file": str(path), "status": "complete" if run.complete else "incomplete", "kind": "ssp",
@@ -104,8 +105,9 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
                f"{run.message}; the partial time series is in {out_dir}/ (summary.json says incomplete)")
         return EXIT_FAILED
     if not args.quiet:
+        ended = f", ended early: {run.info['terminated']}" if "terminated" in run.info else ""
         print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
-              f"({args.master}); results in {out_dir}/ (summary.json, timeseries.csv)")
+              f"({args.master}){ended}; results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
 
 
@@ -165,6 +167,9 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
     if args.stop is not None or args.step is not None:
         raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
                          "simulation.duration and its steps")
+    if args.isolation is not None or args.fmu_timeout is not None:
+        raise InputError(f"{args.scenario}: --isolation and --fmu-timeout are for an SSP system; a scenario sets "
+                         "simulation.isolation and simulation.fmu_timeout")
     from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)
@@ -609,6 +614,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--step", type=_seconds, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
     run.add_argument("--master", choices=("jacobi", "gauss-seidel"), default="jacobi",
                      help="SSP: the fixed-step master's order (default jacobi, libcosim's)")
+    run.add_argument("--isolation", choices=("none", "process"),
+                     help="SSP: process runs the FMUs in a watched child process, so that a crash or a hang ends "
+                          "the run incomplete with the samples before it, not cosim (default none)")
+    run.add_argument("--fmu-timeout", type=_seconds, metavar="SECONDS",
+                     help="SSP, with --isolation process: an FMU call that does not return within this is a hang "
+                          "(default 60)")
     run.set_defaults(func=cmd_run, loads_scenario=True)
 
     sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")

@@ -29,7 +29,7 @@ from __future__ import annotations
 import ctypes
 import math
 from contextlib import ExitStack
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -121,23 +121,22 @@ class _Block:
         self.texts: dict[str, str] = dict.fromkeys(text_outputs, "")
         self.text_sources: list[tuple[str, "_Block", str, int]] = []
 
-    def step(self, t: float, h: float) -> None:
+    def step(self, t: float, h: float) -> float | None:
+        """One step from t over h [s]: None when made, the time the FMU asked to terminate at (FMI 2:
+        Discard with fmi2Terminated, FMI 3: terminateSimulation); any other failure an FMUError."""
         if self.fmi3:
-            if self.instance.do_step(t, h) is not None:
-                raise CouplingError(f"FMU {self.name!r} asked to terminate at t = {t:.6g} s; the fixed-step master "
-                                    "runs to the stop time")
-            return
+            return self.instance.do_step(t, h)
         status = self.do_step(self.step_args, ctypes.c_double(t), ctypes.c_double(h), 1)
-        if status > 1:
-            self.instance.do_step(t, h) if status == 2 else None  # a terminate request is named by the checked call
-            raise FMUError(self.name, f"step from t = {t:.6g} s (h = {h:.3g} s) failed with status {status}")
+        return None if status < 2 else self.instance.fmi2_step_status(status, t, h)
 
-    def advance(self, t: float) -> None:
-        """One step of this block's span from t: the transferred inputs set, the step, the outputs read."""
+    def advance(self, t: float) -> float | None:
+        """One step of this block's span from t: the transferred inputs set, the step, the outputs read;
+        returns `step`'s terminate time (None: none asked)."""
         if self.pending:
             self.inputs.write()
-        self.step(t, self.span)
+        stopped = self.step(t, self.span)
         self.read()
+        return stopped
 
     def read(self) -> None:
         """The FMU's outputs as they are now: the numbers, and the texts when it has String outputs."""
@@ -171,17 +170,51 @@ class _Block:
             self.texts[n] = v.decode("utf-8") if isinstance(v, bytes) else (v or "")
 
 
+class _TracedBlock(_Block):
+    """A block whose steps are marked in a watching parent's shared memory (engine.isolation.Trace):
+    which FMU (`index`), from which time, in which phase."""
+
+    __slots__ = ("trace", "index")
+
+    def advance(self, t: float) -> float | None:
+        mark, header = self.trace.mark, self.trace.header
+        mark(self.index, t, self.span, 0)
+        if self.pending:
+            self.inputs.write()
+        header[4] = 1
+        stopped = self.step(t, self.span)
+        header[4] = 2
+        self.read()
+        return stopped
+
+
+@dataclass
+class FixedStepResult:
+    """A run of `run_fixed_step`: the communication points' times [s] and series ("FMU.variable");
+    `error` says why it ended before the stop (the points up to the failure kept), `terminated` which
+    FMU asked to end it where (complete up to there)."""
+
+    time: np.ndarray
+    series: dict[str, np.ndarray]
+    error: str | None = None
+    terminated: str | None = None
+    #: the connected String outputs ("FMU.variable") as they are at the end
+    texts: dict[str, str] = field(default_factory=dict)
+
+
 def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, object]],
                    connections: list[FixedStepConnection], record: dict[str, list[str]], start: float, stop: float,
                    step: float, order: str = JACOBI, time_offset: bool = False,
-                   factors: dict[str, int] | None = None, texts: dict[str, str] | None = None):
-    """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns (time [s], series
-    "FMU.variable" -> array over the communication points). `parameters` are set in the instantiated
+                   factors: dict[str, int] | None = None, channel=None) -> FixedStepResult:
+    """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns the times [s] and series
+    "FMU.variable" over the communication points (a FixedStepResult). A step that fails ends the run
+    there with the points before it; an FMU's terminate request ends it complete at the earliest
+    request, with the point at it when that is the step's end. `parameters` are set in the instantiated
     state (in each variable's own unit and type); `record` names the outputs kept per FMU;
     `time_offset`: whether an FMU's default-experiment start shifts its time (a scenario's FMUs; an
     SSP's run on the SSD's own time); `factors`: decimation factors (FMU -> whole number of steps,
-    default 1; see the module's text); `texts`, when given, receives the connected String outputs
-    ("FMU.variable") as they are at the stop."""
+    default 1; see the module's text); `channel`, when given (engine.isolation), is a watching
+    parent's: every step is marked in its trace and every communication point sent."""
     factors = factors or {}
     n_steps = step_count(start, stop, step)
     if n_steps > MAX_STEPS:
@@ -203,7 +236,11 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
             sources = [c.source[1] for c in connections if c.source[0] == name]
             outputs = list(dict.fromkeys(record.get(name, []) + [n for n in sources if n not in strings]))
             text_outputs = list(dict.fromkeys(n for n in sources if n in strings))
-            blocks[name] = _Block(name, instance, inputs, outputs, factors.get(name, 1), text_outputs)
+            block = (_TracedBlock if channel is not None else _Block)(name, instance, inputs, outputs,
+                                                                       factors.get(name, 1), text_outputs)
+            if channel is not None:
+                block.trace, block.index = channel.trace, list(fmus).index(name)
+            blocks[name] = block
         for block in blocks.values():
             block.sources = []
             for c in connections:
@@ -230,30 +267,42 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
             if b.factor > 1:  # its samples: the outputs of its last communication point
                 b.shown = b.out_values.copy()
         decimated = [b for b in ordered if b.factor > 1]
-        if order == GAUSS_SEIDEL:
+        if channel is not None:
+            channel.opened([], [label for _, label, _ in columns])
+            channel.open_rows(1 + len(columns))
+            channel.row(np.concatenate(((seconds(t0),), data[0])))
+        rows, error, terminated = n_steps + 1, None, None
+        gauss_seidel = order == GAUSS_SEIDEL
+        k = 0
+        try:
             for k in range(n_steps):
                 t = seconds(t0 + k * h_ns)
+                stops = None  # (time, FMU) of the earliest terminate request in this step
                 for b in ordered:
                     if k % b.factor == 0:
-                        b.transfer_in()
-                        b.advance(t)
+                        if gauss_seidel:
+                            b.transfer_in()
+                        at = b.advance(t)
+                        if at is not None and (stops is None or at < stops[0]):
+                            stops = (at, b.name)
+                if not gauss_seidel:
+                    for b in ordered:
+                        b.transfer_in(k + 1)
                 _show(decimated, k + 1)
                 _sample(data, k + 1, columns)
-        else:
-            for k in range(n_steps):
-                t = seconds(t0 + k * h_ns)
-                for b in ordered:
-                    if k % b.factor == 0:
-                        b.advance(t)
-                for b in ordered:
-                    b.transfer_in(k + 1)
-                _show(decimated, k + 1)
-                _sample(data, k + 1, columns)
-        time = np.array([seconds(t0 + k * h_ns) for k in range(n_steps + 1)])
-        series = {label: data[:, j].copy() for j, (_, label, _) in enumerate(columns)}
-        if texts is not None:
-            texts.update({f"{b.name}.{n}": v for b in ordered for n, v in b.texts.items()})
-        return time, series
+                if stops is not None:  # complete up to the request; the point at its end if it is reached
+                    t1 = seconds(t0 + (k + 1) * h_ns)
+                    rows = k + 2 if stops[0] >= t1 - 1e-12 * max(1.0, abs(t1)) else k + 1
+                    terminated = f"FMU {stops[1]!r} asked to terminate at t = {stops[0]:.6g} s"
+                    break
+                if channel is not None:
+                    channel.row(np.concatenate(((seconds(t0 + (k + 1) * h_ns),), data[k + 1])))
+        except (FMUError, CouplingError) as exc:  # the points before the failed step are kept
+            rows, error = k + 1, str(exc)
+        time = np.array([seconds(t0 + k * h_ns) for k in range(rows)])
+        series = {label: data[:rows, j].copy() for j, (_, label, _) in enumerate(columns)}
+        texts = {f"{b.name}.{n}": v for b in ordered for n, v in b.texts.items()}
+        return FixedStepResult(time, series, error, terminated, texts)
 
 
 def _show(decimated: list[_Block], point: int) -> None:
@@ -303,10 +352,14 @@ def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], 
         b.transfer_in()
 
 
-def run_ssp(plan, stop: float | None = None, step: float | None = None, order: str = JACOBI):
+def run_ssp(plan, stop: float | None = None, step: float | None = None, order: str = JACOBI,
+            isolation: str = "none", fmu_timeout: float = 60.0):
     """An SSP system on its own (cosim.ssp.SspPlan) with the fixed-step master: a `cosim.results.Run`
     named after the system, every FMU's outputs as "Component.variable" series. Its default experiment
-    gives start and stop, libcosim's fixed-step annotation the step; `stop` and `step` override them."""
+    gives start and stop, libcosim's fixed-step annotation the step; `stop` and `step` override them.
+    `isolation` "process" runs the FMUs in a watched child (engine.isolation): a crash, or an FMU call
+    that does not return within `fmu_timeout` [s], ends the run incomplete with the points before it.
+    A failed step ends it so too; an FMU's terminate request ends it complete at the request."""
     import time as clock
 
     from ..results.metrics import Window
@@ -328,14 +381,28 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                          "time resolution)")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
+    if isolation not in ("none", "process"):
+        raise ValueError(f"isolation {isolation!r}: expected 'none' or 'process'")
+    if not (math.isfinite(fmu_timeout) and fmu_timeout > 0):
+        raise ValueError(f"the FMU timeout {fmu_timeout:g} s is not a positive time")
     started = clock.perf_counter()
-    texts: dict[str, str] = {}
+    arguments = dict(parameters=plan.parameters, connections=connections, record=plan.record,
+                     start=system.start_time, stop=stop, step=step, order=order, factors=factors)
     try:
-        time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
-                                      stop, step, order, factors=factors, texts=texts)
+        if isolation == "process":
+            from pathlib import Path
+
+            from .isolation import run_fixed_step_isolated
+            labels = {c.name: f"component {c.name!r} ({Path(c.source).name})" for c in system.components}
+            result = run_fixed_step_isolated(dict(plan.fmus), labels, fmu_timeout, "--fmu-timeout", **arguments)
+        else:
+            result = run_fixed_step(dict(plan.fmus), **arguments)
     except ValueError as exc:  # a bound of the run (its step count): the file named
         raise ValueError(f"{system.path}: {exc}") from None
-    status, message = 0, "complete"
+    time, series, texts = result.time, result.series, result.texts
+    status, message = (0, "complete") if result.error is None else (-1, result.error)
+    if result.terminated:
+        message = f"complete: {result.terminated}"
     names = list(series)
     bad = first_non_finite(np.column_stack([series[n] for n in names])) if names else None
     if bad is not None:  # the run is incomplete there: the samples before it are kept
@@ -347,11 +414,13 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                     float(time[-1]) if len(time) else system.start_time, 0.0, 0.0, False)
     info = {"units": {k: v for k, v in plan.units.items() if k in series},
             "master": {"kind": "fixed-step", "order": order, "step": step, "start": system.start_time, "stop": stop,
+                       "isolation": isolation,
                        "steps": len(time) - 1, "wall_time_s": round(clock.perf_counter() - started, 6),
                        # the components that step more than one base step at a time (osp:StepSizeHint)
                        "component_steps": {name: {"hint": plan.step_hints[name], "steps": n, "step": n * step}
                                            for name, n in factors.items()}},
             **({"strings": texts} if texts else {}),  # the connected String outputs at the stop
+            **({"terminated": result.terminated} if result.terminated and status == 0 else {}),
             "system": {"name": system.name, "ssp_version": system.version,
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}
@@ -359,14 +428,16 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
 
 
 
-def integrate_fixed_step(system, progress: bool = True, error_controlled: bool = False):
+def integrate_fixed_step(system, progress: bool = True, error_controlled: bool = False, channel=None):
     """A scenario's mechanism and CS FMUs with the fixed-step master (`simulation.master: fixed-step`):
     the communication step is the output step; at each point the mechanism's signals are the prescribed
     motion's (a torque drive's state is integrated over the step by classical Runge-Kutta with the slider
     force and crank torque held, as a CS FMU of the mechanism with a fixed internal step would), every FMU
     steps with its inputs from the signals at the point (Jacobi) or from the latest outputs in
     connection order (Gauss-Seidel), and the outputs are passed on after the step. Returns the
-    engine's CoupledRun (cosim.engine.samples), so series and metrics are those of any coupled run."""
+    engine's CoupledRun (cosim.engine.samples), so series and metrics are those of any coupled run.
+    `channel`, when given (engine.isolation), is a watching parent's: every FMU step is marked in its
+    trace (the FMU by its place in the plan) and every sample sent."""
     from ..drives import integrated_output_step
     from .clock import coupling_tolerance
     from .coupled import Terminated, can_step_double
@@ -393,6 +464,10 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
         b.set_inputs(system.v)
         b.cs_values = [system.cs_sample(b)]
     samples.add(0.0, y, system)
+    trace = channel.trace if channel is not None else None
+    place = {f.name: i for i, f in enumerate(system.plan.fmus)}
+    if channel is not None:
+        channel.row(samples.row(0))
     error, terminated, steps = None, None, 0
     try:
         for k in range(n):
@@ -415,20 +490,32 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
                     b.cs_times, b.cs_values = [t1], [values]
             elif sim.order == JACOBI or error_controlled:
                 for b in order:
+                    if trace is not None:
+                        trace.mark(place[b.name], t, h, 0)
                     b.set_inputs(held)
                 for b in order:
+                    if trace is not None:
+                        trace.mark(place[b.name], t, h, 1)
                     stopped = b.instance.do_step(t, h)
                     if stopped is not None:
                         stops.append((stopped, b))
                 for b in order:
+                    if trace is not None:
+                        trace.mark(place[b.name], t, h, 2)
                     b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
             else:
                 for b in order:  # each with the outputs as they are now (earlier FMUs already at t1)
                     system.update(t, y, True)
+                    if trace is not None:
+                        trace.mark(place[b.name], t, h, 0)
                     b.set_inputs(system.v)
+                    if trace is not None:
+                        trace.header[4] = 1
                     stopped = b.instance.do_step(t, h)
                     if stopped is not None:
                         stops.append((stopped, b))
+                    if trace is not None:
+                        trace.header[4] = 2
                     b.cs_times, b.cs_values = [t1], [system.cs_sample(b)]
             if system.torque_driven:
                 y = _mechanism_step(system, held, t, t1, y)
@@ -439,6 +526,8 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
                     samples.add(t1, y, system)
                 raise Terminated(f"FMU {block.name!r} asked to terminate at t = {at:.6g} s", at, block)
             samples.add(t1, y, system)
+            if channel is not None:
+                channel.row(samples.row(samples.count - 1))
     except Terminated as stop:
         terminated = str(stop)
     except (FMUError, CouplingError) as exc:

@@ -130,13 +130,13 @@ def _uncontrolled(coupled) -> bool:
 def _integrated(system, progress: bool) -> Run:
     from .integrate import CoupledSystem, integrate
     try:
-        if system.simulation.master == "fixed-step":
+        if system.coupled and system.simulation.isolation == "process":  # either master, watched
+            from .isolation import integrate_isolated
+            run = integrate_isolated(system, system.simulation.fmu_timeout)
+        elif system.simulation.master == "fixed-step":
             from .fixed_step import integrate_fixed_step
             with CoupledSystem(system) as coupled:
                 run = integrate_fixed_step(coupled, progress)
-        elif system.coupled and system.simulation.isolation == "process":
-            from .isolation import integrate_isolated
-            run = integrate_isolated(system, system.simulation.fmu_timeout)
         else:
             run = None
             with CoupledSystem(system) as coupled:

@@ -60,6 +60,21 @@ class Samples:
         """Copies of the samples start..stop-1 (what a watching parent process is sent)."""
         return tuple(a[start:stop].copy() for a in (self.time, self.state, self.accel, self.signals, self.recorded))
 
+    @staticmethod
+    def width(size: int, signals: int, recorded: int) -> int:
+        """Numbers in one flat sample row (`row`): time, state, acceleration, signals, recorded."""
+        return 2 + size + signals + recorded
+
+    def row(self, i: int) -> np.ndarray:
+        """Sample i as one flat row (what a watched child keeps in shared memory: engine.isolation)."""
+        return np.concatenate(((self.time[i],), self.state[i], (self.accel[i],), self.signals[i], self.recorded[i]))
+
+    @staticmethod
+    def split_rows(rows: np.ndarray, size: int, signals: int, recorded: int) -> tuple[np.ndarray, ...]:
+        """Flat rows (`row`) back into a chunk (`chunk`) of time, state, acceleration, signals, recorded."""
+        return (rows[:, 0], rows[:, 1:1 + size], rows[:, 1 + size], rows[:, 2 + size:2 + size + signals],
+                rows[:, 2 + size + signals:2 + size + signals + recorded])
+
     @classmethod
     def from_chunks(cls, chunks: list[tuple[np.ndarray, ...]]) -> "Samples":
         samples = cls.__new__(cls)

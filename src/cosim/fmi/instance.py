@@ -570,8 +570,12 @@ class CoSimulationInstance(Instance):
                                           "return was not allowed")
             return None
         status = self._fmi2_do_step(self.component, t + offset, h, 1)
-        if status == 0:
-            return None
+        return None if status == 0 else self.fmi2_step_status(status, t, h)
+
+    def fmi2_step_status(self, status: int, t: float, h: float) -> float | None:
+        """What fmi2DoStep's `status` from t over h [s] means (see `do_step`): None for OK or Warning,
+        the time asked to terminate at for a Discard with fmi2Terminated set; else an FMUError."""
+        offset = self.time_offset
         what = f"step from t = {t:.6g} s (h = {h:.3g} s)"
         if status == 2:  # fmi2Discard: terminated, or the step could not be made
             if self.call(self.raw.getBooleanStatus, 3, what="fmi2GetBooleanStatus(fmi2Terminated)"):
