@@ -305,6 +305,35 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         return FixedStepResult(time, series, error, terminated, texts)
 
 
+def run_fixed_step_isolated(fmus: dict, labels: dict[str, str], timeout: float, timeout_key: str,
+                            **arguments) -> FixedStepResult:
+    """`run_fixed_step(fmus, **arguments)` in a forked child, watched (engine.isolation); `labels` name
+    each FMU in a message ("component 'x' (x.fmu)"), `timeout` [s] bounds each FMU call (`timeout_key`
+    names it). The FMUs are extracted here, so that their folders are removed whatever becomes of the
+    child. Returns its FixedStepResult; after a crash or a hang, the communication points before it,
+    with the failure as the error."""
+    from .isolation import watch
+    with ExitStack() as stack:
+        opened = {}
+        for name, fmu in fmus.items():
+            if not isinstance(fmu, FMU):
+                fmu = stack.enter_context(FMU(fmu, name))
+            fmu.unzipped()
+            opened[name] = fmu
+
+        def work(channel):
+            return run_fixed_step(opened, channel=channel, **arguments)
+
+        out = watch(work, [labels[name] for name in opened], timeout, timeout_key)
+    if out.result is not None:
+        return out.result
+    if out.meta is None or out.rows is None or not len(out.rows):
+        raise CouplingError(out.failure)
+    columns = out.meta
+    return FixedStepResult(out.rows[:, 0].copy(), {c: out.rows[:, j + 1].copy() for j, c in enumerate(columns)},
+                           out.failure)
+
+
 def _show(decimated: list[_Block], point: int) -> None:
     """The outputs of the decimated blocks whose step ends at communication point `point` become their samples."""
     for b in decimated:
@@ -392,7 +421,6 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
         if isolation == "process":
             from pathlib import Path
 
-            from .isolation import run_fixed_step_isolated
             labels = {c.name: f"component {c.name!r} ({Path(c.source).name})" for c in system.components}
             result = run_fixed_step_isolated(dict(plan.fmus), labels, fmu_timeout, "--fmu-timeout", **arguments)
         else:
@@ -467,6 +495,7 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
     trace = channel.trace if channel is not None else None
     place = {f.name: i for i, f in enumerate(system.plan.fmus)}
     if channel is not None:
+        channel.open_rows(Samples.width(system.size, len(system.signal_names), len(system.record_keys)))
         channel.row(samples.row(0))
     error, terminated, steps = None, None, 0
     try:

@@ -22,7 +22,6 @@ import multiprocessing
 import shutil
 import signal
 import time
-from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -236,23 +235,23 @@ def _at(labels: list[str], where: tuple[int, float, float, int]) -> tuple[str, s
 
 # ---------------------------------------------------------------------------- the masters, watched
 
-def integrate_isolated(system, timeout: float) -> CoupledRun:
-    """A scenario's coupled run in a forked child, watched (see the module docstring): the
-    error-controlled master, or the fixed-step one under `simulation.master: fixed-step`."""
+def integrate_isolated(system, timeout: float, runner=None) -> CoupledRun:
+    """A scenario's coupled run in a forked child, watched (see the module docstring): `runner(coupled,
+    channel)` makes it (default: the error-controlled master, `integrate`, its samples sent in chunks;
+    engine.run passes the fixed-step master's, which marks its steps and sends its rows itself)."""
     from .coupled import CoupledSystem
-    fixed = system.simulation.master == "fixed-step"
     labels = [f"FMU {f.name!r} ({Path(f.path).name})" for f in system.plan.fmus]
+    if runner is None:
+        from .integrate import integrate
+
+        def runner(coupled, channel: Channel):
+            return integrate(coupled, False, on_rows=lambda rows: channel.send("chunk", rows))
 
     def work(channel: Channel):
         with CoupledSystem(system) as coupled:
             channel.opened(coupled.extracted, (coupled.units, coupled.parameters, coupled.signal_names,
                                                coupled.record_keys, coupled.size))
-            if fixed:
-                from .fixed_step import integrate_fixed_step
-                channel.open_rows(Samples.width(coupled.size, len(coupled.signal_names), len(coupled.record_keys)))
-                return integrate_fixed_step(coupled, False, channel=channel)
-            from .integrate import integrate
-            return integrate(coupled, False, on_rows=lambda rows: channel.send("chunk", rows))
+            return runner(coupled, channel)
 
     out = watch(work, labels, timeout, "simulation.fmu_timeout")
     if out.result is not None:
@@ -274,34 +273,6 @@ def integrate_isolated(system, timeout: float) -> CoupledRun:
     reached = float(samples.time[samples.count - 1])
     return assemble_run(_Meta(units, parameters, signal_names, record_keys), samples,
                         f"{failure} (after t = {reached:.6g} s)", 0, 0)
-
-
-def run_fixed_step_isolated(fmus: dict, labels: dict[str, str], timeout: float, timeout_key: str, **arguments):
-    """`fixed_step.run_fixed_step(fmus, **arguments)` in a forked child, watched (see the module
-    docstring); `labels` name each FMU in a message ("component 'x' (x.fmu)"). The FMUs are extracted
-    here, so that their folders are removed whatever becomes of the child. Returns its FixedStepResult;
-    after a crash or a hang, one of the communication points before it, with the failure as its error."""
-    from ..fmi.description import FMU
-    from .fixed_step import FixedStepResult, run_fixed_step
-    with ExitStack() as stack:
-        opened = {}
-        for name, fmu in fmus.items():
-            if not isinstance(fmu, FMU):
-                fmu = stack.enter_context(FMU(fmu, name))
-            fmu.unzipped()
-            opened[name] = fmu
-
-        def work(channel: Channel):
-            return run_fixed_step(opened, channel=channel, **arguments)
-
-        out = watch(work, [labels[name] for name in opened], timeout, timeout_key)
-    if out.result is not None:
-        return out.result
-    if out.meta is None or out.rows is None or not len(out.rows):
-        raise CouplingError(out.failure)
-    columns = out.meta
-    return FixedStepResult(out.rows[:, 0].copy(), {c: out.rows[:, j + 1].copy() for j, c in enumerate(columns)},
-                           out.failure)
 
 
 class _Meta:

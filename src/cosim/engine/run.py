@@ -132,7 +132,13 @@ def _integrated(system, progress: bool) -> Run:
     try:
         if system.coupled and system.simulation.isolation == "process":  # either master, watched
             from .isolation import integrate_isolated
-            run = integrate_isolated(system, system.simulation.fmu_timeout)
+            runner = None  # the error-controlled master's
+            if system.simulation.master == "fixed-step":
+                from .fixed_step import integrate_fixed_step
+
+                def runner(coupled, channel):
+                    return integrate_fixed_step(coupled, False, channel=channel)
+            run = integrate_isolated(system, system.simulation.fmu_timeout, runner)
         elif system.simulation.master == "fixed-step":
             from .fixed_step import integrate_fixed_step
             with CoupledSystem(system) as coupled:
