@@ -201,8 +201,9 @@ def test_an_fmi3_terminate_request_ends_an_ssp_run_complete(tmp_path, bouncing_b
 # ---------------------------------------------------------------------------- options
 
 def test_the_isolation_options_are_checked(tmp_path, integrator_fmu, gain_fmu, faulty_fmu):
-    """--isolation and --fmu-timeout act on an SSP system only (a scenario has its simulation keys); a
-    timeout that is not positive is one line, exit 2, nothing written."""
+    """--isolation and --fmu-timeout act on an SSP system only (a scenario has its simulation keys), the
+    timeout with --isolation process only; a timeout that is not positive is one line, exit 2, nothing
+    written."""
     path = tmp_path / "s.yaml"
     path.write_text(SCENARIO.format(fmu=faulty_fmu, mode=0, isolation=""))
     out = tmp_path / "out"
@@ -211,7 +212,9 @@ def test_the_isolation_options_are_checked(tmp_path, integrator_fmu, gain_fmu, f
                                                "simulation.isolation and simulation.fmu_timeout"),
             (faulty_ssp(tmp_path, 0, integrator_fmu, gain_fmu, faulty_fmu), ["--isolation", "process", "--fmu-timeout",
                                                                              "0"], "the FMU timeout 0 s is not a positive time"),
-            (path, ["--isolation", "thread"], "argument --isolation: invalid choice: 'thread'")]:
+            (path, ["--isolation", "thread"], "argument --isolation: invalid choice: 'thread'"),
+            (faulty_ssp(tmp_path, 0, integrator_fmu, gain_fmu, faulty_fmu), ["--fmu-timeout", "5"],
+             "--fmu-timeout acts with --isolation process only")]:
         done = run_cli("run", str(target), "--out", str(out), *args)
         lines = [x for x in done.stderr.splitlines() if x.strip()]
         assert done.returncode == 2 and len(lines) == 1 and words in lines[0], done.stderr

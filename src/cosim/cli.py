@@ -86,6 +86,8 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     from .ssp import plan_ssp
     path = Path(args.scenario)
     _start_up_done()
+    if args.fmu_timeout is not None and args.isolation != "process":
+        raise InputError(f"{path}: --fmu-timeout acts with --isolation process only")
     plan = plan_ssp(system)  # every problem of the file, before any work
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
