@@ -7,8 +7,8 @@ the FMU, its call and the time, every communication point before the fault writt
 inside an SSP run (FMI 2: Discard with fmi2Terminated; FMI 3: terminateSimulation) exited 1 and wrote
 nothing; now the run is complete up to the request, as the scenario master's.
 
-FMUs: tests/data/faulty_cs (FMI 2 CS: y is the FMU's time; `mode` 1 a null write, 2 an endless loop in
-fmi2DoStep from `fault_time`), tests/data/counter_cs (whole seconds, terminates at `stop_at`, Stair's
+FMUs: tests/data/faulty_cs (FMI 2 CS: y is the FMU's time; `mode` 1 a null write, 2 an endless loop, 3
+fmi2Error in fmi2DoStep from `fault_time`), tests/data/counter_cs (whole seconds, terminates at `stop_at`, Stair's
 behaviour), tests/data/bouncing_ball3 (FMI 3, terminates at the first bounce with max_bounces 1), with
 the integrator and gain of test_ssp in a loop beside them."""
 
@@ -82,6 +82,21 @@ def test_an_ssp_component_that_crashes_or_hangs_under_process_isolation(mode, wh
     np.testing.assert_array_equal(data, reference[:31])
     np.testing.assert_allclose(data[:, header.index("faulty.y")], data[:, 0], rtol=0, atol=1e-15)  # y(t_k) = t_k
     assert set(glob.glob("/tmp/cosim-faulty-*")) <= before
+
+
+@pytest.mark.parametrize("isolation", ["none", "process"])
+def test_a_failed_ssp_step_keeps_the_points_before_it(isolation, tmp_path, integrator_fmu, gain_fmu, faulty_fmu):
+    """A doStep that returns fmi2Error (from t = 0.3 s) ended an SSP run with nothing written: now the
+    run is incomplete with the points t = 0 .. 0.3 s, exit 1, one line naming the FMU and the step."""
+    out = tmp_path / "out"
+    done = run_cli("run", str(faulty_ssp(tmp_path, 3, integrator_fmu, gain_fmu, faulty_fmu)), "--out", str(out),
+                   "--isolation", isolation, "-q")
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 1 and len(lines) == 1, done.stderr
+    assert "stopped at t = 0.3 s: FMU 'faulty': step from t = 0.3 s (h = 0.01 s) failed with status 3" in lines[0]
+    summary, data, _ = written(out)
+    assert summary["status"] == "incomplete"
+    np.testing.assert_array_equal(data[:, 0], np.arange(31) * STEP)
 
 
 def test_process_isolation_gives_the_ssp_runs_own_numbers(tmp_path, integrator_fmu, gain_fmu, faulty_fmu):

@@ -22,6 +22,10 @@ setup and initialisation mode, then as many passes of (set transferred inputs, r
 as there are FMUs, so that initial values propagate through chains; then initialisation mode is left,
 outputs read and transferred once more. When to use it and when the error-controlled master is the
 better answer: docs/fmi.md.
+
+A terminate request ends a run complete at the earliest request of a step (the point at the step's end
+kept when the request is there), a failed step ends it incomplete with the points before it; with
+process isolation (engine.isolation) each step is marked in memory shared with the watching parent.
 """
 
 from __future__ import annotations
@@ -72,6 +76,15 @@ def step_count(start: float, stop: float, step: float) -> int:
         return 0
     n, left = divmod(span, h)
     return n if 100 * left < h and n > 0 else n + 1
+
+
+def bounded_step_count(start: float, stop: float, step: float) -> int:
+    """`step_count`, refused (ValueError) beyond MAX_STEPS."""
+    n_steps = step_count(start, stop, step)
+    if n_steps > MAX_STEPS:
+        raise ValueError(f"{n_steps} communication steps of {step:g} s exceed {MAX_STEPS}; lengthen the step "
+                         "(--step) or shorten the run (--stop)")
+    return n_steps
 
 
 def decimation_factor(hint: float, step: float) -> int:
@@ -216,10 +229,7 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
     default 1; see the module's text); `channel`, when given (engine.isolation), is a watching
     parent's: every step is marked in its trace and every communication point sent."""
     factors = factors or {}
-    n_steps = step_count(start, stop, step)
-    if n_steps > MAX_STEPS:
-        raise ValueError(f"{n_steps} communication steps of {step:g} s exceed {MAX_STEPS}; lengthen the step "
-                         "(--step) or shorten the run (--stop)")
+    n_steps = bounded_step_count(start, stop, step)
     with ExitStack() as stack:
         blocks: dict[str, _Block] = {}
         order_names = _order(list(fmus), connections) if order == GAUSS_SEIDEL else list(fmus)
@@ -313,6 +323,7 @@ def run_fixed_step_isolated(fmus: dict, labels: dict[str, str], timeout: float, 
     child. Returns its FixedStepResult; after a crash or a hang, the communication points before it,
     with the failure as the error."""
     from .isolation import watch
+    bounded_step_count(arguments["start"], arguments["stop"], arguments["step"])  # refused here, not in the child
     with ExitStack() as stack:
         opened = {}
         for name, fmu in fmus.items():

@@ -1,7 +1,8 @@
 /* A misbehaving FMI 2.0 Co-Simulation FMU for the tests of cosim's process isolation: the output `y` is
  * the FMU's own time (y(t_k) = t_k at every communication point, exact), `steps` counts its steps. With
  * `mode` 1 its fmi2DoStep from a time t >= `fault_time` writes through a null pointer (a segmentation
- * fault), with `mode` 2 it never returns (an endless loop); `mode` 0 is a normal FMU. */
+ * fault), with `mode` 2 it never returns (an endless loop), with `mode` 3 it returns fmi2Error; `mode` 0
+ * is a normal FMU. */
 #include <stdlib.h>
 #include <string.h>
 #include "fmi2Functions.h"
@@ -34,6 +35,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     if (t >= m->v[FAULT_TIME] - 1e-9) {
         if (m->v[MODE] == 1) { volatile int *null = NULL; *null = 1; }  /* a segmentation fault */
         if (m->v[MODE] == 2) { for (volatile int forever = 1; forever;) {} }  /* a call that never returns */
+        if (m->v[MODE] == 3) return fmi2Error;                                 /* a step that fails */
     }
     m->v[Y] = t + h;
     m->v[STEPS] += 1;

@@ -8,7 +8,7 @@
   <ModelVariables>
     <ScalarVariable name="y" valueReference="0" causality="output" variability="continuous" initial="calculated" description="the FMU's time"><Real unit="s"/></ScalarVariable>
     <ScalarVariable name="steps" valueReference="1" causality="output" variability="discrete" initial="calculated" description="steps taken"><Real/></ScalarVariable>
-    <ScalarVariable name="mode" valueReference="2" causality="parameter" variability="fixed" description="0 normal, 1 segmentation fault, 2 endless loop in fmi2DoStep from fault_time on"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="2" causality="parameter" variability="fixed" description="0 normal, 1 segmentation fault, 2 endless loop, 3 fmi2Error in fmi2DoStep from fault_time on"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="fault_time" valueReference="3" causality="parameter" variability="fixed" description="the first step time of the fault"><Real start="0" unit="s"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
