@@ -335,7 +335,7 @@ def run_fixed_step_isolated(fmus: dict, labels: dict[str, str], timeout: float, 
         def work(channel):
             return run_fixed_step(opened, channel=channel, **arguments)
 
-        out = watch(work, [labels[name] for name in opened], timeout, timeout_key)
+        out = watch(work, [labels.get(name, f"FMU {name!r}") for name in opened], timeout, timeout_key)
     if out.result is not None:
         return out.result
     if out.meta is None or out.rows is None or not len(out.rows):

@@ -215,6 +215,9 @@ def _death(child, labels: list[str], trace: Trace) -> str:
             return f"{label} crashed with {what} {call}"
         name = what.split("(")[-1].rstrip(")")
         return f"the FMU process died of {name} inside an FMU call of {labels}"
+    if where is not None:
+        label, call = _at(labels, where)
+        return f"{label} ended the FMU process (exit code {code}) {call}"
     return f"the FMU process ended unexpectedly (exit code {code}) running {labels}"
 
 
