@@ -2,7 +2,8 @@
 call into the package and writes what it returns.
 
 Exit codes: 0 success, 1 the simulation failed (`RunError`), 2 bad input (`InputError`: scenario
-file, arguments). Errors are one line each on stderr, never a traceback.
+file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM); interrupted or terminated, a
+command leaves no temporary file and no half-written result. Errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from pathlib import Path
 from .errors import CosimError, InputError, SimulationError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+#: the exit status of a command ended by SIGTERM (128 + 15, as a shell reports a process the signal killed)
+EXIT_TERMINATED = 143
 
 #: set by `entry`: this process ends when the command does (the console script, python -m cosim.cli)
 _ONE_SHOT = False
@@ -67,22 +70,11 @@ def _run_all(scenario, systems, progress: bool):
     return results
 
 
-def _inputs(scenario, systems) -> list[Path]:
-    """The files a scenario's runs read: the scenario, its force-spline CSVs, its FMUs."""
-    files = [Path(scenario.path)] + ([scenario.package] if scenario.package is not None else [])
-    for system in systems:
-        loads = [u.load for u in system.mechanism.units] if system.multi_slider else [system.load]
-        files += [load.source for load in loads if getattr(load, "source", None) is not None]
-        if system.plan is not None:
-            files += [f.path for f in system.plan.fmus]
-    return files
-
-
 def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     """`cosim run SYSTEM.ssp`: the SSP system (read by cmd_run) on its own with the fixed-step master."""
     from .engine.fixed_step import run_ssp
-    from .results.files import RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, \
-        safe_file_name, write_results
+    from .results.files import RUN_FILES, check_out_dir, exclusive, results_folder, safe_file_name, write_results
+    from .results.inputs import refuse_overwriting_inputs, ssp_inputs
     from .ssp import plan_ssp
     path = Path(args.scenario)
     _start_up_done()
@@ -90,7 +82,7 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
         raise InputError(f"{path}: --fmu-timeout acts with --isolation process only")
     plan = plan_ssp(system)  # every problem of the file, before any work
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
-    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], ssp_inputs(path, plan))
     with exclusive(out_dir):
         started = time.perf_counter()
         try:
@@ -115,7 +107,7 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
 
 def cmd_export_ssp(args: argparse.Namespace) -> int:
     """`cosim export-ssp SCENARIO --out FILE.ssp`: one variant as an SSP package."""
-    from .results.files import refuse_overwriting_inputs
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     from .ssp.export import export_ssp
     scenario, systems = _load(args.scenario)
     names = [s.name for s in systems]
@@ -128,7 +120,7 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_file():
         raise InputError(f"--out {out}: exists and is not a file")
     system = next(s for s in systems if s.name == variant)
-    refuse_overwriting_inputs([out], _inputs(scenario, [system]))
+    refuse_overwriting_inputs([out], scenario_inputs(scenario, systems))
     spec = next(v.spec for v in scenario.variants if v.name == variant)
     export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
     print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")
@@ -173,11 +165,14 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
         raise InputError(f"{args.scenario}: --isolation and --fmu-timeout are for an SSP system; a scenario sets "
                          "simulation.isolation and simulation.fmu_timeout")
     from .report.published import verdict_lines
-    from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
-                                safe_file_name, summary_dict, write_results)
+    from .results.files import (RUN_FILES, check_out_dir, exclusive, results_folder, safe_file_name, summary_dict,
+                                write_results)
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     scenario, systems = _load(args.scenario, package)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
-    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], _inputs(scenario, systems))
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], scenario_inputs(scenario, systems))
+    if not args.out:
+        _refuse_another_scenarios_run(out_dir, scenario)
     with exclusive(out_dir):  # held from before the run until its files are in place
         started = time.perf_counter()
         results = _run_all(scenario, systems, not args.quiet)
@@ -212,6 +207,21 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
             print(line)
         print(f"results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
+
+
+def _refuse_another_scenarios_run(out_dir: Path, scenario) -> None:
+    """InputError when the default output folder `out_dir` (out/<scenario name>) holds the results of another
+    scenario file of the same name: a run replaces them only when asked (--out)."""
+    import json
+    import os
+    try:
+        made_from = json.loads((out_dir / "summary.json").read_text()).get("scenario_file")
+    except (OSError, ValueError, AttributeError):
+        return  # no run there, or not one cosim could read: write_results leaves what it did not make alone
+    ours = scenario.package or scenario.path
+    if isinstance(made_from, str) and os.path.realpath(made_from) != os.path.realpath(ours):
+        raise InputError(f"{out_dir}: holds the results of {made_from}, another scenario named {scenario.name!r}; "
+                         f"give --out {out_dir} to replace them, or another --out")
 
 
 def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
@@ -250,7 +260,8 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
     from .analysis.sweep_output import not_applicable_notes, write_sweep
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, safe_file_name
+    from .results.files import check_out_dir, exclusive, results_folder, safe_file_name
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     from .assemble import assemble_scenario
     from .analysis.sweep import check_workers
     from .results.catalogue import known_metrics
@@ -273,7 +284,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     setup.check_any_valid(points)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],
-                              _inputs(setup.scenario, systems))
+                              scenario_inputs(setup.scenario, systems))
     for line in [] if args.quiet else not_applicable_notes(points):
         print(f"{setup.path}: {line}")
     started = time.perf_counter()
@@ -305,9 +316,10 @@ def cmd_tune(args: argparse.Namespace) -> int:
     setup = SweepSetup(args.scenario)
     systems = assemble_scenario(setup.scenario)
     if args.out:  # before any work: a folder that can be written, and not over an input
-        from .results.files import check_out_dir, refuse_overwriting_inputs, results_folder
+        from .results.files import check_out_dir, results_folder
+        from .results.inputs import refuse_overwriting_inputs, scenario_inputs
         check_out_dir(Path(args.out))
-        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"], _inputs(setup.scenario, systems))
+        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"], scenario_inputs(setup.scenario, systems))
     section = setup.scenario.spec.tune
     vary = args.vary or (section.vary if section else None)
     bounds = args.bounds or (section.bounds if section else None)
@@ -343,10 +355,12 @@ def cmd_design(args: argparse.Namespace) -> int:
     from .analysis.sweep import check_workers
     from .report.design import FILES, write_design
     from .report.published import verdict_lines
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
+    from .scenario.loader import load_scenario
     workers = check_workers(args.workers)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], [Path(args.scenario)])
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], scenario_inputs(load_scenario(args.scenario)))
     with exclusive(out):
         try:
             record = run_design(args.scenario, args.variant, workers=workers, progress=not args.quiet)
@@ -378,12 +392,14 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     from .analysis.calibrate import CalibrationFailed, run_calibration
     from .analysis.sweep import check_scheduler, check_workers
     from .report.calibration import FILES, write_calibration
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
+    from .scenario.loader import load_scenario
     workers = check_workers(args.workers)
     if args.scheduler:
         check_scheduler(args.scheduler)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], [Path(args.scenario)])
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], scenario_inputs(load_scenario(args.scenario)))
     with exclusive(out):
         try:
             record = run_calibration(args.scenario, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -405,7 +421,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     scenario, systems = _load(args.scenario)
     if any(s.multi_slider for s in systems):
         raise InputError(f"{scenario.label}: force-spline exports one slider's force; a multi-slider machine's "
@@ -414,7 +431,8 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.label}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected], _inputs(scenario, systems))
+    refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected],
+                              scenario_inputs(scenario, systems))
     with exclusive(out_dir):
         return _force_splines(args, scenario, selected, out_dir)
 
@@ -452,17 +470,24 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
+    from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
-    out = check_out_dir(Path(args.out) if args.out else Path("reports") / args.study)
+    from .results.inputs import folder_inputs, refuse_overwriting_inputs
+    out = check_out_dir(Path(args.out))
+    refuse_overwriting_inputs([], folder_inputs(scenarios_dir(args.study), f"scenarios of study {args.study}"), [out])
     with exclusive(out):
         print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from .report.html import build_report
-    from .results.files import check_out_dir, exclusive
+    from .report.html import REPORT_FILES, build_report
+    from .results.files import check_out_dir, exclusive, results_folder, timeseries_path
+    from .results.inputs import refuse_overwriting_inputs
     out = check_out_dir(Path(args.out))
+    refuse_overwriting_inputs([results_folder(out) / f for f in REPORT_FILES],
+                              [(p, "a run folder") for f in args.results
+                               for p in (Path(f) / "summary.json", timeseries_path(Path(f)))])
     with exclusive(out):
         print(f"report: {build_report([Path(f) for f in args.results], out)}")
     return EXIT_OK
@@ -471,13 +496,34 @@ def cmd_report(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """Run every committed scenario and every registered study, then build the report (the README's
     main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
+    from .report.html import REPORT_FILES
+    from .report.studies import STUDIES
+    from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
+    from .results.inputs import folder_inputs, refuse_overwriting_inputs
     out = check_out_dir(Path(args.out))
     files = sorted(Path(args.scenarios).rglob("*.yaml"))
     if not files:
         raise InputError(f"{args.scenarios}: no scenario files")
+    inputs = folder_inputs(Path(args.scenarios), "--scenarios")
+    inputs += [i for name in STUDIES for i in folder_inputs(scenarios_dir(name), f"scenarios of study {name}")]
+    for f in files:
+        inputs += _scenario_inputs_or_none(f)
+    refuse_overwriting_inputs([out / f for f in REPORT_FILES], inputs,
+                              [out / "runs", out / "design", *(out / name for name in STUDIES)])
     with exclusive(out):
         return _reproduce(args, out, files)
+
+
+def _scenario_inputs_or_none(path: Path) -> list:
+    """The files the scenario at `path` names (results.inputs.scenario_inputs); [] when it does not parse
+    (`cosim reproduce` reports that scenario's problems when it comes to it, and runs the others)."""
+    from .results.inputs import scenario_inputs
+    from .scenario.loader import load_scenario
+    try:
+        return scenario_inputs(load_scenario(path))
+    except CosimError:
+        return []
 
 
 def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
@@ -674,13 +720,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
     study.add_argument("study", choices=list(STUDIES))
-    study.add_argument("--out", help="report folder (default reports/<study>)")
+    study.add_argument("--out", required=True, help="report folder (the committed one is reports/<study>)")
     study.add_argument("-q", "--quiet", action="store_true")
     study.set_defaults(func=cmd_study)
 
     report = sub.add_parser("report", help="HTML and Markdown report of run folders")
     report.add_argument("results", nargs="+", help="folders written by cosim run")
-    report.add_argument("--out", default="reports", help="report folder (default reports)")
+    report.add_argument("--out", required=True, help="report folder (index.html, report.md, verdicts.json)")
     report.set_defaults(func=cmd_report)
 
     export = sub.add_parser("export-ssp", help="write one variant as an SSP package (FMUs, parameters, connections)")
@@ -716,6 +762,9 @@ def main(argv: list[str] | None = None) -> int:
         for line in exc.lines:
             _error(line)
         return exc.exit_code
+    except Terminated:
+        _error("terminated (SIGTERM); the results already in place are left as they were")
+        return EXIT_TERMINATED
     except KeyboardInterrupt:
         _error("interrupted")
         return 130
@@ -732,6 +781,28 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILED
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread of the cosim process (`entry`) so that it unwinds as Ctrl-C does:
+    every temporary file is removed, every worker and child process stopped, nothing half-written left."""
+
+
+def _terminate(signum, frame) -> None:
+    """The SIGTERM handler of `entry`'s process. A forked worker (a sweep's pool, engine.isolation's child)
+    inherits it, and dies of the signal as before (its parent cleans up); the cosim process raises
+    Terminated once; a second SIGTERM during the unwinding kills it at once."""
+    import os
+    import signal
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if os.getpid() != _MAIN_PID:
+        os.kill(os.getpid(), signal.SIGTERM)
+        return
+    raise Terminated()
+
+
+#: the process `entry` runs in (set there; forked workers see another pid)
+_MAIN_PID = -1
+
+
 def entry() -> None:
     """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
 
@@ -739,10 +810,18 @@ def entry() -> None:
     is paused until it ends (`_start_up_done`: 20-35 ms of collector passes over them here), and
     everything still alive is frozen before exit, so the interpreter's final pass does not walk
     every object (50-200 ms here); files are closed and flushed by then."""
-    global _ONE_SHOT
+    global _ONE_SHOT, _MAIN_PID
+    import os
+    import signal
     _ONE_SHOT = True
+    _MAIN_PID = os.getpid()
+    signal.signal(signal.SIGTERM, _terminate)
     gc.disable()
-    code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+    try:
+        code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+    except Terminated:  # before the command started, or after it ended
+        _error("terminated (SIGTERM)")
+        code = EXIT_TERMINATED
     gc.freeze()
     sys.exit(code)
 

@@ -338,6 +338,20 @@ def _die_with_parent() -> None:
         pass
 
 
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """End a process pool now: its queued points are cancelled and its workers terminated (SIGTERM, then
+    SIGKILL after 5 s), instead of the pool's exit waiting for every point to finish."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # the executor has no public handle
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        p.terminate()
+    for p in processes:
+        p.join(5.0)
+        if p.is_alive():
+            p.kill()
+            p.join(1.0)
+
+
 #: a Dask worker whose last heartbeat is older than this [s] is taken as gone (killed, its host down)
 HEARTBEAT_TIMEOUT = 30.0
 #: the longest wait [s] for the result of a finished batch (its worker may die before it is fetched)
@@ -496,8 +510,12 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
                 collect(_evaluate_batch(str(setup.path), b))
         else:
             with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent) as pool:
-                for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
-                    collect(fut.result())
+                try:
+                    for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
+                        collect(fut.result())
+                except BaseException:  # Ctrl-C, SIGTERM (cosim.cli), a failure: no waiting for the other points
+                    _stop_pool(pool)
+                    raise
     finally:
         bar.close()
     return [r for r in results if r is not None]

@@ -337,6 +337,8 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
 VERDICTS_FILE = "verdicts.json"
 #: the per-table coverage of the published values (committed as reports/coverage.md)
 COVERAGE_FILE = "coverage.md"
+#: the files a report replaces in its folder (besides the figures it draws)
+REPORT_FILES = ("index.html", "report.md", COVERAGE_FILE, VERDICTS_FILE)
 
 
 def _previous_verdicts(out: Path) -> dict[str, str]:

@@ -26,6 +26,7 @@ from ..atomic import atomic_write_text, publish  # noqa: F401 (re-exported: the 
 from ..version import __version__
 from ..errors import InputError, ResultsError
 from ..mechanism.registry import JOINT_DESCRIPTIONS
+from .inputs import refuse_overwriting_inputs  # noqa: F401 (the one guard; re-exported)
 from .run import Run
 from .timeseries import CSV_DIGITS, timeseries_csv_blocks
 
@@ -172,23 +173,6 @@ def exclusive(out_dir: Path):
 
 #: the files a run folder holds; nothing else in the folder is touched
 RUN_FILES = ("timeseries.csv", "summary.json")
-
-
-def refuse_overwriting_inputs(outputs: Iterable[Path], inputs: Iterable[Path]) -> None:
-    """InputError (exit 2, before any work) when a file the command would write is one of its inputs (the
-    scenario, a force-spline CSV, an FMU), by path or as the same file through a link."""
-    inputs = [Path(i) for i in inputs if i is not None]
-    for out in outputs:
-        out = Path(out)
-        for source in inputs:
-            same = os.path.realpath(out) == os.path.realpath(source)
-            if not same and out.exists() and source.exists():
-                try:
-                    same = os.path.samefile(out, source)
-                except OSError:
-                    same = False
-            if same:
-                raise InputError(f"{out}: the run would write over its input {source}; choose another --out")
 
 
 def timeseries_path(folder: Path) -> Path:
