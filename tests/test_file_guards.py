@@ -131,6 +131,20 @@ def test_no_command_writes_over_the_spline_it_reads(tmp_path, command, written, 
     assert fingerprint(spline) == before
 
 
+def test_design_never_writes_over_the_spline_its_scenario_reads(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    spline = out / "design.json"
+    spline.write_text(SPLINE)
+    path = tmp_path / "d.yaml"
+    path.write_text((ROOT / "scenarios" / "design" / "table-3.1-slider-crank.yaml").read_text()
+                    + "load: {type: spline, file: out/design.json}\n")
+    before = fingerprint(spline)
+    proc = run_cli("design", str(path), "--out", str(out), "--workers", "1", "-q")
+    check_refused(proc, "would write over its input", "load.file", spline)
+    assert fingerprint(spline) == before
+
+
 def test_a_study_never_writes_into_the_folder_of_its_scenarios(tmp_path):
     """The study reads scenarios/punch_press of the working directory (a copy here): writing its report
     there would replace files beside the scenarios; refused before any run."""
@@ -141,6 +155,22 @@ def test_a_study_never_writes_into_the_folder_of_its_scenarios(tmp_path):
     proc = run_cli("study", "punch_press", "--out", "scenarios/punch_press", cwd=tmp_path)
     check_refused(proc, "would write over its input", "scenarios of study punch_press")
     assert {p.name: fingerprint(p) for p in folder.iterdir() if p.is_file()} == before
+
+
+def test_reproduce_never_writes_over_a_file_its_scenarios_read(tmp_path, monkeypatch):
+    """A scenario under --scenarios whose spline is the report's index.html: refused before any run (the
+    studies left out here, so that nothing long runs if the guard ever fails)."""
+    import cosim.report.studies
+    monkeypatch.setattr(cosim.report.studies, "STUDIES", {})
+    (tmp_path / "sc").mkdir()
+    (tmp_path / "o").mkdir()
+    spline = tmp_path / "o" / "index.html"
+    spline.write_text(SPLINE)
+    (tmp_path / "sc" / "a.yaml").write_text(GOOD + "load: {type: spline, file: ../o/index.html}\n")
+    before = fingerprint(spline)
+    proc = run_cli("reproduce", "--scenarios", "sc", "--out", "o", "-q", cwd=tmp_path)
+    check_refused(proc, "would write over its input", "load.file", "index.html")
+    assert fingerprint(spline) == before and sorted(p.name for p in (tmp_path / "o").iterdir()) == ["index.html"]
 
 
 # ------------------------------------------------------------------ item 8: a report or run it did not make

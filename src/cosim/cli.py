@@ -83,6 +83,8 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     plan = plan_ssp(system)  # every problem of the file, before any work
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], ssp_inputs(path, plan))
+    if not args.out:
+        _refuse_another_files_run(out_dir, path)
     with exclusive(out_dir):
         started = time.perf_counter()
         try:
@@ -172,7 +174,7 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], scenario_inputs(scenario, systems))
     if not args.out:
-        _refuse_another_scenarios_run(out_dir, scenario)
+        _refuse_another_files_run(out_dir, scenario.package or scenario.path)
     with exclusive(out_dir):  # held from before the run until its files are in place
         started = time.perf_counter()
         results = _run_all(scenario, systems, not args.quiet)
@@ -209,19 +211,20 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
     return EXIT_OK
 
 
-def _refuse_another_scenarios_run(out_dir: Path, scenario) -> None:
-    """InputError when the default output folder `out_dir` (out/<scenario name>) holds the results of another
-    scenario file of the same name: a run replaces them only when asked (--out)."""
+def _refuse_another_files_run(out_dir: Path, source: Path) -> None:
+    """InputError when the default output folder `out_dir` (out/<scenario name>, out/<SSP file stem>) holds
+    the results of another scenario or SSP file (`summary.json`'s scenario_file or ssp_file) than `source`:
+    a run replaces them only when asked (--out)."""
     import json
     import os
     try:
-        made_from = json.loads((out_dir / "summary.json").read_text()).get("scenario_file")
+        summary = json.loads((out_dir / "summary.json").read_text())
+        made_from = summary.get("scenario_file") or summary.get("ssp_file")
     except (OSError, ValueError, AttributeError):
         return  # no run there, or not one cosim could read: write_results leaves what it did not make alone
-    ours = scenario.package or scenario.path
-    if isinstance(made_from, str) and os.path.realpath(made_from) != os.path.realpath(ours):
-        raise InputError(f"{out_dir}: holds the results of {made_from}, another scenario named {scenario.name!r}; "
-                         f"give --out {out_dir} to replace them, or another --out")
+    if isinstance(made_from, str) and os.path.realpath(made_from) != os.path.realpath(source):
+        raise InputError(f"{out_dir}: holds the results of {made_from}, not of {source}; give --out {out_dir} "
+                         "to replace them, or another --out")
 
 
 def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
@@ -656,7 +659,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="run every variant of a scenario file, or an SSP system")
     run.add_argument("scenario", help="scenario YAML file, or an SSP system (.ssp archive or .ssd)")
-    run.add_argument("--out", help="output directory (default: out/<scenario name>)")
+    run.add_argument("--out", help="output directory (default: out/<scenario name>, unless it holds another "
+                                   "file's run)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
     run.add_argument("--stop", type=_seconds, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
     run.add_argument("--step", type=_seconds, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
