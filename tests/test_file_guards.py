@@ -246,9 +246,9 @@ DRIVER = textwrap.dedent("""\
     """)
 
 
-def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str) -> tuple[subprocess.CompletedProcess, list]:
-    """Run `cosim ARGV` with `hook`, send SIGTERM once a file matching `ready_glob` appears; returns the
-    finished process and the ready files' contents."""
+def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str, signum=signal.SIGTERM):
+    """Run `cosim ARGV` with `hook`, send `signum` once a file matching `ready_glob` appears; returns the
+    finished process, the ready files' names and the seconds from the signal to the exit."""
     driver = tmp_path / "driver.py"
     driver.write_text(DRIVER)
     ready = tmp_path / "ready"
@@ -262,16 +262,18 @@ def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str) -> tu
     assert found, proc.communicate(timeout=10)
     time.sleep(0.2)
     started = time.monotonic()
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(signum)
     out, err = proc.communicate(timeout=30)
     elapsed = time.monotonic() - started
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err), [f.name for f in found], elapsed
 
 
-def check_terminated(done, elapsed):
+def check_terminated(done, elapsed, signum=signal.SIGTERM):
+    """Exit status 128 + the signal (143 for SIGTERM), one line saying so, within a few seconds."""
     err = done.stderr.strip()
-    assert done.returncode == 143, (done.returncode, err)
-    assert err.splitlines() == ["cosim: error: terminated (SIGTERM); the results already in place are left as they were"], err
+    assert done.returncode == 128 + signum, (done.returncode, err)
+    assert err.splitlines() == [f"cosim: error: terminated ({signal.Signals(signum).name}); the results already "
+                                "in place are left as they were"], err
     assert elapsed < 10, elapsed
 
 
@@ -279,14 +281,17 @@ def temporaries(folder: Path) -> list[Path]:
     return [p for p in folder.rglob("*") if p.name.endswith(".tmp") or ".stage-" in p.name]
 
 
-def test_sigterm_during_export_ssp_leaves_no_temporary(tmp_path):
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP])
+def test_sigterm_during_export_ssp_leaves_no_temporary(tmp_path, signum):
+    """Before, SIGTERM killed it with `.x.ssp.*.tmp` left beside the target (Ctrl-C cleaned up)."""
     path = tmp_path / "s.yaml"
     path.write_text(GOOD)
     target = tmp_path / "x.ssp"
     target.write_bytes(b"the previous package")
     before = fingerprint(target)
-    done, _, elapsed = terminate_when(tmp_path, "publish", "ready", "export-ssp", str(path), "--out", str(target))
-    check_terminated(done, elapsed)
+    done, _, elapsed = terminate_when(tmp_path, "publish", "ready", "export-ssp", str(path), "--out", str(target),
+                                      signum=signum)
+    check_terminated(done, elapsed, signum)
     assert not temporaries(tmp_path) and fingerprint(target) == before
 
 

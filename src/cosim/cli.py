@@ -2,8 +2,8 @@
 call into the package and writes what it returns.
 
 Exit codes: 0 success, 1 the simulation failed (`RunError`), 2 bad input (`InputError`: scenario
-file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM); interrupted or terminated, a
-command leaves no temporary file and no half-written result. Errors are one line each on stderr, never a traceback.
+file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM; 129 for SIGHUP, a closed terminal);
+interrupted or terminated, a command leaves no temporary file and no half-written result. Errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -18,8 +18,6 @@ from pathlib import Path
 from .errors import CosimError, InputError, SimulationError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-#: the exit status of a command ended by SIGTERM (128 + 15, as a shell reports a process the signal killed)
-EXIT_TERMINATED = 143
 
 #: set by `entry`: this process ends when the command does (the console script, python -m cosim.cli)
 _ONE_SHOT = False
@@ -766,9 +764,9 @@ def main(argv: list[str] | None = None) -> int:
         for line in exc.lines:
             _error(line)
         return exc.exit_code
-    except Terminated:
-        _error("terminated (SIGTERM); the results already in place are left as they were")
-        return EXIT_TERMINATED
+    except Terminated as exc:
+        _error(f"terminated ({exc.name}); the results already in place are left as they were")
+        return exc.exit_code
     except KeyboardInterrupt:
         _error("interrupted")
         return 130
@@ -786,21 +784,28 @@ def main(argv: list[str] | None = None) -> int:
 
 
 class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised in the main thread of the cosim process (`entry`) so that it unwinds as Ctrl-C does:
-    every temporary file is removed, every worker and child process stopped, nothing half-written left."""
+    """SIGTERM (or SIGHUP), raised in the main thread of the cosim process (`entry`) so that it unwinds as
+    Ctrl-C does: every temporary file is removed, every worker and child process stopped, nothing
+    half-written left. Exit status 128 + the signal's number (143 for SIGTERM), as a shell reports it."""
+
+    def __init__(self, signum: int):
+        import signal
+        super().__init__(signum)
+        self.name = signal.Signals(signum).name
+        self.exit_code = 128 + signum
 
 
 def _terminate(signum, frame) -> None:
-    """The SIGTERM handler of `entry`'s process. A forked worker (a sweep's pool, engine.isolation's child)
-    inherits it, and dies of the signal as before (its parent cleans up); the cosim process raises
-    Terminated once; a second SIGTERM during the unwinding kills it at once."""
+    """The SIGTERM / SIGHUP handler of `entry`'s process. A forked worker (a sweep's pool, engine.isolation's
+    child) inherits it and dies of the signal as before (its parent cleans up); the cosim process raises
+    Terminated once; the same signal again during the unwinding kills it at once."""
     import os
     import signal
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signum, signal.SIG_DFL)
     if os.getpid() != _MAIN_PID:
-        os.kill(os.getpid(), signal.SIGTERM)
+        os.kill(os.getpid(), signum)
         return
-    raise Terminated()
+    raise Terminated(signum)
 
 
 #: the process `entry` runs in (set there; forked workers see another pid)
@@ -819,13 +824,15 @@ def entry() -> None:
     import signal
     _ONE_SHOT = True
     _MAIN_PID = os.getpid()
-    signal.signal(signal.SIGTERM, _terminate)
+    for signum in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(signum) == signal.SIG_DFL:  # one ignored (nohup) stays ignored
+            signal.signal(signum, _terminate)
     gc.disable()
     try:
         code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
-    except Terminated:  # before the command started, or after it ended
-        _error("terminated (SIGTERM)")
-        code = EXIT_TERMINATED
+    except Terminated as exc:  # before the command started, or after it ended
+        _error(f"terminated ({exc.name})")
+        code = exc.exit_code
     gc.freeze()
     sys.exit(code)
 
