@@ -240,6 +240,12 @@ DRIVER = textwrap.dedent("""\
             Path(ready + f".{os.getpid()}").write_text("")
             time.sleep(120)
         sweep._evaluate_batch = batch
+    elif hook == "isolated":  # a run in a child process (simulation.isolation: process): the child waits
+        import cosim.engine.isolation as isolation
+        def child(system, connection):
+            Path(ready + f".{os.getpid()}").write_text("")
+            time.sleep(120)
+        isolation._child = child
     sys.argv = ["cosim", *argv]
     from cosim.cli import entry
     entry()
@@ -318,3 +324,23 @@ def test_sigterm_during_a_sweep_stops_its_workers(tmp_path):
     for pid in workers:  # gone, not left computing (or a zombie of this test's child)
         assert not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text(), pid
     assert not temporaries(tmp_path) and not (tmp_path / "out" / "sweep.csv").exists()
+
+
+def test_sigterm_during_an_isolated_run_stops_its_child(tmp_path):
+    motor = "name: isolated\n" + MECHANISM_YAML + textwrap.dedent(f"""\
+        fmus:
+          motor: {{path: {ROOT / "fmus/DCShuntMotor.fmu"}}}
+        connections:
+          - [mechanism.crank_speed, motor.w]
+          - [motor.tau, mechanism.crank_torque]
+        drive: {{type: torque, initial_speed: 0 rad/s}}
+        simulation: {{duration: 0.2 s, output_step: 1 ms, isolation: process}}
+        """)
+    path = tmp_path / "s.yaml"
+    path.write_text(motor)
+    done, ready, elapsed = terminate_when(tmp_path, "isolated", "ready.*", "run", str(path), "--out",
+                                          str(tmp_path / "out"), "-q")
+    check_terminated(done, elapsed)
+    [child] = [int(name.split(".")[1]) for name in ready]
+    assert not Path(f"/proc/{child}").exists() or "State:\tZ" in Path(f"/proc/{child}/status").read_text()
+    assert not temporaries(tmp_path) and not (tmp_path / "out" / "summary.json").exists()
