@@ -153,7 +153,7 @@ def test_a_study_never_writes_into_the_folder_of_its_scenarios(tmp_path):
     shutil.copytree(ROOT / "scenarios" / "punch_press", folder)
     before = {p.name: fingerprint(p) for p in folder.iterdir() if p.is_file()}
     proc = run_cli("study", "punch_press", "--out", "scenarios/punch_press", cwd=tmp_path)
-    check_refused(proc, "would write over its input", "scenarios of study punch_press")
+    check_refused(proc, "which holds its input", "scenarios of study punch_press")
     assert {p.name: fingerprint(p) for p in folder.iterdir() if p.is_file()} == before
 
 

@@ -97,18 +97,19 @@ def refuse_overwriting_inputs(outputs: Iterable[Path], inputs: Iterable[Input | 
         path = Path(path)
         sources.append((path, key, os.path.realpath(path), _identity(path)))
 
-    def refuse(out: Path, source: Path, key: str) -> None:
-        named = f" ({key})" if key else ""
-        raise InputError(f"{out}: the command would write over its input {source}{named}; choose another --out")
+    def named(key: str) -> str:
+        return f" ({key})" if key else ""
 
     for out in outputs:
         out = Path(out)
         real, identity = os.path.realpath(out), _identity(out)
         for source, key, source_real, source_identity in sources:
             if real == source_real or (identity is not None and identity == source_identity):
-                refuse(out, source, key)
+                raise InputError(f"{out}: the command would write over its input {source}{named(key)}; "
+                                 "choose another --out")
     for folder in folders:
         real = Path(os.path.realpath(folder))
         for source, key, source_real, _ in sources:
             if Path(source_real).is_relative_to(real):
-                refuse(Path(folder), source, key)
+                raise InputError(f"{folder}: the command writes its files here, which holds its input "
+                                 f"{source}{named(key)}; choose another --out")
