@@ -246,19 +246,23 @@ DRIVER = textwrap.dedent("""\
             Path(ready + f".{os.getpid()}").write_text("")
             time.sleep(120)
         isolation._child = child
+    if os.environ.get("DRIVER_NOHUP"):  # as `nohup` starts it
+        import signal
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
     sys.argv = ["cosim", *argv]
     from cosim.cli import entry
     entry()
     """)
 
 
-def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str, signum=signal.SIGTERM):
+def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str, signum=signal.SIGTERM, nohup=False):
     """Run `cosim ARGV` with `hook`, send `signum` once a file matching `ready_glob` appears; returns the
     finished process, the ready files' names and the seconds from the signal to the exit."""
     driver = tmp_path / "driver.py"
     driver.write_text(DRIVER)
     ready = tmp_path / "ready"
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]),
+           **({"DRIVER_NOHUP": "1"} if nohup else {})}
     proc = subprocess.Popen([sys.executable, str(driver), str(ready), hook, *argv], cwd=tmp_path, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
@@ -267,6 +271,10 @@ def terminate_when(tmp_path: Path, hook: str, ready_glob: str, *argv: str, signu
     found = sorted(tmp_path.glob(ready_glob))
     assert found, proc.communicate(timeout=10)
     time.sleep(0.2)
+    if nohup:  # SIGHUP ignored as the parent asked: the command goes on, until SIGTERM
+        proc.send_signal(signal.SIGHUP)
+        time.sleep(0.5)
+        assert proc.poll() is None
     started = time.monotonic()
     proc.send_signal(signum)
     out, err = proc.communicate(timeout=30)
@@ -344,3 +352,12 @@ def test_sigterm_during_an_isolated_run_stops_its_child(tmp_path):
     [child] = [int(name.split(".")[1]) for name in ready]
     assert not Path(f"/proc/{child}").exists() or "State:\tZ" in Path(f"/proc/{child}/status").read_text()
     assert not temporaries(tmp_path) and not (tmp_path / "out" / "summary.json").exists()
+
+
+def test_under_nohup_sighup_stays_ignored(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    done, _, elapsed = terminate_when(tmp_path, "publish", "ready", "export-ssp", str(path), "--out",
+                                      str(tmp_path / "x.ssp"), nohup=True)
+    check_terminated(done, elapsed)
+    assert not temporaries(tmp_path) and not (tmp_path / "x.ssp").exists()

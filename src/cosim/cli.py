@@ -2,8 +2,9 @@
 call into the package and writes what it returns.
 
 Exit codes: 0 success, 1 the simulation failed (`RunError`), 2 bad input (`InputError`: scenario
-file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM; 129 for SIGHUP, a closed terminal);
-interrupted or terminated, a command leaves no temporary file and no half-written result. Errors are one line each on stderr, never a traceback.
+file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM; 129 for SIGHUP, a closed
+terminal): interrupted or terminated, a command leaves no temporary file and no half-written result.
+Errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 #: set by `entry`: this process ends when the command does (the console script, python -m cosim.cli)
 _ONE_SHOT = False
+#: the process `entry` runs in, whose SIGTERM / SIGHUP raise `Terminated` (forked workers have another pid)
+_MAIN_PID = -1
 
 
 def _error(message: str) -> None:
@@ -808,10 +811,6 @@ def _terminate(signum, frame) -> None:
     raise Terminated(signum)
 
 
-#: the process `entry` runs in (set there; forked workers see another pid)
-_MAIN_PID = -1
-
-
 def entry() -> None:
     """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
 
@@ -824,15 +823,17 @@ def entry() -> None:
     import signal
     _ONE_SHOT = True
     _MAIN_PID = os.getpid()
-    for signum in (signal.SIGTERM, signal.SIGHUP):
-        if signal.getsignal(signum) == signal.SIG_DFL:  # one ignored (nohup) stays ignored
-            signal.signal(signum, _terminate)
+    handled = [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) == signal.SIG_DFL]
+    for signum in handled:  # one the parent ignores (nohup) stays ignored
+        signal.signal(signum, _terminate)
     gc.disable()
     try:
         code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
-    except Terminated as exc:  # before the command started, or after it ended
+    except Terminated as exc:  # before the command started
         _error(f"terminated ({exc.name})")
         code = exc.exit_code
+    for signum in handled:  # the command is over: nothing left to clean up
+        signal.signal(signum, signal.SIG_DFL)
     gc.freeze()
     sys.exit(code)
 
