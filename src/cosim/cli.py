@@ -360,11 +360,10 @@ def cmd_design(args: argparse.Namespace) -> int:
     from .report.design import FILES, write_design
     from .report.published import verdict_lines
     from .results.files import check_out_dir, exclusive, results_folder
-    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
-    from .scenario.loader import load_scenario
+    from .results.inputs import refuse_overwriting_inputs
     workers = check_workers(args.workers)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], scenario_inputs(load_scenario(args.scenario)))
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], _scenario_inputs(args.scenario))
     with exclusive(out):
         try:
             record = run_design(args.scenario, args.variant, workers=workers, progress=not args.quiet)
@@ -397,13 +396,12 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     from .analysis.sweep import check_scheduler, check_workers
     from .report.calibration import FILES, write_calibration
     from .results.files import check_out_dir, exclusive, results_folder
-    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
-    from .scenario.loader import load_scenario
+    from .results.inputs import refuse_overwriting_inputs
     workers = check_workers(args.workers)
     if args.scheduler:
         check_scheduler(args.scheduler)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], scenario_inputs(load_scenario(args.scenario)))
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], _scenario_inputs(args.scenario))
     with exclusive(out):
         try:
             record = run_calibration(args.scenario, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -512,22 +510,34 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     inputs = folder_inputs(Path(args.scenarios), "--scenarios")
     inputs += [i for name in STUDIES for i in folder_inputs(scenarios_dir(name), f"scenarios of study {name}")]
     for f in files:
-        inputs += _scenario_inputs_or_none(f)
+        inputs += _scenario_inputs(f, reproduce=True)
     refuse_overwriting_inputs([out / f for f in REPORT_FILES], inputs,
                               [out / "runs", out / "design", *(out / name for name in STUDIES)])
     with exclusive(out):
         return _reproduce(args, out, files)
 
 
-def _scenario_inputs_or_none(path: Path) -> list:
-    """The files the scenario at `path` names (results.inputs.scenario_inputs); [] when it does not parse
-    (`cosim reproduce` reports that scenario's problems when it comes to it, and runs the others)."""
+def _scenario_inputs(path: str | Path, reproduce: bool = False) -> list:
+    """The files the scenario at `path` names and its assembled systems open (results.inputs.scenario_inputs),
+    for a command that parses the scenario itself later (design, calibrate): a problem of the file is raised
+    (InputError); a variant that does not assemble adds the files its spec names (the command reports what
+    is wrong with it). For `cosim reproduce` (`reproduce`), a file that does not parse gives [] (reproduce
+    reports it in its turn and runs the others), and only the spec's files count (assembling all 45 twice
+    would add 2 s)."""
+    from .assemble import assemble_scenario
     from .results.inputs import scenario_inputs
     from .scenario.loader import load_scenario
     try:
-        return scenario_inputs(load_scenario(path))
+        scenario = load_scenario(path)
     except CosimError:
+        if not reproduce:
+            raise
         return []
+    try:
+        systems = [] if reproduce else assemble_scenario(scenario)
+    except CosimError:
+        systems = []
+    return scenario_inputs(scenario, systems)
 
 
 def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
