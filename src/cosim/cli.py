@@ -323,7 +323,8 @@ def cmd_tune(args: argparse.Namespace) -> int:
         from .results.files import check_out_dir, results_folder
         from .results.inputs import refuse_overwriting_inputs, scenario_inputs
         check_out_dir(Path(args.out))
-        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"], scenario_inputs(setup.scenario, systems))
+        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"],
+                                  scenario_inputs(setup.scenario, systems))
     section = setup.scenario.spec.tune
     vary = args.vary or (section.vary if section else None)
     bounds = args.bounds or (section.bounds if section else None)
