@@ -240,4 +240,6 @@ def test_stop_and_step_on_an_exported_package_name_the_package(loops, tmp_path, 
 def test_ssp_options_on_a_scenario_file_are_refused(loops, tmp_path, option):
     fixed, _ = loops
     proc = run_cli("run", str(fixed), *option, "--out", str(tmp_path / "out"), "-q")
-    check_one_line(proc, 2, f"{fixed}: {option[0]} is for an SSP system", fixed)
+    check_one_line(proc, 2, f"{fixed}: ", fixed)
+    assert f"{option[0]} " in proc.stderr and "are for an SSP system" in proc.stderr or \
+        f"{option[0]} is for an SSP system" in proc.stderr, proc.stderr

@@ -2,7 +2,9 @@
 call into the package and writes what it returns.
 
 Exit codes: 0 success, 1 the simulation failed (`RunError`), 2 bad input (`InputError`: scenario
-file, arguments). Errors are one line each on stderr, never a traceback.
+file, arguments), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM; 129 for SIGHUP, a closed
+terminal): interrupted or terminated, a command leaves no temporary file and no half-written result.
+Errors are one line each on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 #: set by `entry`: this process ends when the command does (the console script, python -m cosim.cli)
 _ONE_SHOT = False
+#: the process `entry` runs in, whose SIGTERM / SIGHUP raise `Terminated` (forked workers have another pid)
+_MAIN_PID = -1
 
 
 def _error(message: str) -> None:
@@ -67,32 +71,26 @@ def _run_all(scenario, systems, progress: bool):
     return results
 
 
-def _inputs(scenario, systems) -> list[Path]:
-    """The files a scenario's runs read: the scenario, its force-spline CSVs, its FMUs."""
-    files = [Path(scenario.path)] + ([scenario.package] if scenario.package is not None else [])
-    for system in systems:
-        loads = [u.load for u in system.mechanism.units] if system.multi_slider else [system.load]
-        files += [load.source for load in loads if getattr(load, "source", None) is not None]
-        if system.plan is not None:
-            files += [f.path for f in system.plan.fmus]
-    return files
-
-
 def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     """`cosim run SYSTEM.ssp`: the SSP system (read by cmd_run) on its own with the fixed-step master."""
     from .engine.fixed_step import run_ssp
-    from .results.files import RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, \
-        safe_file_name, write_results
+    from .results.files import RUN_FILES, check_out_dir, exclusive, results_folder, safe_file_name, write_results
+    from .results.inputs import refuse_overwriting_inputs, ssp_inputs
     from .ssp import plan_ssp
     path = Path(args.scenario)
     _start_up_done()
+    if args.fmu_timeout is not None and args.isolation != "process":
+        raise InputError(f"{path}: --fmu-timeout acts with --isolation process only")
     plan = plan_ssp(system)  # every problem of the file, before any work
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
-    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], ssp_inputs(path, plan))
+    if not args.out:
+        _refuse_another_files_run(out_dir, path)
     with exclusive(out_dir):
         started = time.perf_counter()
         try:
-            run = run_ssp(plan, args.stop, args.step, args.master or "jacobi")
+            run = run_ssp(plan, args.stop, args.step, args.master or "jacobi", args.isolation or "none",
+                          60.0 if args.fmu_timeout is None else args.fmu_timeout)
         except ValueError as exc:
             raise InputError(str(exc)) from None
         summary = {"ssp_file": str(path), "status": "complete" if run.complete else "incomplete", "kind": "ssp",
@@ -104,14 +102,15 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
                f"{run.message}; the partial time series is in {out_dir}/ (summary.json says incomplete)")
         return EXIT_FAILED
     if not args.quiet:
+        ended = f", ended early: {run.info['terminated']}" if "terminated" in run.info else ""
         print(f"{path.name}: {run.info['master']['steps']} fixed steps of {run.info['master']['step']:g} s "
-              f"({args.master or 'jacobi'}); results in {out_dir}/ (summary.json, timeseries.csv)")
+              f"({args.master or 'jacobi'}){ended}; results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
 
 
 def cmd_export_ssp(args: argparse.Namespace) -> int:
     """`cosim export-ssp SCENARIO --out FILE.ssp`: one variant as an SSP package."""
-    from .results.files import refuse_overwriting_inputs
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     from .ssp.export import export_ssp
     scenario, systems = _load(args.scenario)
     names = [s.name for s in systems]
@@ -124,7 +123,7 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_file():
         raise InputError(f"--out {out}: exists and is not a file")
     system = next(s for s in systems if s.name == variant)
-    refuse_overwriting_inputs([out], _inputs(scenario, [system]))
+    refuse_overwriting_inputs([out], scenario_inputs(scenario, systems))
     spec = next(v.spec for v in scenario.variants if v.name == variant)
     export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
     print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")
@@ -150,10 +149,11 @@ def _not_fmi2_co_simulation(fmus) -> list[str]:
     return out
 
 
-def _run_package_fixed_step(args: argparse.Namespace, package: Path, scenario: Path) -> int:
-    """`cosim run PACKAGE.ssp --master ORDER` on a package cosim export-ssp wrote: its scenario with the
-    fixed-step master in that order (set in the scenario cosim extracted, a file of its own), or one line
-    naming the option and why the package cannot run so."""
+def _run_package_with_options(args: argparse.Namespace, package: Path, scenario: Path) -> int:
+    """`cosim run PACKAGE.ssp --master ORDER --isolation I --fmu-timeout S` on a package cosim export-ssp
+    wrote: its scenario with the fixed-step master in that order, that isolation and timeout (set in the
+    scenario cosim extracted, a file of its own), or one line naming the options and why the package
+    cannot run so."""
     import yaml
 
     from .scenario.loader import read_yaml
@@ -162,8 +162,17 @@ def _run_package_fixed_step(args: argparse.Namespace, package: Path, scenario: P
     if not isinstance(simulation, dict):
         _load(str(scenario), package)  # the schema names it
         raise InputError(f"{package}: its cosim scenario's simulation is not a mapping")
-    own = simulation.get("master", "error-controlled")
-    tree["simulation"] = {**simulation, "master": "fixed-step", "order": args.master}
+    settings, options = {}, []
+    if args.master is not None:
+        settings |= {"master": "fixed-step", "order": args.master}
+        options.append(f"--master {args.master}")
+    if args.isolation is not None:
+        settings["isolation"] = args.isolation
+        options.append(f"--isolation {args.isolation}")
+    if args.fmu_timeout is not None:
+        settings["fmu_timeout"] = args.fmu_timeout  # SI seconds
+        options.append(f"--fmu-timeout {args.fmu_timeout:g}")
+    tree["simulation"] = {**simulation, **settings}
     scenario.write_text(yaml.safe_dump(tree, sort_keys=False, allow_unicode=True), encoding="utf-8")
     try:
         return cmd_run(args, package)
@@ -171,8 +180,10 @@ def _run_package_fixed_step(args: argparse.Namespace, package: Path, scenario: P
         scenario.write_text(original, encoding="utf-8")
         _load(str(scenario), package)  # the package's own problems first, as they are
         first = exc.problems[0].removeprefix(f"{package} (its cosim scenario): ")
-        raise InputError(f"{package}: --master {args.master}: the package's scenario cannot run with the fixed-step "
-                         f"master ({first}); run it without --master (its own master: {own})") from None
+        own = ", ".join(f"{k}: {simulation.get(k, v)}" for k, v in
+                        (("master", "error-controlled"), ("isolation", "none")))
+        raise InputError(f"{package}: {' '.join(options)}: the package's scenario cannot run so ({first}); run it "
+                         f"without them (its own {own})") from None
 
 
 def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
@@ -190,19 +201,27 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
                                  "is a cosim scenario (export-ssp), which runs its own simulation.duration and "
                                  "output_step: export it again with them changed")
             package, args.scenario = Path(args.scenario), str(scenario)
-            if args.master is None:
+            if args.master is None and args.isolation is None and args.fmu_timeout is None:
                 return cmd_run(args, package)
-            return _run_package_fixed_step(args, package, scenario)
-    if package is None and (args.stop is not None or args.step is not None or args.master is not None):
-        option = "--stop" if args.stop is not None else "--step" if args.step is not None else "--master"
-        raise InputError(f"{args.scenario}: {option} is for an SSP system; a scenario sets simulation.duration, "
-                         "output_step, master and order itself")
+            return _run_package_with_options(args, package, scenario)
+    if package is None and (args.stop is not None or args.step is not None):
+        raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
+                         "simulation.duration and its steps")
+    if package is None and (args.isolation is not None or args.fmu_timeout is not None):
+        raise InputError(f"{args.scenario}: --isolation and --fmu-timeout are for an SSP system; a scenario sets "
+                         "simulation.isolation and simulation.fmu_timeout")
+    if package is None and args.master is not None:
+        raise InputError(f"{args.scenario}: --master is for an SSP system; a scenario sets simulation.master and "
+                         "simulation.order")
     from .report.published import verdict_lines
-    from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
-                                safe_file_name, summary_dict, write_results)
+    from .results.files import (RUN_FILES, check_out_dir, exclusive, results_folder, safe_file_name, summary_dict,
+                                write_results)
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     scenario, systems = _load(args.scenario, package)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(scenario.name))
-    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], _inputs(scenario, systems))
+    refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], scenario_inputs(scenario, systems))
+    if not args.out:
+        _refuse_another_files_run(out_dir, scenario.package or scenario.path)
     with exclusive(out_dir):  # held from before the run until its files are in place
         started = time.perf_counter()
         results = _run_all(scenario, systems, not args.quiet)
@@ -237,6 +256,22 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
             print(line)
         print(f"results in {out_dir}/ (summary.json, timeseries.csv)")
     return EXIT_OK
+
+
+def _refuse_another_files_run(out_dir: Path, source: Path) -> None:
+    """InputError when the default output folder `out_dir` (out/<scenario name>, out/<SSP file stem>) holds
+    the results of another scenario or SSP file (`summary.json`'s scenario_file or ssp_file) than `source`:
+    a run replaces them only when asked (--out)."""
+    import json
+    import os
+    try:
+        summary = json.loads((out_dir / "summary.json").read_text())
+        made_from = summary.get("scenario_file") or summary.get("ssp_file")
+    except (OSError, ValueError, AttributeError):
+        return  # no run there, or not one cosim could read: write_results leaves what it did not make alone
+    if isinstance(made_from, str) and os.path.realpath(made_from) != os.path.realpath(source):
+        raise InputError(f"{out_dir}: holds the results of {made_from}, not of {source}; give --out {out_dir} "
+                         "to replace them, or another --out")
 
 
 def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
@@ -274,8 +309,9 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import SweepSetup, run_points
-    from .analysis.sweep_output import write_sweep
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder, safe_file_name
+    from .analysis.sweep_output import not_applicable_notes, write_sweep
+    from .results.files import check_out_dir, exclusive, results_folder, safe_file_name
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     from .assemble import assemble_scenario
     from .analysis.sweep import check_workers
     from .results.catalogue import known_metrics
@@ -298,7 +334,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     setup.check_any_valid(points)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],
-                              _inputs(setup.scenario, systems))
+                              scenario_inputs(setup.scenario, systems))
+    for line in [] if args.quiet else not_applicable_notes(points):
+        print(f"{setup.path}: {line}")
     started = time.perf_counter()
     with exclusive(out_dir):
         results = run_points(setup, points, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -321,16 +359,18 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
-    from .analysis.sweep import SweepSetup
+    from .analysis.sweep import SweepSetup, canonical
     from .analysis.sweep_output import write_tune
     from .analysis.tune import tune
     from .assemble import assemble_scenario
     setup = SweepSetup(args.scenario)
     systems = assemble_scenario(setup.scenario)
     if args.out:  # before any work: a folder that can be written, and not over an input
-        from .results.files import check_out_dir, refuse_overwriting_inputs, results_folder
+        from .results.files import check_out_dir, results_folder
+        from .results.inputs import refuse_overwriting_inputs, scenario_inputs
         check_out_dir(Path(args.out))
-        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"], _inputs(setup.scenario, systems))
+        refuse_overwriting_inputs([results_folder(Path(args.out)) / "tune.json"],
+                                  scenario_inputs(setup.scenario, systems))
     section = setup.scenario.spec.tune
     vary = args.vary or (section.vary if section else None)
     bounds = args.bounds or (section.bounds if section else None)
@@ -341,6 +381,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     unknown = [v for v in variants if v not in setup.variants]
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
+    setup.check_applies(canonical(vary), variants, "--vary")
     try:
         results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
     except CosimError:
@@ -350,6 +391,9 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if args.out:
         write_tune(Path(args.out), setup.scenario.name, results)
     for v, r in results.items():
+        if r["optimum"] is None:
+            print(f"{v}: no optimum: {r['not_applicable']}")
+            continue
         est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
         print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
               f"Eq. 2.3 estimate {est}")
@@ -362,10 +406,11 @@ def cmd_design(args: argparse.Namespace) -> int:
     from .analysis.sweep import check_workers
     from .report.design import FILES, write_design
     from .report.published import verdict_lines
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs
     workers = check_workers(args.workers)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], [Path(args.scenario)])
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], _scenario_inputs(args.scenario))
     with exclusive(out):
         try:
             record = run_design(args.scenario, args.variant, workers=workers, progress=not args.quiet)
@@ -397,12 +442,13 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
     from .analysis.calibrate import CalibrationFailed, run_calibration
     from .analysis.sweep import check_scheduler, check_workers
     from .report.calibration import FILES, write_calibration
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs
     workers = check_workers(args.workers)
     if args.scheduler:
         check_scheduler(args.scheduler)
     out = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], [Path(args.scenario)])
+    refuse_overwriting_inputs([results_folder(out) / f for f in FILES], _scenario_inputs(args.scenario))
     with exclusive(out):
         try:
             record = run_calibration(args.scenario, workers=workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -429,7 +475,8 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 def cmd_force_spline(args: argparse.Namespace) -> int:
     """Run a scenario and export each variant's steady slider force vs crank angle as a CSV spline."""
-    from .results.files import check_out_dir, exclusive, refuse_overwriting_inputs, results_folder
+    from .results.files import check_out_dir, exclusive, results_folder
+    from .results.inputs import refuse_overwriting_inputs, scenario_inputs
     scenario, systems = _load(args.scenario)
     if any(s.multi_slider for s in systems):
         raise InputError(f"{scenario.label}: force-spline exports one slider's force; a multi-slider machine's "
@@ -438,7 +485,8 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     if args.variant and len(selected) != len(set(args.variant)):
         raise InputError(f"{scenario.label}: --variant: no such variant; have {[s.name for s in systems]}")
     out_dir = check_out_dir(Path(args.out))
-    refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected], _inputs(scenario, systems))
+    refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected],
+                              scenario_inputs(scenario, systems))
     with exclusive(out_dir):
         return _force_splines(args, scenario, selected, out_dir)
 
@@ -476,17 +524,24 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
 def cmd_study(args: argparse.Namespace) -> int:
     """Run one application study and write its Markdown report with figures."""
     from .report.studies import study_builder
+    from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
-    out = check_out_dir(Path(args.out) if args.out else Path("reports") / args.study)
+    from .results.inputs import folder_inputs, refuse_overwriting_inputs
+    out = check_out_dir(Path(args.out))
+    refuse_overwriting_inputs([], folder_inputs(scenarios_dir(args.study), f"scenarios of study {args.study}"), [out])
     with exclusive(out):
         print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
     return EXIT_OK
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from .report.html import build_report
-    from .results.files import check_out_dir, exclusive
+    from .report.html import REPORT_FILES, build_report
+    from .results.files import check_out_dir, exclusive, results_folder, timeseries_path
+    from .results.inputs import refuse_overwriting_inputs
     out = check_out_dir(Path(args.out))
+    refuse_overwriting_inputs([results_folder(out) / f for f in REPORT_FILES],
+                              [(p, "a run folder") for f in args.results
+                               for p in (Path(f) / "summary.json", timeseries_path(Path(f)))])
     with exclusive(out):
         print(f"report: {build_report([Path(f) for f in args.results], out)}")
     return EXIT_OK
@@ -495,13 +550,46 @@ def cmd_report(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     """Run every committed scenario and every registered study, then build the report (the README's
     main job). Each scenario runs once: the studies reuse the runs (cosim.api.run_scenario)."""
+    from .report.html import REPORT_FILES
+    from .report.studies import STUDIES
+    from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
+    from .results.inputs import folder_inputs, refuse_overwriting_inputs
     out = check_out_dir(Path(args.out))
     files = sorted(Path(args.scenarios).rglob("*.yaml"))
     if not files:
         raise InputError(f"{args.scenarios}: no scenario files")
+    inputs = folder_inputs(Path(args.scenarios), "--scenarios")
+    inputs += [i for name in STUDIES for i in folder_inputs(scenarios_dir(name), f"scenarios of study {name}")]
+    for f in files:
+        inputs += _scenario_inputs(f, reproduce=True)
+    refuse_overwriting_inputs([out / f for f in REPORT_FILES], inputs,
+                              [out / "runs", out / "design", *(out / name for name in STUDIES)])
     with exclusive(out):
         return _reproduce(args, out, files)
+
+
+def _scenario_inputs(path: str | Path, reproduce: bool = False) -> list:
+    """The files the scenario at `path` names and its assembled systems open (results.inputs.scenario_inputs),
+    for a command that parses the scenario itself later (design, calibrate): a problem of the file is raised
+    (InputError); a variant that does not assemble adds the files its spec names (the command reports what
+    is wrong with it). For `cosim reproduce` (`reproduce`), a file that does not parse gives [] (reproduce
+    reports it in its turn and runs the others), and only the spec's files count (assembling all 45 twice
+    would add 2 s)."""
+    from .assemble import assemble_scenario
+    from .results.inputs import scenario_inputs
+    from .scenario.loader import load_scenario
+    try:
+        scenario = load_scenario(path)
+    except CosimError:
+        if not reproduce:
+            raise
+        return []
+    try:
+        systems = [] if reproduce else assemble_scenario(scenario)
+    except CosimError:
+        systems = []
+    return scenario_inputs(scenario, systems)
 
 
 def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
@@ -634,13 +722,20 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="run every variant of a scenario file, or an SSP system")
     run.add_argument("scenario", help="scenario YAML file, or an SSP system (.ssp archive or .ssd)")
-    run.add_argument("--out", help="output directory (default: out/<scenario name>)")
+    run.add_argument("--out", help="output directory (default: out/<scenario name>, unless it holds another "
+                                   "file's run)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar or result lines")
     run.add_argument("--stop", type=_seconds, help="SSP: stop time [s] (default: the SSD's DefaultExperiment)")
     run.add_argument("--step", type=_seconds, help="SSP: communication step [s] (default: the SSD's fixed-step annotation)")
     run.add_argument("--master", choices=("jacobi", "gauss-seidel"),
                      help="SSP: the fixed-step master's order (default jacobi, libcosim's); a package cosim "
                           "export-ssp wrote runs its scenario with the fixed-step master in this order")
+    run.add_argument("--isolation", choices=("none", "process"),
+                     help="SSP: process runs the FMUs in a watched child process, so that a crash or a hang ends "
+                          "the run incomplete with the samples before it, not cosim (default none)")
+    run.add_argument("--fmu-timeout", type=_seconds, metavar="SECONDS",
+                     help="SSP, with --isolation process: an FMU call that does not return within this is a hang "
+                          "(default 60)")
     run.set_defaults(func=cmd_run, loads_scenario=True)
 
     sweep = sub.add_parser("sweep", help="steady-state runs over a parameter grid, in parallel")
@@ -693,13 +788,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     study = sub.add_parser("study", help="run an application study and write its report (Markdown + PNG)")
     study.add_argument("study", choices=list(STUDIES))
-    study.add_argument("--out", help="report folder (default reports/<study>)")
+    study.add_argument("--out", required=True, help="report folder (the committed one is reports/<study>)")
     study.add_argument("-q", "--quiet", action="store_true")
     study.set_defaults(func=cmd_study)
 
     report = sub.add_parser("report", help="HTML and Markdown report of run folders")
     report.add_argument("results", nargs="+", help="folders written by cosim run")
-    report.add_argument("--out", default="reports", help="report folder (default reports)")
+    report.add_argument("--out", required=True, help="report folder (index.html, report.md, verdicts.json)")
     report.set_defaults(func=cmd_report)
 
     export = sub.add_parser("export-ssp", help="write one variant as an SSP package (FMUs, parameters, connections)")
@@ -735,6 +830,9 @@ def main(argv: list[str] | None = None) -> int:
         for line in exc.lines:
             _error(line)
         return exc.exit_code
+    except Terminated as exc:
+        _error(f"terminated ({exc.name}); the results already in place are left as they were")
+        return exc.exit_code
     except KeyboardInterrupt:
         _error("interrupted")
         return 130
@@ -751,6 +849,31 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILED
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (or SIGHUP), raised in the main thread of the cosim process (`entry`) so that it unwinds as
+    Ctrl-C does: every temporary file is removed, every worker and child process stopped, nothing
+    half-written left. Exit status 128 + the signal's number (143 for SIGTERM), as a shell reports it."""
+
+    def __init__(self, signum: int):
+        import signal
+        super().__init__(signum)
+        self.name = signal.Signals(signum).name
+        self.exit_code = 128 + signum
+
+
+def _terminate(signum, frame) -> None:
+    """The SIGTERM / SIGHUP handler of `entry`'s process. A forked worker (a sweep's pool, engine.isolation's
+    child) inherits it and dies of the signal as before (its parent cleans up); the cosim process raises
+    Terminated once; the same signal again during the unwinding kills it at once."""
+    import os
+    import signal
+    signal.signal(signum, signal.SIG_DFL)
+    if os.getpid() != _MAIN_PID:
+        os.kill(os.getpid(), signum)
+        return
+    raise Terminated(signum)
+
+
 def entry() -> None:
     """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
 
@@ -758,10 +881,22 @@ def entry() -> None:
     is paused until it ends (`_start_up_done`: 20-35 ms of collector passes over them here), and
     everything still alive is frozen before exit, so the interpreter's final pass does not walk
     every object (50-200 ms here); files are closed and flushed by then."""
-    global _ONE_SHOT
+    global _ONE_SHOT, _MAIN_PID
+    import os
+    import signal
     _ONE_SHOT = True
+    _MAIN_PID = os.getpid()
+    handled = [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) == signal.SIG_DFL]
+    for signum in handled:  # one the parent ignores (nohup) stays ignored
+        signal.signal(signum, _terminate)
     gc.disable()
-    code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+    try:
+        code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+    except Terminated as exc:  # before the command started
+        _error(f"terminated ({exc.name})")
+        code = exc.exit_code
+    for signum in handled:  # the command is over: nothing left to clean up
+        signal.signal(signum, signal.SIG_DFL)
     gc.freeze()
     sys.exit(code)
 

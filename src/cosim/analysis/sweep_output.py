@@ -12,19 +12,51 @@ from pathlib import Path
 from ..atomic import publish
 from ..plotting import VARIANT_COLOURS, plt, save
 from ..results.files import atomic_write_text
+from ..scenario.loader import removed_message
 from .sweep import PointResult
 
 
 def swept_parameters(results: list[PointResult]) -> list[str]:
-    """The parameters the successful points set, in grid order."""
-    return list(dict.fromkeys(k for r in results if r.error is None for k in r.parameters))
+    """The parameters the successful points set, in grid order (a point every key applies to gives it),
+    with those that did not apply to a variant."""
+    ok = [r for r in results if r.error is None]
+    whole = next((list(r.parameters) for r in ok if not r.point.not_applicable), [])
+    found = (k for r in ok for k in (*r.parameters, *(key for key, _ in r.point.not_applicable)))
+    return list(dict.fromkeys([*whole, *found]))
+
+
+#: the column of a sweep's table naming, per row, the swept keys that do not apply to its variant
+NOT_APPLICABLE = "not_applicable"
+
+
+def not_applicable_text(point) -> str:
+    """What a row's NOT_APPLICABLE cell says: 'spring.stiffness (the variant removes spring)', '' if none."""
+    return "; ".join(f"{key} (the variant removes {section})" for key, section in point.not_applicable)
+
+
+def not_applicable_notes(points) -> list[str]:
+    """One line per variant with swept keys that do not apply to it, for the sweep's printed output."""
+    seen = dict.fromkeys((p.variant, key, section) for p in points for key, section in p.not_applicable)
+    return [f"{variant}: {removed_message(key, section)}; it runs without it, its rows leave {key} empty "
+            f"and say so in {NOT_APPLICABLE}" for variant, key, section in seen]
 
 
 def sweep_rows(results: list[PointResult]) -> tuple[list[str], list[dict]]:
+    """The table's columns and one row per successful point. A swept key that does not apply to a row's
+    variant is None there (an empty CSV cell, a Parquet null: never the grid value it did not take), and
+    the NOT_APPLICABLE column, present when any row has one, names it. Every row holds every column."""
     ok = [r for r in results if r.error is None]
     metrics = list(dict.fromkeys(k for r in ok for k in r.metrics))
-    rows = [{"variant": r.point.variant, **r.parameters, **r.metrics} for r in ok]
-    return ["variant", *swept_parameters(results), *metrics], rows
+    params = swept_parameters(results)
+    marked = [NOT_APPLICABLE] if any(r.point.not_applicable for r in ok) else []
+    columns = ["variant", *params, *marked, *metrics]
+    rows = []
+    for r in ok:
+        row = {"variant": r.point.variant, **r.parameters, **r.metrics}
+        if marked:
+            row[NOT_APPLICABLE] = not_applicable_text(r.point)
+        rows.append({c: row.get(c) for c in columns})
+    return columns, rows
 
 
 def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[str]) -> list[Path]:
@@ -59,7 +91,9 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
 
 
 def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[str]) -> Path:
-    """Metric vs the first swept parameter, one line per variant (and per value of a second parameter)."""
+    """Metric vs the first swept parameter, one line per variant (and per value of a second parameter).
+    A variant a swept key does not apply to (None in its rows) is drawn dashed and its label says so: level
+    across the x range when the key is the first parameter (its run does not depend on it)."""
     pyplot = plt()
     x_key, group_key = params[0], (params[1] if len(params) > 1 else None)
     metrics = [m for m in metrics if m in rows[0]] or ["torque_rms"]
@@ -67,12 +101,22 @@ def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[st
     groups: dict[tuple, list[dict]] = {}
     for row in rows:
         groups.setdefault((row["variant"], row.get(group_key) if group_key else None), []).append(row)
+    xs = [r[x_key] for r in rows if r[x_key] is not None]
+    span = (min(xs), max(xs)) if xs else (0.0, 1.0)
     for ax, metric in zip(axes[:, 0], metrics):
         for (variant, g), grp in groups.items():
-            grp = sorted(grp, key=lambda r: r[x_key])
-            label = variant if g is None else f"{variant}, {group_key} = {g:.4g}"
-            ax.plot([r[x_key] for r in grp], [r[metric] for r in grp], marker=".", label=label,
-                    color=VARIANT_COLOURS.get(variant) if g is None else None)
+            grp = sorted((r for r in grp if r.get(metric) is not None),
+                         key=lambda r: r[x_key] if r[x_key] is not None else 0.0)
+            if not grp:
+                continue
+            inert = [key for key, value in ((x_key, grp[0][x_key]), (group_key, g)) if key and value is None]
+            label = variant if group_key is None or g is None else f"{variant}, {group_key} = {g:.4g}"
+            label += f" ({' and '.join(inert)} does not apply)" if inert else ""
+            x, y = ((list(span), [grp[0][metric]] * 2) if grp[0][x_key] is None
+                    else ([r[x_key] for r in grp], [r[metric] for r in grp]))
+            ax.plot(x, y, marker="" if grp[0][x_key] is None else ".", label=label,
+                    color=VARIANT_COLOURS.get(variant) if group_key is None else None,
+                    linestyle="--" if inert else "-")
         ax.set_ylabel(f"{metric} [{unit_of(metric)}]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
