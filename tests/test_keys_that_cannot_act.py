@@ -10,9 +10,10 @@ import textwrap
 
 import pytest
 
-from conftest import MECHANISM_YAML, ROOT, run_cli
+from conftest import MECHANISM_YAML, ROOT, run_cli, run_cli_process
 from cosim.errors import ScenarioError
 from cosim.scenario.loader import load_scenario
+from test_fixed_step_isolation import SCENARIO as FAULTY, faulty_fmu  # noqa: F401
 from test_hostile_inputs import GOOD, MOTOR, check_one_line
 from test_ssp import LOOP_SCENARIO, component, connector, gain_fmu, integrator_fmu, package, ssd  # noqa: F401
 
@@ -223,9 +224,27 @@ def test_master_on_a_package_that_cannot_run_fixed_step_says_why(tmp_path):
     assert run_cli("export-ssp", str(ROOT / "scenarios/chapter3/section-3.9-dc-motor-slider-crank.yaml"),
                    "--out", str(ssp)).returncode == 0
     proc = run_cli("run", str(ssp), "--master", "gauss-seidel", "--out", str(tmp_path / "out"), "-q")
-    check_one_line(proc, 2, f"{ssp}: --master gauss-seidel: the package's scenario cannot run with the fixed-step "
-                            "master (fmus.motor: simulation.master: fixed-step steps Co-Simulation FMUs", ssp)
+    check_one_line(proc, 2, f"{ssp}: --master gauss-seidel: the package's scenario cannot run so (fmus.motor: "
+                            "simulation.master: fixed-step steps Co-Simulation FMUs", ssp)
+    assert "its own master: error-controlled" in proc.stderr
     assert "cosim-scenario.yaml" not in proc.stderr and not (tmp_path / "out").exists()
+
+
+def test_isolation_on_an_exported_package_runs_its_scenario_in_a_child_process(tmp_path, faulty_fmu):
+    """A package of a fixed-step scenario whose FMU writes through a null pointer at t = 0.3 s, exported
+    without isolation: `--isolation process` makes the crash a failed run (exit 1, one line naming the
+    FMU), not the end of cosim (run as a real process, so that an option that did not act shows as a
+    signal, not a lost test run)."""
+    path = tmp_path / "faulty.yaml"
+    path.write_text(FAULTY.format(fmu=faulty_fmu, mode=1, isolation=""))
+    ssp = tmp_path / "faulty.ssp"
+    assert run_cli("export-ssp", str(path), "--out", str(ssp)).returncode == 0
+    done = run_cli_process("run", str(ssp), "--isolation", "process", "--fmu-timeout", "5", "--out",
+                           str(tmp_path / "out"), "-q")
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 1 and len(lines) == 1, (done.returncode, done.stderr)
+    assert "FMU 'faultyscn' (faultyscn.fmu) crashed with signal 11 (SIGSEGV) in doStep from t = 0.3 s" in lines[0]
+    assert str(ssp) in lines[0]
 
 
 @pytest.mark.parametrize("option", [["--stop", "0.5"], ["--step", "0.001"]])
