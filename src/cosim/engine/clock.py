@@ -45,6 +45,12 @@ class _CoSimulationClock:
         self.fixed = any(not b.instance.fmu.variable_step for b in self.blocks)
         self.h_min = self.h_max if self.fixed else self.h_max / 2 ** self.MAX_REDUCTIONS
         self.h = self.h_ceiling = self.h_max
+        if not self.fixed and any(b.in_loop for b in self.blocks):
+            # the first step is blind: its outputs are predicted constant (one point, no slope) and its defect
+            # is known only after the continuous part has used them, so its length is the start-up's error
+            # (a motor's stall torque held over a step as long as its mechanical time constant overshoots the
+            # speed by half); it starts at the floor and step doubling lengthens it, as an ODE solver's first step
+            self.h = self.h_min
         self.t = 0.0
         #: a CS FMU's terminate request (the run ends complete at its time)
         self.stop: Terminated | None = None
@@ -54,6 +60,8 @@ class _CoSimulationClock:
         #: the smallest communication step taken (by the defect control or step doubling), and how often
         #: the defect control halved the step
         self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
+        #: where the largest defect ended (s) and the communication step that gave it (s)
+        self.largest_defect_time, self.largest_defect_step = 0.0, self.h_max
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
         if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
@@ -66,8 +74,10 @@ class _CoSimulationClock:
         """How the communication step was controlled (empty without CS FMUs)."""
         if not self.blocks:
             return {}
-        summary = {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
-                   "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance,
+        summary = {"step": self.h_max, "smallest_step": self.smallest_step, "step_floor": self.h_min,
+                   "halvings": self.halvings, "largest_coupling_defect": self.largest_defect,
+                   "largest_coupling_defect_time": self.largest_defect_time,
+                   "largest_coupling_defect_step": self.largest_defect_step, "tolerance": self.tolerance,
                    "feedback": sorted(b.name for b in self.blocks if b.in_loop),
                    "samples_between_communication_points": self.system.samples_between_communication_points}
         if summary["samples_between_communication_points"]:
@@ -116,7 +126,8 @@ class _CoSimulationClock:
                 return
             self.t += taken
             defect = self._defect(self.t)
-            self.largest_defect = max(self.largest_defect, defect)
+            if defect > self.largest_defect:
+                self.largest_defect, self.largest_defect_time, self.largest_defect_step = defect, self.t, taken
             i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
             self.defects[i] = max(self.defects[i], defect)
             h = self.h if self.fixed else min(suggested, self.h)
@@ -143,3 +154,42 @@ class _CoSimulationClock:
             if taken < asked:  # step doubling halved it
                 self.smallest_step = min(self.smallest_step, taken)
             self.smallest_step = min(self.smallest_step, h)
+
+
+def coupling_verdict(defect: np.ndarray, time: np.ndarray, window, communication: dict) -> tuple[str | None, str | None]:
+    """Judge the coupling where the metrics are taken: (why the run is incomplete, a warning), either None.
+
+    `defect[i]` is the largest coupling defect of the CS steps that ended in the sample interval up to
+    time[i]; `window` the last full revolution (the metrics' samples); `communication` the clock's summary.
+    The run is incomplete when a sample interval of the window carries a defect above the tolerance: its
+    coupled signals, and the metrics over them, are not trustworthy. A defect above the tolerance before the
+    window (the start-up's, typically) leaves the run complete, but is said with its time and size: the
+    samples there are not trustworthy, and the metrics rest on the loop having forgotten it by the window
+    (a damped loop does: the motor's speed error decays with its mechanical time constant)."""
+    tolerance, step = communication["tolerance"], communication["step"]
+    done = (f"{communication['halvings']} halvings of the communication step over the run, down to "
+            f"{communication['smallest_step']:.3g} s (the floor is {communication['step_floor']:.3g} s)")
+    in_window = defect[window.start:window.stop + 1]
+    if in_window.size and float(np.max(in_window)) > tolerance:
+        worst = window.start + int(np.argmax(in_window))
+        start_up = window.start == 0 and worst <= 1  # the first sample interval: the run's start is in the window
+        where = (f"between t = {time[worst - 1]:.6g} and {time[worst]:.6g} s" if worst > 0
+                 else f"near t = {time[worst]:.6g} s")
+        return (f"the co-simulation is not converged over the last revolution (t = {window.start_time:.6g}-"
+                f"{window.end_time:.6g} s): the coupling defect of the co-simulation FMUs (their outputs against "
+                f"the extrapolation the continuous part used) reaches {float(np.max(in_window)):.3g} (tolerance "
+                f"{tolerance:.3g}) {where}{', the start-up, which this revolution includes' if start_up else ''}, "
+                f"after {done}, so the coupled signals there are not trustworthy; give the FMU a smaller "
+                f"communication step (fmus.<name>.step, now {step:.3g} s)"
+                + (" or a longer simulation.duration, so that the last revolution leaves the start-up"
+                   if start_up else "")), None
+    largest = communication["largest_coupling_defect"]
+    if largest > tolerance:
+        at = communication["largest_coupling_defect_time"]
+        inside = float(np.max(in_window)) if in_window.size else 0.0
+        return None, (f"the coupling defect reached {largest:.3g} (tolerance {tolerance:.3g}) at t = {at:.6g} s, "
+                      f"with a communication step of {communication['largest_coupling_defect_step']:.3g} s, before "
+                      f"the last revolution (t = {window.start_time:.6g}-{window.end_time:.6g} s) that the metrics "
+                      f"use, where it is at most {inside:.3g}; the time series near t = {at:.6g} s is not "
+                      f"trustworthy")
+    return None, None

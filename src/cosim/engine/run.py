@@ -181,16 +181,12 @@ def _integrated(system, progress: bool) -> Run:
     status, message = (0, "complete") if run.complete else (-1, run.error)
     if run.complete and run.terminated:
         message = f"complete: {run.terminated}"
+    warning = None
     if run.coupling_defect is not None and status == 0:
-        in_window = run.coupling_defect[window.start:window.stop + 1]
-        tolerance = run.communication["tolerance"]
-        if in_window.size and float(np.max(in_window)) > tolerance:
-            worst = window.start + int(np.argmax(in_window))
-            status, message = -1, (
-                f"the co-simulation is not converged over the last revolution: the coupling defect of the "
-                f"co-simulation FMUs reaches {float(np.max(in_window)):.3g} (tolerance {tolerance:.3g}) near t = "
-                f"{run.time[worst]:.6g} s, so the coupled signals there are not trustworthy; give the FMU a smaller "
-                f"communication step (fmus.<name>.step, now {run.communication['step']:.3g} s)")
+        from .clock import coupling_verdict
+        why, warning = coupling_verdict(run.coupling_defect, run.time, window, run.communication)
+        if why:
+            status, message = -1, why
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
@@ -199,7 +195,7 @@ def _integrated(system, progress: bool) -> Run:
         info["units"] = run.units
         info["fmu_parameters"] = run.parameters
         if run.communication:
-            info["communication"] = run.communication
+            info["communication"] = run.communication | ({"warning": warning} if warning else {})
         if run.terminated:
             info["terminated"] = run.terminated
         if run.events:
