@@ -196,6 +196,9 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
         if "cycle_metrics" in r.info:
             print(f"cosim: warning: {scenario.label}: variant {r.name!r}: cycle metrics {r.info['cycle_metrics']}",
                   file=sys.stderr)
+        if r.info.get("communication", {}).get("warning"):
+            print(f"cosim: warning: {scenario.label}: variant {r.name!r}: {r.info['communication']['warning']}",
+                  file=sys.stderr)
     if not args.quiet:
         for r in results:
             m = r.metrics

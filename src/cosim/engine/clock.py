@@ -24,8 +24,10 @@ class _CoSimulationClock:
     as a motor's torque-speed slope against the crank's inertia makes a too-long step overshoot and
     diverge, which the FMU's own outputs and step doubling do not show). The communication step is
     controlled on it: halved when the defect exceeds the tolerance, doubled again (up to the step the
-    scenario gives) when it is far below. A defect that stays of order one at the smallest allowed
-    step (`MAX_REDUCTIONS` halvings) fails the run, incomplete, with the samples so far."""
+    scenario gives) when it is far below, never below the floor (the step / 2^`MAX_REDUCTIONS`); `halvings`
+    counts them over the run (halve, double, halve again: not a depth). In a feedback loop the first step
+    is taken at the floor (it cannot be judged before it is used). A defect that stays of order one at the
+    floor fails the run, incomplete, with the samples so far; `coupling_verdict` judges the rest."""
 
     MAX_REDUCTIONS = 10
     UNSTABLE_STEPS = 20
@@ -62,6 +64,8 @@ class _CoSimulationClock:
         self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
         #: where the largest defect ended (s) and the communication step that gave it (s)
         self.largest_defect_time, self.largest_defect_step = 0.0, self.h_max
+        #: the largest defect of a step at the floor: above the tolerance, halving cannot bring it down
+        self.largest_defect_at_floor = 0.0
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
         if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
@@ -77,7 +81,8 @@ class _CoSimulationClock:
         summary = {"step": self.h_max, "smallest_step": self.smallest_step, "step_floor": self.h_min,
                    "halvings": self.halvings, "largest_coupling_defect": self.largest_defect,
                    "largest_coupling_defect_time": self.largest_defect_time,
-                   "largest_coupling_defect_step": self.largest_defect_step, "tolerance": self.tolerance,
+                   "largest_coupling_defect_step": self.largest_defect_step,
+                   "largest_coupling_defect_at_floor": self.largest_defect_at_floor, "tolerance": self.tolerance,
                    "feedback": sorted(b.name for b in self.blocks if b.in_loop),
                    "samples_between_communication_points": self.system.samples_between_communication_points}
         if summary["samples_between_communication_points"]:
@@ -128,6 +133,8 @@ class _CoSimulationClock:
             defect = self._defect(self.t)
             if defect > self.largest_defect:
                 self.largest_defect, self.largest_defect_time, self.largest_defect_step = defect, self.t, taken
+            if taken <= self.h_min * 1.5 and not self.fixed:
+                self.largest_defect_at_floor = max(self.largest_defect_at_floor, defect)
             i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
             self.defects[i] = max(self.defects[i], defect)
             h = self.h if self.fixed else min(suggested, self.h)
@@ -169,20 +176,24 @@ def coupling_verdict(defect: np.ndarray, time: np.ndarray, window, communication
     tolerance, step = communication["tolerance"], communication["step"]
     done = (f"{communication['halvings']} halvings of the communication step over the run, down to "
             f"{communication['smallest_step']:.3g} s (the floor is {communication['step_floor']:.3g} s)")
+    if communication["largest_coupling_defect_at_floor"] > tolerance:
+        done += (f", where the defect still reached {communication['largest_coupling_defect_at_floor']:.3g}: halving "
+                 f"cannot bring it below the tolerance")
     in_window = defect[window.start:window.stop + 1]
     if in_window.size and float(np.max(in_window)) > tolerance:
+        over = window.start + np.flatnonzero(in_window > tolerance)
         worst = window.start + int(np.argmax(in_window))
-        start_up = window.start == 0 and worst <= 1  # the first sample interval: the run's start is in the window
-        where = (f"between t = {time[worst - 1]:.6g} and {time[worst]:.6g} s" if worst > 0
-                 else f"near t = {time[worst]:.6g} s")
+        at_start = window.start == 0  # a run too short for a revolution past its start-up
+        remedy = f"the FMU a smaller communication step (fmus.<name>.step, now {step:.3g} s)"
         return (f"the co-simulation is not converged over the last revolution (t = {window.start_time:.6g}-"
-                f"{window.end_time:.6g} s): the coupling defect of the co-simulation FMUs (their outputs against "
-                f"the extrapolation the continuous part used) reaches {float(np.max(in_window)):.3g} (tolerance "
-                f"{tolerance:.3g}) {where}{', the start-up, which this revolution includes' if start_up else ''}, "
-                f"after {done}, so the coupled signals there are not trustworthy; give the FMU a smaller "
-                f"communication step (fmus.<name>.step, now {step:.3g} s)"
-                + (" or a longer simulation.duration, so that the last revolution leaves the start-up"
-                   if start_up else "")), None
+                f"{window.end_time:.6g} s{', which begins at the run start' if at_start else ''}): the coupling "
+                f"defect of the co-simulation FMUs (their outputs against the extrapolation the continuous part "
+                f"used) exceeds the tolerance {tolerance:.3g} {_between(time, over[0], over[-1])} ({len(over)} of "
+                f"the revolution's {in_window.size} sample intervals), at most {float(np.max(in_window)):.3g} "
+                f"{_between(time, worst, worst)}, after {done}, so the coupled signals there, and the metrics over "
+                f"them, are not trustworthy; give "
+                + (f"a longer simulation.duration, so that the last revolution leaves the start-up, or {remedy}"
+                   if at_start else remedy)), None
     largest = communication["largest_coupling_defect"]
     if largest > tolerance:
         at = communication["largest_coupling_defect_time"]
@@ -193,3 +204,8 @@ def coupling_verdict(defect: np.ndarray, time: np.ndarray, window, communication
                       f"use, where it is at most {inside:.3g}; the time series near t = {at:.6g} s is not "
                       f"trustworthy")
     return None, None
+
+
+def _between(time: np.ndarray, first: int, last: int) -> str:
+    """The span of sample intervals first..last (interval i ends at sample i) as text."""
+    return f"between t = {time[max(first - 1, 0)]:.6g} and {time[last]:.6g} s"
