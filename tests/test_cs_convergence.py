@@ -59,7 +59,8 @@ def test_the_issue_run_includes_the_start_up_and_says_so(tmp_path, cs_motor_fmu)
     assert c["step_floor"] == pytest.approx(1e-4 / 2 ** 10) and c["smallest_step"] >= c["step_floor"]
     message = cs.message
     assert "not converged over the last revolution (t = 0-0.209 s, which begins at the run start)" in message
-    assert "exceeds the tolerance 0.001 between t = 0 and 0.001 s (1 of the revolution's 210 sample intervals)" in message
+    assert ("exceeds the tolerance 0.001 between t = 0 and 0.001 s (1 of the 210 sample intervals that end at its "
+            "samples)") in message
     assert f"at most {c['largest_coupling_defect']:.3g} between t = 0 and 0.001 s" in message
     assert f"after {c['halvings']} halvings" in message and "the floor is 9.77e-08 s" in message
     assert c["largest_coupling_defect_at_floor"] > c["tolerance"]  # at 9.77e-08 s: 1.5e-3
@@ -133,7 +134,8 @@ def test_a_defect_inside_the_last_revolution_is_still_incomplete(tmp_path, cs_mo
     w = cs.window
     assert w.start_time > 0.2
     assert f"not converged over the last revolution (t = {w.start_time:.6g}-{w.end_time:.6g} s)" in cs.message
-    assert "start" not in cs.message and "give the FMU a smaller communication step (fmus.<name>.step, now 0.0005 s)" in cs.message
+    assert "start" not in cs.message
+    assert "give the FMU a smaller communication step (fmus.<name>.step, now 0.0005 s)" in cs.message
     for span in cs.message.split("between t = ")[1:]:  # where it exceeds the tolerance, and its largest
         t0, t1 = (float(x) for x in span.split(" s")[0].split(" and "))
         assert w.start_time - 1e-3 <= t0 < t1 <= w.end_time
@@ -158,7 +160,8 @@ def test_the_verdict_rests_on_the_window(where, verdict):
         defect[where if verdict == "warning" else 5 + where] = 0.5
     why, warning = coupling_verdict(defect, time, window, communication)
     if verdict == "incomplete":
-        assert warning is None and "exceeds the tolerance 0.001 between t = 0.005 and 0.006 s (1 of the revolution's 5" in why
+        assert warning is None
+        assert "exceeds the tolerance 0.001 between t = 0.005 and 0.006 s (1 of the 5 sample intervals" in why
         assert "at most 0.5 between t = 0.005 and 0.006 s" in why and "begins at the run start" not in why
         assert "after 7 halvings of the communication step over the run, down to 1e-06 s (the floor is 1e-07 s)" in why
     elif verdict == "warning":

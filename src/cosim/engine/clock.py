@@ -163,46 +163,49 @@ class _CoSimulationClock:
             self.smallest_step = min(self.smallest_step, h)
 
 
-def coupling_verdict(defect: np.ndarray, time: np.ndarray, window, communication: dict) -> tuple[str | None, str | None]:
+def coupling_verdict(defect: np.ndarray, time: np.ndarray, window,
+                     communication: dict) -> tuple[str | None, str | None]:
     """Judge the coupling where the metrics are taken: (why the run is incomplete, a warning), either None.
 
     `defect[i]` is the largest coupling defect of the CS steps that ended in the sample interval up to
     time[i]; `window` the last full revolution (the metrics' samples); `communication` the clock's summary.
     The run is incomplete when a sample interval of the window carries a defect above the tolerance: its
-    coupled signals, and the metrics over them, are not trustworthy. A defect above the tolerance before the
-    window (the start-up's, typically) leaves the run complete, but is said with its time and size: the
-    samples there are not trustworthy, and the metrics rest on the loop having forgotten it by the window
-    (a damped loop does: the motor's speed error decays with its mechanical time constant)."""
-    tolerance, step = communication["tolerance"], communication["step"]
-    done = (f"{communication['halvings']} halvings of the communication step over the run, down to "
-            f"{communication['smallest_step']:.3g} s (the floor is {communication['step_floor']:.3g} s)")
-    if communication["largest_coupling_defect_at_floor"] > tolerance:
-        done += (f", where the defect still reached {communication['largest_coupling_defect_at_floor']:.3g}: halving "
-                 f"cannot bring it below the tolerance")
+    coupled signals, and the metrics over them, are not trustworthy. A defect above the tolerance outside
+    the window (before it: the start-up's, typically) leaves the run complete, but is said with its time
+    and size: the samples there are not trustworthy, and the metrics rest on the loop having forgotten it
+    by the window (a damped loop does: the motor's speed error decays with its mechanical time constant)."""
+    c = communication
+    tolerance = c["tolerance"]
     in_window = defect[window.start:window.stop + 1]
-    if in_window.size and float(np.max(in_window)) > tolerance:
+    worst = float(np.max(in_window)) if in_window.size else 0.0
+    revolution = f"(t = {window.start_time:.6g}-{window.end_time:.6g} s"
+    if worst > tolerance:
         over = window.start + np.flatnonzero(in_window > tolerance)
-        worst = window.start + int(np.argmax(in_window))
+        at_worst = window.start + int(np.argmax(in_window))
         at_start = window.start == 0  # a run too short for a revolution past its start-up
-        remedy = f"the FMU a smaller communication step (fmus.<name>.step, now {step:.3g} s)"
-        return (f"the co-simulation is not converged over the last revolution (t = {window.start_time:.6g}-"
-                f"{window.end_time:.6g} s{', which begins at the run start' if at_start else ''}): the coupling "
-                f"defect of the co-simulation FMUs (their outputs against the extrapolation the continuous part "
-                f"used) exceeds the tolerance {tolerance:.3g} {_between(time, over[0], over[-1])} ({len(over)} of "
-                f"the revolution's {in_window.size} sample intervals), at most {float(np.max(in_window)):.3g} "
-                f"{_between(time, worst, worst)}, after {done}, so the coupled signals there, and the metrics over "
-                f"them, are not trustworthy; give "
-                + (f"a longer simulation.duration, so that the last revolution leaves the start-up, or {remedy}"
-                   if at_start else remedy)), None
-    largest = communication["largest_coupling_defect"]
+        done = (f"{c['halvings']} halvings of the communication step over the run, down to "
+                f"{c['smallest_step']:.3g} s (the floor is {c['step_floor']:.3g} s)")
+        if c["largest_coupling_defect_at_floor"] > tolerance:
+            done += (f", where the defect still reached {c['largest_coupling_defect_at_floor']:.3g}: halving "
+                     f"cannot bring it below the tolerance")
+        remedy = f"the FMU a smaller communication step (fmus.<name>.step, now {c['step']:.3g} s)"
+        if at_start:
+            remedy = f"a longer simulation.duration, so that the last revolution leaves the start-up, or {remedy}"
+        return (f"the co-simulation is not converged over the "
+                f"{'last revolution' if window.complete else 'run (no full revolution)'} {revolution}"
+                f"{', which begins at the run start' if at_start else ''}): the coupling defect of the "
+                f"co-simulation FMUs (their outputs against the extrapolation the continuous part used) exceeds "
+                f"the tolerance {tolerance:.3g} {_between(time, over[0], over[-1])} ({len(over)} of the "
+                f"{in_window.size} sample intervals that end at its samples), at most {worst:.3g} "
+                f"{_between(time, at_worst, at_worst)}, after {done}, so the coupled signals there, and the "
+                f"metrics over them, are not trustworthy; give {remedy}"), None
+    largest, at = c["largest_coupling_defect"], c["largest_coupling_defect_time"]
     if largest > tolerance:
-        at = communication["largest_coupling_defect_time"]
-        inside = float(np.max(in_window)) if in_window.size else 0.0
         return None, (f"the coupling defect reached {largest:.3g} (tolerance {tolerance:.3g}) at t = {at:.6g} s, "
-                      f"with a communication step of {communication['largest_coupling_defect_step']:.3g} s, before "
-                      f"the last revolution (t = {window.start_time:.6g}-{window.end_time:.6g} s) that the metrics "
-                      f"use, where it is at most {inside:.3g}; the time series near t = {at:.6g} s is not "
-                      f"trustworthy")
+                      f"with a communication step of {c['largest_coupling_defect_step']:.3g} s, "
+                      f"{'before' if at <= window.start_time else 'after'} the last revolution {revolution}) "
+                      f"that the metrics use, where it is at most {worst:.3g}; the time series near "
+                      f"t = {at:.6g} s is not trustworthy")
     return None, None
 
 
