@@ -24,8 +24,10 @@ class _CoSimulationClock:
     as a motor's torque-speed slope against the crank's inertia makes a too-long step overshoot and
     diverge, which the FMU's own outputs and step doubling do not show). The communication step is
     controlled on it: halved when the defect exceeds the tolerance, doubled again (up to the step the
-    scenario gives) when it is far below. A defect that stays of order one at the smallest allowed
-    step (`MAX_REDUCTIONS` halvings) fails the run, incomplete, with the samples so far."""
+    scenario gives) when it is far below, never below the floor (the step / 2^`MAX_REDUCTIONS`); `halvings`
+    counts them over the run (halve, double, halve again: not a depth). In a feedback loop the first step
+    is taken at the floor (it cannot be judged before it is used). A defect that stays of order one at the
+    floor fails the run, incomplete, with the samples so far; `coupling_verdict` judges the rest."""
 
     MAX_REDUCTIONS = 10
     UNSTABLE_STEPS = 20
@@ -45,6 +47,12 @@ class _CoSimulationClock:
         self.fixed = any(not b.instance.fmu.variable_step for b in self.blocks)
         self.h_min = self.h_max if self.fixed else self.h_max / 2 ** self.MAX_REDUCTIONS
         self.h = self.h_ceiling = self.h_max
+        if not self.fixed and any(b.in_loop for b in self.blocks):
+            # the first step is blind: its outputs are predicted constant (one point, no slope) and its defect
+            # is known only after the continuous part has used them, so its length is the start-up's error
+            # (a motor's stall torque held over a step as long as its mechanical time constant overshoots the
+            # speed by half); it starts at the floor and step doubling lengthens it, as an ODE solver's first step
+            self.h = self.h_min
         self.t = 0.0
         #: a CS FMU's terminate request (the run ends complete at its time)
         self.stop: Terminated | None = None
@@ -54,6 +62,10 @@ class _CoSimulationClock:
         #: the smallest communication step taken (by the defect control or step doubling), and how often
         #: the defect control halved the step
         self.smallest_step, self.halvings, self.largest_defect = self.h_max, 0, 0.0
+        #: where the largest defect ended (s) and the communication step that gave it (s)
+        self.largest_defect_time, self.largest_defect_step = 0.0, self.h_max
+        #: the largest defect of a step at the floor: above the tolerance, halving cannot bring it down
+        self.largest_defect_at_floor = 0.0
         for b in self.blocks:
             b.cs_times, b.cs_values = [0.0], [system.cs_sample(b)]
         if self.blocks:  # the connected inputs are set before the first outputs are read (feed-through)
@@ -66,8 +78,11 @@ class _CoSimulationClock:
         """How the communication step was controlled (empty without CS FMUs)."""
         if not self.blocks:
             return {}
-        summary = {"step": self.h_max, "smallest_step": self.smallest_step, "halvings": self.halvings,
-                   "largest_coupling_defect": self.largest_defect, "tolerance": self.tolerance,
+        summary = {"step": self.h_max, "smallest_step": self.smallest_step, "step_floor": self.h_min,
+                   "halvings": self.halvings, "largest_coupling_defect": self.largest_defect,
+                   "largest_coupling_defect_time": self.largest_defect_time,
+                   "largest_coupling_defect_step": self.largest_defect_step,
+                   "largest_coupling_defect_at_floor": self.largest_defect_at_floor, "tolerance": self.tolerance,
                    "feedback": sorted(b.name for b in self.blocks if b.in_loop),
                    "samples_between_communication_points": self.system.samples_between_communication_points}
         if summary["samples_between_communication_points"]:
@@ -116,7 +131,10 @@ class _CoSimulationClock:
                 return
             self.t += taken
             defect = self._defect(self.t)
-            self.largest_defect = max(self.largest_defect, defect)
+            if defect > self.largest_defect:
+                self.largest_defect, self.largest_defect_time, self.largest_defect_step = defect, self.t, taken
+            if taken <= self.h_min * 1.5 and not self.fixed:
+                self.largest_defect_at_floor = max(self.largest_defect_at_floor, defect)
             i = min(int(np.searchsorted(self.t_out, self.t)), len(self.defects) - 1)
             self.defects[i] = max(self.defects[i], defect)
             h = self.h if self.fixed else min(suggested, self.h)
@@ -143,3 +161,54 @@ class _CoSimulationClock:
             if taken < asked:  # step doubling halved it
                 self.smallest_step = min(self.smallest_step, taken)
             self.smallest_step = min(self.smallest_step, h)
+
+
+def coupling_verdict(defect: np.ndarray, time: np.ndarray, window,
+                     communication: dict) -> tuple[str | None, str | None]:
+    """Judge the coupling where the metrics are taken: (why the run is incomplete, a warning), either None.
+
+    `defect[i]` is the largest coupling defect of the CS steps that ended in the sample interval up to
+    time[i]; `window` the last full revolution (the metrics' samples); `communication` the clock's summary.
+    The run is incomplete when a sample interval of the window carries a defect above the tolerance: its
+    coupled signals, and the metrics over them, are not trustworthy. A defect above the tolerance outside
+    the window (before it: the start-up's, typically) leaves the run complete, but is said with its time
+    and size: the samples there are not trustworthy, and the metrics rest on the loop having forgotten it
+    by the window (a damped loop does: the motor's speed error decays with its mechanical time constant)."""
+    c = communication
+    tolerance = c["tolerance"]
+    in_window = defect[window.start:window.stop + 1]
+    worst = float(np.max(in_window)) if in_window.size else 0.0
+    revolution = f"(t = {window.start_time:.6g}-{window.end_time:.6g} s"
+    if worst > tolerance:
+        over = window.start + np.flatnonzero(in_window > tolerance)
+        at_worst = window.start + int(np.argmax(in_window))
+        at_start = window.start == 0  # a run too short for a revolution past its start-up
+        done = (f"{c['halvings']} halvings of the communication step over the run, down to "
+                f"{c['smallest_step']:.3g} s (the floor is {c['step_floor']:.3g} s)")
+        if c["largest_coupling_defect_at_floor"] > tolerance:
+            done += (f", where the defect still reached {c['largest_coupling_defect_at_floor']:.3g}: halving "
+                     f"cannot bring it below the tolerance")
+        remedy = f"the FMU a smaller communication step (fmus.<name>.step, now {c['step']:.3g} s)"
+        if at_start:
+            remedy = f"a longer simulation.duration, so that the last revolution leaves the start-up, or {remedy}"
+        return (f"the co-simulation is not converged over the "
+                f"{'last revolution' if window.complete else 'run (no full revolution)'} {revolution}"
+                f"{', which begins at the run start' if at_start else ''}): the coupling defect of the "
+                f"co-simulation FMUs (their outputs against the extrapolation the continuous part used) exceeds "
+                f"the tolerance {tolerance:.3g} {_between(time, over[0], over[-1])} ({len(over)} of the "
+                f"{in_window.size} sample intervals that end at its samples), at most {worst:.3g} "
+                f"{_between(time, at_worst, at_worst)}, after {done}, so the coupled signals there, and the "
+                f"metrics over them, are not trustworthy; give {remedy}"), None
+    largest, at = c["largest_coupling_defect"], c["largest_coupling_defect_time"]
+    if largest > tolerance:
+        return None, (f"the coupling defect reached {largest:.3g} (tolerance {tolerance:.3g}) at t = {at:.6g} s, "
+                      f"with a communication step of {c['largest_coupling_defect_step']:.3g} s, "
+                      f"{'before' if at <= window.start_time else 'after'} the last revolution {revolution}) "
+                      f"that the metrics use, where it is at most {worst:.3g}; the time series near "
+                      f"t = {at:.6g} s is not trustworthy")
+    return None, None
+
+
+def _between(time: np.ndarray, first: int, last: int) -> str:
+    """The span of sample intervals first..last (interval i ends at sample i) as text."""
+    return f"between t = {time[max(first - 1, 0)]:.6g} and {time[last]:.6g} s"
