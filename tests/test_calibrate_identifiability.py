@@ -72,7 +72,8 @@ def test_a_parameter_no_point_takes_is_named_and_the_other_keeps_its_error(tmp_p
     k, m = record["parameters"]["spring.stiffness"], record["parameters"]["mechanism.slider.mass"]
     assert not k["identifiable"] and k["standard_error"] is None
     assert "not determined by these data: along 1 spring.stiffness" in k["note"]
-    assert m["identifiable"] and m["standard_error"] > 0 and m["value"] == pytest.approx(TRUTH["mechanism.slider.mass"], rel=1e-4)
+    assert m["identifiable"] and m["standard_error"] > 0
+    assert m["value"] == pytest.approx(TRUTH["mechanism.slider.mass"], rel=1e-4)
     assert record["unidentified_combinations"] == [{"spring.stiffness": 1.0}]
     assert record["status"] == "converged, not identifiable"
 

@@ -22,8 +22,9 @@ DESIGN = str(ROOT / "scenarios/design/table-3.1-slider-crank.yaml")
 
 # (case, scenario text, the key the one line names, words of its reason)
 CASES = [
-    ("order without fixed-step (the issue's)", MOTOR.replace("output_step: 1 ms}", "output_step: 1 ms, order: gauss-seidel}"),
-     "simulation.order", "fixed-step master only"),
+    ("order without fixed-step (the issue's)",
+     MOTOR.replace("output_step: 1 ms}", "output_step: 1 ms, order: gauss-seidel}"), "simulation.order",
+     "fixed-step master only"),
     ("order of a prescribed run", PRESCRIBED + "simulation: {order: jacobi}\n", "simulation.order", "fixed-step"),
     ("a master for a prescribed run", PRESCRIBED + "simulation: {master: fixed-step}\n", "simulation.master",
      "inverse dynamics"),
@@ -44,8 +45,9 @@ CASES = [
      "non-finite state only"),
     ("gas without a CoolProp FMU", MOTOR + "gas: {temperature: 300 K}\n", "gas", "coolprop"),
     ("record without FMUs", PRESCRIBED + "record: [motor.tau]\n", "record", "no FMUs"),
-    ("sharpness of a linear profile", PRESCRIBED + "load: {type: profile, shape: linear, amplitude: 10 N, sharpness: 2}\n",
-     "load.sharpness", "a linear one has none"),
+    ("sharpness of a linear profile",
+     PRESCRIBED + "load: {type: profile, shape: linear, amplitude: 10 N, sharpness: 2}\n", "load.sharpness",
+     "a linear one has none"),
     ("cycles of a run with FMUs", MOTOR.replace("output_step: 1 ms}", "output_step: 1 ms, cycles: 3}"),
      "simulation.cycles", "runs simulation.duration"),
     ("output_step of a constant-speed run without duration", PRESCRIBED + "simulation: {output_step: 1 ms}\n",

@@ -461,15 +461,16 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
             return EXIT_FAILED
         page = write_calibration(results_folder(out), record)
     if record["status"] != "converged":  # said even with -q: these values carry no standard error
-        print(f"cosim: warning: {args.scenario}: {record['status']}: "
-              + "; ".join(f"{k}: {p['note']}" for k, p in record["parameters"].items() if "note" in p), file=sys.stderr)
+        notes = "; ".join(f"{k}: {p['note']}" for k, p in record["parameters"].items() if "note" in p)
+        print(f"cosim: warning: {args.scenario}: {record['status']}: {notes}", file=sys.stderr)
     if not args.quiet:
         chi2 = "" if record["reduced_chi2"] is None else f", reduced chi^2 {record['reduced_chi2']:.4g}"
         print(f"{record['scenario']}: {record['status']} after {record['evaluations']} evaluations "
               f"({record['runs']} runs){chi2}")
         for name, p in record["parameters"].items():
+            exact = record["status"].startswith("exactly")
             error = (f"+- {p['standard_error']:.4g}" if p["standard_error"] is not None else
-                     "no uncertainty (exactly determined)" if record["status"].startswith("exactly") else "not identifiable")
+                     "no uncertainty (exactly determined)" if exact else "not identifiable")
             bound = " (on a bound)" if p["on_bound"] else ""
             print(f"  {name} = {p['value']:.6g} {error}{bound}")
         print(f"report: {page}")
