@@ -55,6 +55,8 @@ CASES = [
     ("no_load_speed without stall_torque", MOTOR.replace("{type: torque, initial_speed: 0 rad/s}",
                                                          "{type: torque, no_load_speed: 30 rad/s}"),
      "drive.no_load_speed", "stall_torque is 0"),
+    ("radius of a sliding joint", GOOD + "friction: {static: 0.1, dynamic: 0.08, joints: {D: {radius: 5 mm}}}\n",
+     "friction.joints.D.radius", "D of a slider-crank is a sliding joint"),
     ("a variant's own idle key", GOOD.replace("resonance: {}", "resonance: {simulation: {rtol: 1e-9}}"),
      "variants.resonance.simulation.rtol", "no integrator"),
     ("angle of an in-line layout", "name: keys\n" + textwrap.dedent("""\

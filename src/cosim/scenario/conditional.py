@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..mechanism.registry import KINDS
 from .schema import MultiSliderSpec, ScenarioSpec
 
 
@@ -74,6 +75,14 @@ def idle_keys(spec: ScenarioSpec) -> dict[str, str]:
                 and load.shape in ("constant", "linear")):
             out[f"{key}.sharpness"] = (f"shapes the exponential and logarithmic profiles; a {load.shape} one "
                                        "has none")
+    frictions = ({f"mechanism.units.{n}.friction": (u.type, u.friction) for n, u in spec.mechanism.units.items()}
+                 if isinstance(spec.mechanism, MultiSliderSpec) else {"friction": (spec.mechanism.type, spec.friction)})
+    for key, (kind, friction) in frictions.items():
+        sliding = KINDS[kind].sliding_normal if kind in KINDS else {}
+        for joint, override in (friction.joints.items() if friction is not None else []):
+            if override.radius is not None and joint in sliding:
+                out[f"{key}.joints.{joint}.radius"] = (f"the arm of a pin joint's friction torque; {joint} of a {kind} "
+                                                       "is a sliding joint (its friction is mu times its normal force)")
     return out
 
 
