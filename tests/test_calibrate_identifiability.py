@@ -106,3 +106,5 @@ def test_a_well_conditioned_jacobian_identifies_every_parameter_and_a_zero_one_n
     assert zero.singular.all() and "zero or non-finite Jacobian" in zero.notes[2]
     exact = identification(rng.normal(size=(3, 3)), dof=0, params=_params(3))
     assert exact.exact and not exact.singular.any() and "exactly determined" in exact.notes[1]
+    fewer = identification(rng.normal(size=(2, 3)), dof=-1, params=_params(3))  # refused in a calibration
+    assert fewer.singular.all() and len(fewer.directions) == 1

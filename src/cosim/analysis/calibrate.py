@@ -255,7 +255,7 @@ def _combination(v: np.ndarray, params: list[Parameter]) -> str:
     return " ".join(terms).removeprefix("+ ")
 
 
-def identification(J: np.ndarray, dof: int, params: list[Parameter] | None = None) -> Identification:
+def identification(J: np.ndarray, dof: int, params: list[Parameter]) -> Identification:
     """The parameters J (n values x k parameters, weighted, scaled parameters) cannot determine: every
     direction with a singular value below SINGULAR of the largest (a zero Jacobian: every direction),
     found again on the columns left until those are well conditioned (at most k passes; each removes a
@@ -276,8 +276,9 @@ def identification(J: np.ndarray, dof: int, params: list[Parameter] | None = Non
                 notes[i] = ("the measured values do not change with it at all (a zero or non-finite Jacobian): "
                             "not determined by these data")
             break
-        _, sv, vt = np.linalg.svd(J[:, idx], full_matrices=False)
-        null = [vt[m] for m in range(len(sv)) if sv[m] < SINGULAR * top]
+        _, sv, vt = np.linalg.svd(J[:, idx], full_matrices=True)  # vt: every direction, more than n too
+        sv = np.concatenate([sv, np.zeros(idx.size - sv.size)])  # fewer values than parameters: zeros
+        null = [vt[m] for m in range(idx.size) if sv[m] < SINGULAR * top]
         if not null:
             break
         for w in null:
@@ -287,10 +288,9 @@ def identification(J: np.ndarray, dof: int, params: list[Parameter] | None = Non
             directions.append(v)
             for j in np.flatnonzero(_involved(v)):
                 singular[j] = True
-                if params is not None:
-                    notes.setdefault(j, "not determined by these data: along " + _combination(v, params)
-                                     + " (fractions of the bounds' spans) the fit does not change, so its value is "
-                                     "only one of many that fit as well")
+                notes.setdefault(j, "not determined by these data: along " + _combination(v, params)
+                                 + " (fractions of the bounds' spans) the fit does not change, so its value is "
+                                 "only one of many that fit as well")
     exact = dof == 0
     if exact:
         for i in range(k):
