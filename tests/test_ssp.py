@@ -939,3 +939,26 @@ def test_a_scenario_with_a_system_exports_and_reads_back(tmp_path, decay, gain_f
     lines = [x for x in done.stderr.splitlines() if x.strip()]
     assert done.returncode == 2 and len(lines) == 1 and "is a bare SSD" in lines[0], done.stderr
     assert not (tmp_path / "bare.ssp").exists()
+
+
+def test_a_sweep_of_a_scenario_whose_fmus_come_from_its_system(tmp_path, decay):
+    """A sweep point keeps the duration of a scenario whose only FMUs are its `system:` SSP's (it was
+    dropped as for a mechanism-only point, and every point failed): each point equals the run of the
+    scenario with that speed."""
+    scenario = tmp_path / "only-system.yaml"
+    scenario.write_text(textwrap.dedent(f"""\
+        name: only-system
+        mechanism:
+          type: slider-crank
+          crank:  {{length: 50 mm, mass: 1 kg}}
+          rod:    {{length: 150 mm, mass: 1 kg}}
+          slider: {{mass: 1 kg}}
+        system: {decay.name}
+        drive: {{type: constant-speed, speed: 25 rad/s}}
+        simulation: {{duration: 0.5 s, output_step: 2 ms, master: fixed-step}}
+        """))
+    points = cosim.sweep(scenario, {"drive.speed": "20,25 rad/s"})
+    assert len(points) == 2 and all(p.error is None for p in points), [p.error for p in points]
+    direct = cosim.load(scenario).run()
+    at_25 = next(p for p in points if p.parameters["drive.speed"] == pytest.approx(25.0))
+    assert at_25.metrics and at_25.metrics == pytest.approx({k: direct.metrics[k] for k in at_25.metrics}, rel=1e-12)

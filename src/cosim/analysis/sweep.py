@@ -163,9 +163,9 @@ class SweepSetup:
             if isinstance(value, float) and key_dimension(key) == "angle":
                 value = f"{value!r} rad"  # a computed value is SI; a placement angle must say its unit
             merge_into(tree, path_override(key, value))
-        if tree.get("drive", {}).get("type") == "constant-speed" and not tree.get("fmus"):
-            # a prescribed mechanism-only point runs whole revolutions (simulation.cycles); a coupled one
-            # keeps its duration and output step, which its FMUs need to settle
+        if tree.get("drive", {}).get("type") == "constant-speed" and not tree.get("fmus") and not tree.get("system"):
+            # a prescribed mechanism-only point runs whole revolutions (simulation.cycles); a coupled one (FMUs
+            # of fmus: or of a system: SSP) keeps its duration and output step, which its FMUs need to settle
             sim = dict(tree.get("simulation") or {})
             sim.pop("duration", None)
             sim.pop("output_step", None)
