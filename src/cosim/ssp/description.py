@@ -314,6 +314,8 @@ class _Flat:
     edges: list[tuple[tuple[str, str], tuple[str, str], float, float, bool, str]] = field(default_factory=list)
     #: connectors of the systems by path ("" the root, "Sub" a subsystem)
     system_connectors: dict[str, dict[str, SspConnector]] = field(default_factory=dict)
+    #: values bound to systems' own connectors, by (system path, connector): passed on by connections
+    system_values: dict[tuple[str, str], SspParameter] = field(default_factory=dict)
 
 
 def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, archive: Path, beside: Path,
@@ -370,13 +372,20 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         if implementation not in ("any", "ModelExchange", "CoSimulation"):
             raise SspError(f"{where}: implementation {implementation!r}; expected any, ModelExchange or CoSimulation")
         flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint, implementation))
-    # a system's own bindings name "Element.variable" below it
+    # a system's own bindings name one of its connectors ("connector", OMSimulator's usual form, passed on
+    # by the connections from it), a subsystem's connector ("Sub.connector") or "Component.variable"
     for p in system_parameters:
         element, dot, variable = p.name.rpartition(".")
         target = f"{prefix}.{element}" if prefix and element else element
+        system_path = (f"{prefix}.{element}" if prefix else element) if element else prefix
+        if system_path in flat.system_connectors and variable in flat.system_connectors[system_path]:
+            # a higher level's binding overrides a lower one's (it is applied after the subsystem was read)
+            flat.system_values[(system_path, variable)] = p
+            continue
         owner = next((c for c in flat.components if c.name == target), None)
         if not dot or owner is None:
-            raise SspError(f"{p.where}: names no component of {_where(system)} (expected Component.variable)")
+            raise SspError(f"{p.where}: names no component of {_where(system)} nor a connector of it or of a "
+                           "subsystem (expected Component.variable, connector or Subsystem.connector)")
         i = flat.components.index(owner)
         flat.components[i] = SspComponent(owner.name, owner.source, owner.path, owner.connectors,
                                           owner.parameters + (SspParameter(variable, p.type, p.value, p.unit, p.where),),
@@ -396,7 +405,8 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
             element, connector = c.get(f"{role}Element"), c.get(f"{role}Connector")
             if not connector:
                 raise SspError(f"{where}: no {role}Connector")
-            path = prefix if element is None else (f"{prefix}.{element}" if prefix else element)
+            # an empty or absent element: a connector of the system itself (SSP 1.0, 5.3.5 ssd:Connection)
+            path = prefix if not element else (f"{prefix}.{element}" if prefix else element)
             ends.append((path, connector))
         flat.edges.append((ends[0], ends[1], factor, offset, suppress, where))
 
@@ -418,7 +428,8 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
     flat = _Flat()
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
     units = _units(root)
-    connections = _resolve(flat, units, _fmu_units(flat.components), what)
+    connections, passed = _resolve(flat, units, _fmu_units(flat.components), what)
+    components = [_with_passed(c, passed.get(c.name, [])) for c in flat.components]
     experiment = root.find("ssd:DefaultExperiment", NS)
     start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
     stop = _float(experiment, "stopTime", None, what) if experiment is not None else None
@@ -427,8 +438,24 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
     if cosim is not None:
         node = next((child for child in cosim if isinstance(child.tag, str)), None)
         scenario = node.text if node is not None else None
-    return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(flat.components), tuple(connections),
+    return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(components), tuple(connections),
                      units, start, stop, _step(root, what), scenario)
+
+
+def _with_passed(component: SspComponent, passed: list[SspParameter]) -> SspComponent:
+    """The component with the values its connectors receive from systems' connectors. A variable also
+    bound directly to another value is refused: which one holds is not written down anywhere."""
+    if not passed:
+        return component
+    direct = {p.name: p for p in component.parameters}
+    for p in passed:
+        other = direct.get(p.name)
+        if other is not None and (other.value, other.unit or None) != (p.value, p.unit or None):
+            raise SspError(f"{p.where} gives {component.name}.{p.name} the value {p.value!r}"
+                           f"{' ' + p.unit if p.unit else ''}, and {other.where} binds it to {other.value!r}"
+                           f"{' ' + other.unit if other.unit else ''}; bind it once")
+    return SspComponent(component.name, component.source, component.path, component.connectors,
+                        component.parameters + tuple(passed), component.step_hint, component.implementation)
 
 
 def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
@@ -449,12 +476,16 @@ def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
 
 
 def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[str, tuple[str, tuple | None]]],
-             what: str) -> list[SspConnection]:
+             what: str) -> tuple[list[SspConnection], dict[str, list[SspParameter]]]:
     """Component-to-component connections: each edge from a component's connector followed through the
     systems' own connectors (one level: at most three hops) to components' connectors, the linear
     transformations and unit conversions of each hop composed into one. A connector's unit is its own,
     else (a component's) its FMU variable's, else (a system's) that of the value flowing into it (none
-    when that hop suppresses the unit conversion)."""
+    when that hop suppresses the unit conversion).
+
+    A value bound to a system's own connector (OMSimulator's usual form of a parameter) is followed the
+    same way: each component connector it reaches gets it, transformed and converted, as a bound value
+    (a parameter's, or an input's start value): the second result, by component."""
     from ..fmi.plan import compatible, conversion
     components = {c.name: c for c in flat.components}
 
@@ -484,11 +515,19 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
             raise SspError(f"{where}: {start[0]}.{start[1]} is {a.type}, {end[0]}.{end[1]} is {b.type}: a type mismatch")
         outgoing.setdefault(start, []).append((end, b, factor, offset, suppress, where))
     out = []
+    passed: dict[str, list[SspParameter]] = {}
     for start in dict.fromkeys(e[0] for e in flat.edges):
-        if start[0] not in components:
+        bound = flat.system_values.get(start)
+        if start[0] not in components and bound is None:
             continue
+        if bound is not None:  # the bound value's unit, else its connector's
+            own = flat.system_connectors[start[0]][start[1]]
+            name = bound.unit or own.unit
+            first = (name, units[name].definition if name in units else None) if name else ("", None)
+        else:
+            first = unit_of(start, components[start[0]].connectors[start[1]])
         # (connector reached, the unit of the value there, the composed factor and offset, hops)
-        stack = [(start, unit_of(start, components[start[0]].connectors[start[1]]), 1.0, 0.0, 0)]
+        stack = [(start, first, 1.0, 0.0, 0)]
         while stack:
             node, (ua, da), k, o, hops = stack.pop(0)
             for end, b, factor, offset, suppress, where in outgoing.get(node, []):
@@ -505,8 +544,25 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                 # the linear transformation in the start connector's unit, then the unit conversion
                 k_hop, o_hop = factor * scale, offset * scale + shift
                 k_all, o_all = k_hop * k, k_hop * o + o_hop
-                if end[0] in components:
+                if end[0] in components and bound is not None:
+                    passed.setdefault(end[0], []).append(_passed(bound, end, (ub, db), k_all, o_all,
+                                                                  where.removeprefix(f"{what}: ")))
+                elif end[0] in components:
                     out.append(SspConnection(start, end, k_all, o_all, where))
                 elif hops < 3:
                     stack.append((end, (ub, db), k_all, o_all, hops + 1))
-    return out
+    return out, passed
+
+
+def _passed(bound: SspParameter, end: tuple[str, str], unit: tuple[str, tuple | None], factor: float,
+            offset: float, where: str) -> SspParameter:
+    """The value `bound` to a system's connector as it arrives at the component connector `end` (in the
+    unit there): factor * value + offset for a number; a Boolean, String or Enumeration only unchanged."""
+    value = bound.value
+    if (factor, offset) != (1.0, 0.0):
+        if bound.type not in FLOAT_TYPES + INTEGER_TYPES:
+            raise SspError(f"{bound.where}: {where} would transform or convert its {bound.type} value, which "
+                           "only numbers take")
+        value = factor * float(value) + offset
+    return SspParameter(end[1], bound.type if bound.type not in INTEGER_TYPES or value == bound.value else "Real",
+                        value, unit[0] or None, f"{bound.where}, passed on by {where}")

@@ -1,0 +1,154 @@
+"""SSP interoperability and messages that name the right thing (issue 34, items 12 and 13).
+
+Item 12: OMSimulator's usual way of passing parameters, a value bound to a system's own connector
+(ssd:ParameterBinding on the ssd:System) and passed on by a connection whose startElement is empty
+(SSP 1.0, 5.3.5: "if omitted, the connector is a connector of the system itself"), gives the numbers of
+the same value bound directly to the component, at the top level and one nesting level down.
+
+Item 13: bad input of several kinds is one line naming the user's file and the element or key, exit 2;
+never a traceback, never a temporary extraction, never the file's content."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import _c_fmu_fixture, run_cli
+import cosim
+from cosim.errors import InputError
+from test_ssp import component, connection, connector, decay_system, package, ssd
+
+integrator_fmu = _c_fmu_fixture("integrator_cs", "integrator_cs", "Integrator.fmu")
+gain_fmu = _c_fmu_fixture("gain_cs", "gain_cs", "Gain.fmu")
+
+MM = '<ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit>'
+
+
+def _binding(parameters: str) -> str:
+    """An inline parameter binding (on a system: its own connectors, or Element.variable below it)."""
+    return ('<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" '
+            f'name="p"><ssv:Parameters>{parameters}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>'
+            "</ssd:ParameterBinding></ssd:ParameterBindings>")
+
+
+def _real(name: str, value: float, unit: str | None = None) -> str:
+    return (f'<ssv:Parameter name="{name}"><ssv:Real value="{value!r}"'
+            f'{f" unit={chr(34)}{unit}{chr(34)}" if unit else ""}/></ssv:Parameter>')
+
+
+def _from_system(a: str, b: str, extra: str = "") -> str:
+    """A connection from the system's own connector `a` (startElement="", OMSimulator's form) to b."""
+    element, name = b.split(".")
+    return (f'<ssd:Connection startElement="" startConnector="{a}" endElement="{element}" endConnector="{name}"'
+            f"{extra}/>")
+
+
+def _on_system(text: str, connectors: str, parameters: str) -> str:
+    """The top-level ssd:System given its own connectors and a binding of values to them."""
+    own = f"<ssd:Connectors>{connectors}</ssd:Connectors>" if connectors else ""
+    return text.replace('<ssd:System name="loop">', '<ssd:System name="loop">' + own + _binding(parameters), 1)
+
+
+def _decay_parts(gain: str) -> str:
+    """The decay loop's components without parameters (the integrator's x0 and gain's k as connectors)."""
+    return (component("integrator", "resources/Integrator.fmu",
+                      connector("u", "input") + connector("x", "output") + connector("x0", "parameter"))
+            + gain)
+
+
+GAIN = component("gain", "resources/Gain.fmu", connector("u", "input") + connector("y", "output")
+                 + connector("k", "parameter"))
+LOOP = connection("integrator.x", "gain.u", 0.001) + connection("gain.y", "integrator.u")
+
+
+@pytest.fixture
+def files(integrator_fmu, gain_fmu) -> dict:
+    return {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu}
+
+
+@pytest.fixture
+def direct(tmp_path, files):
+    """The decay loop with k = -2 1/s and x0 = 2 m bound directly to the components."""
+    return cosim.run_ssp(package(tmp_path / "direct.ssp", decay_system(k=-2.0, x0=2.0), files))
+
+
+def test_a_value_bound_to_the_systems_connector_reaches_the_component(tmp_path, files, direct):
+    """k bound to the system's connector k_sys, x0 to x_start in mm (2000 mm, converted to the FMU's 2 m by
+    the connection's unit conversion): the numbers of the direct binding, bit for bit."""
+    text = ssd(_decay_parts(GAIN), LOOP + _from_system("k_sys", "gain.k") + _from_system("x_start", "integrator.x0"),
+               units=MM)
+    text = _on_system(text, connector("k_sys", "parameter") + connector("x_start", "parameter", "mm"),
+                      _real("k_sys", -2.0) + _real("x_start", 2000.0))
+    run = cosim.run_ssp(package(tmp_path / "system.ssp", text, files))
+    np.testing.assert_array_equal(run.series["integrator.x"], direct.series["integrator.x"])
+    np.testing.assert_array_equal(run.series["gain.y"], direct.series["gain.y"])
+    # the same with startElement absent (the other way SSP allows), and a linear transformation on the way
+    absent = text.replace('startElement="" startConnector="k_sys"', 'startConnector="k_sys"').replace(
+        _from_system("x_start", "integrator.x0"),
+        '<ssd:Connection startElement="" startConnector="x_start" endElement="integrator" endConnector="x0">'
+        '<ssc:LinearTransformation factor="2.0" offset="0"/></ssd:Connection>').replace(
+        _real("x_start", 2000.0), _real("x_start", 1000.0))
+    assert absent.count('startElement=""') == 1
+    again = cosim.run_ssp(package(tmp_path / "absent.ssp", absent, files))
+    np.testing.assert_array_equal(again.series["integrator.x"], direct.series["integrator.x"])
+
+
+@pytest.mark.parametrize("where", ["top", "nested"])
+def test_a_value_passed_into_a_subsystem_reaches_its_component(where, tmp_path, files, direct):
+    """The gain inside a subsystem with a parameter connector gain_k connected to gain.k: bound at the top
+    ("controller.gain_k", OMSimulator's Subsystem.connector) or in the subsystem itself ("gain_k"), or
+    passed from the top-level system's own connector into it: the numbers of the direct binding."""
+    inner = ('<ssd:System name="controller"><ssd:Connectors>' + connector("e", "input") + connector("f", "output")
+             + connector("gain_k", "parameter") + "</ssd:Connectors>"
+             + (_binding(_real("gain_k", -2.0)) if where == "nested" else "") + "<ssd:Elements>" + GAIN
+             + "</ssd:Elements><ssd:Connections>"
+             + '<ssd:Connection startConnector="e" endElement="gain" endConnector="u"/>'
+             + '<ssd:Connection startElement="gain" startConnector="y" endConnector="f"/>'
+             + _from_system("gain_k", "gain.k") + "</ssd:Connections></ssd:System>")
+    loop = connection("integrator.x", "controller.e", 0.001) + connection("controller.f", "integrator.u")
+    text = ssd(_decay_parts(inner), loop + _from_system("x_start", "integrator.x0"))
+    top = _real("x_start", 2.0) + (_real("controller.gain_k", -2.0) if where == "top" else "")
+    bound = _on_system(text, connector("x_start", "parameter"), top)
+    run = cosim.run_ssp(package(tmp_path / "nested.ssp", bound, files))
+    np.testing.assert_array_equal(run.series["integrator.x"], direct.series["integrator.x"])
+    np.testing.assert_array_equal(run.series["controller.gain.y"], direct.series["gain.y"])
+    if where == "top":  # two hops: the top's own connector k_sys -> controller.gain_k -> gain.k
+        relayed = _on_system(text.replace("</ssd:Connections></ssd:System><ssd:DefaultExperiment",
+                                          _from_system("k_sys", "controller.gain_k")
+                                          + "</ssd:Connections></ssd:System><ssd:DefaultExperiment"),
+                             connector("x_start", "parameter") + connector("k_sys", "parameter"),
+                             _real("x_start", 2.0) + _real("k_sys", -2.0))
+        assert relayed.count("k_sys") == 3
+        again = cosim.run_ssp(package(tmp_path / "relayed.ssp", relayed, files))
+        np.testing.assert_array_equal(again.series["controller.gain.y"], direct.series["gain.y"])
+
+
+def test_a_higher_levels_binding_overrides_the_subsystems(tmp_path, files):
+    """SSP applies a system's bindings over those below it: the top's controller.gain_k = -2 over the
+    subsystem's own gain_k = 5."""
+    from contextlib import ExitStack
+
+    from cosim.ssp import open_ssp
+    inner = ('<ssd:System name="controller"><ssd:Connectors>' + connector("gain_k", "parameter")
+             + "</ssd:Connectors>" + _binding(_real("gain_k", 5.0)) + "<ssd:Elements>" + GAIN
+             + "</ssd:Elements><ssd:Connections>" + _from_system("gain_k", "gain.k") + "</ssd:Connections></ssd:System>")
+    text = ssd(_decay_parts(inner), "")
+    with ExitStack() as stack:
+        read = open_ssp(package(tmp_path / "over.ssp", _on_system(text, "", _real("controller.gain_k", -2.0)), files),
+                        stack)
+        assert [(p.name, p.value) for p in read.component("controller.gain").parameters] == [("k", -2.0)]
+
+
+def test_a_variable_bound_twice_to_different_values_is_refused(tmp_path, files):
+    """A value through the system's connector and another bound directly to the same variable: which one
+    holds is written nowhere, so neither is taken silently."""
+    text = ssd(_decay_parts(component("gain", "resources/Gain.fmu", connector("u", "input") + connector("y", "output")
+                                      + connector("k", "parameter"), _real("k", -1.0))),
+               LOOP + _from_system("k_sys", "gain.k"))
+    text = _on_system(text, connector("k_sys", "parameter"), _real("k_sys", -2.0))
+    ssp = package(tmp_path / "twice.ssp", text, files)
+    with pytest.raises(InputError, match="bind it once"):
+        cosim.run_ssp(ssp)
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1 and str(ssp) in lines[0] and "gain.k" in lines[0], done.stderr
