@@ -10,6 +10,9 @@ never a traceback, never a temporary extraction, never the file's content."""
 
 from __future__ import annotations
 
+import zipfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -152,3 +155,68 @@ def test_a_variable_bound_twice_to_different_values_is_refused(tmp_path, files):
     done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1 and str(ssp) in lines[0] and "gain.k" in lines[0], done.stderr
+
+
+# ---------------------------------------------------------------------------- item 13: messages
+
+def _rewritten(fmu: Path, destination: Path, edit) -> Path:
+    """A copy of the FMU whose modelDescription.xml is edit(text)."""
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(destination, "w") as dst:
+        for entry in src.infolist():
+            data = src.read(entry)
+            if entry.filename == "modelDescription.xml":
+                data = edit(data.decode()).encode()
+            dst.writestr(entry, data)
+    return destination
+
+
+def _one_line(done, *words) -> str:
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+@pytest.fixture(scope="session")
+def tally_fmu(tmp_path_factory):
+    from conftest import build_c_fmu
+    return build_c_fmu("tally_cs", "tally_cs", tmp_path_factory.mktemp("tally") / "Tally.fmu")
+
+
+@pytest.mark.parametrize("version", ["1.0", "2.0"])
+def test_an_enumeration_given_by_item_name_is_its_items_value(version, tmp_path, tally_fmu):
+    """The tally's Integer offset declared an Enumeration (items low = 3, high = 7) and bound by item name
+    (ssv:Enumeration value="high", SSP's form): the total starts at 7, and an unknown item is one line."""
+    enum = _rewritten(tally_fmu, tmp_path / "Enum.fmu", lambda t: t.replace(
+        "<DefaultExperiment", '<TypeDefinitions><SimpleType name="Mode"><Enumeration><Item name="low" value="3"/>'
+        '<Item name="high" value="7"/></Enumeration></SimpleType></TypeDefinitions><DefaultExperiment').replace(
+        'description="total\'s start"><Integer start="0"/>', 'description="total\'s start"><Enumeration '
+        'declaredType="Mode" start="3"/>'))
+    from fmpy.validation import validate_fmu
+    assert validate_fmu(str(enum)) == []
+    text = ssd(component("tally", "resources/Tally.fmu", connector("total", "output", type_="Integer"),
+                         '<ssv:Parameter name="offset"><ssv:Enumeration value="high"/></ssv:Parameter>'),
+               "", stop=0.5, step=0.25, version=version)
+    run = cosim.run_ssp(package(tmp_path / "enum.ssp", text, {"resources/Tally.fmu": enum}))
+    np.testing.assert_array_equal(run.series["tally.total"], [7, 7, 7])
+    bad = package(tmp_path / "bad.ssp", text.replace('value="high"', 'value="medium"'), {"resources/Tally.fmu": enum})
+    done = run_cli("run", str(bad), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    _one_line(done, str(bad), "parameter 'offset'", "tally.offset", "'high'", "'low'", "'medium'")
+
+
+def test_a_binary_value_is_refused_as_binary_not_as_the_wrong_type(tmp_path, bouncing_ball3_fmu):
+    """An FMI 3 Binary parameter bound to an ssv:Binary value: cosim does not set Binary variables, and
+    the line says so (it said 'a parameter of the wrong type')."""
+    binary = _rewritten(bouncing_ball3_fmu, tmp_path / "Binary.fmu", lambda t: t.replace(
+        "</ModelVariables>", '<Binary name="blob" valueReference="99" causality="parameter" variability="fixed">'
+        '<Start value="00"/></Binary></ModelVariables>'))
+    text = ssd(component("ball", "resources/Ball.fmu", connector("h", "output"),
+                         '<ssv:Parameter name="blob"><ssv:Binary value="0a0b"/></ssv:Parameter>'),
+               "", stop=0.1, step=0.01)
+    ssp = package(tmp_path / "binary.ssp", text, {"resources/Ball.fmu": binary})
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    line = _one_line(done, str(ssp), "parameter 'blob'", "ball.blob", "does not set Binary variables")
+    assert "wrong type" not in line

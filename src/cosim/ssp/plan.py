@@ -12,7 +12,7 @@ from pathlib import Path
 from ..errors import FMUError
 from ..fmi.description import FMU
 from ..fmi.plan import compatible, conversion
-from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING
+from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
 
@@ -112,10 +112,18 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
                     raise SspError(f"{p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality} of {c.name!r}, which a parameter cannot set")
+                if info.type == "Binary":
+                    raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, a {info.type} variable: "
+                                   "cosim does not set Binary variables (FMI 3 Binary); leave it at its start")
                 if info.kind not in _TAKES or p.type not in _TAKES[info.kind]:
                     raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
                                    f"{info.type} variable (a parameter of the wrong type)")
                 value = p.value
+                if info.kind in (INTEGER, BOOLEAN, STRING):  # an Enumeration item by name, a range
+                    try:
+                        value = scenario_value(value, info.type, info.items)
+                    except ValueError as exc:
+                        raise SspError(f"{p.where}: {c.name}.{p.name}: {exc}") from None
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
                     definition = _definition(system, p.unit)
                     if not compatible(p.unit, info.unit, definition, info.unit_base):
