@@ -11,6 +11,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "cosim"
 #: layer of every top-level room; a module may import only rooms of a lower or equal layer
 LAYERS = {
     "errors": 0, "atomic": 0, "cache": 0, "units": 0, "plotting": 0, "progress": 0, "version": 0, "spring_materials": 0,
+    "safezip": 0,
     "mechanism": 1, "drives": 1, "gas": 1, "fmu_build": 1,
     "scenario": 2, "fmi": 2, "ssp": 2,
     "results": 3,

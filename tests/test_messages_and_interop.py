@@ -220,3 +220,111 @@ def test_a_binary_value_is_refused_as_binary_not_as_the_wrong_type(tmp_path, bou
     assert done.returncode == 2
     line = _one_line(done, str(ssp), "parameter 'blob'", "ball.blob", "does not set Binary variables")
     assert "wrong type" not in line
+
+
+def _copy(fmu: Path, destination: Path, keep) -> Path:
+    """A copy of the FMU archive: keep(name, data) gives each entry's new bytes, None to leave it out;
+    `extra` entries (name -> bytes or ZipInfo, bytes) after them."""
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(destination, "w") as dst:
+        for entry in src.infolist():
+            data = keep(entry.filename, src.read(entry))
+            if data is not None:
+                dst.writestr(entry, data)
+    return destination
+
+
+FMI1 = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="1.0" modelName="Old" modelIdentifier="gain_cs" guid="{7c6f3a52-1b8e-4c1e-9a55-0c0ffee00099}"
+  numberOfContinuousStates="0" numberOfEventIndicators="0">
+  <ModelVariables><ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable></ModelVariables>
+  <Implementation><CoSimulation_StandAlone><Capabilities canHandleVariableCommunicationStepSize="true"/>
+  </CoSimulation_StandAlone></Implementation>
+</fmiModelDescription>
+"""
+
+
+def _scenario(tmp_path: Path, fmu: Path) -> Path:
+    """A scenario coupling `fmu` (as `g`) to the conftest slider-crank."""
+    from conftest import MECHANISM_YAML
+    path = tmp_path / "s.yaml"
+    path.write_text("name: s\n" + MECHANISM_YAML + f"fmus:\n  g: {{path: {fmu}}}\n"
+                    "drive: {type: constant-speed, speed: 25 rad/s}\nsimulation: {duration: 0.1 s}\n")
+    return path
+
+
+@pytest.mark.parametrize("case, words", [
+    ("FMI 1.0", ["FMI 1.0 is not supported (FMI 2.0 and 3.0 are)"]),
+    ("not valid", ['The unit "furlong" of variable "k" (line 13) is not defined; The unit "parsec" of variable "u"']),
+])
+def test_an_fmu_cosim_cannot_read_is_named_with_the_whole_reason(case, words, tmp_path, gain_fmu, integrator_fmu):
+    """An FMI 1.0 FMU is refused as such (it failed later, at `undefined symbol: fmi2CancelStep`); an FMU
+    that fails fmpy's validation gives every problem on the one line (the line held fmpy's heading only):
+    in a scenario and as an SSP component, exit 2."""
+    if case == "FMI 1.0":
+        bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: FMI1.encode() if n == "modelDescription.xml" else d)
+    else:
+        bad = _rewritten(gain_fmu, tmp_path / "Bad.fmu", lambda t: t.replace('unit="1/s"/>', 'unit="furlong"/>').replace(
+            'start="0" unit="m"', 'start="0" unit="parsec"'))
+    scenario = _scenario(tmp_path, bad)
+    done = run_cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    _one_line(done, str(scenario), "fmus.g.path", *words)
+    ssp = package(tmp_path / "bad.ssp", decay_system(), {"resources/Integrator.fmu": integrator_fmu,
+                                                          "resources/Gain.fmu": bad})
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    line = _one_line(done, str(ssp), "component 'gain' (resources/Gain.fmu)", *words)
+    assert "cosim-ssp-" not in line
+
+
+@pytest.mark.parametrize("case, code, words", [
+    ("no binary", 2, "has no binary for this platform"),
+    ("broken binary", 1, "cannot instantiate: Failed to load shared library binaries/"),
+])
+def test_an_ssp_components_binary_is_named_by_the_package(case, code, words, tmp_path, gain_fmu, integrator_fmu):
+    """An FMU of the package without a binary for this platform is refused before the run (exit 2); one
+    whose binary cannot be loaded fails the run (exit 1): both named by the .ssp and the component, never
+    by the temporary extractions (cosim-ssp-..., cosim-gain-...)."""
+    if case == "no binary":
+        bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: None if n.startswith("binaries/") else d)
+    else:
+        bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: b"\x7fELF, not a library" if n.endswith(".so") else d)
+    ssp = package(tmp_path / "bad.ssp", decay_system(), {"resources/Integrator.fmu": integrator_fmu,
+                                                          "resources/Gain.fmu": bad})
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    assert done.returncode == code
+    line = _one_line(done, f"{ssp}: component 'gain' (resources/Gain.fmu)", words)
+    import tempfile
+    rest = line.replace(str(ssp), "")
+    assert "cosim-ssp-" not in rest and "cosim-gain-" not in rest and tempfile.gettempdir() not in rest, line
+
+
+@pytest.mark.parametrize("case", ["a symbolic link", "a file written through as a folder", "zip-slip"])
+def test_an_unsafe_fmu_archive_is_refused_naming_the_entry(case, tmp_path, gain_fmu, integrator_fmu):
+    """An FMU whose entries would write through a symlinked name (a link entry 'binaries' then
+    'binaries/linux64/...'), through a file named like a folder, or outside its folder: exit 2 naming the
+    FMU and the entry before anything is extracted (it was exit 1 with an errno text), in a scenario and
+    in an SSP package; nothing is written outside."""
+    bad = tmp_path / "Bad.fmu"
+    with zipfile.ZipFile(gain_fmu) as src, zipfile.ZipFile(bad, "w") as dst:
+        if case == "a symbolic link":
+            link = zipfile.ZipInfo("binaries")
+            link.external_attr = (0o120777 << 16)
+            dst.writestr(link, str(tmp_path / "elsewhere"))
+        elif case == "a file written through as a folder":
+            dst.writestr("binaries", b"a file")
+        else:
+            dst.writestr("../../escaped.txt", b"outside")
+        for entry in src.infolist():
+            dst.writestr(entry, src.read(entry))
+    entry = "'../../escaped.txt'" if case == "zip-slip" else "'binaries'"
+    scenario = _scenario(tmp_path, bad)
+    done = run_cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    _one_line(done, str(scenario), "fmus.g.path", f"{bad}: archive entry {entry}", "refused")
+    ssp = package(tmp_path / "bad.ssp", decay_system(), {"resources/Integrator.fmu": integrator_fmu,
+                                                          "resources/Gain.fmu": bad})
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    _one_line(done, str(ssp), "component 'gain' (resources/Gain.fmu)", f"archive entry {entry}")
+    assert not (tmp_path / "elsewhere").exists() and not (tmp_path.parent / "escaped.txt").exists()

@@ -162,9 +162,10 @@ def cmd_run(args: argparse.Namespace, package: Path | None = None) -> int:
                 return cmd_ssp_run(args, system)
             package, args.scenario = Path(args.scenario), str(scenario)
             return cmd_run(args, package)
-    if args.stop is not None or args.step is not None:
-        raise InputError(f"{args.scenario}: --stop and --step are for an SSP system; a scenario sets "
-                         "simulation.duration and its steps")
+    if args.stop is not None or args.step is not None:  # named as the user gave it (not the package's kept YAML)
+        raise InputError(f"{package or args.scenario}: {'--stop' if args.stop is not None else '--step'} is for an "
+                         f"SSP system; {'this package keeps a cosim scenario, whose' if package else 'a scenario sets'} "
+                         f"simulation.duration and its steps{' govern' if package else ''}")
     from .report.published import verdict_lines
     from .results.files import (RUN_FILES, check_out_dir, exclusive, refuse_overwriting_inputs, results_folder,
                                 safe_file_name, summary_dict, write_results)

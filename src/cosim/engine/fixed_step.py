@@ -318,6 +318,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
 
     from ..results.metrics import Window
     from ..results.run import Run
+    from ..ssp.plan import named_by_package
     from .samples import first_non_finite
     system = plan.system
     stop = system.stop_time if stop is None else stop
@@ -342,6 +343,8 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                                       stop, step, order, factors=factors, texts=texts)
     except ValueError as exc:  # a bound of the run (its step count): the file named
         raise ValueError(f"{system.path}: {exc}") from None
+    except FMUError as exc:  # named by the package and the component, not the temporary extraction
+        raise named_by_package(exc, system) from None
     status, message = 0, "complete"
     names = list(series)
     bad = first_non_finite(np.column_stack([series[n] for n in names])) if names else None

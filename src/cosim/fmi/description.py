@@ -11,11 +11,13 @@ import hashlib
 import os
 import shutil
 import tempfile
+import zipfile
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FMUError
+from ..safezip import archive_problem, extract
 
 
 def file_sha256(path: Path) -> str:
@@ -165,6 +167,27 @@ def _bound(variable, declared, side: str) -> float | None:
     return None
 
 
+def _archive_problem(path: Path) -> str | None:
+    """The FMU archive's first unsafe entry (cosim.safezip: zip-slip, a link, a name that runs through
+    another entry, a bomb), None when it is safe or not a zip (fmpy then says what it is)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return archive_problem(archive)
+    except (zipfile.BadZipFile, OSError):
+        return None
+
+
+def _reason(exc: Exception) -> str:
+    """Why fmpy could not read a model description, whole and on one line: fmpy's ValidationError lists
+    its problems one a line (they are joined with '; '), another error is its text with its lines joined."""
+    problems = getattr(exc, "problems", None)
+    if problems:
+        text = "modelDescription.xml is not valid: " + "; ".join(" ".join(str(p).split()).rstrip(".") for p in problems)
+    else:
+        text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 2000 else text[:2000] + " ..."
+
+
 class FMU:
     """An FMU archive: its model description and extracted binaries. Close it to clean up."""
 
@@ -191,11 +214,17 @@ class FMU:
         self.name = name or self.path.stem
         if not self.path.is_file():
             raise FMUError(self.name, f"file not found: {self.path}")
+        problem = _archive_problem(self.path)
+        if problem:
+            raise FMUError(self.name, f"{self.path}: {problem}; refused, nothing extracted")
         try:
             self.description = _model_description(self.path)
         except Exception as exc:
-            raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None
+            raise FMUError(self.name, f"cannot read {self.path}: {_reason(exc)}") from None
         md = self.description
+        if not str(md.fmiVersion).startswith(("2.", "3.")):
+            raise FMUError(self.name, f"{self.path} is an FMI {md.fmiVersion} FMU: FMI {md.fmiVersion} is not "
+                           "supported (FMI 2.0 and 3.0 are)")
         self.fmi_version = md.fmiVersion.split(".")[0]
         definitions = {}
         for u in getattr(md, "unitDefinitions", None) or []:
@@ -279,9 +308,12 @@ class FMU:
         if self._dir is None:
             self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{self.name}-"))
             try:
-                shutil.unpack_archive(str(self.path), str(self._dir), "zip")
+                with zipfile.ZipFile(self.path) as archive:
+                    problem = extract(archive, self._dir)
             except Exception as exc:
                 raise FMUError(self.name, f"cannot extract {self.path}: {exc}") from None
+            if problem:
+                raise FMUError(self.name, f"{self.path}: {problem}; refused")
         return self._dir
 
     def close(self) -> None:

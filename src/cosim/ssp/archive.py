@@ -1,24 +1,20 @@
 """Opening an SSP package (a zip) or a bare SystemStructure.ssd, safely.
 
 An `.ssp` is extracted into a folder of the caller's (a temporary work folder): every entry is checked
-first, and one that would land outside it (an absolute path, a `..` part, a drive letter: zip-slip),
-a link, or an archive beyond the bounds below is refused before anything is written. XML is parsed
-without a DTD, entities or network (an entity bomb or an external entity is refused, never expanded).
+first (cosim.safezip), and one that would land outside it (an absolute path, a `..` part, a drive
+letter: zip-slip), a link, a name that runs through another entry, or an archive beyond safezip's bounds
+is refused before anything is written. XML is parsed without a DTD, entities or network (an entity
+bomb or an external entity is refused, never expanded).
 """
 
 from __future__ import annotations
 
-import stat
 import zipfile
-from pathlib import Path, PurePosixPath
+from pathlib import Path
 
 from ..errors import InputError
+from ..safezip import extract
 
-#: bounds of an SSP archive: entries, bytes of one entry and of all, and the expansion of one entry
-MAX_ENTRIES = 10_000
-MAX_ENTRY_BYTES = 2 * 2 ** 30
-MAX_TOTAL_BYTES = 4 * 2 ** 30
-MAX_RATIO = 200
 #: an XML file of an SSP (SSD, SSV) larger than this is refused before it is read
 MAX_XML_BYTES = 20_000_000
 
@@ -27,45 +23,17 @@ class SspError(InputError):
     """An SSP file cannot be read or honoured; the message names the file and the element (exit 2)."""
 
 
-def _entry_problem(info: zipfile.ZipInfo) -> str | None:
-    name = info.filename
-    path = PurePosixPath(name.replace("\\", "/"))
-    if name.startswith(("/", "\\")) or (len(name) > 1 and name[1] == ":") or ".." in path.parts:
-        return "would be written outside the archive's folder (zip-slip)"
-    mode = info.external_attr >> 16
-    if stat.S_ISLNK(mode):
-        return "is a symbolic link"
-    if info.file_size > MAX_ENTRY_BYTES:
-        return f"holds {info.file_size} bytes (at most {MAX_ENTRY_BYTES})"
-    if info.compress_size and info.file_size > 100 * 2 ** 20 and info.file_size / info.compress_size > MAX_RATIO:
-        return f"expands {info.file_size / info.compress_size:.0f}-fold (a zip bomb)"
-    return None
-
-
 def extract_ssp(path: Path, folder: Path) -> Path:
-    """Extract the SSP archive `path` into `folder` (checked entry by entry first); returns the folder."""
+    """Extract the SSP archive `path` into `folder` (checked entry by entry first, cosim.safezip);
+    returns the folder."""
     try:
         archive = zipfile.ZipFile(path)
     except (zipfile.BadZipFile, OSError) as exc:
         raise SspError(f"{path}: not an SSP archive (zip): {exc}") from None
     with archive:
-        entries = archive.infolist()
-        if len(entries) > MAX_ENTRIES:
-            raise SspError(f"{path}: {len(entries)} archive entries (at most {MAX_ENTRIES})")
-        total = sum(e.file_size for e in entries)
-        if total > MAX_TOTAL_BYTES:
-            raise SspError(f"{path}: the archive expands to {total} bytes (at most {MAX_TOTAL_BYTES})")
-        for e in entries:
-            problem = _entry_problem(e)
-            if problem:
-                raise SspError(f"{path}: archive entry {e.filename!r} {problem}; refused, nothing extracted")
-        root = folder.resolve()
-        for e in entries:
-            target = (root / e.filename.replace("\\", "/")).resolve()
-            if root not in target.parents and target != root:
-                raise SspError(f"{path}: archive entry {e.filename!r} would be written outside the archive's "
-                               "folder (zip-slip); refused")
-        archive.extractall(root)
+        problem = extract(archive, folder)
+    if problem:
+        raise SspError(f"{path}: {problem}; refused, nothing extracted")
     if not (folder / "SystemStructure.ssd").is_file():
         raise SspError(f"{path}: no SystemStructure.ssd at the top of the archive (SSP 1.0, 7.1)")
     return folder

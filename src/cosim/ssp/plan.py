@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..errors import FMUError
 from ..fmi.description import FMU
-from ..fmi.plan import compatible, conversion
+from ..fmi.plan import _platforms, compatible, conversion
 from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
@@ -79,6 +79,11 @@ def plan_ssp(system: SspSystem) -> SspPlan:
             if not fmu.supports_co_simulation:
                 raise SspError(f"{what}: component {c.name!r} ({c.source}) has no Co-Simulation interface; the "
                                "fixed-step master steps Co-Simulation FMUs")
+            platforms = _platforms(c.path)
+            import fmpy
+            if fmpy.platform not in platforms and fmpy.platform_tuple not in platforms:
+                raise SspError(f"{what}: component {c.name!r} ({c.source}) has no binary for this platform "
+                               f"({fmpy.platform}); it has {sorted(p for p in platforms if p != 'c-code') or 'none'}")
             plan.fmus[c.name] = c.path
             if c.step_hint is not None:
                 plan.step_hints[c.name] = c.step_hint
@@ -172,6 +177,20 @@ def plan_ssp(system: SspSystem) -> SspPlan:
         for fmu in descriptions.values():
             fmu.close()
     return plan
+
+
+def named_by_package(exc: FMUError, system: SspSystem) -> FMUError:
+    """An FMU's failure in a run of the system, named by the package and the component's source in it:
+    the temporary extractions (the package's, the FMU's own) are left out of the message."""
+    import re
+    text = str(exc).removeprefix(f"FMU {exc.fmu!r}: ")
+    text = re.sub(re.escape(tempfile.gettempdir().rstrip("/")) + r"/cosim-[^/\s]*?-[A-Za-z0-9_]{8}/", "", text)
+    text = text.replace(str(system.folder) + "/", "")
+    component = next((c for c in system.components if c.name == exc.fmu), None)
+    named = FMUError(exc.fmu, text)
+    named.args = (f"{system.path}: component {exc.fmu!r}" + (f" ({component.source})" if component else "")
+                  + f": {text}",)
+    return named
 
 
 def _definition(system: SspSystem, unit: str) -> tuple | None:
