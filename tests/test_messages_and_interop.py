@@ -328,3 +328,22 @@ def test_an_unsafe_fmu_archive_is_refused_naming_the_entry(case, tmp_path, gain_
     assert done.returncode == 2
     _one_line(done, str(ssp), "component 'gain' (resources/Gain.fmu)", f"archive entry {entry}")
     assert not (tmp_path / "elsewhere").exists() and not (tmp_path.parent / "escaped.txt").exists()
+
+
+def test_a_file_that_is_not_a_spline_is_named_with_its_line_never_its_content(tmp_path):
+    """`load.file: /etc/passwd`-like: one line naming the file and the line (and what the row holds in
+    words), never the text of the row."""
+    from conftest import MECHANISM_YAML
+    secret = "root:x:0:0:root:/root:/bin/bash"
+    (tmp_path / "passwd").write_text(secret + "\ndaemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin\n")
+    (tmp_path / "nan.csv").write_text("0,1\n90,nan\n180,1\n270,1\n")
+    for name, line in (("passwd", 1), ("nan.csv", 2)):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text("name: s\n" + MECHANISM_YAML + f"load: {{type: spline, file: {name}}}\n"
+                        "drive: {type: constant-speed, speed: 25 rad/s}\nsimulation: {duration: 0.1 s}\n")
+        done = run_cli("run", str(path), "--out", str(tmp_path / "out"))
+        assert done.returncode == 2
+        text = _one_line(done, "load.file", f"{tmp_path / name}:{line}: expected")
+        rest = text.replace(str(tmp_path), "")
+        assert "root" not in rest and "daemon" not in rest and "bin" not in rest and "nan," not in rest, text
+        assert done.stdout == ""

@@ -51,13 +51,15 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
             # one header row of names is allowed before the data (angle_deg,force_N); any other row that is
             # not two numbers is an error, never a dropped point
             if angles or header_seen or not _is_header(row):
+                # what the row is, never its text (the file may be anything: load.file: /etc/passwd)
                 raise LoadFileError(f"{path}:{lineno}: expected two numbers 'angle_deg,force_N'"
                                     f"{'' if angles or header_seen else ' or one header row of column names'}, "
-                                    f"got {row!r}") from None
+                                    f"got {_shape(row)}; is it a force-spline CSV?") from None
             header_seen = True
             continue
         if not (np.isfinite(angle) and np.isfinite(force)):
-            raise LoadFileError(f"{path}:{lineno}: expected finite numbers, got {row!r}")
+            raise LoadFileError(f"{path}:{lineno}: expected finite numbers, got "
+                                f"{'an angle' if not np.isfinite(angle) else 'a force'} of {angle if not np.isfinite(angle) else force}")
         angles.append(angle)
         forces.append(force)
     if len(angles) < 4:
@@ -66,6 +68,19 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     if np.any(np.diff(a) <= 0) or a[-1] - a[0] > 360.0:
         raise LoadFileError(f"{path}: angles must increase strictly and span at most 360 deg")
     return a, f
+
+
+def _shape(row: list[str]) -> str:
+    """What a CSV row that is not two numbers holds, in words (its text is not repeated)."""
+    fields = len(row)
+    numbers = 0
+    for field in row:
+        try:
+            float(field)
+            numbers += 1
+        except ValueError:
+            pass
+    return f"a row of {fields} field{'s' if fields != 1 else ''}, {numbers} of them number{'s' if numbers != 1 else ''}"
 
 
 def _is_header(row: list[str]) -> bool:
