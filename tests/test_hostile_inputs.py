@@ -495,8 +495,8 @@ def test_a_sweep_whose_last_dask_worker_dies_keeps_what_finished(tmp_path, monke
         lines = [line for line in proc.stderr.splitlines() if "error" in line]
         assert len(lines) == 1 and "point(s) failed" in lines[0] and "no live worker for 3 s" in lines[0], proc.stderr
         with open(tmp_path / "o" / "sweep.csv") as fh:
-            rows = list(csv.reader(line for line in fh if not line.startswith("#")))
-        assert 1 < len(rows) < 4002  # the finished points (and the header), not all 4002
+            rows = [r for r in csv.DictReader(fh) if r["status"] == "ok"]
+        assert 0 < len(rows) < 4001  # the finished points, not all 4001 (the lost ones' rows say failed)
     finally:
         for p in (worker, scheduler):
             p.kill()

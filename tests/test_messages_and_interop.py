@@ -347,3 +347,22 @@ def test_a_file_that_is_not_a_spline_is_named_with_its_line_never_its_content(tm
         rest = text.replace(str(tmp_path), "")
         assert "root" not in rest and "daemon" not in rest and "bin" not in rest and "nan," not in rest, text
         assert done.stdout == ""
+
+
+def test_a_sweep_with_a_failed_point_says_so_in_its_exit_and_its_rows(tmp_path):
+    """A failed point was a `cosim: error:` line under exit 0: now exit 1 (not every point ran), a note
+    saying so, and the point's row in sweep.csv with status failed and the reason."""
+    import csv
+
+    from conftest import ROOT
+    out = tmp_path / "sweep"
+    done = run_cli("sweep", str(ROOT / "scenarios/chapter3/table-3.1-scotch-yoke.yaml"), "--param",
+                   "mechanism.crank.length=-1,25mm", "--param", "drive.speed=25rad/s", "--variant", "resonance",
+                   "--out", str(out), "--workers", "1", "-q")
+    assert done.returncode == 1, done.stderr
+    assert "1 of 2 points failed" in done.stderr and "Traceback" not in done.stderr
+    with open(out / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["status"] for r in rows] == ["failed", "ok"]
+    assert rows[0]["reason"] and rows[0]["torque_rms"] == "" and float(rows[1]["torque_rms"]) > 0
+    assert float(rows[0]["mechanism.crank.length"]) == -0.001 and float(rows[1]["mechanism.crank.length"]) == 0.025

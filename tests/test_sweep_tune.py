@@ -36,11 +36,18 @@ def test_sweep_cli_table_and_failed_points(tmp_path):
     out = tmp_path / "sweep"
     proc = run_cli("sweep", str(SC), "--param", "drive.speed=20:30:5rad/s", "--param",
                    "mechanism.rod.length=40,150mm", "--out", str(out), "--workers", "2", "-q")
-    # rod 40 mm is shorter than the crank: those points fail, are reported, and stay out of the table
-    assert proc.returncode == 0, proc.stderr
+    # rod 40 mm is shorter than the crank: those points fail, are reported, and their rows say failed and
+    # why; the exit code says not every point ran
+    assert proc.returncode == 1, proc.stderr
     assert "must be longer than crank.length" in proc.stderr and "Traceback" not in proc.stderr
-    rows = read_csv(out / "sweep.csv")
-    assert len(rows) == 3 * 3  # 3 variants x 3 speeds x the valid rod length
+    assert "9 of 18 points failed" in proc.stderr
+    table = read_csv(out / "sweep.csv")
+    failed = [r for r in table if r["status"] == "failed"]
+    assert len(table) == 18 and len(failed) == 9
+    assert all(float(r["mechanism.rod.length"]) == pytest.approx(0.04) and r["torque_rms"] == ""
+               and "must be longer than crank.length" in r["reason"] for r in failed)
+    rows = [r for r in table if r["status"] == "ok"]
+    assert len(rows) == 3 * 3 and all(r["reason"] == "" for r in rows)  # 3 variants x 3 speeds x the valid rod length
     assert {r["variant"] for r in rows} == {"conventional", "resonance", "resonance-case2"}
     assert all(float(r["mechanism.rod.length"]) == pytest.approx(0.15) for r in rows)
     at25 = [r for r in rows if float(r["drive.speed"]) == 25 and r["variant"] == "conventional"][0]

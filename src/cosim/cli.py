@@ -286,7 +286,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"{len(results) - len(failed)} of {len(results)} points in {time.perf_counter() - started:.2f} s; "
               f"wrote {', '.join(str(f) for f in files)}")
-    return EXIT_FAILED if len(failed) == len(results) or any(r.lost for r in failed) else EXIT_OK
+    if failed:  # exit 1: the table is not the whole grid (its failed rows say so and why)
+        print(f"cosim: note: {setup.path}: {len(failed)} of {len(results)} points failed; their rows in "
+              f"{files[0]} have status failed and the reason (exit 1: not every point ran)", file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
 
 
 def cmd_tune(args: argparse.Namespace) -> int:

@@ -21,18 +21,46 @@ def swept_parameters(results: list[PointResult]) -> list[str]:
 
 
 def sweep_rows(results: list[PointResult]) -> tuple[list[str], list[dict]]:
+    """The table: one row per point and variant, in grid order, its `status` "ok" or "failed" (a failed
+    point's row has its parameters, as SI values where they read as quantities, no metrics, and its
+    `reason`): a table with holes says where they are."""
     ok = [r for r in results if r.error is None]
     metrics = list(dict.fromkeys(k for r in ok for k in r.metrics))
-    rows = [{"variant": r.point.variant, **r.parameters, **r.metrics} for r in ok]
-    return ["variant", *swept_parameters(results), *metrics], rows
+    params = swept_parameters(results) or list(dict.fromkeys(k for r in results for k, _ in r.point.overrides))
+    rows = []
+    for r in results:
+        if r.error is None:
+            rows.append({"variant": r.point.variant, **r.parameters, **r.metrics, "status": "ok", "reason": ""})
+        else:
+            given = {k: _si(v) for k, v in r.point.overrides}
+            rows.append({"variant": r.point.variant, **{k: given.get(k) for k in params}, "status": "failed",
+                         "reason": " ".join(r.error.split())})
+    failed = any(r.error is not None for r in results)
+    return ["variant", *params, *metrics, "status", *(["reason"] if failed else [])], rows
+
+
+def _si(value) -> float | None:
+    """A grid value (a number, SI, or a quantity string) in SI base units; None when it does not read."""
+    from ..units import parse_quantity
+    try:
+        quantity = parse_quantity(value, "a grid value")
+    except Exception:
+        return None
+    if isinstance(quantity, float):
+        return quantity
+    try:
+        return float(quantity.to_base_units().magnitude)
+    except Exception:
+        return None
 
 
 def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[str]) -> list[Path]:
-    """Write the table of every metric per successful point and variant, and the plot; returns the files."""
+    """Write the table (sweep_rows: every metric per point and variant, failed points marked) and the plot
+    of the points that ran; returns the files."""
     out_dir = Path(out_dir)
     columns, rows = sweep_rows(results)
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n", extrasaction="ignore")
     writer.writeheader()
     for row in rows:
         writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
@@ -47,14 +75,15 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
         fd, name = tempfile.mkstemp(prefix=".sweep.parquet.", suffix=".tmp", dir=out_dir)
         os.close(fd)
         try:
-            pq.write_table(pa.Table.from_pylist(rows), name)
+            pq.write_table(pa.Table.from_pylist([{c: row.get(c) for c in columns} for row in rows]), name)
             publish(name, out_dir / "sweep.parquet")
         except BaseException:
             Path(name).unlink(missing_ok=True)
             raise
         written.append(out_dir / "sweep.parquet")
-    if rows:
-        written.append(plot_sweep(out_dir / "sweep.png", swept_parameters(results), rows, plot_metrics))
+    ran = [row for row in rows if row["status"] == "ok"]
+    if ran:
+        written.append(plot_sweep(out_dir / "sweep.png", swept_parameters(results), ran, plot_metrics))
     return written
 
 
