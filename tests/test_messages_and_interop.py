@@ -366,3 +366,21 @@ def test_a_sweep_with_a_failed_point_says_so_in_its_exit_and_its_rows(tmp_path):
     assert [r["status"] for r in rows] == ["failed", "ok"]
     assert rows[0]["reason"] and rows[0]["torque_rms"] == "" and float(rows[1]["torque_rms"]) > 0
     assert float(rows[0]["mechanism.crank.length"]) == -0.001 and float(rows[1]["mechanism.crank.length"]) == 0.025
+
+
+def test_a_study_finds_its_scenarios_outside_the_checkout_root(tmp_path, monkeypatch):
+    """Run from another folder, a study reads the checkout's scenarios/<study> (it looked in src/scenarios);
+    where they are nowhere, one line names both places, exit 2, before any work."""
+    from conftest import ROOT
+    from cosim.report.studies import study_builder
+    from cosim.report.studies.common import scenarios_dir
+    monkeypatch.chdir(tmp_path)
+    assert scenarios_dir("chapter4") == ROOT / "scenarios" / "chapter4"
+    import cosim.report.studies.chapter4 as chapter4
+    monkeypatch.setattr(chapter4, "SCENARIOS", tmp_path / "nowhere" / "chapter4")
+    with pytest.raises(InputError, match="scenarios are in neither"):
+        study_builder("chapter4")
+    done = run_cli("study", "chapter4", "--out", str(tmp_path / "report"), cwd=tmp_path)
+    assert done.returncode == 2
+    _one_line(done, "cosim study chapter4", str(tmp_path / "nowhere" / "chapter4"), str(tmp_path / "scenarios"))
+    assert not (tmp_path / "report").exists()

@@ -19,5 +19,14 @@ STUDIES: dict[str, str] = {
 
 
 def study_builder(name: str) -> Callable[..., object]:
-    """The `build` function of a registered study."""
-    return import_module(STUDIES[name]).build
+    """The `build` function of a registered study; InputError (before any work) when its scenarios are
+    neither in the working directory's scenarios/ nor in the checkout's (an installed package has none)."""
+    from pathlib import Path
+
+    from ...errors import InputError
+    module = import_module(STUDIES[name])
+    folder = getattr(module, "SCENARIOS", None)
+    if folder is not None and not Path(folder).is_dir():
+        raise InputError(f"cosim study {name}: its scenarios are in neither {Path.cwd() / 'scenarios' / name} nor "
+                         f"{folder}; run it in the cosim checkout (the repository's scenarios/ folder)")
+    return module.build

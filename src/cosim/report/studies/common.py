@@ -18,9 +18,11 @@ __all__ = ["Checks", "StudyReport", "last_cycle", "per_revolution", "plt", "run_
 
 
 def scenarios_dir(study: str) -> Path:
-    """scenarios/<study> of the working directory, else of the repository this package lives in."""
+    """scenarios/<study> of the working directory, else of the checkout this package lives in
+    (src/cosim/report/studies/ -> the checkout's root); `study_builder` refuses a study whose folder is
+    in neither, naming both."""
     here = Path.cwd() / "scenarios" / study
-    return here if here.is_dir() else Path(__file__).resolve().parents[3] / "scenarios" / study
+    return here if here.is_dir() else Path(__file__).resolve().parents[4] / "scenarios" / study
 
 
 @dataclass
