@@ -142,19 +142,24 @@ def test_a_higher_levels_binding_overrides_the_subsystems(tmp_path, files):
         assert [(p.name, p.value) for p in read.component("controller.gain").parameters] == [("k", -2.0)]
 
 
-def test_a_variable_bound_twice_to_different_values_is_refused(tmp_path, files):
-    """A value through the system's connector and another bound directly to the same variable: which one
-    holds is written nowhere, so neither is taken silently."""
+def test_a_connections_value_wins_over_a_direct_binding_with_a_warning(tmp_path, files, direct):
+    """A value through the system's connector and another bound directly to the same variable (an
+    OMSimulator export writes both: its testsuite's import_export_parameters binds addP.k1 = 10 and
+    connects k_cref = 30 to it): the connection sets its end, as OMSimulator initialises it, and one
+    warning line says which value was set over which."""
     text = ssd(_decay_parts(component("gain", "resources/Gain.fmu", connector("u", "input") + connector("y", "output")
                                       + connector("k", "parameter"), _real("k", -1.0))),
-               LOOP + _from_system("k_sys", "gain.k"))
-    text = _on_system(text, connector("k_sys", "parameter"), _real("k_sys", -2.0))
+               LOOP + _from_system("k_sys", "gain.k") + _from_system("x_start", "integrator.x0"))
+    text = _on_system(text, connector("k_sys", "parameter") + connector("x_start", "parameter"),
+                      _real("k_sys", -2.0) + _real("x_start", 2.0))
     ssp = package(tmp_path / "twice.ssp", text, files)
-    with pytest.raises(InputError, match="bind it once"):
-        cosim.run_ssp(ssp)
-    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
-    lines = done.stderr.strip().splitlines()
-    assert done.returncode == 2 and len(lines) == 1 and str(ssp) in lines[0] and "gain.k" in lines[0], done.stderr
+    run = cosim.run_ssp(ssp)
+    np.testing.assert_array_equal(run.series["gain.y"], direct.series["gain.y"])
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"), "-q")
+    assert done.returncode == 0, done.stderr
+    line = _one_line(done, "cosim: warning:", str(ssp), "sets gain.k to -2.0 1/s, over -1.0 bound to it directly",
+                     "a connection sets its end")
+    assert line.count(str(ssp)) == 1
 
 
 # ---------------------------------------------------------------------------- item 13: messages

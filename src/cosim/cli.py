@@ -87,6 +87,8 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     path = Path(args.scenario)
     _start_up_done()
     plan = plan_ssp(system)  # every problem of the file, before any work
+    for note in system.notes:
+        print(f"cosim: warning: {note}", file=sys.stderr)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], [path, *plan.fmus.values()])
     with exclusive(out_dir):

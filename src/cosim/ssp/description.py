@@ -116,6 +116,8 @@ class SspSystem:
     step: float | None = None
     #: cosim's annotation: the scenario an export keeps (YAML text), or None
     cosim_scenario: str | None = None
+    #: what was read in a way the user should know (a connection's value over a direct binding), one line each
+    notes: tuple[str, ...] = ()
 
     def component(self, name: str) -> SspComponent:
         return next(c for c in self.components if c.name == name)
@@ -429,7 +431,8 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
     units = _units(root)
     connections, passed = _resolve(flat, units, _fmu_units(flat.components), what)
-    components = [_with_passed(c, passed.get(c.name, [])) for c in flat.components]
+    notes: list[str] = []
+    components = [_with_passed(c, passed.get(c.name, []), notes) for c in flat.components]
     experiment = root.find("ssd:DefaultExperiment", NS)
     start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
     stop = _float(experiment, "stopTime", None, what) if experiment is not None else None
@@ -439,23 +442,28 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
         node = next((child for child in cosim if isinstance(child.tag, str)), None)
         scenario = node.text if node is not None else None
     return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(components), tuple(connections),
-                     units, start, stop, _step(root, what), scenario)
+                     units, start, stop, _step(root, what), scenario, tuple(notes))
 
 
-def _with_passed(component: SspComponent, passed: list[SspParameter]) -> SspComponent:
-    """The component with the values its connectors receive from systems' connectors. A variable also
-    bound directly to another value is refused: which one holds is not written down anywhere."""
+def _with_passed(component: SspComponent, passed: list[SspParameter], notes: list[str]) -> SspComponent:
+    """The component with the values its connectors receive from systems' connectors. A connection sets
+    its end: a variable also bound directly to another value takes the connection's, as OMSimulator
+    initialises it (its exports write both), and `notes` gets a line saying so."""
     if not passed:
         return component
-    direct = {p.name: p for p in component.parameters}
+    passing = {p.name for p in passed}
     for p in passed:
-        other = direct.get(p.name)
-        if other is not None and (other.value, other.unit or None) != (p.value, p.unit or None):
-            raise SspError(f"{p.where} gives {component.name}.{p.name} the value {p.value!r}"
-                           f"{' ' + p.unit if p.unit else ''}, and {other.where} binds it to {other.value!r}"
-                           f"{' ' + other.unit if other.unit else ''}; bind it once")
+        for other in component.parameters:
+            # a value without a unit is in its variable's (the unit a passed value arrives in)
+            same = other.value == p.value and (not other.unit or not p.unit or other.unit == p.unit)
+            if other.name == p.name and not same:
+                notes.append(f"{p.where} sets {component.name}.{p.name} to {p.value!r}"
+                             f"{' ' + p.unit if p.unit else ''}, over {other.value!r}"
+                             f"{' ' + other.unit if other.unit else ''} bound to it directly "
+                             f"({other.where.rsplit(': ', 1)[-1]}); a connection sets its end")
+    kept = tuple(q for q in component.parameters if q.name not in passing)
     return SspComponent(component.name, component.source, component.path, component.connectors,
-                        component.parameters + tuple(passed), component.step_hint, component.implementation)
+                        kept + tuple(passed), component.step_hint, component.implementation)
 
 
 def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
