@@ -389,3 +389,34 @@ def test_a_study_finds_its_scenarios_outside_the_checkout_root(tmp_path, monkeyp
     assert done.returncode == 2
     _one_line(done, "cosim study chapter4", str(tmp_path / "nowhere" / "chapter4"), str(tmp_path / "scenarios"))
     assert not (tmp_path / "report").exists()
+
+
+def test_an_ssp_option_on_a_cosim_package_names_the_package_not_its_kept_scenario(tmp_path, integrator_fmu, gain_fmu):
+    """`cosim run X.ssp --stop 0.5` of a package export-ssp wrote: one line naming X.ssp and the option
+    (it named the temporary cosim-scenario.yaml extracted from it)."""
+    from test_ssp import LOOP_SCENARIO
+    scenario = tmp_path / "loop.yaml"
+    scenario.write_text(LOOP_SCENARIO.format(integrator=integrator_fmu, gain=gain_fmu))
+    ssp = tmp_path / "loop.ssp"
+    assert run_cli("export-ssp", str(scenario), "--out", str(ssp)).returncode == 0
+    for option in ("--stop", "--step"):
+        done = run_cli("run", str(ssp), option, "0.5", "--out", str(tmp_path / "out"))
+        assert done.returncode == 2
+        line = _one_line(done, f"{ssp}: {option} is for an SSP system", "keeps a cosim scenario")
+        assert "cosim-scenario.yaml" not in line and "cosim-ssp-" not in line
+        assert not (tmp_path / "out").exists()
+
+
+def test_an_ssp_whose_entry_runs_through_another_is_refused_naming_it(tmp_path, integrator_fmu, gain_fmu):
+    """The package's own entries get the same check as an FMU's (cosim.safezip): a file 'resources' and
+    then 'resources/Gain.fmu' through it is one line naming both entries, exit 2, nothing extracted."""
+    ssp = tmp_path / "through.ssp"
+    with zipfile.ZipFile(ssp, "w") as zf:
+        zf.writestr("SystemStructure.ssd", decay_system())
+        zf.writestr("resources", b"a file")
+        zf.write(integrator_fmu, "resources/Integrator.fmu")
+        zf.write(gain_fmu, "resources/Gain.fmu")
+    done = run_cli("run", str(ssp), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    _one_line(done, str(ssp), "archive entry 'resources' is a file", "'resources/Integrator.fmu' is written through it",
+              "nothing extracted")
