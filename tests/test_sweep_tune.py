@@ -172,17 +172,16 @@ def test_a_coupled_sweep_keeps_its_duration_and_opens_each_fmu_once(tmp_path, mo
     """An FMU-coupled constant-speed scenario sweeps like any other: its points keep simulation.duration
     (the FMU's tank must fill), the FMU file is read and extracted once for all points, and the table is
     the same on one and on two workers; each point equals the scenario run at that speed."""
-    import shutil
-
     import cosim
     scenario = tmp_path / "coupled.yaml"
     scenario.write_text((SCENARIOS / "compressor/spline-vs-coupled.yaml").read_text()
                         .replace("fmus/CompressorStage.fmu", str(SCENARIOS.parent / "fmus/CompressorStage.fmu"))
                         .replace("splines/relief-5bar.csv", str(SCENARIOS / "compressor/splines/relief-5bar.csv"))
                         .replace("duration: 0.5 s, output_step: 0.05 ms", "duration: 0.3 s, output_step: 0.1 ms"))
+    import cosim.fmi.description as description
     extracted = []
-    unpack = shutil.unpack_archive
-    monkeypatch.setattr(shutil, "unpack_archive", lambda *a, **k: (extracted.append(a[0]), unpack(*a, **k))[1])
+    unpack = description.extract  # cosim.safezip's checked extraction of an FMU
+    monkeypatch.setattr(description, "extract", lambda *a, **k: (extracted.append(a[0]), unpack(*a, **k))[1])
     setup = SweepSetup(scenario)
     points = setup.points({"drive.speed": parse_values("60, 70, 80 rad/s")}, ["coupled"])
     serial = run_points(setup, points, workers=1, progress=False)
