@@ -140,6 +140,17 @@ def test_a_higher_levels_binding_overrides_the_subsystems(tmp_path, files):
         read = open_ssp(package(tmp_path / "over.ssp", _on_system(text, "", _real("controller.gain_k", -2.0)), files),
                         stack)
         assert [(p.name, p.value) for p in read.component("controller.gain").parameters] == [("k", -2.0)]
+        assert read.notes == ()
+        # passed from the top's own connector into the subsystem's (bound there to 5): the outer value holds,
+        # and a note says over which
+        relayed = _on_system(text.replace("</ssd:Elements></ssd:System><ssd:DefaultExperiment",
+                                          "</ssd:Elements><ssd:Connections>" + _from_system("k_sys", "controller.gain_k")
+                                          + "</ssd:Connections></ssd:System><ssd:DefaultExperiment"),
+                             connector("k_sys", "parameter"), _real("k_sys", -2.0))
+        assert relayed.count("k_sys") == 3
+        read = open_ssp(package(tmp_path / "relayed.ssp", relayed, files), stack)
+        assert [(p.name, p.value) for p in read.component("controller.gain").parameters] == [("k", -2.0)]
+        assert len(read.notes) == 1 and "over 5.0 1/s" in read.notes[0] and "outer system's value holds" in read.notes[0]
 
 
 def test_a_connections_value_wins_over_a_direct_binding_with_a_warning(tmp_path, files, direct):

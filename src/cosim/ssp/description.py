@@ -451,19 +451,29 @@ def _with_passed(component: SspComponent, passed: list[SspParameter], notes: lis
     initialises it (its exports write both), and `notes` gets a line saying so."""
     if not passed:
         return component
-    passing = {p.name for p in passed}
+    # the last value passed to a variable wins: the outermost system's (its connections are read last)
+    last = {p.name: p for p in passed}
     for p in passed:
+        if last[p.name] is not p and not _same(p, last[p.name]):
+            notes.append(f"{last[p.name].where} sets {component.name}.{p.name} to {_text(last[p.name])}, over "
+                         f"{_text(p)} passed by {p.where.rsplit(': ', 1)[-1]}; the outer system's value holds")
+    for p in last.values():
         for other in component.parameters:
-            # a value without a unit is in its variable's (the unit a passed value arrives in)
-            same = other.value == p.value and (not other.unit or not p.unit or other.unit == p.unit)
-            if other.name == p.name and not same:
-                notes.append(f"{p.where} sets {component.name}.{p.name} to {p.value!r}"
-                             f"{' ' + p.unit if p.unit else ''}, over {other.value!r}"
-                             f"{' ' + other.unit if other.unit else ''} bound to it directly "
-                             f"({other.where.rsplit(': ', 1)[-1]}); a connection sets its end")
-    kept = tuple(q for q in component.parameters if q.name not in passing)
+            if other.name == p.name and not _same(p, other):
+                notes.append(f"{p.where} sets {component.name}.{p.name} to {_text(p)}, over {_text(other)} bound "
+                             f"to it directly ({other.where.rsplit(': ', 1)[-1]}); a connection sets its end")
+    kept = tuple(q for q in component.parameters if q.name not in last)
     return SspComponent(component.name, component.source, component.path, component.connectors,
-                        kept + tuple(passed), component.step_hint, component.implementation)
+                        kept + tuple(last.values()), component.step_hint, component.implementation)
+
+
+def _same(a: SspParameter, b: SspParameter) -> bool:
+    """The same value (one without a unit is in its variable's, the unit a passed value arrives in)."""
+    return a.value == b.value and (not a.unit or not b.unit or a.unit == b.unit)
+
+
+def _text(p: SspParameter) -> str:
+    return f"{p.value!r}{' ' + p.unit if p.unit else ''}"
 
 
 def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
