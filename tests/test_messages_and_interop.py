@@ -171,6 +171,9 @@ def test_a_connections_value_wins_over_a_direct_binding_with_a_warning(tmp_path,
     line = _one_line(done, "cosim: warning:", str(ssp), "sets gain.k to -2.0 1/s, over -1.0 bound to it directly",
                      "a connection sets its end")
     assert line.count(str(ssp)) == 1
+    import json
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["system"]["notes"] == [line.removeprefix("cosim: warning: ")] and run.info["system"]["notes"]
 
 
 # ---------------------------------------------------------------------------- item 13: messages

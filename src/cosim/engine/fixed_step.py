@@ -363,6 +363,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
                                            for name, n in factors.items()}},
             **({"strings": texts} if texts else {}),  # the connected String outputs at the stop
             "system": {"name": system.name, "ssp_version": system.version,
+                       **({"notes": list(system.notes)} if system.notes else {}),  # the warnings, kept
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}
     return Run(system.name or "system", {"time": time, **series}, {}, window, info, status, message)
