@@ -183,11 +183,11 @@ def named_by_package(exc: FMUError, system: SspSystem) -> FMUError:
     """An FMU's failure in a run of the system, named by the package and the component's source in it:
     the temporary extractions (the package's, the FMU's own) are left out of the message."""
     import re
-    text = str(exc).removeprefix(f"FMU {exc.fmu!r}: ")
+    text = str(exc)  # "FMU 'name': ...", as a corrupt FMU is named when the system is planned
     text = re.sub(re.escape(tempfile.gettempdir().rstrip("/")) + r"/cosim-[^/\s]*?-[A-Za-z0-9_]{8}/", "", text)
     text = text.replace(str(system.folder) + "/", "")
     component = next((c for c in system.components if c.name == exc.fmu), None)
-    named = FMUError(exc.fmu, text)
+    named = FMUError(exc.fmu, text.removeprefix(f"FMU {exc.fmu!r}: "))
     named.args = (f"{system.path}: component {exc.fmu!r}" + (f" ({component.source})" if component else "")
                   + f": {text}",)
     return named
