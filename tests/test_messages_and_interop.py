@@ -273,14 +273,16 @@ def _scenario(tmp_path: Path, fmu: Path) -> Path:
 
 @pytest.mark.parametrize("case, words", [
     ("FMI 1.0", ["FMI 1.0 is not supported (FMI 2.0 and 3.0 are)"]),
+    ("FMI 1.0 that fmpy's schema refuses", ["FMI 1.0 is not supported (FMI 2.0 and 3.0 are)"]),
     ("not valid", ['The unit "furlong" of variable "k" (line 13) is not defined; The unit "parsec" of variable "u"']),
 ])
 def test_an_fmu_cosim_cannot_read_is_named_with_the_whole_reason(case, words, tmp_path, gain_fmu, integrator_fmu):
     """An FMI 1.0 FMU is refused as such (it failed later, at `undefined symbol: fmi2CancelStep`); an FMU
     that fails fmpy's validation gives every problem on the one line (the line held fmpy's heading only):
     in a scenario and as an SSP component, exit 2."""
-    if case == "FMI 1.0":
-        bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: FMI1.encode() if n == "modelDescription.xml" else d)
+    if case.startswith("FMI 1.0"):
+        text = FMI1 if case == "FMI 1.0" else FMI1.replace("<ModelVariables>", "<Bogus/><ModelVariables>")
+        bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: text.encode() if n == "modelDescription.xml" else d)
     else:
         bad = _rewritten(gain_fmu, tmp_path / "Bad.fmu", lambda t: t.replace('unit="1/s"/>', 'unit="furlong"/>').replace(
             'start="0" unit="m"', 'start="0" unit="parsec"'))

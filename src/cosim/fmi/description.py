@@ -177,6 +177,19 @@ def _archive_problem(path: Path) -> str | None:
         return None
 
 
+def _declared_version(path: Path) -> str | None:
+    """The fmiVersion attribute modelDescription.xml declares (read from its first 64 KiB, no XML parser),
+    None when there is none to read (fmpy then says what is wrong)."""
+    import re
+    try:
+        with zipfile.ZipFile(path) as archive, archive.open("modelDescription.xml") as fh:
+            head = fh.read(65536).decode("utf-8", "replace")
+    except (KeyError, zipfile.BadZipFile, OSError, RuntimeError):
+        return None
+    match = re.search(r"<fmiModelDescription\b[^>]*?\bfmiVersion\s*=\s*[\"']([^\"']{1,20})[\"']", head)
+    return match.group(1) if match else None
+
+
 def _reason(exc: Exception) -> str:
     """Why fmpy could not read a model description, whole and on one line: fmpy's ValidationError lists
     its problems one a line (they are joined with '; '), another error is its text with its lines joined."""
@@ -217,14 +230,15 @@ class FMU:
         problem = _archive_problem(self.path)
         if problem:
             raise FMUError(self.name, f"{self.path}: {problem}; refused, nothing extracted")
+        version = _declared_version(self.path)  # before fmpy's validation, which an FMI 1.0 FMU may fail
+        if version is not None and not version.startswith(("2.", "3.")):
+            raise FMUError(self.name, f"{self.path} is an FMI {version} FMU: FMI {version} is not supported "
+                           "(FMI 2.0 and 3.0 are)")
         try:
             self.description = _model_description(self.path)
         except Exception as exc:
             raise FMUError(self.name, f"cannot read {self.path}: {_reason(exc)}") from None
         md = self.description
-        if not str(md.fmiVersion).startswith(("2.", "3.")):
-            raise FMUError(self.name, f"{self.path} is an FMI {md.fmiVersion} FMU: FMI {md.fmiVersion} is not "
-                           "supported (FMI 2.0 and 3.0 are)")
         self.fmi_version = md.fmiVersion.split(".")[0]
         definitions = {}
         for u in getattr(md, "unitDefinitions", None) or []:
