@@ -82,6 +82,8 @@ def cmd_ssp_run(args: argparse.Namespace, system) -> int:
     if args.fmu_timeout is not None and args.isolation != "process":
         raise InputError(f"{path}: --fmu-timeout acts with --isolation process only")
     plan = plan_ssp(system)  # every problem of the file, before any work
+    for note in system.notes:
+        print(f"cosim: warning: {note}", file=sys.stderr)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / safe_file_name(path.stem))
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in RUN_FILES], ssp_inputs(path, plan))
     if not args.out:
@@ -358,7 +360,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"{len(results) - len(failed)} of {len(results)} points in {time.perf_counter() - started:.2f} s; "
               f"wrote {', '.join(str(f) for f in files)}")
-    return EXIT_FAILED if len(failed) == len(results) or any(r.lost for r in failed) else EXIT_OK
+    if failed:  # exit 1: the table is not the whole grid (its failed rows say so and why)
+        print(f"cosim: note: {setup.path}: {len(failed)} of {len(results)} points failed; their rows in "
+              f"{files[0]} have status failed and the reason (exit 1: not every point ran)", file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
 
 
 def cmd_tune(args: argparse.Namespace) -> int:

@@ -404,6 +404,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
 
     from ..results.metrics import Window
     from ..results.run import Run
+    from ..ssp.plan import named_by_package
     from .samples import first_non_finite
     system = plan.system
     stop = system.stop_time if stop is None else stop
@@ -438,6 +439,8 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
             result = run_fixed_step(dict(plan.fmus), **arguments)
     except ValueError as exc:  # a bound of the run (its step count): the file named
         raise ValueError(f"{system.path}: {exc}") from None
+    except FMUError as exc:  # named by the package and the component, not the temporary extraction
+        raise named_by_package(exc, system) from None
     time, series, texts = result.time, result.series, result.texts
     status, message = (0, "complete") if result.error is None else (-1, result.error)
     if result.terminated:
@@ -461,6 +464,7 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
             **({"strings": texts} if texts else {}),  # the connected String outputs at the stop
             **({"terminated": result.terminated} if result.terminated and status == 0 else {}),
             "system": {"name": system.name, "ssp_version": system.version,
+                       **({"notes": list(system.notes)} if system.notes else {}),  # the warnings, kept
                        "components": {c.name: {"source": c.source, "fmi": plan.fmi_versions[c.name]}
                                       for c in system.components}}}
     return Run(system.name or "system", {"time": time, **series}, {}, window, info, status, message)
