@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parameters import JointFriction
+# Type hints name cosim.mechanism.parameters.JointFriction: parameters imports the registry of kinds, whose
+# kinds import this module, so importing it here would make a cycle.
 
 
 def cubic_step(x: np.ndarray, x0: float, h0: float, x1: float, h1: float) -> np.ndarray:
@@ -20,7 +21,7 @@ def cubic_step(x: np.ndarray, x0: float, h0: float, x1: float, h1: float) -> np.
     return h0 + (h1 - h0) * s * s * (3.0 - 2.0 * s)
 
 
-def friction_coefficient(sliding_velocity: np.ndarray, joint: JointFriction) -> np.ndarray:
+def friction_coefficient(sliding_velocity: np.ndarray, joint: "JointFriction") -> np.ndarray:
     """Signed friction coefficient mu(v) [-] for a sliding (surface) velocity v [m/s]."""
     v = np.asarray(sliding_velocity, dtype=float)
     speed = np.abs(v)
@@ -29,3 +30,51 @@ def friction_coefficient(sliding_velocity: np.ndarray, joint: JointFriction) -> 
     falling = cubic_step(speed, vs, joint.static, vt, joint.dynamic)
     magnitude = np.where(speed < vs, rising, falling)
     return np.sign(v) * magnitude
+
+
+def coefficient_function(joint: "JointFriction"):
+    """`friction_coefficient` of one joint in plain floats, for the scalar kernel's hot path: a function
+    v [m/s] -> mu(v) [-] with the same operations as the vectorised form (the same numbers to the last bit,
+    a test holds it)."""
+    vs, vt, static, dynamic = joint.stiction_velocity, joint.transition_velocity, joint.static, joint.dynamic
+    rise, fall, drop = vs - 0.0, vt - vs, dynamic - static
+
+    def mu(v: float) -> float:
+        speed = abs(v)
+        if speed < vs:
+            s = (speed - 0.0) / rise
+            s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
+            magnitude = 0.0 + (static - 0.0) * s * s * (3.0 - 2.0 * s)
+        else:
+            s = (speed - vs) / fall
+            s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
+            magnitude = static + drop * s * s * (3.0 - 2.0 * s)
+        return magnitude if v > 0.0 else (-magnitude if v < 0.0 else 0.0 * magnitude)
+
+    return mu
+
+
+def rotary_factor(joint: "JointFriction | None"):
+    """A pin joint's friction torque per newton of joint force in floats, -mu(w r) r [m], as a function of
+    the relative speed w [rad/s] (`Mechanism.rotary_friction`); None without friction or radius."""
+    if joint is None or joint.radius == 0.0:
+        return None
+    mu, r = coefficient_function(joint), joint.radius
+
+    def factor(speed: float) -> float:
+        return -mu(speed * r) * r
+
+    return factor
+
+
+def sliding_factor(joint: "JointFriction | None"):
+    """A sliding joint's friction force per newton of normal force in floats, -mu(v) [-], as a function
+    of the sliding velocity v [m/s] (`Mechanism.sliding_friction`); None without friction."""
+    if joint is None:
+        return None
+    mu = coefficient_function(joint)
+
+    def factor(velocity: float) -> float:
+        return -mu(velocity)
+
+    return factor

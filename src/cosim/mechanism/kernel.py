@@ -8,31 +8,50 @@ The input torque is affine in the crank acceleration, tau = tau0(a, w) + J(a) a_
 `dynamics`), so a torque drive's crank acceleration is (tau - tau0) / J. Each kind's
 `forward_function` computes tau0 and J frictionless with the same operations in the same order as the
 vectorised Newton-Euler model, so the kernel gives its result to the last bit (held by a test, which
-also checks it against an independent Lagrange form). Joint friction depends on the
-joint forces, iterated to a fixed point: a mechanism with friction, or of a kind without a float form,
-goes through the vectorised model (`Mechanism.crank_acceleration`) on one-element arrays.
+also checks it against an independent Lagrange form).
+
+Joint friction depends on the joint forces, which depend on the acceleration. With every friction force
+held, the torque is still affine in the acceleration with the same J, so one pass of the fixed point is:
+the acceleration from the torque with the friction of the last magnitudes, then the joint forces at that
+acceleration, whose magnitudes give the next friction (each kind's `friction_function`, in floats).
+`solve_friction` iterates this to the tolerance of the vectorised model's fixed point
+(`dynamics._FRICTION_TOL` of the largest joint force) in at most `dynamics._FRICTION_MAX_ITER` passes; a
+fixed point that is not reached is a `FrictionError` naming the joint (the friction would lock it). A kind
+without float forms goes through the vectorised model (`Mechanism.crank_acceleration`) on one-element
+arrays (the same equations, about 100x slower with friction).
 
 Units: SI (rad, rad/s, m, N, N m, kg m^2).
 """
 
 from __future__ import annotations
 
+from operator import mul, sub
+
 import numpy as np
 
-from .dynamics import Mechanism
+from .dynamics import _FRICTION_TOL, FrictionError, Mechanism
 from .parameters import MechanismParameters
+
+
+#: passes of the friction fixed point before it is a FrictionError: a pass contracting by 0.87 reaches
+#: `_FRICTION_TOL` from the frictionless start in 200 (the kinds' typical 0.1-0.5 in 10-40)
+_FRICTION_MAX_PASSES = 200
 
 
 class ScalarKernel:
     """Slider state and crank acceleration of one mechanism at one configuration, in floats."""
 
-    def __init__(self, params: MechanismParameters):
+    def __init__(self, params: MechanismParameters, name: str = ""):
         self.params = params
+        #: the unit's name in a machine (its errors name it), "" for a single mechanism
+        self.name = name
         self.kind = params.model
         self._gravity = tuple(float(g) for g in params.gravity_xy)
         self._terms = None if params.friction else self.kind.forward_function(params, self._gravity)
-        #: whether the vectorised model is evaluated instead (joint friction, or a kind without a float form)
-        self.vectorised = self._terms is None
+        #: prepare(angle, speed, slider_force) -> (J, tau0, coefficients, magnitudes) with joint friction
+        self.friction = self.kind.friction_function(params, self._gravity) if params.friction else None
+        #: whether the vectorised model is evaluated instead (a kind without a float form)
+        self.vectorised = self._terms is None and self.friction is None
         self._mechanism = Mechanism(params) if self.vectorised else None
         spring = params.spring
         self._spring = spring is not None
@@ -60,12 +79,66 @@ class ScalarKernel:
         self._external[0] = external_force
         return self._terms(angle, speed, self.slider_force)
 
+    def prepare_friction(self, angle: float, speed: float, external_force: float):
+        """The friction fixed point's (J, tau0, coefficients, magnitudes) at one configuration under an external
+        force on the slider along +x [N] (`MechanismKind.friction_function`)."""
+        self._external[0] = external_force
+        return self.friction(angle, speed, self.slider_force)
+
     def crank_acceleration(self, angle: float, speed: float, torque: float, external_force: float) -> float:
         """Crank acceleration [rad/s^2] under the input torque [N m] and an external force on the slider
         along +x [N] (the spring, damping and gravity of the mechanism are added here)."""
+        self._external[0] = external_force
+        if self.friction is not None:
+            inertia, tau0, coefficients, magnitudes = self.friction(angle, speed, self.slider_force)
+            return solve_friction(torque, inertia, tau0, ((self, coefficients, magnitudes),), angle, speed)
         if self.vectorised:
             return float(self._mechanism.crank_acceleration(np.array([angle]), np.array([speed]),
                                                             np.array([torque]), external_force)[0])
-        self._external[0] = external_force
         tau0, inertia = self._terms(angle, speed, self.slider_force)
         return (torque - tau0) / inertia
+
+
+def solve_friction(torque: float, inertia: float, tau0: float, units, angle: float, speed: float) -> float:
+    """The crank acceleration [rad/s^2] under `torque` [N m] with joint friction: the fixed point of
+    `Mechanism._solve` with the acceleration solved in every pass. `inertia` [kg m^2] and `tau0` [N m] are
+    the frictionless J and zero-acceleration torque of everything on the crank; `units` holds per mechanism
+    with friction (kernel, coefficients, magnitudes) of its kind's `friction_function` (several for a
+    machine). A pass: every unit's joint-force magnitudes at the acceleration under the friction of the
+    last ones, then the acceleration from the torque balance with the new friction, linearised in the
+    acceleration by the slope the kinds give (a Newton step in it; J alone where they give none). It stops
+    when no magnitude changes by more than `_FRICTION_TOL` of the largest (the vectorised model's test), at
+    most `_FRICTION_MAX_PASSES` passes; a `FrictionError` when that is not reached."""
+    current = [(0.0,) * len(c) for _, c, _ in units]
+    acc = (torque - tau0) / inertia
+    for _ in range(_FRICTION_MAX_PASSES):
+        total, slope, converged = tau0, inertia, True
+        for i, (_, coefficients, magnitudes) in enumerate(units):
+            new, share = magnitudes(acc, current[i])
+            if max(map(abs, map(sub, new, current[i]))) > _FRICTION_TOL * (max(new) or 1.0):
+                converged = False
+            total += sum(map(mul, coefficients, new))
+            slope += share
+            current[i] = new
+        # torque = total + inertia a + (slope - inertia) (a - acc), near acc; a plain pass where the slope
+        # through friction would not leave the torque rising with the acceleration
+        acc = ((torque - total + (slope - inertia) * acc) / slope if slope > 0.5 * inertia
+               else (torque - total) / inertia)
+        if converged:
+            return acc
+    raise _no_fixed_point(units, current, acc, angle, speed)
+
+
+def _no_fixed_point(units, current, acc: float, angle: float, speed: float) -> FrictionError:
+    """The error of a friction fixed point not reached: one more pass tells which joint's force still
+    changes most (the unit named in a machine)."""
+    change, name, kernel = max((abs(b - a), n, kernel)
+                               for (kernel, _, magnitudes), m in zip(units, current)
+                               for a, b, n in zip(m, magnitudes(acc, m)[0], kernel.kind.friction_magnitudes)
+                               if n in kernel.params.friction)
+    jf = kernel.params.friction[name]
+    where = f"unit {kernel.name}: " if kernel.name else ""
+    return FrictionError(f"{where}joint friction has no fixed point after {_FRICTION_MAX_PASSES} passes at crank "
+                         f"angle {angle:.6g} rad, speed {speed:.6g} rad/s: joint {name} (static {jf.static:g}, "
+                         f"dynamic {jf.dynamic:g}) still changes by {change:.3g} N; the coefficient is too large "
+                         "for this geometry (friction would lock the joint)")

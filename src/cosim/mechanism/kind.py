@@ -75,6 +75,23 @@ class MechanismKind:
         evaluate the vectorised model on one-element arrays; kinds return the same operations in floats."""
         return None
 
+    #: the joints of `friction_function`'s magnitudes, in their order (a joint may appear twice)
+    friction_magnitudes: ClassVar[tuple[str, ...]] = ()
+
+    def friction_function(self, p: "MechanismParameters", gravity: tuple[float, float]):
+        """`solve` with joint friction at one configuration in plain floats, for the scalar kernel (the hot
+        path of integrated runs): a function prepare(angle, speed, slider_force) -> (J, tau0, coefficients,
+        magnitudes). The friction of each joint is its coefficient at the joint's sliding speed (known from
+        angle and speed) times a joint-force magnitude, so with the magnitudes m held the torque is affine in
+        the crank acceleration a_dd: tau0 + coefficients . m + J a_dd, J the generalised inertia [kg m^2] and
+        tau0 the frictionless torque at zero acceleration [N m]. magnitudes(a_dd, m) -> (new m, slope) gives
+        the joint-force magnitudes [N] friction is proportional to (in `friction_magnitudes` order) at a_dd
+        under the friction of m, and the extra slope of the torque in a_dd [kg m^2] through friction the kind
+        resolves in the pass (0 to leave it to the fixed point). `kernel.solve_friction` iterates it to
+        `Mechanism._solve`'s fixed point. None (the default) makes the kernel evaluate the vectorised model
+        on one-element arrays."""
+        return None
+
     def solve(self, mech: "Mechanism", k: Kinematics, applied: np.ndarray, magnitudes: dict[str, np.ndarray]):
         """Input torque, joint forces {name: (n, 2)} and friction loss [W] for kinematics `k` and the
         force `applied` on the slider along x (gravity on the slider included); friction is taken from

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .dynamics import Dynamics, Mechanism
-from .kernel import ScalarKernel
+from .kernel import ScalarKernel, solve_friction
 from .kinematics import unit_kinematics
 from .parameters import MechanismParameters
 
@@ -273,15 +273,17 @@ class MultiKernel:
 
     def __init__(self, params: MultiSliderParameters):
         self.params = params
-        self.kernels = [ScalarKernel(u.params) for u in params.units]
+        self.kernels = [ScalarKernel(u.params, u.name) for u in params.units]
         self.phases = [u.phase for u in params.units]
         self.names = list(params.unit_names)
         g = params.gravity_xy
         self._rotating = [(r.ratio, r.angle, r.ratio * r.mass * r.radius, float(g[0]), float(g[1]))
                           for r in params.rotating]
         self._inertia = params.shaft_inertia + sum(r.reflected_inertia for r in params.rotating)
-        #: whether a unit's friction makes the torque non-affine in the acceleration (vectorised, secant)
+        #: whether a unit of a kind without float forms makes the machine go through the vectorised model
         self.vectorised = any(k.vectorised for k in self.kernels)
+        #: whether a unit has joint friction (the friction fixed point, `kernel.solve_friction`)
+        self.friction = any(k.friction is not None for k in self.kernels)
         #: per unit, its slider load at (own crank angle, speed) in floats [N], or None
         self.loads = [None if u.load is None else self._float_load(u, k) for u, k in zip(params.units, self.kernels)]
         self._model = MultiSlider(params) if self.vectorised else None
@@ -309,20 +311,26 @@ class MultiKernel:
         each unit's slider along its +x [N] (springs, damping and gravity are added by the units)."""
         if self.vectorised:
             return self._secant(angle, speed, torque, forces)
-        tau0, inertia = 0.0, self._inertia
+        tau0, inertia, rough = 0.0, self._inertia, []
         for k, ph, f, load in zip(self.kernels, self.phases, forces, self.loads):
             if load is not None:
                 f += load(angle + ph, speed)
-            t0, j = k.terms(angle + ph, speed, f)
+            if k.friction is None:
+                t0, j = k.terms(angle + ph, speed, f)
+            else:
+                j, t0, coefficients, magnitudes = k.prepare_friction(angle + ph, speed, f)
+                rough.append((k, coefficients, magnitudes))
             tau0 += t0
             inertia += j
         for ratio, offset, mr, gx, gy in self._rotating:
             psi = ratio * angle + offset
             tau0 += mr * (math.cos(psi) * -gy - math.sin(psi) * -gx)
+        if rough:
+            return solve_friction(torque, inertia, tau0, rough, angle, speed)
         return (torque - tau0) / inertia
 
     def _secant(self, angle: float, speed: float, torque: float, forces: list[float]) -> float:
-        """With joint friction: the total torque's residual solved for the acceleration by secant steps
+        """With a unit of a kind without float forms: the total torque's residual solved for the acceleration by secant steps
         from the frictionless slope J (at most 20, to 1e-10 of the torque); each unit's torque from its
         vectorised model on one-element arrays, its angle's kinematics computed once."""
         units, mechanisms = self.params.units, self._model.mechanisms

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from .friction import rotary_factor, sliding_factor
 from .geometry import UnitKinematics, cross, pair, rotating_point
 from .kind import MechanismKind
 
@@ -74,6 +75,68 @@ class ScotchYoke(MechanismKind):
             return torque, inertia
 
         return terms
+
+    #: the last, B, is the slot's normal force |F_Bx|, which its sliding friction F_By is proportional to
+    friction_magnitudes = ("A", "B", "C", "D", "E", "B")
+
+    def friction_function(self, p, gravity):
+        """`solve` with friction at one configuration in floats (the protocol of `MechanismKind.
+        friction_function`): the zero-acceleration forces and those per unit crank acceleration computed
+        once in `solve`'s formulas, the friction terms (pin torques t_A, t_B, guide forces F_Cx, F_Ex and the
+        slot's F_By) from the magnitudes of the previous pass. `solve` takes F_By from the F_Bx of the same
+        evaluation; here it takes the previous pass's, so that the torque stays affine in the acceleration:
+        the fixed point is the same."""
+        l1, l2, r1, r2 = p.crank.length, p.rod.length, p.crank.com, p.rod.com
+        m1, m2, m3, gx, gy = p.crank.mass, p.rod.mass, p.slider_mass, gravity[0], gravity[1]
+        i1 = p.crank.inertia
+        f_a, f_b = (rotary_factor(p.friction.get(j)) for j in ("A", "B"))
+        s_b, s_c, s_e = (sliding_factor(p.friction.get(j)) for j in ("B", "C", "E"))
+        lever = r2 - l2
+        sin, cos, hypot = math.sin, math.cos, math.hypot
+
+        def prepare(angle: float, speed: float, slider_force):
+            c, s = cos(angle), sin(angle)
+            w2 = speed * speed
+            x_1 = l1 * -s
+            x_d = speed * x_1
+            k_a = f_a(speed) if f_a else 0.0
+            k_b = f_b(speed) if f_b else 0.0
+            k_slot = s_b(-(speed * (l1 * c))) if s_b else 0.0  # on the yoke, moving at -v_slot
+            k_c = s_c(x_d) if s_c else 0.0
+            k_e = s_e(x_d) if s_e else 0.0
+            applied = slider_force(l1 * c + l2, x_d) + m3 * gx
+            # the forces at zero acceleration without friction (0) and per unit crank acceleration (1)
+            x_dd0 = w2 * (l1 * -c)
+            f_dx0, f_dx1 = m3 * x_dd0 - applied, m3 * x_1
+            f_bx0, f_bx1 = m2 * (x_dd0 - gx) + f_dx0, m2 * x_1 + f_dx1
+            pin_x, pin_y, g1_x, g1_y = l1 * c, l1 * s, r1 * c, r1 * s
+            c_x0, c_y0 = m1 * (w2 * (r1 * -c) - gx), m1 * (w2 * (r1 * -s) - gy)
+            c_x1, c_y1 = m1 * (r1 * -s), m1 * (r1 * c)
+            # torque = i1 a + G1 x F_A + (B - G1) x F_B - t_A - t_B, with F_A = m1 (a_G1 - g) + F_B
+            tau00 = (g1_x * c_y0 - g1_y * c_x0) - pin_y * f_bx0
+            g1_1x, g1_1y = r1 * -s, r1 * c
+            inertia = i1 + m1 * (g1_1x * g1_1x + g1_1y * g1_1y) + m2 * (x_1 * x_1) + m3 * (x_1 * x_1)
+            # tau0 = tau00 + sum of coefficient * magnitude: B x F_B with F_B's friction part
+            # (-F_Cx - F_Ex, F_By), and -t_A - t_B on the crank directly
+            coefficients = (-k_a, -k_b, k_c * pin_y, 0.0, k_e * pin_y, k_slot * pin_x)
+            slot_slope = k_slot * pin_x * f_bx1  # d(torque)/d(acc) through the slot friction, F_Bx > 0
+
+            def magnitudes(acc: float, m: tuple[float, ...]) -> tuple[tuple[float, ...], float]:
+                """|F_A|, |F_B|, |F_Cy|, |F_D|, |N_E| and |F_Bx| [N] at crank acceleration acc under the
+                friction of m (the slot's from this F_Bx, as in `solve`), and the slot friction's share of the
+                torque's slope in the acceleration [kg m^2]."""
+                t_b, fr_e = k_b * m[1], k_e * m[4]
+                f_dx = f_dx0 + acc * f_dx1 - fr_e
+                f_bx = f_bx0 + acc * f_bx1 - k_c * m[2] - fr_e
+                f_by = k_slot * abs(f_bx)
+                f_cy = (l2 * f_by + l1 * s * f_bx + t_b) / lever - m2 * gy
+                f_dy = f_by + f_cy + m2 * gy
+                return (hypot(c_x0 + acc * c_x1 + f_bx, c_y0 + acc * c_y1 + f_by), hypot(f_bx, f_by), abs(f_cy),
+                        hypot(f_dx, f_dy), abs(-f_dy - m3 * gy), abs(f_bx)), slot_slope if f_bx >= 0.0 else -slot_slope
+
+            return inertia, tau00, coefficients, magnitudes
+
+        return prepare
 
     def solve(self, mech, k, applied, mag):
         """Newton-Euler of slider, yoke and crank.

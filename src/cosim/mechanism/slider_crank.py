@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from .friction import rotary_factor, sliding_factor
 from .geometry import UnitKinematics, cross, pair, rotating_point
 from .kind import MechanismKind
 
@@ -118,6 +119,78 @@ class SliderCrank(MechanismKind):
             return torque, inertia
 
         return terms
+
+    friction_magnitudes = ("A", "B", "C", "D")
+
+    def friction_function(self, p, gravity):
+        """`solve` with friction at one configuration in floats (the protocol of `MechanismKind.
+        friction_function`). Every joint force is affine in the crank acceleration and in the friction
+        terms t_A, t_B, t_C (pin torques) and f_D (guide force), which are constants at one angle and speed
+        times the joint-force magnitudes: the zero-acceleration part and the part per unit acceleration are
+        computed once, in `solve`'s formulas, and a pass of the fixed point is a few products."""
+        l1, l2, r1, r2, e = p.crank.length, p.rod.length, p.crank.com, p.rod.com, self.slider_offset(p)
+        m1, m2, m3, gx, gy = p.crank.mass, p.rod.mass, p.slider_mass, gravity[0], gravity[1]
+        i1, i2 = p.crank.inertia, p.rod.inertia
+        f_a, f_b, f_c = (rotary_factor(p.friction.get(j)) for j in ("A", "B", "C"))
+        f_d = sliding_factor(p.friction.get("D"))
+        sin, cos, sqrt, atan2, hypot = math.sin, math.cos, math.sqrt, math.atan2, math.hypot
+
+        def prepare(angle: float, speed: float, slider_force):
+            c, s = cos(angle), sin(angle)
+            sin_phi = (e - l1 * s) / l2 if e else -(l1 / l2) * s
+            cos_phi = sqrt(1.0 - sin_phi * sin_phi)
+            phi = atan2(sin_phi, cos_phi)
+            phi_1 = -l1 * c / (l2 * cos_phi)
+            phi_2 = (l2 * phi_1 * phi_1 * sin_phi + l1 * s) / (l2 * cos_phi)
+            x = l1 * c + l2 * cos_phi
+            x_1 = -l1 * s - l2 * phi_1 * sin_phi
+            x_2 = -l1 * c - l2 * (phi_2 * sin_phi + phi_1 * phi_1 * cos_phi)
+            w2 = speed * speed
+            pin_x, pin_y, g1_x, g1_y = l1 * c, l1 * s, r1 * c, r1 * s
+            b_x, b_y = pin_x - (pin_x + r2 * cos_phi), pin_y - (pin_y + r2 * sin_phi)  # B - G2
+            rp, p2 = r2 * phi_1, phi_1 * phi_1
+            g2_1x, g2_1y = l1 * -s + rp * -sin_phi, l1 * c + rp * cos_phi
+            g2_2x = l1 * -c + r2 * (phi_2 * -sin_phi - p2 * cos_phi)
+            g2_2y = l1 * -s + r2 * (phi_2 * cos_phi - p2 * sin_phi)
+            sin_r, cos_r = sin(phi), cos(phi)
+            arm, den = l2 * sin_r, l2 * cos_r
+            # friction per unit joint-force magnitude, from the joints' relative motions (as in `solve`)
+            rod_speed = speed * phi_1
+            k_a = f_a(speed) if f_a else 0.0
+            k_b = f_b(rod_speed - speed) if f_b else 0.0
+            k_c = f_c(rod_speed) if f_c else 0.0
+            k_d = f_d(speed * x_1) if f_d else 0.0
+            applied = slider_force(x, speed * x_1) + m3 * gx
+            # the forces at zero acceleration without friction (0) and per unit crank acceleration (1)
+            f_cx0, f_cx1 = m3 * (w2 * x_2) - applied, m3 * x_1
+            ri_x0, ri_y0, ri_x1, ri_y1 = m2 * (w2 * g2_2x - gx), m2 * (w2 * g2_2y - gy), m2 * g2_1x, m2 * g2_1y
+            f_cy0 = ((b_x * ri_y0 - b_y * ri_x0) + arm * f_cx0 - i2 * (w2 * phi_2)) / den
+            f_cy1 = ((b_x * ri_y1 - b_y * ri_x1) + arm * f_cx1 - i2 * phi_1) / den
+            c_x0, c_y0 = m1 * (w2 * (r1 * -c) - gx), m1 * (w2 * (r1 * -s) - gy)
+            c_x1, c_y1 = m1 * (r1 * -s), m1 * (r1 * c)
+            # torque = i1 a + G1 x F_A + (B - G1) x F_B - t_A + t_B, with F_A = m1 (a_G1 - g) + F_B
+            tau00 = (g1_x * c_y0 - g1_y * c_x0) + (pin_x * (ri_y0 + f_cy0) - pin_y * (ri_x0 + f_cx0))
+            g1_1x, g1_1y = r1 * -s, r1 * c
+            inertia = (i1 + m1 * (g1_1x * g1_1x + g1_1y * g1_1y) + m2 * (g2_1x * g2_1x + g2_1y * g2_1y)
+                       + i2 * (phi_1 * phi_1) + m3 * (x_1 * x_1))
+            # tau0 = tau00 + sum of coefficient * magnitude: F_B's friction part (-f_D, (arm (-f_D) + t_B + t_C) / den)
+            # turns it by B x F_B, and -t_A + t_B act on the crank directly
+            lever_x = pin_x / den
+            coefficients = (-k_a, k_b * (lever_x + 1.0), k_c * lever_x, k_d * (pin_y - lever_x * arm))
+
+            def magnitudes(acc: float, m: tuple[float, ...]) -> tuple[tuple[float, ...], float]:
+                """|F_A|, |F_B|, |F_C| and |N_D| [N] at crank acceleration acc under the friction of m, and 0:
+                the friction's share of the torque's slope in the acceleration is left to the fixed point."""
+                t_b, t_c, fr_d = k_b * m[1], k_c * m[2], k_d * m[3]
+                f_cx = f_cx0 + acc * f_cx1 - fr_d
+                f_cy = f_cy0 + acc * f_cy1 + (arm * -fr_d + t_b + t_c) / den
+                f_bx, f_by = ri_x0 + acc * ri_x1 + f_cx, ri_y0 + acc * ri_y1 + f_cy
+                return (hypot(c_x0 + acc * c_x1 + f_bx, c_y0 + acc * c_y1 + f_by), hypot(f_bx, f_by),
+                        hypot(f_cx, f_cy), abs(-f_cy - m3 * gy)), 0.0
+
+            return inertia, tau00, coefficients, magnitudes
+
+        return prepare
 
     def solve(self, mech, k, applied, mag):
         """Newton-Euler of slider, rod and crank; friction from the previous joint-force magnitudes."""
