@@ -30,6 +30,7 @@ from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
 
 from ..drives import integrated_output_step, integrated_sample_count
 from ..errors import CouplingError, FMUError, SimulationError
+from ..mechanism.dynamics import FrictionError
 from ..progress import progress_bar
 from .clock import _CoSimulationClock
 from .coupled import CoupledSystem, Terminated
@@ -83,6 +84,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         return times[i] if i < len(times) else np.inf
     y0 = system.initial_state()
     next_out, steps, error, clock, terminated, dense, events = 0, 0, None, None, None, None, None
+    reached = 0.0  # the end of the last step taken [s]
     try:
         clock = _CoSimulationClock(system, y0, step, t_out)
         if system.size == 0:
@@ -148,6 +150,7 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                 message = solver.step()
                 steps += 1
                 t_new, y_now = solver.t, solver.y
+                reached = t_new
                 if solver.status == "failed":
                     raise CouplingError(f"the ODE solver failed at t = {t_new:.6g} s: {message}")
                 total = float(y_now.sum())  # not finite when any state is not (or the sum overflows)
@@ -158,7 +161,12 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
                                         f"{y_now[1]:.4g} rad/s exceeds simulation.max_speed ({sim.max_speed:g} rad/s)")
                 if (solver.status == "running" and solver.step_size is not None
                         and solver.step_size < 1e-13 * max(1.0, abs(t_new))):
-                    raise CouplingError(f"the solver stalled at t = {t_new:.6g} s: step size {solver.step_size:.3g} s")
+                    raise CouplingError(f"the solver stalled at t = {t_new:.6g} s: step size {solver.step_size:.3g} s"
+                                        f"{_friction_hint(system)}")
+                if steps >= sim.max_steps and t_new < duration - 1e-12 * max(1.0, duration):
+                    raise CouplingError(f"the solver took simulation.max_steps ({sim.max_steps}) steps by t = "
+                                        f"{t_new:.6g} s of {duration:g} s, the last of {t_new - t_old:.3g} s"
+                                        f"{_friction_hint(system)}; raise simulation.max_steps to go on")
                 due = next_out < len(times) and times[next_out] <= t_new + 1e-12
                 if always_dense or due:
                     dense = solver.dense_output()
@@ -201,6 +209,8 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
         # samples taken past the stop (a CS FMU stops inside its macro step) are not the FMU's
         samples.count = int(np.searchsorted(samples.time[:samples.count], stop.time + 1e-12, side="right"))
         sent[0] = min(sent[0], samples.count)
+    except FrictionError as exc:  # raised in an evaluation of the step after the last one taken
+        error = f"the mechanism could not be evaluated after t = {reached:.6g} s: {exc}"
     except (FMUError, CouplingError, SimulationError) as exc:  # samples so far are kept
         error = str(exc)
     finally:
@@ -213,6 +223,21 @@ def integrate(system: CoupledSystem, progress: bool = True, on_rows=None) -> Cou
     if not samples.count:
         raise CouplingError(error or "nothing was simulated")
     return assemble_run(system, samples, error, steps, system.rhs_calls, clock, terminated, events)
+
+
+def _friction_hint(system: CoupledSystem) -> str:
+    """What may make the steps collapse when the mechanism has joint friction ("" without)."""
+    mechanism = getattr(system.system, "mechanism", None)
+    if mechanism is None:
+        return ""
+    units = getattr(mechanism, "units", None)
+    frictions = ({f"{u.name}.{j}": f for u in units for j, f in u.params.friction.items()} if units is not None
+                 else mechanism.friction)
+    joints = [j for j, f in frictions.items() if f.static or f.dynamic]
+    if not joints:
+        return ""
+    return (f"; with friction in joints {', '.join(joints)} a friction lock, or stick-slip at a reversal of "
+            "sliding, needs ever smaller steps")
 
 
 def _diverged(system: CoupledSystem, y: np.ndarray, t: float) -> str:

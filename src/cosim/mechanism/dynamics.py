@@ -208,7 +208,8 @@ class Mechanism:
         """Crank acceleration [rad/s^2] under an input torque [N m] (torque-driven mode).
 
         Solves tau_id(alpha, omega, alpha_dd) = torque, where tau_id is affine in alpha_dd with
-        slope J(alpha) when frictionless; with friction, secant steps from that first guess.
+        slope J(alpha) when frictionless; with friction, secant steps from that first guess (at most 20, to
+        1e-10 of the torque; a FrictionError when they do not get there).
         `unit` may pass the angle's unit kinematics when the caller has them.
         """
         torque = np.asarray(torque, dtype=float)
@@ -227,4 +228,8 @@ class Mechanism:
             slope = np.where(np.abs(slope) < 1e-3 * inertia, inertia, slope)
             prev_acc, prev_res = acc, res
             acc = acc - res / slope
+        else:
+            raise FrictionError(f"the crank acceleration with joint friction was not found in 20 secant steps: the "
+                                f"torque is still off by {float(np.max(np.abs(res))):.3g} N m; the friction is too "
+                                "large for this geometry (it would lock the joint)")
         return acc

@@ -130,15 +130,16 @@ def solve_friction(torque: float, inertia: float, tau0: float, units, angle: flo
 
 
 def _no_fixed_point(units, current, acc: float, angle: float, speed: float) -> FrictionError:
-    """The error of a friction fixed point not reached: one more pass tells which joint's force still
-    changes most (the unit named in a machine)."""
+    """The error of a friction fixed point not reached: one more pass tells which joint with friction
+    still changes its force most (the unit named in a machine)."""
     change, name, kernel = max((abs(b - a), n, kernel)
                                for (kernel, _, magnitudes), m in zip(units, current)
                                for a, b, n in zip(m, magnitudes(acc, m)[0], kernel.kind.friction_magnitudes)
-                               if n in kernel.params.friction)
+                               if n in kernel.params.friction and (kernel.params.friction[n].static
+                                                                   or kernel.params.friction[n].dynamic))
     jf = kernel.params.friction[name]
     where = f"unit {kernel.name}: " if kernel.name else ""
-    return FrictionError(f"{where}joint friction has no fixed point after {_FRICTION_MAX_PASSES} passes at crank "
-                         f"angle {angle:.6g} rad, speed {speed:.6g} rad/s: joint {name} (static {jf.static:g}, "
-                         f"dynamic {jf.dynamic:g}) still changes by {change:.3g} N; the coefficient is too large "
-                         "for this geometry (friction would lock the joint)")
+    return FrictionError(f"{where}the joint friction's fixed point was not reached in {_FRICTION_MAX_PASSES} passes "
+                         f"at crank angle {angle:.6g} rad, speed {speed:.6g} rad/s: the force of joint {name} "
+                         f"(static {jf.static:g}, dynamic {jf.dynamic:g}) still changes by {change:.3g} N a pass; "
+                         "the coefficient is too large for this geometry (friction locking the joint, or near it)")

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dynamics import Dynamics, Mechanism
+from .dynamics import Dynamics, FrictionError, Mechanism
 from .kernel import ScalarKernel, solve_friction
 from .kinematics import unit_kinematics
 from .parameters import MechanismParameters
@@ -361,4 +361,7 @@ class MultiKernel:
                 slope = inertia
             prev_acc, prev_res = acc, res
             acc = acc - res / slope
+        else:
+            raise FrictionError(f"the crank acceleration of the machine with joint friction was not found in 20 "
+                                f"secant steps at crank angle {angle:.6g} rad: the torque is still off by {res:.3g} N m")
         return acc

@@ -176,17 +176,25 @@ class SliderCrank(MechanismKind):
             # tau0 = tau00 + sum of coefficient * magnitude: F_B's friction part (-f_D, (arm (-f_D) + t_B + t_C) / den)
             # turns it by B x F_B, and -t_A + t_B act on the crank directly
             lever_x = pin_x / den
-            coefficients = (-k_a, k_b * (lever_x + 1.0), k_c * lever_x, k_d * (pin_y - lever_x * arm))
+            coefficients = c_a, c_b, c_c, c_d = (-k_a, k_b * (lever_x + 1.0), k_c * lever_x,
+                                                 k_d * (pin_y - lever_x * arm))
+            f_bx1, f_by1 = ri_x1 + f_cx1, ri_y1 + f_cy1  # the joint forces per unit acceleration
+            f_ax1, f_ay1 = c_x1 + f_bx1, c_y1 + f_by1
 
             def magnitudes(acc: float, m: tuple[float, ...]) -> tuple[tuple[float, ...], float]:
-                """|F_A|, |F_B|, |F_C| and |N_D| [N] at crank acceleration acc under the friction of m, and 0:
-                the friction's share of the torque's slope in the acceleration is left to the fixed point."""
+                """|F_A|, |F_B|, |F_C| and |N_D| [N] at crank acceleration acc under the friction of m, and
+                the slope of the friction torque in the acceleration through them [kg m^2]."""
                 t_b, t_c, fr_d = k_b * m[1], k_c * m[2], k_d * m[3]
                 f_cx = f_cx0 + acc * f_cx1 - fr_d
                 f_cy = f_cy0 + acc * f_cy1 + (arm * -fr_d + t_b + t_c) / den
                 f_bx, f_by = ri_x0 + acc * ri_x1 + f_cx, ri_y0 + acc * ri_y1 + f_cy
-                return (hypot(c_x0 + acc * c_x1 + f_bx, c_y0 + acc * c_y1 + f_by), hypot(f_bx, f_by),
-                        hypot(f_cx, f_cy), abs(-f_cy - m3 * gy)), 0.0
+                f_ax, f_ay = c_x0 + acc * c_x1 + f_bx, c_y0 + acc * c_y1 + f_by
+                a, b, c, n_d = hypot(f_ax, f_ay), hypot(f_bx, f_by), hypot(f_cx, f_cy), -f_cy - m3 * gy
+                slope = ((c_a * (f_ax * f_ax1 + f_ay * f_ay1) / a if a else 0.0)
+                         + (c_b * (f_bx * f_bx1 + f_by * f_by1) / b if b else 0.0)
+                         + (c_c * (f_cx * f_cx1 + f_cy * f_cy1) / c if c else 0.0)
+                         + c_d * (-f_cy1 if n_d >= 0.0 else f_cy1))
+                return (a, b, c, abs(n_d)), slope
 
             return inertia, tau00, coefficients, magnitudes
 

@@ -504,6 +504,8 @@ class SimulationSpec(Strict):
     max_speed: PositiveAngularVelocity = Field(1e4, description="a crank speed beyond this is treated as divergence")
     method: Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"] = "LSODA"
     max_samples: int = Field(10_000_000, ge=2, description="refuse a run with more output samples (memory bound)")
+    max_steps: int = Field(1_000_000, ge=1, description="end an integrated run incomplete after this many solver "
+                                                        "steps (a step size collapsing, e.g. friction lock)")
     isolation: Literal["none", "process"] = Field(
         "none", description="process: run the FMUs in a child process, so a crash or hang fails the run, not cosim")
     fmu_timeout: PositiveTime = Field(60.0, description="with isolation: process, a run without progress this long is a hang")
