@@ -125,8 +125,30 @@ def solve_friction(torque: float, inertia: float, tau0: float, units, angle: flo
         acc = ((torque - total + (slope - inertia) * acc) / slope if slope > 0.5 * inertia
                else (torque - total) / inertia)
         if converged:
+            for unit, m in zip(units, current):
+                _check_determined(unit, m, acc, angle, speed)
             return acc
     raise _no_fixed_point(units, current, acc, angle, speed)
+
+
+def _check_determined(unit, m: tuple[float, ...], acc: float, angle: float, speed: float) -> None:
+    """Whether the joint forces at the solution are determined by the motion: at the acceleration held, a pass
+    from magnitudes 1e-6 larger must not change them by more (the friction loop at a given motion contracts).
+    Where it does not, the equations with friction have more than one solution at this acceleration (the
+    joint self-locks, as a drawer pulled off-centre does): a FrictionError, not one of them picked."""
+    kernel, _, magnitudes = unit
+    probe = tuple(x * (1.0 + 1e-6) for x in m)
+    new = magnitudes(acc, probe)[0]
+    grown = max(map(abs, map(sub, new, m)))
+    if grown > 1.0001e-6 * max(m):
+        names, friction = kernel.kind.friction_magnitudes, kernel.params.friction
+        name = max((abs(b - a), n) for a, b, n in zip(m, new, names) if n in friction)[1]
+        jf = friction[name]
+        where = f"unit {kernel.name}: " if kernel.name else ""
+        raise FrictionError(f"{where}friction lock at crank angle {angle:.6g} rad, speed {speed:.6g} rad/s: the "
+                            f"joint forces are not determined by the motion (the friction of joint {name}, static "
+                            f"{jf.static:g}, dynamic {jf.dynamic:g}, feeds back on its force by a factor "
+                            f"{grown / (1e-6 * max(m)):.3g} > 1: the joint self-locks)")
 
 
 def _no_fixed_point(units, current, acc: float, angle: float, speed: float) -> FrictionError:
