@@ -32,23 +32,24 @@ def friction_coefficient(sliding_velocity: np.ndarray, joint: "JointFriction") -
     return np.sign(v) * magnitude
 
 
-def coefficient_function(joint: "JointFriction"):
+def coefficient_function(joint: "JointFriction", arm: float = 1.0, gain: float = 1.0):
     """`friction_coefficient` of one joint in plain floats, for the scalar kernel's hot path: a function
-    v [m/s] -> mu(v) [-] with the same operations as the vectorised form (the same numbers to the last bit,
-    a test holds it)."""
+    v -> gain mu(arm v) [-] with the same operations as the vectorised form (the same numbers to the last bit,
+    a test holds it); arm turns a relative speed into the sliding speed [m/s], gain scales the result."""
     vs, vt, static, dynamic = joint.stiction_velocity, joint.transition_velocity, joint.static, joint.dynamic
     rise, fall, drop = vs - 0.0, vt - vs, dynamic - static
 
     def mu(v: float) -> float:
+        v = v * arm
         speed = abs(v)
         if speed < vs:
             s = (speed - 0.0) / rise
             s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
-            magnitude = 0.0 + (static - 0.0) * s * s * (3.0 - 2.0 * s)
+            magnitude = gain * (0.0 + (static - 0.0) * s * s * (3.0 - 2.0 * s))
         else:
             s = (speed - vs) / fall
             s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
-            magnitude = static + drop * s * s * (3.0 - 2.0 * s)
+            magnitude = gain * (static + drop * s * s * (3.0 - 2.0 * s))
         return magnitude if v > 0.0 else (-magnitude if v < 0.0 else 0.0 * magnitude)
 
     return mu
@@ -59,12 +60,7 @@ def rotary_factor(joint: "JointFriction | None"):
     the relative speed w [rad/s] (`Mechanism.rotary_friction`); None without friction or radius."""
     if joint is None or joint.radius == 0.0:
         return None
-    mu, r = coefficient_function(joint), joint.radius
-
-    def factor(speed: float) -> float:
-        return -mu(speed * r) * r
-
-    return factor
+    return coefficient_function(joint, joint.radius, -joint.radius)
 
 
 def sliding_factor(joint: "JointFriction | None"):
@@ -72,9 +68,4 @@ def sliding_factor(joint: "JointFriction | None"):
     of the sliding velocity v [m/s] (`Mechanism.sliding_friction`); None without friction."""
     if joint is None:
         return None
-    mu = coefficient_function(joint)
-
-    def factor(velocity: float) -> float:
-        return -mu(velocity)
-
-    return factor
+    return coefficient_function(joint, 1.0, -1.0)

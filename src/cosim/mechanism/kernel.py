@@ -109,8 +109,22 @@ def solve_friction(torque: float, inertia: float, tau0: float, units, angle: flo
     acceleration by the slope the kinds give (a Newton step in it; J alone where they give none). It stops
     when no magnitude changes by more than `_FRICTION_TOL` of the largest (the vectorised model's test), at
     most `_FRICTION_MAX_PASSES` passes; a `FrictionError` when that is not reached."""
-    current = [(0.0,) * len(c) for _, c, _ in units]
     acc = (torque - tau0) / inertia
+    if len(units) == 1:  # one mechanism: the same passes without the loop over units
+        unit = units[0]
+        _, coefficients, magnitudes = unit
+        m = (0.0,) * len(coefficients)
+        for _ in range(_FRICTION_MAX_PASSES):
+            new, share = magnitudes(acc, m)
+            change = max(map(abs, map(sub, new, m)))
+            total, slope, m = tau0 + sum(map(mul, coefficients, new)), inertia + share, new
+            acc = ((torque - total + share * acc) / slope if slope > 0.5 * inertia
+                   else (torque - total) / inertia)
+            if change <= _FRICTION_TOL * (max(new) or 1.0):
+                _check_determined(unit, m, acc, angle, speed)
+                return acc
+        raise _no_fixed_point(units, [m], acc, angle, speed)
+    current = [(0.0,) * len(c) for _, c, _ in units]
     for _ in range(_FRICTION_MAX_PASSES):
         total, slope, converged = tau0, inertia, True
         for i, (_, coefficients, magnitudes) in enumerate(units):
