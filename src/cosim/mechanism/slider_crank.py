@@ -64,10 +64,18 @@ class SliderCrank(MechanismKind):
         return l1 * c + root, (-l1 * s - l1 * l1 * s * c / root) * speed
 
     def slider_function(self, p):
-        if self.slider_offset(p):
-            return super().slider_function(p)
-        l1, l2 = p.crank.length, p.rod.length
+        l1, l2, e = p.crank.length, p.rod.length, self.slider_offset(p)
         sin, cos, sqrt = math.sin, math.cos, math.sqrt
+        if e:
+            def offset_state(angle: float, speed: float) -> tuple[float, float]:
+                """Eqs. 2.27-2.28 with the offset, in `unit_kinematics`' operations."""
+                c, s = cos(angle), sin(angle)
+                sin_phi = (e - l1 * s) / l2
+                cos_phi = sqrt(1.0 - sin_phi * sin_phi)
+                phi_1 = -l1 * c / (l2 * cos_phi)
+                return l1 * c + l2 * cos_phi, speed * (-l1 * s - l2 * phi_1 * sin_phi)
+
+            return offset_state
 
         def state(angle: float, speed: float) -> tuple[float, float]:
             """Eqs. 2.27-2.28, as `slider_state`."""
