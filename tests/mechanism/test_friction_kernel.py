@@ -72,7 +72,9 @@ def test_a_pass_is_the_vectorised_solve_in_floats(p):
         acc = float(rng.uniform(-2000, 2000))
         m = tuple(float(x) for x in rng.uniform(0, 300, len(names)))
         inertia, tau0, coefficients, magnitudes = kernel.prepare_friction(float(angle), float(speed), float(force))
-        new, _ = magnitudes(acc, m)
+        new, friction, _, change, largest = magnitudes(acc, m)
+        assert friction == pytest.approx(sum(c * x for c, x in zip(coefficients, new)), rel=1e-14, abs=1e-14)
+        assert change == max(abs(a - b) for a, b in zip(new, m)) and largest == max(new)
         k = kinematics(p, np.array([angle]), np.array([speed]), np.array([acc]))
         f = (mech.spring_force(k.slider_position) - p.slider_damping * k.slider_velocity + force)
         given = dict(zip(names, (np.array([x]) for x in m)))  # the yoke's second "B" (the slot) is not read by solve

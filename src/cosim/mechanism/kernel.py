@@ -25,7 +25,7 @@ Units: SI (rad, rad/s, m, N, N m, kg m^2).
 
 from __future__ import annotations
 
-from operator import mul, sub
+from operator import sub
 
 import numpy as np
 
@@ -115,25 +115,23 @@ def solve_friction(torque: float, inertia: float, tau0: float, units, angle: flo
         _, coefficients, magnitudes = unit
         m = (0.0,) * len(coefficients)
         for _ in range(_FRICTION_MAX_PASSES):
-            new, share = magnitudes(acc, m)
-            change = max(map(abs, map(sub, new, m)))
-            total, slope, m = tau0 + sum(map(mul, coefficients, new)), inertia + share, new
+            m, friction, share, change, largest = magnitudes(acc, m)
+            total, slope = tau0 + friction, inertia + share
             acc = ((torque - total + share * acc) / slope if slope > 0.5 * inertia
                    else (torque - total) / inertia)
-            if change <= _FRICTION_TOL * (max(new) or 1.0):
+            if change <= _FRICTION_TOL * (largest or 1.0):
                 _check_determined(unit, m, acc, angle, speed)
                 return acc
         raise _no_fixed_point(units, [m], acc, angle, speed)
     current = [(0.0,) * len(c) for _, c, _ in units]
     for _ in range(_FRICTION_MAX_PASSES):
         total, slope, converged = tau0, inertia, True
-        for i, (_, coefficients, magnitudes) in enumerate(units):
-            new, share = magnitudes(acc, current[i])
-            if max(map(abs, map(sub, new, current[i]))) > _FRICTION_TOL * (max(new) or 1.0):
+        for i, (_, _, magnitudes) in enumerate(units):
+            current[i], friction, share, change, largest = magnitudes(acc, current[i])
+            if change > _FRICTION_TOL * (largest or 1.0):
                 converged = False
-            total += sum(map(mul, coefficients, new))
+            total += friction
             slope += share
-            current[i] = new
         # torque = total + inertia a + (slope - inertia) (a - acc), near acc; a plain pass where the slope
         # through friction would not leave the torque rising with the acceleration
         acc = ((torque - total + (slope - inertia) * acc) / slope if slope > 0.5 * inertia

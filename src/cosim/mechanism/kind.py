@@ -84,11 +84,12 @@ class MechanismKind:
         magnitudes). The friction of each joint is its coefficient at the joint's sliding speed (known from
         angle and speed) times a joint-force magnitude, so with the magnitudes m held the torque is affine in
         the crank acceleration a_dd: tau0 + coefficients . m + J a_dd, J the generalised inertia [kg m^2] and
-        tau0 the frictionless torque at zero acceleration [N m]. magnitudes(a_dd, m) -> (new m, slope) gives
-        the joint-force magnitudes [N] friction is proportional to (in `friction_magnitudes` order) at a_dd
-        under the friction of m, and the extra slope of the torque in a_dd [kg m^2] through friction the kind
-        resolves in the pass (0 to leave it to the fixed point). `kernel.solve_friction` iterates it to
-        `Mechanism._solve`'s fixed point. None (the default) makes the kernel evaluate the vectorised model
+        tau0 the frictionless torque at zero acceleration [N m]. A pass, magnitudes(a_dd, m) -> (new m,
+        coefficients . new m [N m], slope, largest |new m - m|, largest of new m), gives the joint-force
+        magnitudes [N] friction is proportional to (in `friction_magnitudes` order) at a_dd under the friction
+        of m, the friction torque they make, the extra slope of the torque in a_dd [kg m^2] through friction
+        the kind resolves in the pass (0 to leave it to the fixed point), and the change and scale of the
+        convergence test. `kernel.solve_friction` iterates it to `Mechanism._solve`'s fixed point. None (the default) makes the kernel evaluate the vectorised model
         on one-element arrays."""
         return None
 

@@ -118,26 +118,28 @@ class ScotchYoke(MechanismKind):
             inertia = i1 + m1 * (g1_1x * g1_1x + g1_1y * g1_1y) + m2 * (x_1 * x_1) + m3 * (x_1 * x_1)
             # tau0 = tau00 + sum of coefficient * magnitude: B x F_B with F_B's friction part
             # (-F_Cx - F_Ex, F_By), and -t_A - t_B on the crank directly
-            coefficients = (-k_a, -k_b, k_c * pin_y, 0.0, k_e * pin_y, k_slot * pin_x)
-            c_slot = coefficients[5]
+            coefficients = c_a, c_b, c_c, _, c_e, c_slot = (-k_a, -k_b, k_c * pin_y, 0.0, k_e * pin_y, k_slot * pin_x)
 
-            def magnitudes(acc: float, m: tuple[float, ...]) -> tuple[tuple[float, ...], float]:
+            def magnitudes(acc: float, m: tuple[float, ...]):
                 """|F_A|, |F_B|, |F_Cy|, |F_D|, |N_E| and |F_Bx| [N] at crank acceleration acc under the
-                friction of m (the slot's from this F_Bx, as in `solve`), and the slope of the slot friction's
-                torque in the acceleration through |F_Bx| [kg m^2]."""
-                t_b, fr_e = k_b * m[1], k_e * m[4]
+                friction of m (the slot's from this F_Bx, as in `solve`), with the `MechanismKind.
+                friction_function` figures of the pass; the slope is the slot friction's only (the others'
+                made the passes no fewer, measured)."""
+                m_a, m_b, m_c, m_d, m_e, m_slot = m
+                t_b, fr_e = k_b * m_b, k_e * m_e
                 f_dx = f_dx0 + acc * f_dx1 - fr_e
-                f_bx = f_bx0 + acc * f_bx1 - k_c * m[2] - fr_e
+                f_bx = f_bx0 + acc * f_bx1 - k_c * m_c - fr_e
                 sign = 1.0 if f_bx >= 0.0 else -1.0
                 f_by = k_slot * (sign * f_bx)
                 f_cy = (l2 * f_by + l1 * s * f_bx + t_b) / lever - m2 * gy
                 f_dy = f_by + f_cy + m2 * gy
                 n_e = -f_dy - m3 * gy
                 f_ax, f_ay = c_x0 + acc * c_x1 + f_bx, c_y0 + acc * c_y1 + f_by
-                a, b = hypot(f_ax, f_ay), hypot(f_bx, f_by)
-                # only the slot's share: the others' slopes made the passes no fewer (measured)
-                slope = c_slot * sign * f_bx1
-                return (a, b, abs(f_cy), hypot(f_dx, f_dy), abs(n_e), sign * f_bx), slope
+                a, b, c, d, e, slot = hypot(f_ax, f_ay), hypot(f_bx, f_by), abs(f_cy), hypot(f_dx, f_dy), abs(n_e), sign * f_bx
+                return ((a, b, c, d, e, slot), c_a * a + c_b * b + c_c * c + c_e * e + c_slot * slot,
+                        c_slot * sign * f_bx1,
+                        max(abs(a - m_a), abs(b - m_b), abs(c - m_c), abs(d - m_d), abs(e - m_e), abs(slot - m_slot)),
+                        max(a, b, c, d, e))
 
             return inertia, tau00, coefficients, magnitudes
 

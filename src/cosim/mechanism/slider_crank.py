@@ -189,10 +189,11 @@ class SliderCrank(MechanismKind):
             f_bx1, f_by1 = ri_x1 + f_cx1, ri_y1 + f_cy1  # the joint forces per unit acceleration
             f_ax1, f_ay1 = c_x1 + f_bx1, c_y1 + f_by1
 
-            def magnitudes(acc: float, m: tuple[float, ...]) -> tuple[tuple[float, ...], float]:
-                """|F_A|, |F_B|, |F_C| and |N_D| [N] at crank acceleration acc under the friction of m, and
-                the slope of the friction torque in the acceleration through them [kg m^2]."""
-                t_b, t_c, fr_d = k_b * m[1], k_c * m[2], k_d * m[3]
+            def magnitudes(acc: float, m: tuple[float, ...]):
+                """|F_A|, |F_B|, |F_C| and |N_D| [N] at crank acceleration acc under the friction of m, with
+                the `MechanismKind.friction_function` figures of the pass."""
+                m_a, m_b, m_c, m_d = m
+                t_b, t_c, fr_d = k_b * m_b, k_c * m_c, k_d * m_d
                 f_cx = f_cx0 + acc * f_cx1 - fr_d
                 f_cy = f_cy0 + acc * f_cy1 + (arm * -fr_d + t_b + t_c) / den
                 f_bx, f_by = ri_x0 + acc * ri_x1 + f_cx, ri_y0 + acc * ri_y1 + f_cy
@@ -202,7 +203,9 @@ class SliderCrank(MechanismKind):
                          + (c_b * (f_bx * f_bx1 + f_by * f_by1) / b if b else 0.0)
                          + (c_c * (f_cx * f_cx1 + f_cy * f_cy1) / c if c else 0.0)
                          + c_d * (-f_cy1 if n_d >= 0.0 else f_cy1))
-                return (a, b, c, abs(n_d)), slope
+                d = abs(n_d)
+                return ((a, b, c, d), c_a * a + c_b * b + c_c * c + c_d * d, slope,
+                        max(abs(a - m_a), abs(b - m_b), abs(c - m_c), abs(d - m_d)), max(a, b, c, d))
 
             return inertia, tau00, coefficients, magnitudes
 
