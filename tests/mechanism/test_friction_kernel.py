@@ -267,3 +267,11 @@ def test_a_run_over_its_step_budget_ends_incomplete_saying_why(tmp_path):
 def test_the_step_budget_is_checked_at_load(tmp_path):
     with pytest.raises(ScenarioError, match="max_steps"):
         cosim.load(yoke_dc(tmp_path, "0.1 s", extra=", max_steps: 0"))
+
+
+def test_a_locking_unit_of_a_machine_is_named(tmp_path):
+    lock = "{static: 5, dynamic: 5, joints: {A: {static: 0, dynamic: 0}, B: {static: 0, dynamic: 0}, C: {static: 0, dynamic: 0}}}"
+    run = cosim.load(multi(tmp_path, "slider-crank", lock, duration="0.2 s")).run()
+    assert run.status == -1
+    assert "after t = " in run.message and "unit c" in run.message and "lock" in run.message
+    assert "joint D" in run.message and "static 5" in run.message

@@ -15,10 +15,12 @@ held, the torque is still affine in the acceleration with the same J, so one pas
 the acceleration from the torque with the friction of the last magnitudes, then the joint forces at that
 acceleration, whose magnitudes give the next friction (each kind's `friction_function`, in floats).
 `solve_friction` iterates this to the tolerance of the vectorised model's fixed point
-(`dynamics._FRICTION_TOL` of the largest joint force) in at most `dynamics._FRICTION_MAX_ITER` passes; a
-fixed point that is not reached is a `FrictionError` naming the joint (the friction would lock it). A kind
-without float forms goes through the vectorised model (`Mechanism.crank_acceleration`) on one-element
-arrays (the same equations, about 100x slower with friction).
+(`dynamics._FRICTION_TOL` of the largest joint force) in at most `_FRICTION_MAX_PASSES` passes (10-20 for
+Table 3.4's coefficients); a fixed point that is not reached, or one where the joint forces are not
+determined by the motion (the friction loop at the acceleration held does not contract: self-locking, with
+more than one solution), is a `FrictionError` naming the joint. A kind without float forms goes through the
+vectorised model (`Mechanism.crank_acceleration`) on one-element arrays (the same equations, about 100x
+slower with friction).
 
 Units: SI (rad, rad/s, m, N, N m, kg m^2).
 """
@@ -153,9 +155,8 @@ def _check_determined(unit, m: tuple[float, ...], acc: float, angle: float, spee
     new = magnitudes(acc, probe)[0]
     grown = max(map(abs, map(sub, new, m)))
     if grown > 1.0001e-6 * max(m):
-        names, friction = kernel.kind.friction_magnitudes, kernel.params.friction
-        name = max((abs(b - a), n) for a, b, n in zip(m, new, names) if n in friction)[1]
-        jf = friction[name]
+        _, name = _worst_joint(kernel, m, new)
+        jf = kernel.params.friction[name]
         where = f"unit {kernel.name}: " if kernel.name else ""
         raise FrictionError(f"{where}friction lock at crank angle {angle:.6g} rad, speed {speed:.6g} rad/s: the "
                             f"joint forces are not determined by the motion (the friction of joint {name}, static "
@@ -163,14 +164,19 @@ def _check_determined(unit, m: tuple[float, ...], acc: float, angle: float, spee
                             f"{grown / (1e-6 * max(m)):.3g} > 1: the joint self-locks)")
 
 
+def _worst_joint(kernel: ScalarKernel, before, after) -> tuple[float, str]:
+    """(change [N], name) of the joint with friction whose force magnitude changes most from `before` to
+    `after` (in the kind's `friction_magnitudes` order)."""
+    friction = kernel.params.friction
+    return max((abs(b - a), n) for a, b, n in zip(before, after, kernel.kind.friction_magnitudes)
+               if n in friction and (friction[n].static or friction[n].dynamic))
+
+
 def _no_fixed_point(units, current, acc: float, angle: float, speed: float) -> FrictionError:
     """The error of a friction fixed point not reached: one more pass tells which joint with friction
     still changes its force most (the unit named in a machine)."""
-    change, name, kernel = max((abs(b - a), n, kernel)
-                               for (kernel, _, magnitudes), m in zip(units, current)
-                               for a, b, n in zip(m, magnitudes(acc, m)[0], kernel.kind.friction_magnitudes)
-                               if n in kernel.params.friction and (kernel.params.friction[n].static
-                                                                   or kernel.params.friction[n].dynamic))
+    (change, name), kernel = max(((_worst_joint(kernel, m, magnitudes(acc, m)[0]), kernel)
+                                  for (kernel, _, magnitudes), m in zip(units, current)), key=lambda w: w[0])
     jf = kernel.params.friction[name]
     where = f"unit {kernel.name}: " if kernel.name else ""
     return FrictionError(f"{where}the joint friction's fixed point was not reached in {_FRICTION_MAX_PASSES} passes "
