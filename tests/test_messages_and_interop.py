@@ -418,7 +418,7 @@ def test_an_ssp_option_on_a_cosim_package_names_the_package_not_its_kept_scenari
     for option in ("--stop", "--step"):
         done = run_cli("run", str(ssp), option, "0.5", "--out", str(tmp_path / "out"))
         assert done.returncode == 2
-        line = _one_line(done, f"{ssp}: {option} is for an SSP system", "keeps a cosim scenario")
+        line = _one_line(done, f"{ssp}: --stop and --step set an SSP system's experiment", "is a cosim scenario")
         assert "cosim-scenario.yaml" not in line and "cosim-ssp-" not in line
         assert not (tmp_path / "out").exists()
 
