@@ -95,8 +95,9 @@ def decimation_factor(hint: float, step: float) -> int:
 
 
 def nanoseconds(t: float) -> int:
-    """A time [s] as libcosim holds it (cosim::to_duration: rounded to integer nanoseconds)."""
-    return int(round(t * 1e9))
+    """A time [s] as libcosim holds it: cosim::to_duration, a std::chrono::duration_cast of t * 1e9 to
+    integer nanoseconds, which truncates toward zero (4.1 s is 4099999999 ns, 0.00013 s 129999 ns)."""
+    return int(t * 1e9)
 
 
 def seconds(ns: int) -> float:
@@ -108,14 +109,14 @@ class _Block:
     """One CS FMU: its instance, the C functions of a step, its connected inputs and read outputs."""
 
     __slots__ = ("name", "instance", "inputs", "outputs", "in_values", "out_values", "do_step", "step_args",
-                 "fmi3", "sources", "pending", "factor", "span", "shown", "texts", "text_sources")
+                 "fmi3", "sources", "pending", "factor", "span_ns", "shown", "texts", "text_sources")
 
     def __init__(self, name: str, instance, inputs: list[str], outputs: list[str], factor: int = 1,
                  text_outputs: list[str] = ()):
         self.name = name
         #: decimation factor: the FMU steps `factor` communication steps at a time
         self.factor = factor
-        self.span = 0.0  # its step [s], factor base steps (set by the run)
+        self.span_ns = 0  # its step [ns], factor base steps (set by the run)
         self.instance = instance
         self.inputs = instance.values(inputs)
         self.outputs = instance.values(outputs)
@@ -142,12 +143,12 @@ class _Block:
         status = self.do_step(self.step_args, ctypes.c_double(t), ctypes.c_double(h), 1)
         return None if status < 2 else self.instance.fmi2_step_status(status, t, h)
 
-    def advance(self, t: float) -> float | None:
-        """One step of this block's span from t: the transferred inputs set, the step, the outputs read;
+    def advance(self, t: float, span: float) -> float | None:
+        """One step from t over `span` [s]: the transferred inputs set, the step, the outputs read;
         returns `step`'s terminate time (None: none asked)."""
         if self.pending:
             self.inputs.write()
-        stopped = self.step(t, self.span)
+        stopped = self.step(t, span)
         self.read()
         return stopped
 
@@ -189,13 +190,13 @@ class _TracedBlock(_Block):
 
     __slots__ = ("trace", "index")
 
-    def advance(self, t: float) -> float | None:
+    def advance(self, t: float, span: float) -> float | None:
         mark, header = self.trace.mark, self.trace.header
-        mark(self.index, t, self.span, 0)
+        mark(self.index, t, span, 0)
         if self.pending:
             self.inputs.write()
         header[4] = 1
-        stopped = self.step(t, self.span)
+        stopped = self.step(t, span)
         header[4] = 2
         self.read()
         return stopped
@@ -270,10 +271,10 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         t0 = nanoseconds(start)
         h_ns = nanoseconds(step)
         _sample(data, 0, columns)
-        # a step of n base steps is seconds(n h) (libcosim passes seconds(t_(k+n)) - seconds(t_k), the same to
-        # round-off; the constant keeps these numbers bit for bit the scenario master's and simulate_fmu's)
+        # a step of n base steps from t_k is seconds(t_(k+n)) - seconds(t_k), as libcosim passes it (not seconds(n h):
+        # the last bit differs, and an FMU whose integrator takes the step size drifts apart from libcosim's)
         for b in ordered:
-            b.span = seconds(b.factor * h_ns)
+            b.span_ns = b.factor * h_ns
             if b.factor > 1:  # its samples: the outputs of its last communication point
                 b.shown = b.out_values.copy()
         decimated = [b for b in ordered if b.factor > 1]
@@ -286,13 +287,15 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         k = 0
         try:
             for k in range(n_steps):
-                t = seconds(t0 + k * h_ns)
+                t_ns = t0 + k * h_ns
+                t = seconds(t_ns)
                 stops = None  # (time, FMU) of the earliest terminate request in this step
                 for b in ordered:
                     if k % b.factor == 0:
                         if gauss_seidel:
                             b.transfer_in()
-                        at = b.advance(t)
+                        # libcosim's step: to_double_duration(n h, t_k) = seconds(t_(k+n)) - seconds(t_k)
+                        at = b.advance(t, seconds(t_ns + b.span_ns) - t)
                         if at is not None and (stops is None or at < stops[0]):
                             stops = (at, b.name)
                 if not gauss_seidel:
@@ -536,7 +539,7 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
                 for b in order:
                     if trace is not None:
                         trace.mark(place[b.name], t, h, 1)
-                    stopped = b.instance.do_step(t, h)
+                    stopped = b.instance.do_step(t, t1 - t)  # libcosim's step (see run_fixed_step)
                     if stopped is not None:
                         stops.append((stopped, b))
                 for b in order:
@@ -551,7 +554,7 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
                     b.set_inputs(system.v)
                     if trace is not None:
                         trace.header[4] = 1
-                    stopped = b.instance.do_step(t, h)
+                    stopped = b.instance.do_step(t, t1 - t)  # libcosim's step (see run_fixed_step)
                     if stopped is not None:
                         stops.append((stopped, b))
                     if trace is not None:
