@@ -241,8 +241,9 @@ def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
     return out
 
 
-def _bindings(element, ssd_folder: Path, what: str) -> list[SspParameter]:
-    """An element's parameter bindings: from `.ssv` files (`source`) and inline ssd:ParameterValues."""
+def _bindings(element, ssd_folder: Path, what: str, bare: bool = False) -> list[SspParameter]:
+    """An element's parameter bindings: from `.ssv` files (`source`) and inline ssd:ParameterValues;
+    `bare`: the SSD is a file of its own, not in a package (see `_inside`)."""
     out = []
     for b in element.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
         where = f"{what}: {_where(b)}"
@@ -255,7 +256,7 @@ def _bindings(element, ssd_folder: Path, what: str) -> list[SspParameter]:
         prefix = b.get("prefix", "")
         source = b.get("source")
         if source is not None:
-            path = _inside(ssd_folder, source, where)
+            path = _inside(ssd_folder, source, where, bare)
             tree = parse_xml(path, f"{what}: {source}")
             validate(tree, f"{what}: {source}")
             node = tree.getroot()
@@ -270,13 +271,15 @@ def _bindings(element, ssd_folder: Path, what: str) -> list[SspParameter]:
     return out
 
 
-def _inside(folder: Path, uri: str, where: str) -> Path:
-    """A relative URI (RFC 3986, no scheme but file:, no '..') below `folder`; SspError otherwise."""
+def _inside(folder: Path, uri: str, where: str, bare: bool = False) -> Path:
+    """A relative URI (RFC 3986, no scheme but file:, no '..') below `folder`; SspError otherwise. A bare
+    .ssd's (`bare`) may lead out of its folder with '..' (libcosim's test systems name ../../fmi2/X.fmu):
+    its files are the user's own, not an archive's members."""
     parsed = urlparse(uri)
     if parsed.scheme not in ("", "file") or parsed.netloc:
         raise SspError(f"{where}: source {uri!r}: only relative references inside the package are read")
     relative = PurePosixPath(unquote(parsed.path))
-    if relative.is_absolute() or ".." in relative.parts:
+    if relative.is_absolute() or ".." in relative.parts and not bare:
         raise SspError(f"{where}: source {uri!r} leaves the package's folder; refused")
     return folder.joinpath(*relative.parts)
 
@@ -322,7 +325,8 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
     if system.find("ssd:SignalDictionaries", NS) is not None:
         raise SspError(f"{what}: {_where(system.find('ssd:SignalDictionaries', NS))} in {_where(system)}: signal "
                        "dictionaries are not supported; connect the connectors directly")
-    system_parameters = _bindings(system, folder, what)
+    bare = archive.suffix.lower() == ".ssd"  # a file of its own, not a package's
+    system_parameters = _bindings(system, folder, what, bare)
     elements = system.find("ssd:Elements", NS)
     names: set[str] = set()
     for e in (list(elements) if elements is not None else []):
@@ -352,12 +356,12 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         source = e.get("source")
         if not source:
             raise SspError(f"{where}: no source (the FMU)")
-        path = _inside(folder, source, where)
+        path = _inside(folder, source, where, bare)
         if not path.is_file() and archive.suffix.lower() == ".ssp":
             path = _inside(beside, source, where)  # an FMU beside the archive
         if not path.is_file():
             raise SspError(f"{where}: source {source!r} is not in the package nor beside it (a missing FMU)")
-        parameters = tuple(_bindings(e, folder, what))
+        parameters = tuple(_bindings(e, folder, what, bare))
         hint = None
         osp = _annotation(e, OSP_ANNOTATION)
         if osp is not None and osp.find("osp:StepSizeHint", NS) is not None:
