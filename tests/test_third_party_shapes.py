@@ -163,3 +163,16 @@ def test_an_fmu_that_breaks_fmis_rules_is_refused_in_one_line_saying_why(tmp_pat
     assert "component 'gain' (resources/Gain.fmu)" in lines[0] and "modelDescription.xml is not valid" in lines[0]
     assert "is not unique" in lines[0], lines[0]
     assert not out.exists()
+
+
+def test_a_proxied_fmu_is_refused_in_one_line_naming_the_scheme(tmp_path, integrator_fmu, gain_fmu):
+    """libcosim's demo/proxy system (source="proxyfmu://localhost?file=../../../fmi2/CraneController.fmu")
+    names an FMU that another process serves: cosim loads FMU files only and says so, exit 2, nothing written."""
+    text = decay_system().replace('source="resources/Gain.fmu"', 'source="proxyfmu://localhost?file=resources/Gain.fmu"')
+    ssp = package(tmp_path / "proxy.ssp", text, {"resources/Integrator.fmu": integrator_fmu, "resources/Gain.fmu": gain_fmu})
+    out = tmp_path / "out"
+    done = run_cli("run", str(ssp), "--out", str(out))
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert "ssd:Component 'gain'" in lines[0] and "proxyfmu:// names an FMU served by another process" in lines[0], lines[0]
+    assert not out.exists()

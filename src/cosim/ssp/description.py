@@ -277,7 +277,9 @@ def _inside(folder: Path, uri: str, where: str, bare: bool = False) -> Path:
     its files are the user's own, not an archive's members."""
     parsed = urlparse(uri)
     if parsed.scheme not in ("", "file") or parsed.netloc:
-        raise SspError(f"{where}: source {uri!r}: only relative references inside the package are read")
+        remote = (f" ({parsed.scheme}:// names an FMU served by another process, libcosim's proxy; cosim loads FMU "
+                  "files only)" if parsed.scheme not in ("", "file") else "")
+        raise SspError(f"{where}: source {uri!r}: only relative references to files are read{remote}")
     relative = PurePosixPath(unquote(parsed.path))
     if relative.is_absolute() or ".." in relative.parts and not bare:
         raise SspError(f"{where}: source {uri!r} leaves the package's folder; refused")
