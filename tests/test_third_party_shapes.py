@@ -22,8 +22,8 @@ import numpy as np
 import pytest
 
 from conftest import _c_fmu_fixture, run_cli
-from test_ssp import _gain, _integrator, _real, component, connection, connector, decay_system, libcosim_run, \
-    package, ssd
+from test_ssp import MOTOR_SCENARIO, _gain, _integrator, _real, component, connection, connector, decay_system, \
+    libcosim_run, package, ssd
 import cosim
 from cosim.errors import InputError
 
@@ -176,3 +176,16 @@ def test_a_proxied_fmu_is_refused_in_one_line_naming_the_scheme(tmp_path, integr
     assert done.returncode == 2 and len(lines) == 1, done.stderr
     assert "ssd:Component 'gain'" in lines[0] and "proxyfmu:// names an FMU served by another process" in lines[0], lines[0]
     assert not out.exists()
+
+
+def test_a_scenarios_fixed_step_master_keeps_its_output_step_to_the_nanosecond(tmp_path, cs_motor_fmu):
+    """A scenario's own fixed-step master is no libcosim run: its output step of 0.13 ms is 130000 ns (the
+    nearest), so 2.6 ms is 20 whole steps and its samples are t_k = k 0.13 ms (libcosim's truncation would
+    make the step 129999 ns and refuse the duration)."""
+    path = tmp_path / "s.yaml"
+    path.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: constant-speed, speed: 20 rad/s}",
+                                          step="0.13 ms", master="fixed-step", extra="", parameters="",
+                                          duration="2.6 ms").replace("  - [motor.tau, mechanism.crank_torque]\n", ""))
+    run = cosim.load(path).run()
+    assert run.complete, run.message
+    np.testing.assert_array_equal(run.series["time"], np.arange(21) * 130_000 / 1e9)

@@ -63,15 +63,15 @@ class FixedStepConnection:
     offset: float = 0.0
 
 
-def step_count(start: float, stop: float, step: float) -> int:
+def step_count(start: float, stop: float, step: float, rounded: bool = False) -> int:
     """Communication steps from start to stop in libcosim's time (integer nanoseconds), as libcosim's
     `execution::simulate_until` takes them: steps until the time left is under 1 % of a step
     (`timed_out`), so a stop a little past a communication point (under a hundredth of a step) ends
-    there, and one further on takes a last whole step past it."""
-    h = nanoseconds(step)
+    there, and one further on takes a last whole step past it. `rounded`: see `nanoseconds`."""
+    h = nanoseconds(step, rounded)
     if h <= 0:
         raise ValueError(f"the communication step {step!r} s is below a nanosecond")
-    span = nanoseconds(stop) - nanoseconds(start)
+    span = nanoseconds(stop, rounded) - nanoseconds(start, rounded)
     if span <= 0:
         return 0
     n, left = divmod(span, h)
@@ -94,10 +94,12 @@ def decimation_factor(hint: float, step: float) -> int:
     return max(1, nanoseconds(hint) // nanoseconds(step))
 
 
-def nanoseconds(t: float) -> int:
+def nanoseconds(t: float, rounded: bool = False) -> int:
     """A time [s] as libcosim holds it: cosim::to_duration, a std::chrono::duration_cast of t * 1e9 to
-    integer nanoseconds, which truncates toward zero (4.1 s is 4099999999 ns, 0.00013 s 129999 ns)."""
-    return int(t * 1e9)
+    integer nanoseconds, which truncates toward zero (4.1 s is 4099999999 ns, 0.00013 s 129999 ns);
+    `rounded`: to the nearest nanosecond instead (a scenario's own fixed-step master: its output step
+    of 0.13 ms is 130000 ns, so that a duration of 1.3 s is a whole number of steps)."""
+    return int(round(t * 1e9)) if rounded else int(t * 1e9)
 
 
 def seconds(ns: int) -> float:
@@ -486,9 +488,9 @@ def integrate_fixed_step(system, progress: bool = True, error_controlled: bool =
     from .samples import Samples, assemble_run, truncate_at_non_finite
     sim = system.simulation
     h_wanted = integrated_output_step(sim, system.drive)
-    n = step_count(0.0, sim.duration, h_wanted)
-    h_ns = nanoseconds(h_wanted)
-    if abs(n * h_ns - nanoseconds(sim.duration)) > 1:
+    n = step_count(0.0, sim.duration, h_wanted, rounded=True)
+    h_ns = nanoseconds(h_wanted, rounded=True)
+    if abs(n * h_ns - nanoseconds(sim.duration, rounded=True)) > 1:
         raise CouplingError(f"simulation.duration ({sim.duration:g} s) is not a whole number of fixed steps "
                             f"(simulation.output_step {h_wanted:g} s)")
     h = seconds(h_ns)
