@@ -92,6 +92,16 @@ def _problem(path: str | Path, variant: str | None) -> _Problem:
                          f"steady-state points: give the load as force splines (cosim force-spline) instead")
     if section.minimise not in metric_names(JOINTS[vspec.mechanism.type]):
         raise InputError(f"{where}: design.minimise: {section.minimise!r} is not a metric of a run")
+    if section.minimise.startswith("electrical_power") and vspec.motor is None:
+        raise InputError(f"{where}: design.minimise: {section.minimise!r} is a metric of a motor; the variant "
+                         f"{chosen!r} has no motor: section (docs/scenarios.md, 'motor')")
+    system, _, problems = build_variant(chosen, setup.variant_raw(SweepPoint(chosen, ())), setup.path.parent)
+    if system is None or problems:  # a missing spline file, ...: said before any run, under its own key
+        prefix = f"variants.{chosen}." if setup.scenario.raw.get("variants") else ""
+        raise ScenarioError([f"{where}: {prefix}{m}" for m in problems])
+    if not system.mechanism.reciprocating_mass > 0:
+        raise InputError(f"{where}: mechanism: the reciprocating mass m2 + m3 (rod and slider) of variant {chosen!r} "
+                         f"is 0 kg: a spring has nothing to balance (Eq. 2.3: k = (m2 + m3) w^2 = 0)")
     load = "none" if vspec.load is None else ", ".join(f"{k}: {v}" for k, v in vspec.load.model_dump().items())
     speeds = _grid(where, section.window.speed, "design.window.speed", "angular_velocity")
     stiffness = _grid(where, section.window.stiffness, "design.window.stiffness", "stiffness")
@@ -291,7 +301,8 @@ def _design(p: _Problem, bar, workers: int | None, progress: bool) -> dict:
     k, moving = steps["stiffness"]["optimum"], steps["stiffness"]["moving_mass_of_springs"]
     steps["verify"] = {name: {"conventional": conv.metrics.get(name), "resonance": res.metrics.get(name),
                               "reduction": _reduction(conv.metrics.get(name), res.metrics.get(name))}
-                       for name in COMPARED + tuple(f"joint_{j}_peak" for j in mech.joints)}
+                       for name in dict.fromkeys(COMPARED + tuple(f"joint_{j}_peak" for j in mech.joints)
+                                                 + (sec.minimise,))}  # the objective's own row: the verdict's
     if sec.bodies:
         steps["bodies"] = body_stress_record(sec.bodies, conv_system, conv, system, res)
         record["computed"] = computed_quantities(steps["bodies"], p.variant)
@@ -324,6 +335,9 @@ def verdict(steps: dict, objective: str) -> dict:
     worth = reduction is not None and reduction > 0
     if worth:
         summary = f"the spring lowers {objective} by {reduction:.1%} at the target speed"
+    elif reduction is None:  # 0 without the spring: no relative change to give (never "raises it by 0.0%")
+        summary = (f"not worth it: {objective} is {conv!r} without the spring, so the spring cannot lower it "
+                   f"(with the spring: {tuned:.4g})")
     else:
         summary = (f"not worth it: no stiffness in [{lo:.4g}, {hi:.4g}] N/m lowers {objective} at the target speed "
                    f"and load (the best raises it by {-(reduction or 0):.1%})")

@@ -9,6 +9,7 @@ deleted, and a symlink DIR is followed, never replaced. One cosim at a time writ
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -106,9 +107,8 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
         ancestor = ancestor.parent
     if ancestor.exists() and not ancestor.is_dir():
         raise InputError(f"{what} {out_dir}: {ancestor} is a file, so the folder cannot be made")
-    target = out_dir if out_dir.exists() else ancestor
-    writable_parent = out_dir.parent if out_dir.exists() else ancestor
-    if not os.access(target, os.W_OK | os.X_OK) or not os.access(writable_parent, os.W_OK | os.X_OK):
+    target = out_dir if out_dir.exists() else ancestor  # (a read-only parent of an existing folder is fine:
+    if not os.access(target, os.W_OK | os.X_OK):      # `exclusive` then keeps its lock inside the folder)
         raise InputError(f"{what} {out_dir}: not writable")
     try:  # access() says yes to root everywhere, and /proc or a read-only mount still refuse: try it
         fd, probe = tempfile.mkstemp(prefix=".cosim-probe-", dir=target)
@@ -145,17 +145,46 @@ def results_folder(out_dir: Path) -> Path:
     return Path(os.path.realpath(out_dir))
 
 
+#: errors of a lock file that cannot be made beside the folder (its parent is read-only): made inside instead
+_NOT_HERE = (errno.EACCES, errno.EPERM, errno.EROFS)
+
+
+def _open_lock(folder: Path, out_dir: Path) -> int:
+    """The lock file's descriptor: `.NAME.cosim-lock` beside the folder, or `.cosim-lock` inside it when the
+    parent cannot be written (the folder itself can: check_out_dir). A lock path that is a symlink is never
+    followed. InputError (exit 2) naming the lock file when neither can be made."""
+    flags = os.O_CREAT | os.O_RDWR | getattr(os, "O_NOFOLLOW", 0)
+    lock = folder.parent / f".{folder.name}.cosim-lock"
+    try:
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        return os.open(lock, flags, 0o644)
+    except OSError as exc:
+        if exc.errno not in _NOT_HERE or not folder.is_dir():
+            raise _lock_error(out_dir, lock, exc) from None
+    lock = folder / ".cosim-lock"
+    try:
+        return os.open(lock, flags, 0o644)
+    except OSError as exc:
+        raise _lock_error(out_dir, lock, exc) from None
+
+
+def _lock_error(out_dir: Path, lock: Path, exc: OSError) -> InputError:
+    why = ("is a symbolic link, which cosim does not follow; remove it" if exc.errno == errno.ELOOP else
+           f"cannot be made or opened ({exc.strerror or exc})")
+    return InputError(f"{out_dir}: the lock file {lock} {why}; or choose another --out")
+
+
 @contextmanager
 def exclusive(out_dir: Path):
     """Hold the output folder for this process, from before the run until its files are in place: a second
     cosim writing there (another scenario, another process) is refused with one line naming the holder.
-    The lock is the kernel's (fcntl.flock on a lock file beside the folder): it is released when the
-    process ends, however it ends, so no stale lock is ever taken over by guesswork."""
+    The lock is the kernel's (fcntl.flock on a lock file beside the folder, or inside it when the parent is
+    read-only): it is released when the process ends, however it ends, so no stale lock is ever taken over
+    by guesswork. A file system that cannot lock (some network mounts) is refused (InputError, exit 2)
+    rather than written without the lock."""
     import fcntl
     folder = results_folder(out_dir)
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    lock = folder.parent / f".{folder.name}.cosim-lock"
-    fd = os.open(lock, os.O_CREAT | os.O_RDWR | getattr(os, "O_NOFOLLOW", 0), 0o644)
+    fd = _open_lock(folder, out_dir)
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -163,6 +192,10 @@ def exclusive(out_dir: Path):
             holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
             raise InputError(f"{out_dir}: another cosim (process {holder}) is writing there; wait for it or "
                              "choose another --out") from None
+        except OSError as exc:
+            raise InputError(f"{out_dir}: its file system cannot lock a file ({exc.strerror or exc}); cosim locks an "
+                             "output folder so that two commands never write it at once: choose an --out on a "
+                             "local disk") from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, str(os.getpid()).encode(), 0)
         yield out_dir

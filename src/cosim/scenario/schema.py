@@ -269,7 +269,8 @@ class LayoutSpec(Strict):
 
     type: Literal["in-line", "opposed", "V", "W", "radial"]
     count: int | None = Field(None, ge=1, le=64)
-    angle: Angle | None = Field(None, description="V: between the banks (90 deg); W: between adjacent banks (60 deg)")
+    angle: TurnAngle | None = Field(None, description="V: between the banks (90 deg); W: between adjacent banks (60 deg); "
+                                                  "with its unit, as every placement angle")
     bank: TurnAngle = Field(0.0, description="in-line: the slider axes; opposed: the first side; V, W: the bisector; radial: the first unit")
     throws: list[TurnAngle] | None = Field(None, description="one per unit (default: see docs/scenarios.md)")
     pitch: Length = Field(0.0, description="distance along the crank axis between adjacent throws")
@@ -366,7 +367,14 @@ class MultiSliderSpec(Strict):
     @model_validator(mode="before")
     @classmethod
     def _expand_layout(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or data.get("layout") is None:
+        if not isinstance(data, dict):
+            return data
+        for key in ("units", "balance_shafts"):  # `null` removes a key: a variant's `c2: null` removes unit c2
+            if key in data and data[key] is None:
+                data = {k: v for k, v in data.items() if k != key}
+            elif isinstance(data.get(key), dict) and any(v is None for v in data[key].values()):
+                data = {**data, key: {k: v for k, v in data[key].items() if v is not None}}
+        if data.get("layout") is None:
             return data
         layout = data["layout"]
         if not isinstance(layout, dict):
@@ -567,6 +575,10 @@ class DesignSpringSpec(Strict):
         return self
 
 
+#: the most levels per axis of a full-grid tolerance band (three axes: at most 1000 runs)
+MAX_GRID_LEVELS = 10
+
+
 class DesignTolerancesSpec(Strict):
     """Production tolerances whose effect `cosim design` maps (relative, e.g. '2 %')."""
 
@@ -575,7 +587,19 @@ class DesignTolerancesSpec(Strict):
     speed: Fraction = Field(0.01, description="of the drive speed")
     method: Literal["grid", "lhs"] = "grid"
     samples: int = Field(3, ge=2, le=200, description="levels per axis (grid) or points (lhs)")
-    seed: int = 1
+    seed: int = Field(1, ge=0, description="of the Latin hypercube (numpy takes a non-negative seed)")
+
+    @model_validator(mode="after")
+    def _bounded(self) -> "DesignTolerancesSpec":
+        for key in ("mass", "speed"):  # the band's corners must stay a machine that runs
+            if not getattr(self, key) < 1.0:
+                raise ValueError(f"@{key}: expected a relative span below 100 % (the band's low corner is the "
+                                 f"nominal x (1 - span)), got {getattr(self, key):.4g}")
+        if self.method == "grid" and self.samples > MAX_GRID_LEVELS:
+            raise ValueError(f"@samples: a grid runs samples^3 points (3 axes); expected at most {MAX_GRID_LEVELS} "
+                             f"levels ({MAX_GRID_LEVELS ** 3} runs), got {self.samples} ({self.samples ** 3} runs); "
+                             f"for more points use method: lhs")
+        return self
 
 
 class DesignWindowSpec(Strict):
