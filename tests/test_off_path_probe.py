@@ -258,3 +258,24 @@ def test_a_writable_folder_in_a_read_only_parent_is_locked_inside(tmp_path, monk
     proc = run_cli("run", str(path), "--out", str(out), "-q")
     assert proc.returncode == 0, proc.stderr
     assert sorted(p.name for p in out.iterdir()) == [".cosim-lock", "summary.json", "timeseries.csv"]
+
+
+def test_a_sweep_and_a_tune_of_a_layout_angle_name_their_values(tmp_path):
+    """`cosim sweep --param mechanism.layout.angle=60:120:30 deg` wrote sweep.csv with the angle column
+    empty (the layout's own keys stay as written in the spec) and then died in the plot ('internal error:
+    IndexError'); `cosim tune --vary mechanism.layout.angle` could not read its bounds. Each row now holds
+    its angle in SI, and the tune finds the 90 deg V twin, whose primary force is the smallest rotating
+    vector (independent of the angle's sign of cos)."""
+    import csv
+    path = scenario(tmp_path, LAYOUT.replace("ANGLE", "90 deg"))
+    out = tmp_path / "sweep"
+    proc = run_cli("sweep", str(path), "--param", "mechanism.layout.angle=60:120:30 deg", "--out", str(out), "-q")
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader((out / "sweep.csv").open()))
+    assert [float(r["mechanism.layout.angle"]) for r in rows] == pytest.approx([math.pi / 3, math.pi / 2, 2 * math.pi / 3])
+    h1 = [float(r["shaking_force_h1"]) for r in rows]
+    assert h1[1] < h1[0] == pytest.approx(h1[2], rel=1e-9)
+    proc = run_cli("tune", str(path), "--vary", "mechanism.layout.angle", "--bounds", "30 deg", "150 deg",
+                   "--minimise", "shaking_force_h1")
+    assert proc.returncode == 0, proc.stderr
+    assert "optimum 1.5708" in proc.stdout

@@ -27,7 +27,7 @@ from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
 from ..scenario.loader import deep_merge, load_scenario, merge_into, removed_message, removed_section
-from ..scenario.schema import key_dimension
+from ..scenario.schema import key_dimension, validated_si
 
 #: Short names accepted for the most swept keys.
 ALIASES = {
@@ -247,7 +247,7 @@ def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> P
             result.error = "; ".join(problems)
             return result
         dumped = spec.model_dump()
-        validated = {k: get_path(dumped, k) for k, _ in point.overrides}
+        validated = {k: validated_si(k, get_path(dumped, k)) for k, _ in point.overrides}
         result.parameters = {k: float(v) for k, v in validated.items()
                              if isinstance(v, (int, float)) and not isinstance(v, bool)}
         if point.resonance is not None:

@@ -15,7 +15,7 @@ from scipy.optimize import minimize_scalar
 from ..assemble import build_variant
 from ..errors import RunError, ScenarioError
 from ..scenario.loader import removed_message
-from ..scenario.schema import unit_key
+from ..scenario.schema import unit_key, validated_si
 from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
 
 TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
@@ -29,7 +29,7 @@ def si_value(setup: SweepSetup, variant: str, path: str, value: Any) -> float:
         raise ScenarioError([f"{setup.path}: {path} = {value!r}: {p}" for p in problems])
     dumped = spec.model_dump()
     units = list(dumped["mechanism"].get("units") or [])
-    return float(get_path(dumped, unit_key(path, units)))  # a layout's key: read off the unit it sets
+    return float(validated_si(path, get_path(dumped, unit_key(path, units))))  # a layout's key: off the unit it sets
 
 
 def estimate(setup: SweepSetup, variant: str, path: str, optimum: float,

@@ -877,6 +877,15 @@ def unit_key(path: str, units: list[str] | None = None) -> str:
     return ".".join(["mechanism", "units", *parts[3:]])
 
 
+def validated_si(path: str, value: Any) -> Any:
+    """A value read back from a validated spec's dump at `path`, in SI: a multi-slider layout's own keys
+    (`mechanism.layout.angle`, `.bank`, `.pitch`) stay in the spec as written ('90 deg'), so a quantity
+    string is converted here; anything else is returned as it is."""
+    if isinstance(value, str) and (dimension := key_dimension(path)) is not None:
+        return to_si(value, dimension)
+    return value
+
+
 @functools.lru_cache(maxsize=1024)
 def key_dimension(path: str) -> str | None:
     """The dimension of the scenario key `path` (e.g. 'drive.speed' -> 'angular_velocity'), None when the
