@@ -279,3 +279,15 @@ def test_a_sweep_and_a_tune_of_a_layout_angle_name_their_values(tmp_path):
                    "--minimise", "shaking_force_h1")
     assert proc.returncode == 0, proc.stderr
     assert "optimum 1.5708" in proc.stdout
+
+
+def test_design_of_a_vertical_machine_has_the_eq_2_61_preload(tmp_path):
+    """Gravity along the slider axis: the 'auto' preload is Eq. 2.61, F_p = -(m2 + m3 + springs' moving mass) g_x,
+    and every tuning point runs with it (a sweep point's 'auto' must stay 'auto', not be read as a force)."""
+    text = DESIGN.replace("  slider: {mass: 1 kg}\n", "  slider: {mass: 1 kg}\n  gravity: [-9.81, 0, 0]\n")
+    path = scenario(tmp_path, text)
+    proc = run_cli("design", str(path), "--out", str(tmp_path / "out"), "-q")
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads((tmp_path / "out" / "design.json").read_text())["steps"]
+    assert s["preload"]["preload"] == pytest.approx((2.0 + s["stiffness"]["moving_mass_of_springs"]) * 9.81, rel=1e-12)
+    assert s["tolerances"]["failed_points"] == 0 and s["window"]["failed_points"] == 0

@@ -881,9 +881,10 @@ def validated_si(path: str, value: Any) -> Any:
     """A value read back from a validated spec's dump at `path`, in SI: a multi-slider layout's own keys
     (`mechanism.layout.angle`, `.bank`, `.pitch`) stay in the spec as written ('90 deg'), so a quantity
     string is converted here; anything else is returned as it is."""
-    if isinstance(value, str) and (dimension := key_dimension(path)) is not None:
+    if (isinstance(value, str) and path.startswith("mechanism.layout.")
+            and (dimension := key_dimension(path)) is not None):
         return to_si(value, dimension)
-    return value
+    return value  # ('auto' of spring.preload stays 'auto')
 
 
 @functools.lru_cache(maxsize=1024)
