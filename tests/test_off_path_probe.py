@@ -291,3 +291,19 @@ def test_design_of_a_vertical_machine_has_the_eq_2_61_preload(tmp_path):
     s = json.loads((tmp_path / "out" / "design.json").read_text())["steps"]
     assert s["preload"]["preload"] == pytest.approx((2.0 + s["stiffness"]["moving_mass_of_springs"]) * 9.81, rel=1e-12)
     assert s["tolerances"]["failed_points"] == 0 and s["window"]["failed_points"] == 0
+
+
+def test_a_sweep_of_a_layout_count_names_its_rows(tmp_path):
+    """`--param mechanism.layout.count=1:3:1` died in the plot with an internal error (the column was empty).
+    In-line units with adjacent throws 180 deg apart: an odd count keeps one unit's first order (78.125 N for
+    Table 2.1's bodies at 25 rad/s: (m3 + m2) r w^2 + m1 c1 w^2), an even count cancels it."""
+    import csv
+    text = LAYOUT.replace("type: V, angle: ANGLE", "type: in-line")
+    out = tmp_path / "sweep"
+    proc = run_cli("sweep", str(scenario(tmp_path, text)), "--param", "mechanism.layout.count=1:3:1", "--out", str(out), "-q")
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader((out / "sweep.csv").open()))
+    assert [float(r["mechanism.layout.count"]) for r in rows] == [1.0, 2.0, 3.0]
+    h1 = [float(r["shaking_force_h1"]) for r in rows]
+    first = (1.0 + 1.0) * 0.05 * 25 ** 2 + 1.0 * 0.025 * 25 ** 2
+    assert h1[0] == pytest.approx(first, rel=1e-9) and h1[2] == pytest.approx(first, rel=1e-9) and h1[1] < 1e-9

@@ -879,12 +879,17 @@ def unit_key(path: str, units: list[str] | None = None) -> str:
 
 def validated_si(path: str, value: Any) -> Any:
     """A value read back from a validated spec's dump at `path`, in SI: a multi-slider layout's own keys
-    (`mechanism.layout.angle`, `.bank`, `.pitch`) stay in the spec as written ('90 deg'), so a quantity
-    string is converted here; anything else is returned as it is."""
-    if (isinstance(value, str) and path.startswith("mechanism.layout.")
-            and (dimension := key_dimension(path)) is not None):
+    (`mechanism.layout.angle`, `.bank`, `.pitch`, `.count`) stay in the spec as written ('90 deg', '2'), so
+    a quantity or number string is converted here; anything else is returned as it is."""
+    if not (isinstance(value, str) and path.startswith("mechanism.layout.")):
+        return value  # ('auto' of spring.preload stays 'auto')
+    dimension = key_dimension(path)
+    if dimension is not None:
         return to_si(value, dimension)
-    return value  # ('auto' of spring.preload stays 'auto')
+    try:  # a count given as the string a sweep's grid holds ("2")
+        return float(value)
+    except ValueError:
+        return value
 
 
 @functools.lru_cache(maxsize=1024)
