@@ -307,3 +307,12 @@ def test_a_sweep_of_a_layout_count_names_its_rows(tmp_path):
     h1 = [float(r["shaking_force_h1"]) for r in rows]
     first = (1.0 + 1.0) * 0.05 * 25 ** 2 + 1.0 * 0.025 * 25 ** 2
     assert h1[0] == pytest.approx(first, rel=1e-9) and h1[2] == pytest.approx(first, rel=1e-9) and h1[1] < 1e-9
+
+
+def test_a_sweep_over_layout_kinds_is_refused_in_one_line(tmp_path):
+    """`--param mechanism.layout.type=in-line,opposed` ran every point and then died in the plot with an
+    internal error (no number to plot against): refused before any run, exit 2, the option named."""
+    path = scenario(tmp_path, LAYOUT.replace("type: V, angle: ANGLE", "type: in-line"))
+    proc = run_cli("sweep", str(path), "--param", "mechanism.layout.type=in-line,opposed", "--out", str(tmp_path / "o"), "-q")
+    one_line(proc, 2, str(path), "mechanism.layout.type", "expected numbers")
+    assert not (tmp_path / "o" / "sweep.csv").exists()

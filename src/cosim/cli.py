@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import gc
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -236,6 +237,9 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
+        if not any(re.match(r"\s*[-+]?(\d|\.\d)", v) for v in grid[canonical(key.strip())]):
+            raise InputError(f"{setup.path}: --param {spec!r}: expected numbers or quantities (a sweep's rows are "
+                             f"plotted against them); give kinds and layouts as variants")
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
     return grid, metrics, args.variant or (section.variants if section else None)
 
