@@ -316,3 +316,16 @@ def test_a_sweep_over_layout_kinds_is_refused_in_one_line(tmp_path):
     proc = run_cli("sweep", str(path), "--param", "mechanism.layout.type=in-line,opposed", "--out", str(tmp_path / "o"), "-q")
     one_line(proc, 2, str(path), "mechanism.layout.type", "expected numbers")
     assert not (tmp_path / "o" / "sweep.csv").exists()
+
+
+def test_a_tune_into_a_folder_another_cosim_writes_is_refused(tmp_path):
+    """`cosim tune --out DIR` wrote tune.json into a folder another cosim held (it took no lock); it now
+    holds the folder's lock as run, sweep and design do, and is refused in one line while another holds it."""
+    from cosim.results.files import exclusive
+    path = scenario(tmp_path, DESIGN)
+    out = tmp_path / "out"
+    with exclusive(out):
+        proc = run_cli("tune", str(path), "--vary", "spring.stiffness", "--bounds", "1000N/m", "1500N/m",
+                       "--variant", "resonance", "--out", str(out))
+    one_line(proc, 2, str(out), "another cosim")
+    assert not (out / "tune.json").exists()

@@ -316,14 +316,17 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
     setup.check_applies(canonical(vary), variants, "--vary")
-    try:
-        results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
-    except CosimError:
-        raise
-    except ValueError as exc:
-        raise InputError(f"{args.scenario}: {exc}") from None
-    if args.out:
-        write_tune(Path(args.out), setup.scenario.name, results)
+    from contextlib import nullcontext
+    from .results.files import exclusive
+    with exclusive(Path(args.out)) if args.out else nullcontext():  # one cosim at a time writes a folder
+        try:
+            results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
+        except CosimError:
+            raise
+        except ValueError as exc:
+            raise InputError(f"{args.scenario}: {exc}") from None
+        if args.out:
+            write_tune(Path(args.out), setup.scenario.name, results)
     for v, r in results.items():
         if r["optimum"] is None:
             print(f"{v}: no optimum: {r['not_applicable']}")
