@@ -80,6 +80,10 @@ DESIGN_CASES = [
     ("missing spline file", ("drive: {type: constant", "load: {type: spline, file: nope.csv}\ndrive: {type: constant"),
      "load.file"),
     ("no reciprocating mass", ("slider: {mass: 1 kg}", "slider: {mass: 0 kg}"), "reciprocating mass"),
+    ("published design quantity without its body's section",
+     ("  resonance: {}\n", "  resonance: {}\npublished:\n  resonance:\n"
+                         "    crank_strain_energy_peak: {value: 0.001, computed_by: design}\n"),
+     "published.resonance.crank_strain_energy_peak"),
 ]
 
 

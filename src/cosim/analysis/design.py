@@ -102,6 +102,12 @@ def _problem(path: str | Path, variant: str | None) -> _Problem:
     if not system.mechanism.reciprocating_mass > 0:
         raise InputError(f"{where}: mechanism: the reciprocating mass m2 + m3 (rod and slider) of variant {chosen!r} "
                          f"is 0 kg: a spring has nothing to balance (Eq. 2.3: k = (m2 + m3) w^2 = 0)")
+    for v, values in (spec.published or {}).items():  # a published design quantity names a body with a section
+        for metric, value in values.items():
+            body = metric.split("_", 1)[0]
+            if value.computed_by == "design" and body not in section.bodies:
+                raise InputError(f"{where}: published.{v}.{metric}: computed by the design from the {body}'s "
+                                 f"section, which design.bodies.{body} does not give (docs/design.md, 'Body stresses')")
     load = "none" if vspec.load is None else ", ".join(f"{k}: {v}" for k, v in vspec.load.model_dump().items())
     speeds = _grid(where, section.window.speed, "design.window.speed", "angular_velocity")
     stiffness = _grid(where, section.window.stiffness, "design.window.stiffness", "stiffness")
