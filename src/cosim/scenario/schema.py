@@ -575,10 +575,6 @@ class DesignSpringSpec(Strict):
         return self
 
 
-#: the most levels per axis of a full-grid tolerance band (three axes: at most 1000 runs)
-MAX_GRID_LEVELS = 10
-
-
 class DesignTolerancesSpec(Strict):
     """Production tolerances whose effect `cosim design` maps (relative, e.g. '2 %')."""
 
@@ -587,19 +583,7 @@ class DesignTolerancesSpec(Strict):
     speed: Fraction = Field(0.01, description="of the drive speed")
     method: Literal["grid", "lhs"] = "grid"
     samples: int = Field(3, ge=2, le=200, description="levels per axis (grid) or points (lhs)")
-    seed: int = Field(1, ge=0, description="of the Latin hypercube (numpy takes a non-negative seed)")
-
-    @model_validator(mode="after")
-    def _bounded(self) -> "DesignTolerancesSpec":
-        for key in ("mass", "speed"):  # the band's corners must stay a machine that runs
-            if not getattr(self, key) < 1.0:
-                raise ValueError(f"@{key}: expected a relative span below 100 % (the band's low corner is the "
-                                 f"nominal x (1 - span)), got {getattr(self, key):.4g}")
-        if self.method == "grid" and self.samples > MAX_GRID_LEVELS:
-            raise ValueError(f"@samples: a grid runs samples^3 points (3 axes); expected at most {MAX_GRID_LEVELS} "
-                             f"levels ({MAX_GRID_LEVELS ** 3} runs), got {self.samples} ({self.samples ** 3} runs); "
-                             f"for more points use method: lhs")
-        return self
+    seed: int = 1
 
 
 class DesignWindowSpec(Strict):
@@ -636,6 +620,10 @@ class BodySpec(Strict):
     modulus: _quantity("pressure", 0.0, strict=True) = Field(210e9, description="Young's modulus E")
 
 
+#: the most levels per axis of a full-grid tolerance band (three axes: at most 1000 runs)
+MAX_GRID_LEVELS = 10
+
+
 class DesignSection(Strict):
     """`cosim design`: from the machine and its load to a spring that can be ordered (Fig. 4.13)."""
 
@@ -648,6 +636,22 @@ class DesignSection(Strict):
     tolerances: DesignTolerancesSpec = DesignTolerancesSpec()
     window: DesignWindowSpec = DesignWindowSpec()
     bodies: dict[Literal["crank", "rod"], BodySpec] = Field(default_factory=dict)
+
+    @field_validator("tolerances")
+    @classmethod
+    def _bounded_band(cls, t: DesignTolerancesSpec) -> DesignTolerancesSpec:
+        """The band's corners stay a machine that runs, its grid a bounded number of runs, its seed numpy's."""
+        for key in ("mass", "speed"):
+            if not getattr(t, key) < 1.0:
+                raise ValueError(f"@{key}: expected a relative span below 100 % (the band's low corner is the "
+                                 f"nominal x (1 - span)), got {getattr(t, key):.4g}")
+        if t.method == "grid" and t.samples > MAX_GRID_LEVELS:
+            raise ValueError(f"@samples: a grid runs samples^3 points (3 axes); expected at most {MAX_GRID_LEVELS} "
+                             f"levels ({MAX_GRID_LEVELS ** 3} runs), got {t.samples} ({t.samples ** 3} runs); "
+                             f"for more points use method: lhs")
+        if t.seed < 0:
+            raise ValueError(f"@seed: expected an integer >= 0 (numpy's seed), got {t.seed}")
+        return t
 
     @field_validator("stiffness_bounds")
     @classmethod
