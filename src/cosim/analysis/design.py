@@ -297,7 +297,10 @@ def _design(p: _Problem, bar, workers: int | None, progress: bool) -> dict:
     failed = [side for side, s in chosen.items() if s is None]
     if failed:
         reasons = "; ".join(f"{side}: the lightest candidate fails {springs[side]['nearest_failing'][0]['failures']}"
-                            if springs[side]["nearest_failing"] else f"{side}: no candidate in the search"
+                            if springs[side]["nearest_failing"] else
+                            f"{side}: no candidate in the search (a rate of {springs[side]['duty']['rate']:.4g} N/m: no "
+                            f"wire of the table with 2 to 40 coils and a spring index in "
+                            f"{list(sec.spring.index)} gives it)"
                             for side in failed)
         record["status"] = "no spring passes"
         record["message"] = f"no spring of {sec.spring.material} passes every check ({reasons})"
