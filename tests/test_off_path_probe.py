@@ -333,3 +333,27 @@ def test_a_tune_into_a_folder_another_cosim_writes_is_refused(tmp_path):
                        "--variant", "resonance", "--out", str(out))
     one_line(proc, 2, str(out), "another cosim")
     assert not (out / "tune.json").exists()
+
+
+def test_another_users_lock_file_is_never_bypassed_by_a_second_lock(tmp_path, monkeypatch):
+    """A lock file beside the folder that exists but cannot be opened (another user's, mode 0600) is refused in
+    one line naming it; the lock inside the folder is only for a parent where no lock file can be made, so two
+    users never hold two different locks on one folder."""
+    import os
+
+    import cosim.results.files as files
+    out = tmp_path / "out"
+    out.mkdir()
+    lock = tmp_path / ".out.cosim-lock"
+    lock.write_text("4242")
+    real_open = os.open
+
+    def not_ours(path, flags, mode=0o777, **kw):
+        if str(path) == str(lock):
+            raise PermissionError(errno.EACCES, "Permission denied", str(path))
+        return real_open(path, flags, mode, **kw)
+
+    monkeypatch.setattr(files.os, "open", not_ours)
+    proc = run_cli("run", str(scenario(tmp_path, DESIGN)), "--out", str(out), "-q")
+    one_line(proc, 2, str(lock), "Permission denied")
+    assert list(out.iterdir()) == []

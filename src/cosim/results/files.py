@@ -159,8 +159,8 @@ def _open_lock(folder: Path, out_dir: Path) -> int:
         folder.parent.mkdir(parents=True, exist_ok=True)
         return os.open(lock, flags, 0o644)
     except OSError as exc:
-        if exc.errno not in _NOT_HERE or not folder.is_dir():
-            raise _lock_error(out_dir, lock, exc) from None
+        if exc.errno not in _NOT_HERE or not folder.is_dir() or os.path.lexists(lock):
+            raise _lock_error(out_dir, lock, exc) from None  # (another user's lock file: never a second lock)
     lock = folder / ".cosim-lock"
     try:
         return os.open(lock, flags, 0o644)
