@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import gc
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -308,6 +309,9 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
+        if not any(re.match(r"\s*[-+]?(\d|\.\d)", v) for v in grid[canonical(key.strip())]):
+            raise InputError(f"{setup.path}: --param {spec!r}: expected numbers or quantities (a sweep's rows are "
+                             f"plotted against them); give kinds and layouts as variants")
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
     return grid, metrics, args.variant or (section.variants if section else None)
 
@@ -391,14 +395,17 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
     setup.check_applies(canonical(vary), variants, "--vary")
-    try:
-        results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
-    except CosimError:
-        raise
-    except ValueError as exc:
-        raise InputError(f"{args.scenario}: {exc}") from None
-    if args.out:
-        write_tune(Path(args.out), setup.scenario.name, results)
+    from contextlib import nullcontext
+    from .results.files import exclusive
+    with exclusive(Path(args.out)) if args.out else nullcontext():  # one cosim at a time writes a folder
+        try:
+            results = {v: tune(setup, v, vary, tuple(bounds), objective) for v in variants}
+        except CosimError:
+            raise
+        except ValueError as exc:
+            raise InputError(f"{args.scenario}: {exc}") from None
+        if args.out:
+            write_tune(Path(args.out), setup.scenario.name, results)
     for v, r in results.items():
         if r["optimum"] is None:
             print(f"{v}: no optimum: {r['not_applicable']}")

@@ -269,7 +269,8 @@ class LayoutSpec(Strict):
 
     type: Literal["in-line", "opposed", "V", "W", "radial"]
     count: int | None = Field(None, ge=1, le=64)
-    angle: Angle | None = Field(None, description="V: between the banks (90 deg); W: between adjacent banks (60 deg)")
+    angle: TurnAngle | None = Field(None, description="V: between the banks (90 deg); W: between adjacent banks (60 deg); "
+                                                  "with its unit, as every placement angle")
     bank: TurnAngle = Field(0.0, description="in-line: the slider axes; opposed: the first side; V, W: the bisector; radial: the first unit")
     throws: list[TurnAngle] | None = Field(None, description="one per unit (default: see docs/scenarios.md)")
     pitch: Length = Field(0.0, description="distance along the crank axis between adjacent throws")
@@ -370,7 +371,14 @@ class MultiSliderSpec(Strict):
     @model_validator(mode="before")
     @classmethod
     def _expand_layout(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or data.get("layout") is None:
+        if not isinstance(data, dict):
+            return data
+        for key in ("units", "balance_shafts"):  # `null` removes a key: a variant's `c2: null` removes unit c2
+            if key in data and data[key] is None:
+                data = {k: v for k, v in data.items() if k != key}
+            elif isinstance(data.get(key), dict) and any(v is None for v in data[key].values()):
+                data = {**data, key: {k: v for k, v in data[key].items() if v is not None}}
+        if data.get("layout") is None:
             return data
         layout = data["layout"]
         if not isinstance(layout, dict):
@@ -628,6 +636,10 @@ class BodySpec(Strict):
     modulus: _quantity("pressure", 0.0, strict=True) = Field(210e9, description="Young's modulus E")
 
 
+#: the most levels per axis of a full-grid tolerance band (three axes: at most 1000 runs)
+MAX_GRID_LEVELS = 10
+
+
 class DesignSection(Strict):
     """`cosim design`: from the machine and its load to a spring that can be ordered (Fig. 4.13)."""
 
@@ -640,6 +652,22 @@ class DesignSection(Strict):
     tolerances: DesignTolerancesSpec = DesignTolerancesSpec()
     window: DesignWindowSpec = DesignWindowSpec()
     bodies: dict[Literal["crank", "rod"], BodySpec] = Field(default_factory=dict)
+
+    @field_validator("tolerances")
+    @classmethod
+    def _bounded_band(cls, t: DesignTolerancesSpec) -> DesignTolerancesSpec:
+        """The band's corners stay a machine that runs, its grid a bounded number of runs, its seed numpy's."""
+        for key in ("mass", "speed"):
+            if not getattr(t, key) < 1.0:
+                raise ValueError(f"@{key}: expected a relative span below 100 % (the band's low corner is the "
+                                 f"nominal x (1 - span)), got {getattr(t, key):.4g}")
+        if t.method == "grid" and t.samples > MAX_GRID_LEVELS:
+            raise ValueError(f"@samples: a grid runs samples^3 points (3 axes); expected at most {MAX_GRID_LEVELS} "
+                             f"levels ({MAX_GRID_LEVELS ** 3} runs), got {t.samples} ({t.samples ** 3} runs); "
+                             f"for more points use method: lhs")
+        if t.seed < 0:
+            raise ValueError(f"@seed: expected an integer >= 0 (numpy's seed), got {t.seed}")
+        return t
 
     @field_validator("stiffness_bounds")
     @classmethod
@@ -867,6 +895,21 @@ def unit_key(path: str, units: list[str] | None = None) -> str:
     if parts[2] == "unit":
         return ".".join(["mechanism", "units", (units or ["c1"])[0], *parts[3:]])
     return ".".join(["mechanism", "units", *parts[3:]])
+
+
+def validated_si(path: str, value: Any) -> Any:
+    """A value read back from a validated spec's dump at `path`, in SI: a multi-slider layout's own keys
+    (`mechanism.layout.angle`, `.bank`, `.pitch`, `.count`) stay in the spec as written ('90 deg', '2'), so
+    a quantity or number string is converted here; anything else is returned as it is."""
+    if not (isinstance(value, str) and path.startswith("mechanism.layout.")):
+        return value  # ('auto' of spring.preload stays 'auto')
+    dimension = key_dimension(path)
+    if dimension is not None:
+        return to_si(value, dimension)
+    try:  # a count given as the string a sweep's grid holds ("2")
+        return float(value)
+    except ValueError:
+        return value
 
 
 @functools.lru_cache(maxsize=1024)
