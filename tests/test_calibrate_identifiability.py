@@ -44,7 +44,7 @@ def test_as_many_values_as_parameters_is_exactly_determined_without_errors(tmp_p
         assert p["standard_error"] is None and p["identifiable"] is False, (key, p)
         assert "exactly determined: 2 measured values for 2 parameters" in p["note"]
     assert "exactly determined, no uncertainty" in r.stderr and "warning" in r.stderr
-    assert "no uncertainty (exactly determined)" in r.stdout and "+-" not in r.stdout
+    assert "no uncertainty (exactly determined)" in r.stdout and "+-" not in r.stdout and "±" not in r.stdout
     assert record["unidentified_combinations"] == []
     for key, true in TRUTH.items():  # the values themselves are found: the two equations have one root here
         assert record["parameters"][key]["value"] == pytest.approx(true, rel=1e-3)

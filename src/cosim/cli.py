@@ -399,13 +399,21 @@ def cmd_tune(args: argparse.Namespace) -> int:
         raise InputError(f"{args.scenario}: {exc}") from None
     if args.out:
         write_tune(Path(args.out), setup.scenario.name, results)
+    from .results.metrics import metric_unit
+    from .scenario.schema import key_dimension
+    from .units import format_quantity
     for v, r in results.items():
         if r["optimum"] is None:
             print(f"{v}: no optimum: {r['not_applicable']}")
             continue
-        est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
-        print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
-              f"Eq. 2.3 estimate {est}")
+        dimension, unit = key_dimension(r["parameter"]), setup.written_unit(r["parameter"], v, bounds)
+        shown = lambda x: format_quantity(x, dimension, unit)  # noqa: E731  (in the unit the user wrote)
+        side = r.get("on_bound")
+        found = (f"at the {side} bound {shown(r['bounds'][0 if side == 'lower' else 1])} (the optimum may lie "
+                 "beyond it)" if side else f"optimum {shown(r['optimum'])}")
+        objective = format_quantity(r["value"], None) + (f" {metric_unit(r['objective'])}" if metric_unit(r["objective"]) else "")
+        est = "n/a" if r["estimate"] is None else shown(r["estimate"])
+        print(f"{v}: {r['parameter']} {found}, {r['objective']} {objective}; Eq. 2.3 estimate {est}")
     return EXIT_OK
 
 
@@ -473,14 +481,34 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
         chi2 = "" if record["reduced_chi2"] is None else f", reduced chi^2 {record['reduced_chi2']:.4g}"
         print(f"{record['scenario']}: {record['status']} after {record['evaluations']} evaluations "
               f"({record['runs']} runs){chi2}")
+        from .analysis.sweep import SweepSetup, canonical
+        from .scenario.schema import key_dimension
+        from .units import format_quantity
+        setup = SweepSetup(args.scenario)
+        written = {canonical(k): [*(v.get("bounds") or []), v.get("start")]
+                   for k, v in ((setup.raw.get("calibration") or {}).get("parameters") or {}).items() if isinstance(v, dict)}
+        exact = record["status"].startswith("exactly")
         for name, p in record["parameters"].items():
-            exact = record["status"].startswith("exactly")
-            error = (f"+- {p['standard_error']:.4g}" if p["standard_error"] is not None else
-                     "no uncertainty (exactly determined)" if exact else "not identifiable")
-            bound = " (on a bound)" if p["on_bound"] else ""
-            print(f"  {name} = {p['value']:.6g} {error}{bound}")
+            dimension, unit = key_dimension(name), setup.written_unit(name, given=written.get(name, ()))
+            if p["standard_error"] is not None:
+                shown = format_quantity(p["value"], dimension, unit, p["standard_error"], _plus_minus())
+            else:
+                shown = format_quantity(p["value"], dimension, unit) + (
+                    ", no uncertainty (exactly determined)" if exact else ", not identifiable")
+            side = (" (on its lower bound)" if abs(p["value"] - p["bounds"][0]) <= abs(p["value"] - p["bounds"][1])
+                    else " (on its upper bound)") if p["on_bound"] else ""
+            print(f"  {name} = {shown}{side}")
         print(f"report: {page}")
     return EXIT_OK
+
+
+def _plus_minus() -> str:
+    """"±" where standard output can print it, else "+-"."""
+    try:
+        "±".encode(getattr(sys.stdout, "encoding", None) or "utf-8")
+        return "±"
+    except (UnicodeEncodeError, LookupError):
+        return "+-"
 
 
 def cmd_force_spline(args: argparse.Namespace) -> int:

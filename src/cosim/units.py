@@ -180,3 +180,48 @@ def _cache_conversion(value: str, dimension: str, si: float) -> None:
         return
     if offset == 0.0 and float(match["number"]) * scale + offset == si:
         _conversions().put(f"{dimension}|{unit}", [scale, offset])
+
+
+def written_unit(value: object) -> str | None:
+    """The unit written in a quantity string ("50 mm" -> "mm", "0.25kg" -> "kg", "1787 rpm" -> "rpm"),
+    None for a number, a bare numeric string or anything else."""
+    if not isinstance(value, str) or len(value) > 100:
+        return None
+    match = QUANTITY.match(value)
+    return match["unit"].strip() if match else None
+
+
+def si_symbol(dimension: str | None) -> str:
+    """The SI unit of a dimension as printed ("N*m", "kg*m^2"; "" for a dimensionless or unknown one)."""
+    return DIMENSIONS[dimension][1].replace("**", "^") if dimension in DIMENSIONS else ""
+
+
+def from_si(si: float, unit: str, dimension: str) -> tuple[float, float]:
+    """`si` (in the SI unit of `dimension`) in `unit`, and the factor a difference in SI is divided by to
+    be in `unit` (1000 for m -> mm; for degC the scale of 1 K). The inverse of `to_si`, through it, so
+    the same conversions (and the Hz -> rad/s rule) apply. UnitError when `unit` is not of `dimension`."""
+    offset = to_si(f"0 {unit}", dimension)
+    scale = to_si(f"1 {unit}", dimension) - offset
+    return (si - offset) / scale, scale
+
+
+def format_quantity(si: float, dimension: str | None, unit: str | None = None, error: float | None = None,
+                    plus_minus: str = "±") -> str:
+    """An SI value for people, in the unit the user wrote (`unit`) where there is one, else with the
+    dimension's SI symbol: "17.29 ± 0.73 mm" with a standard `error` (SI; the value rounded to the
+    error's second significant digit), "0.25 kg" without (6 significant digits). A unit that does not
+    convert falls back to SI."""
+    shown, scale = si, 1.0
+    if unit and dimension in DIMENSIONS:
+        try:
+            shown, scale = from_si(si, unit, dimension)
+        except InputError:
+            unit = None
+    symbol = (unit if unit and dimension in DIMENSIONS else si_symbol(dimension))
+    tail = f" {symbol}" if symbol else ""
+    if error is None or not math.isfinite(error) or error <= 0:
+        return f"{shown:.6g}{tail}"
+    spread = error / scale
+    decimals = max(0, 1 - math.floor(math.log10(spread)))
+    return f"{shown:.{decimals}f} {plus_minus} {spread:.{decimals}f}{tail}" if decimals <= 12 else \
+        f"{shown:.6g} {plus_minus} {spread:.2g}{tail}"

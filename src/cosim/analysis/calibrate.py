@@ -30,7 +30,7 @@ from ..assemble import build_variant
 from ..errors import InputError, RunError
 from ..scenario.loader import removed_message
 from ..scenario.schema import key_dimension
-from ..units import example_unit, to_si
+from ..units import example_unit, format_quantity, to_si
 from .measurements import MeasuredPoint, read_points
 from .sweep import SweepPoint, SweepSetup, canonical, run_points
 
@@ -369,7 +369,8 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
     for i in range(k):
         if np.isfinite(std[i]) and std[i] > spans[i]:
             weak[i] = True  # the data do not narrow it within its bounds
-            notes.setdefault(i, f"its standard error ({std[i]:.3g}) exceeds its bounds' span: the data do not "
+            notes.setdefault(i, f"its standard error ({format_quantity(std[i], key_dimension(params[i].path))}) exceeds its "
+                                f"bounds' span ({format_quantity(spans[i], key_dimension(params[i].path))}): the data do not "
                                 "narrow it within them")
         for j in range(k):
             if i != j and np.isfinite(corr[i, j]) and abs(corr[i, j]) > CORRELATED:

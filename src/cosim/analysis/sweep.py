@@ -28,6 +28,7 @@ from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
 from ..scenario.loader import deep_merge, load_scenario, merge_into, removed_message, removed_section
 from ..scenario.schema import key_dimension
+from ..units import written_unit
 
 #: Short names accepted for the most swept keys.
 ALIASES = {
@@ -112,12 +113,20 @@ class SweepPoint:
 
 @dataclass
 class PointResult:
+    """One point's outcome: its `variant` and `parameters` (SI values as validated), its metrics (SI), or
+    the `error` that stopped it; `point` is the SweepPoint it ran (overrides as given)."""
+
     point: SweepPoint
     parameters: dict[str, float] = field(default_factory=dict)  # SI values as validated
     metrics: dict[str, float] = field(default_factory=dict)
     error: str | None = None
     #: the point did not run at all (its worker or cluster was lost): the sweep is then incomplete
     lost: bool = False
+
+    @property
+    def variant(self) -> str:
+        """The name of the variant this point ran (the same as `point.variant`)."""
+        return self.point.variant
 
 
 class SweepSetup:
@@ -138,6 +147,20 @@ class SweepSetup:
         if variant not in self._written:
             self._written[variant] = deep_merge(self.base, self.variants[variant])
         return removed_section(self._written[variant], key)
+
+    def written_unit(self, key: str, variant: str | None = None, given: Iterable[Any] = ()) -> str | None:
+        """The unit the user wrote for the dotted scenario key `key`, to print its values in: that of the
+        first of `given` (the values a command was handed for it: bounds, a start) with a unit, else that
+        of the key's value in the variant's scenario tree (the base tree without `variant`); None when
+        neither says one (a bare SI number, or no such key: the caller prints SI)."""
+        for value in given:
+            if (unit := written_unit(value)) is not None:
+                return unit
+        tree = deep_merge(self.base, self.variants[variant]) if variant in self.variants else self.base
+        try:
+            return written_unit(get_path(tree, key))
+        except (KeyError, TypeError):
+            return None
 
     def check_applies(self, key: str, variants: Iterable[str], option: str = "--param") -> None:
         """ScenarioError when `key` applies to none of `variants` (each removes its section): it could not act."""

@@ -81,4 +81,14 @@ def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any
     res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": xatol * (hi - lo), "maxiter": 200})
     return {"parameter": path, "optimum": float(res.x), "objective": objective, "value": float(res.fun),
             "estimate": estimate(setup, variant, path, float(res.x), fixed), "bounds": [lo, hi],
+            "on_bound": on_bound(float(res.x), lo, hi, xatol),
             "evaluations": len(evaluations), "converged": bool(res.success)}
+
+
+def on_bound(x: float, lo: float, hi: float, xatol: float = 1e-6) -> str | None:
+    """"lower" or "upper" when the bounded minimiser's result `x` lies at a bound of [lo, hi], within
+    ten times its tolerance `xatol` (relative to the span): the bounded Brent method never evaluates a
+    bound itself, it closes in on it to about xatol when the objective still falls there, so such an
+    optimum is the bound and the true minimum may lie beyond it. None for an interior optimum."""
+    near = 10 * xatol * (hi - lo)
+    return "lower" if x - lo <= near else "upper" if hi - x <= near else None
