@@ -56,12 +56,12 @@ def test_sweep():
 
 
 def test_readme_python_example_runs():
-    """The README's scripting example, executed as written."""
-    text = (ROOT / "README.md").read_text()
+    """The scripting example of docs/usage.md (moved there from the README), executed as written."""
+    text = (ROOT / "docs" / "usage.md").read_text()
     block = re.search(r"## Scripting from Python.*?```python\n(.*?)```", text, re.S)
-    assert block, "README has no Python example"
+    assert block, "docs/usage.md has no Python example"
     namespace: dict = {}
-    exec(compile(block.group(1), "README.md", "exec"), namespace)
+    exec(compile(block.group(1), "docs/usage.md", "exec"), namespace)
     assert namespace["run"].complete
 
 

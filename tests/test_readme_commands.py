@@ -1,7 +1,8 @@
-"""Every `cosim` command of the README's ```sh blocks runs as written (issue 34, item 14): exit 0, no
-traceback, in README order (an export before the run of the package it wrote), in a scratch folder
-holding copies of scenarios/, fmus/ and Modelica/ (the commands write there: force-spline into
-scenarios/compressor/splines, build-fmus into fmus/), never in the checkout.
+"""Every `cosim` command of the README's ```sh blocks, and of the docs/ pages its usage, results and
+internals moved to (PAGES), runs as written (issue 34, item 14): exit 0, no traceback, in reading
+order (an export before the run of the package it wrote), in a scratch folder holding copies of
+scenarios/, fmus/ and Modelica/ (the commands write there: force-spline into scenarios/compressor/splines,
+build-fmus into fmus/), never in the checkout.
 
 Not run, each with its reason in SKIPPED: `cosim reproduce` (every scenario and study, minutes; the
 helpers of this project never run it, and each study's command is run here), and a sweep on a Dask
@@ -36,10 +37,13 @@ def readme_commands(text: str) -> list[str]:
     return commands
 
 
-COMMANDS = readme_commands((ROOT / "README.md").read_text(encoding="utf-8"))
+#: the README and the pages its usage, results and internals moved to (issue 36, item 4), in reading order
+PAGES = ("README.md", "docs/usage.md", "docs/results.md", "docs/internals.md")
+COMMANDS = [c for page in PAGES for c in readme_commands((ROOT / page).read_text(encoding="utf-8"))]
 
 
 def test_the_readme_has_commands_and_no_placeholders():
+    assert readme_commands((ROOT / "README.md").read_text(encoding="utf-8"))  # its first run, at least
     assert len(COMMANDS) >= 15
     for command in COMMANDS:  # as written: no FILE, SYSTEM.ssp or [--optional] to fill in
         assert not re.search(r"\bFILE\b|SYSTEM\.|\[--|\|", command), command
