@@ -139,8 +139,8 @@ def run_scenario(scenario: Scenario, systems: list[System] | None = None,
 def sweep(path: str | Path, grid: dict[str, Any], variants: list[str] | None = None, workers: int | None = 1,
           scheduler: str | None = None, progress: bool = False):
     """Steady-state runs over a grid of scenario keys: {"drive.speed": "10:50:1 rad/s" or a list};
-    returns a list of `cosim.analysis.sweep.PointResult` (parameters in SI, metrics, error), one per
-    point and variant, in grid order."""
+    returns a list of `cosim.analysis.sweep.PointResult` (its `variant`, parameters in SI, metrics, error),
+    one per point and variant, in grid order."""
     from .analysis.sweep import SweepSetup, canonical, parse_values, run_points
     setup = SweepSetup(path)
     values = {canonical(k): parse_values(v) if isinstance(v, str) else list(v) for k, v in grid.items()}
