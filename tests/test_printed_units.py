@@ -109,3 +109,51 @@ def test_sweep_points_expose_their_variant():
     points = cosim.sweep(SC, {"drive.speed": "20,25 rad/s"}, variants=["conventional", "resonance"])
     assert [p.variant for p in points] == [p.point.variant for p in points]
     assert sorted({p.variant for p in points}) == ["conventional", "resonance"]
+
+
+# ---- the README's first screen and the pages its content moved to (issue 36, item 4) ----
+
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+SET_UP = ("python3 -m venv .venv && .venv/bin/pip install -e . && .venv/bin/python -m compileall -q src && "
+          ".venv/bin/cosim reproduce --out out/reports")
+TESTS = ("python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && .venv/bin/python -m compileall -q src && "
+         ".venv/bin/python -m pytest -q")
+
+
+def test_the_first_screen_says_what_it_is_then_how_to_install():
+    """What cosim is, one figure, the platform, Python >= 3.11, the venv with its activation line and the two
+    set-up commands, all before the first run; `.ci/run` runs the README's test command's steps."""
+    first = README[:README.index("## A first run")]
+    assert len(first.splitlines()) <= 50
+    for needed in ("![", "x86-64", "Python 3.11 or newer", ". .venv/bin/activate", SET_UP, TESTS):
+        assert needed in first, needed
+    assert first.index("## Installation") > first.index("![") > first.index("cosim simulates")
+    ci = (ROOT / ".ci" / "run").read_text()
+    for step in ("python3 -m venv .venv", "-m pip install --quiet -e '.[test]'", ".venv/bin/python -m compileall -q src",
+                 ".venv/bin/python -m pytest -q"):
+        assert step in ci, step
+
+
+def test_the_first_run_prints_what_the_readme_shows(tmp_path):
+    shown = re.search(r"## A first run.*?```text\n(.*?)```", README, re.S).group(1).strip().splitlines()
+    done = run_cli("run", "scenarios/chapter3/table-3.1-slider-crank.yaml", "--out", str(tmp_path / "t"))
+    assert done.returncode == 0, done.stderr
+    printed = done.stdout.strip().splitlines()
+    assert printed[:-1] == shown[:-1] and shown[-1] == "results in out/table-3.1/ (summary.json, timeseries.csv)"
+
+
+@pytest.mark.parametrize("page", ["README.md", "docs/usage.md", "docs/results.md", "docs/internals.md", "docs/speed.md"])
+def test_relative_links_resolve(page):
+    """Every relative Markdown link of the README and the moved pages names a file that exists, and an
+    anchor a heading of it (GitHub's slugs: lower case, punctuation dropped, spaces to hyphens)."""
+    text = (ROOT / page).read_text(encoding="utf-8")
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"[a-z]+://", target):
+            continue
+        path, _, anchor = target.partition("#")
+        file = (ROOT / page).parent / path if path else ROOT / page
+        assert file.exists(), f"{page}: {target}"
+        if anchor:
+            slugs = {re.sub(r"[^\w\- ]", "", h.strip().lower()).replace(" ", "-")
+                     for h in re.findall(r"^#+ (.*)$", file.read_text(encoding="utf-8"), re.M)}
+            assert anchor in slugs, f"{page}: {target}"
