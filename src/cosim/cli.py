@@ -372,6 +372,9 @@ def cmd_tune(args: argparse.Namespace) -> int:
     from .analysis.sweep_output import write_tune
     from .analysis.tune import tune
     from .assemble import assemble_scenario
+    from .results.metrics import metric_unit
+    from .scenario.schema import key_dimension
+    from .units import format_quantity
     setup = SweepSetup(args.scenario)
     systems = assemble_scenario(setup.scenario)
     if args.out:  # before any work: a folder that can be written, and not over an input
@@ -399,9 +402,6 @@ def cmd_tune(args: argparse.Namespace) -> int:
         raise InputError(f"{args.scenario}: {exc}") from None
     if args.out:
         write_tune(Path(args.out), setup.scenario.name, results)
-    from .results.metrics import metric_unit
-    from .scenario.schema import key_dimension
-    from .units import format_quantity
     for v, r in results.items():
         if r["optimum"] is None:
             print(f"{v}: no optimum: {r['not_applicable']}")

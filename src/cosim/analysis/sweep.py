@@ -22,13 +22,13 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
+from ..units import written_unit
 from ..assemble import build_variant
 from ..errors import InputError, RunError, ScenarioError
 from ..fmi.description import extract_shared, shared_fmus
 from ..progress import progress_bar
 from ..scenario.loader import deep_merge, load_scenario, merge_into, removed_message, removed_section
 from ..scenario.schema import key_dimension
-from ..units import written_unit
 
 #: Short names accepted for the most swept keys.
 ALIASES = {
