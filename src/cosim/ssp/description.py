@@ -3,13 +3,15 @@
 What is read: the system's components (FMUs) with their `source` inside the archive or beside it,
 their connectors (kind, type, unit), the connections with their linear transformations and the unit
 conversion SSP prescribes where the connectors' units differ (`suppressUnitConversion` turns it
-off), parameter bindings from `.ssv` files and inline `ssv:ParameterSet`s with their units, the unit
+off), parameter bindings from `.ssv` files and inline `ssv:ParameterSet`s with their units, their
+`prefix` (prepended to the set's names) and parameter mappings (`ssd:ParameterMapping`: an inline
+`ssm:ParameterMapping` or an `.ssm` file, with the mapping entries' transformations), the unit
 definitions, the default experiment with libcosim's fixed-step annotation (`osp:FixedStepAlgorithm
 baseStepSize`), and cosim's own annotation (the scenario an export keeps). One level of `ssd:System`
 nesting is flattened (its components are named `Subsystem.Component`; connections through the
 subsystem's connectors are joined, their transformations composed). What cannot be honoured is one
 SspError naming the element: deeper nesting, referenced SSDs or SSPs as components, signal
-dictionaries, parameter mappings, mapping transformations, a source that is not there.
+dictionaries, mapping transformations on connections, a source that is not there.
 
 SSP 1.0 files are validated against fmpy's SSP 1.0 schemas first; SSP 2.0 (the same namespaces,
 version 2.x) has no schema in fmpy, so it is checked element by element as it is read.
@@ -17,8 +19,9 @@ version 2.x) has no schema in fmpy, so it is checked element by element as it is
 
 from __future__ import annotations
 
+import copy
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
 from urllib.parse import unquote, urlparse
 
@@ -74,6 +77,9 @@ class SspParameter:
     value: float | int | bool | str
     unit: str | None
     where: str  # the element it comes from, for messages
+    #: a parameter mapping's linear transformation (factor, offset), applied after the value is converted
+    #: into its target's unit (SSP 1.0 7.1.1 suppressUnitConversion, 4.5.2.1); None: none left to apply
+    transform: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -159,7 +165,8 @@ def validate(tree, what: str) -> None:
     from lxml import etree
     import fmpy
     schema_file = {"SystemStructureDescription": "SystemStructureDescription.xsd",
-                   "ParameterSet": "SystemStructureParameterValues.xsd"}.get(etree.QName(root).localname)
+                   "ParameterSet": "SystemStructureParameterValues.xsd",
+                   "ParameterMapping": "SystemStructureParameterMapping.xsd"}.get(etree.QName(root).localname)
     if schema_file is None:
         return
     schema = etree.XMLSchema(etree.parse(str(Path(fmpy.__file__).parent / "ssp" / "schema" / schema_file)))
@@ -208,7 +215,9 @@ def _connectors(element) -> dict[str, SspConnector]:
 
 
 def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
-    """The parameters of an ssv:ParameterSet with `prefix` removed from their names."""
+    """The parameters of an ssv:ParameterSet, `prefix` prepended to their names (SSP 1.0 5.2.3 prefix: "the
+    specified prefix is prepended to all names in the parameter source prior to processing the normal name
+    resolution or name mapping rules")."""
     out = []
     for p in node.findall("ssv:Parameters/ssv:Parameter", NS):
         name = p.get("name", "")
@@ -235,23 +244,22 @@ def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
                 value = text
         except ValueError:
             raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}): {text!r} is not a {type_}") from None
-        if prefix:
-            if not name.startswith(prefix):
-                raise SspError(f"{where}: parameter {name!r} does not start with the binding's prefix {prefix!r}")
-            name = name[len(prefix):]
+        name = prefix + name
         out.append(SspParameter(name, type_, value, value_node.get("unit"), f"{where}, parameter {name!r}"))
     return out
 
 
-def _bindings(element, ssd_folder: Path, what: str, bare: bool = False) -> list[SspParameter]:
-    """An element's parameter bindings: from `.ssv` files (`source`) and inline ssd:ParameterValues;
-    `bare`: the SSD is a file of its own, not in a package (see `_inside`)."""
+def _bindings(element, ssd_folder: Path, what: str, bare: bool = False,
+              notes: list[str] | None = None) -> list[SspParameter]:
+    """An element's parameter bindings: from `.ssv` files (`source`) and inline ssd:ParameterValues, through
+    the binding's parameter mapping where it has one (`_mapped`); `bare`: the SSD is a file of its own, not
+    in a package (see `_inside`); `notes` gets a line for the parameters a mapping leaves unapplied."""
     out = []
     for b in element.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
         where = f"{what}: {_where(b)}"
-        if b.find("ssd:ParameterMapping", NS) is not None:
-            raise SspError(f"{where}: an ssd:ParameterMapping (a parameter mapping file) is not supported; bind "
-                           "the values directly")
+        if b.get("sourceBase", "SSD") != "SSD":
+            raise SspError(f"{where}: sourceBase={b.get('sourceBase')!r} (a file inside the component's FMU) is not "
+                           "read; cosim resolves a binding's source against the SSD (sourceBase=\"SSD\")")
         kind = b.get("type", "application/x-ssp-parameter-set")
         if kind != "application/x-ssp-parameter-set":
             raise SspError(f"{where}: parameter binding type {kind!r} is not supported (application/x-ssp-parameter-set)")
@@ -264,13 +272,166 @@ def _bindings(element, ssd_folder: Path, what: str, bare: bool = False) -> list[
             node = tree.getroot()
             if node.tag.rsplit("}", 1)[-1] != "ParameterSet":
                 raise SspError(f"{what}: {source}: expected an ssv:ParameterSet")
-            out += _parameter_set(node, prefix, f"{what}: {source}")
+            parameters = _parameter_set(node, prefix, f"{what}: {source}")
         else:
             node = b.find("ssd:ParameterValues/ssv:ParameterSet", NS)
             if node is None:
                 raise SspError(f"{where}: neither a source nor inline ssd:ParameterValues")
-            out += _parameter_set(node, prefix, where)
+            parameters = _parameter_set(node, prefix, where)
+        mapping = b.find("ssd:ParameterMapping", NS)
+        if mapping is not None:
+            parameters = _mapped(parameters, *_mapping(mapping, ssd_folder, what, where, bare), prefix,
+                                 where, notes if notes is not None else [])
+        out += parameters
     return out
+
+
+MAPPING_TYPE = "application/x-ssp-parameter-mapping"
+
+
+def _mapping(node, ssd_folder: Path, what: str, where: str, bare: bool):
+    """A binding's ssd:ParameterMapping `node` read (SSP 1.0 5.2.3.2): its ssm:ParameterMapping, from its
+    `source` (an .ssm file, resolved against the SSD) or inline, and the file or element it is in, for
+    messages. SSP 1.0 mappings are validated against fmpy's SSM 1.0 schema."""
+    from lxml import etree
+    here = f"{where}: {_where(node)}"
+    kind = node.get("type", MAPPING_TYPE)
+    if kind != MAPPING_TYPE:
+        raise SspError(f"{here}: parameter mapping type {kind!r} is not supported ({MAPPING_TYPE})")
+    if node.get("sourceBase", "SSD") != "SSD":
+        raise SspError(f"{here}: sourceBase={node.get('sourceBase')!r} (a file inside the component's FMU) is not "
+                       "read; cosim resolves a mapping's source against the SSD (sourceBase=\"SSD\")")
+    inline = [c for c in node if isinstance(c.tag, str)]
+    source = node.get("source")
+    if source is not None:
+        if inline:
+            raise SspError(f"{here}: has a source and inline content; SSP 1.0 5.2.3.2: the element MUST be empty "
+                           "when source is given")
+        label = f"{what}: {source}"
+        tree = parse_xml(_inside(ssd_folder, source, here, bare), label)
+        root = tree.getroot()
+    else:
+        root = node.find("ssm:ParameterMapping", NS)
+        if root is None or len(inline) != 1:
+            raise SspError(f"{here}: neither a source (an .ssm file) nor one inline ssm:ParameterMapping")
+        label = here
+        tree = etree.ElementTree(copy.deepcopy(root))  # a document of its own, for the schema
+    if root.tag != f"{{{NS['ssm']}}}ParameterMapping":
+        raise SspError(f"{label}: expected an ssm:ParameterMapping (root element {_tag(root)})")
+    if not root.get("version", "").startswith(("1.", "2.")):
+        raise SspError(f"{label}: ssm:ParameterMapping version {root.get('version')!r}; cosim reads 1.0 and 2.0")
+    validate(tree, label)
+    return root, label
+
+
+def _mapped(parameters: list[SspParameter], root, label: str, prefix: str, where: str,
+            notes: list[str]) -> list[SspParameter]:
+    """The parameters of a binding as its mapping `root` (an ssm:ParameterMapping in `label`) applies them
+    (SSP 1.0 7.1, 5.2.3): each ssm:MappingEntry gives the value of the parameter named `source` (after the
+    binding's `prefix`) to the name `target`, through its transformation; parameters no entry references
+    are not applied (one line in `notes`). A target mapped twice, a source not in the set and a
+    transformation on a value of another type are errors. An entry with an empty source (OMSimulator's
+    template form) maps nothing."""
+    by_name = {p.name: p for p in parameters}
+    out: list[SspParameter] = []
+    targets: dict[str, int] = {}
+    used: set[str] = set()
+    empty = 0
+    for e in root:
+        if not isinstance(e.tag, str) or e.tag == f"{{{NS['ssm']}}}Annotations":
+            continue
+        if e.tag != f"{{{NS['ssm']}}}MappingEntry":
+            raise SspError(f"{label}: {_tag(e)} (line {e.sourceline}): unknown element in ssm:ParameterMapping")
+        source, target = e.get("source"), e.get("target")
+        here = f"{label}: ssm:MappingEntry (line {e.sourceline}) {source!r} -> {target!r}"
+        if source is None or not target:
+            raise SspError(f"{label}: ssm:MappingEntry (line {e.sourceline}): needs a source and a target")
+        if source == "":
+            empty += 1
+            continue
+        p = by_name.get(source)
+        if p is None:
+            hint = (f"; the binding's prefix {prefix!r} is prepended to the set's names before mapping (SSP 1.0 "
+                    f"5.2.3): its parameter is {prefix + source!r}" if prefix and prefix + source in by_name else "")
+            raise SspError(f"{here}: the binding's parameter set has no parameter {source!r}{hint}")
+        if target in targets:
+            raise SspError(f"{here}: {target!r} is mapped to already (line {targets[target]}); SSP 1.0 7.1: "
+                           "implementations MUST NOT map multiple parameters to the same name")
+        targets[target] = e.sourceline
+        used.add(source)
+        suppress = e.get("suppressUnitConversion", "false") in ("true", "1")
+        # suppressed: the value is taken in its target's unit, so a unit of its own no longer applies
+        unit = None if suppress else p.unit
+        value, transform = p.value, None
+        transformations = [c for c in e if isinstance(c.tag, str) and c.tag != f"{{{NS['ssm']}}}Annotations"]
+        if len(transformations) > 1:
+            raise SspError(f"{here}: {len(transformations)} transformations; SSP 1.0 7.1.1: exactly one, if any")
+        if transformations:
+            value, transform = _transformed(p, unit, transformations[0], here)
+        out.append(SspParameter(target, p.type, value, unit, here, transform))
+    unapplied = [p.name for p in parameters if p.name not in used]
+    if unapplied:
+        shown = ", ".join(repr(n) for n in unapplied[:5]) + (f" and {len(unapplied) - 5} more" if len(unapplied) > 5 else "")
+        notes.append(f"{where}: {len(unapplied)} parameter{'s' if len(unapplied) > 1 else ''} of the set that "
+                     f"{label.rsplit(': ', 1)[-1]} does not map {'are' if len(unapplied) > 1 else 'is'} not applied "
+                     f"(SSP 1.0 7.1): {shown}")
+    if empty:
+        notes.append(f"{label}: {empty} ssm:MappingEntry with an empty source map{'s' if empty == 1 else ''} nothing "
+                     "(a template's entry); their targets keep their values")
+    return out
+
+
+def _transformed(p: SspParameter, unit: str | None, t, here: str):
+    """A mapped value through the entry's transformation `t` (SSP 1.0 4.5.2): (value, the linear
+    transformation left to apply after the conversion into the target's unit, or None). A linear one
+    applies to a Real (Float64, Float32) value: at once when the value has no unit (or the conversion
+    is suppressed), else after that conversion (cosim.ssp.plan); a mapping table to a Boolean, Integer
+    or Enumeration value of its type, values it does not list kept unchanged."""
+    local = t.tag.rsplit("}", 1)[-1] if t.tag.startswith(f"{{{NS['ssc']}}}") else ""
+    if local == "LinearTransformation":
+        if p.type not in FLOAT_TYPES:
+            raise SspError(f"{here}: ssc:LinearTransformation on the {p.type} value of {p.name!r}; SSP 1.0 4.5.2.1: "
+                           "linear transformations are only valid for Real (Float64, Float32) values")
+        factor, offset = _float(t, "factor", 1.0, here), _float(t, "offset", 0.0, here)
+        if unit is None:
+            return factor * float(p.value) + offset, None
+        return p.value, (factor, offset)
+    valid = {"BooleanMappingTransformation": ("Boolean",),
+             "IntegerMappingTransformation": INTEGER_TYPES + ("Enumeration",),
+             "EnumerationMappingTransformation": ("Enumeration",)}
+    if local not in valid:
+        raise SspError(f"{here}: {_tag(t)} (line {t.sourceline}): expected ssc:LinearTransformation, "
+                       "BooleanMappingTransformation, IntegerMappingTransformation or EnumerationMappingTransformation")
+    by_name = local == "EnumerationMappingTransformation"
+    if p.type not in valid[local] or p.type == "Enumeration" and isinstance(p.value, str) != by_name:
+        form = " given by its number" if by_name else " given by its item name" if p.type == "Enumeration" else ""
+        raise SspError(f"{here}: ssc:{local} on the {p.type} value{form} of {p.name!r} (SSP 1.0 4.5.2)")
+    table: dict = {}
+    for entry in t.findall("ssc:MapEntry", NS):
+        pair = []
+        for attribute in ("source", "target"):
+            text = entry.get(attribute)
+            try:
+                if local == "BooleanMappingTransformation":
+                    if text not in ("true", "false", "1", "0"):
+                        raise ValueError(text)
+                    pair.append(text in ("true", "1"))
+                elif local == "IntegerMappingTransformation":
+                    pair.append(int(text))
+                elif text is None:
+                    raise ValueError(text)
+                else:
+                    pair.append(text)
+            except (TypeError, ValueError):
+                kind = {"Boolean": "a Boolean", "Integer": "an Integer"}.get(local[:7].rstrip("M"), "an item name")
+                raise SspError(f"{here}: ssc:MapEntry (line {entry.sourceline}) {attribute}={text!r} is not {kind}") from None
+        if pair[0] in table:
+            raise SspError(f"{here}: ssc:MapEntry (line {entry.sourceline}): a second entry for {pair[0]!r}; SSP 1.0 "
+                           "4.5.2: mapping entries MUST be unambiguous")
+        table[pair[0]] = pair[1]
+    if not table:
+        raise SspError(f"{here}: ssc:{local} without an ssc:MapEntry")
+    return table.get(p.value, p.value), None
 
 
 def _inside(folder: Path, uri: str, where: str, bare: bool = False) -> Path:
@@ -323,6 +484,8 @@ class _Flat:
     system_connectors: dict[str, dict[str, SspConnector]] = field(default_factory=dict)
     #: values bound to systems' own connectors, by (system path, connector): passed on by connections
     system_values: dict[tuple[str, str], SspParameter] = field(default_factory=dict)
+    #: what was read in a way the user should know (parameters a mapping leaves unapplied), one line each
+    notes: list[str] = field(default_factory=list)
 
 
 def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, archive: Path, beside: Path,
@@ -332,7 +495,7 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         raise SspError(f"{what}: {_where(system.find('ssd:SignalDictionaries', NS))} in {_where(system)}: signal "
                        "dictionaries are not supported; connect the connectors directly")
     bare = archive.suffix.lower() == ".ssd"  # a file of its own, not a package's
-    system_parameters = _bindings(system, folder, what, bare)
+    system_parameters = _bindings(system, folder, what, bare, flat.notes)
     elements = system.find("ssd:Elements", NS)
     names: set[str] = set()
     for e in (list(elements) if elements is not None else []):
@@ -367,7 +530,7 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
             path = _inside(beside, source, where)  # an FMU beside the archive
         if not path.is_file():
             raise SspError(f"{where}: source {source!r} is not in the package nor beside it (a missing FMU)")
-        parameters = tuple(_bindings(e, folder, what, bare))
+        parameters = tuple(_bindings(e, folder, what, bare, flat.notes))
         hint = None
         osp = _annotation(e, OSP_ANNOTATION)
         if osp is not None and osp.find("osp:StepSizeHint", NS) is not None:
@@ -396,7 +559,7 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
                            "subsystem (expected Component.variable, connector or Subsystem.connector)")
         i = flat.components.index(owner)
         flat.components[i] = SspComponent(owner.name, owner.source, owner.path, owner.connectors,
-                                          owner.parameters + (SspParameter(variable, p.type, p.value, p.unit, p.where),),
+                                          owner.parameters + (replace(p, name=variable),),
                                           owner.step_hint, owner.implementation)
     for c in system.findall("ssd:Connections/ssd:Connection", NS):
         where = f"{what}: {_where(c)}"
@@ -437,7 +600,7 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
     units = _units(root)
     connections, passed = _resolve(flat, units, _fmu_units(flat.components), what)
-    notes: list[str] = []
+    notes: list[str] = list(flat.notes)
     components = [_with_passed(c, passed.get(c.name, []), notes) for c in flat.components]
     experiment = root.find("ssd:DefaultExperiment", NS)
     start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
@@ -546,6 +709,8 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
             continue
         if bound is not None:  # the bound value's unit, else its connector's
             own = flat.system_connectors[start[0]][start[1]]
+            if bound.transform is not None:  # a mapping's, after the conversion into the connector's unit
+                bound = _transform_at(bound, own, units)
             name = bound.unit or own.unit
             first = (name, units[name].definition if name in units else None) if name else ("", None)
         else:
@@ -576,6 +741,23 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                 elif hops < 3:
                     stack.append((end, (ub, db), k_all, o_all, hops + 1))
     return out, passed
+
+
+def _transform_at(bound: SspParameter, own: SspConnector, units: dict[str, SspUnit]) -> SspParameter:
+    """A value a parameter mapping gives to a system's connector `own`, with the mapping's linear
+    transformation applied: after the value is converted into the connector's unit where it has one (SSP
+    1.0 7.1.1: "the specified transformation will be done after any unit conversions"), in the value's
+    own unit where it has none."""
+    from ..fmi.plan import compatible, conversion
+    value, unit = float(bound.value), bound.unit
+    if own.unit and unit and own.unit != unit:
+        da, db = (units[u].definition if u in units else None for u in (unit, own.unit))
+        if not compatible(unit, own.unit, da, db):
+            raise SspError(f"{bound.where}: unit {unit!r} cannot be converted to the connector's {own.unit!r}")
+        k, o = conversion(unit, own.unit, da, db)
+        value, unit = value * k + o, own.unit
+    factor, offset = bound.transform
+    return replace(bound, value=factor * value + offset, unit=unit, transform=None)
 
 
 def _passed(bound: SspParameter, end: tuple[str, str], unit: tuple[str, tuple | None], factor: float,

@@ -136,6 +136,8 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                                        f"{info.unit!r}")
                     k, o = conversion(p.unit, info.unit, definition, info.unit_base)
                     value = float(value) * k + o
+                if p.transform is not None:  # a parameter mapping's, after the unit conversion (SSP 1.0 7.1.1)
+                    value = p.transform[0] * float(value) + p.transform[1]
                 values[p.name] = value
             plan.parameters[c.name] = values
             outputs = [n for n, v in fmu.variables.items() if v.causality == "output" and v.kind in (FLOAT, INTEGER, BOOLEAN)
