@@ -130,6 +130,25 @@ def test_a_mapping_onto_the_systems_own_connector_reaches_the_component(tmp_path
     _same(cosim.run_ssp(package(tmp_path / "connector.ssp", text, files)), direct)
 
 
+def test_omsimulators_linear_transformation3_gives_its_published_numbers(tmp_path, gain_fmu):
+    """OMSimulator's testsuite LinearTransformation3: a system's .ssv (mapped_Gain_u = mapped_Gain_k = 2)
+    and an SSP 2.0 .ssm mapping them with linear transformations to the gain's input u (2 x + 10) and its
+    k (4 x + 5); OMSimulator's expected output is k = 13, u = 14, y = 182, and so is cosim's."""
+    text = ssd(f'<ssd:Component name="Gain1" source="resources/Gain.fmu"><ssd:Connectors>{connector("u", "input")}'
+               f'{connector("y", "output")}{connector("k", "parameter")}</ssd:Connectors></ssd:Component>', "",
+               stop=0.1, step=0.05, version="2.0").replace(
+        '<ssd:System name="loop">', '<ssd:System name="loop">' + binding(
+            source="resources/mappedParameter1.ssv", mapping_source="resources/mappedEntry1.ssm"))
+    files = {"resources/Gain.fmu": gain_fmu,
+             "resources/mappedParameter1.ssv": ssv_file(_values(("mapped_Gain_u", "Real", "2.0"),
+                                                                ("mapped_Gain_k", "Real", "2.0"))),
+             "resources/mappedEntry1.ssm": ssm_file(_entries(
+                 ("mapped_Gain_u", "Gain1.u", '<ssc:LinearTransformation factor="2" offset="10"/>'),
+                 ("mapped_Gain_k", "Gain1.k", '<ssc:LinearTransformation factor="4" offset="5"/>')), version="2.0")}
+    run = cosim.run_ssp(package(tmp_path / "LinearTransformation3.ssp", text, files))
+    np.testing.assert_array_equal(run.series["Gain1.y"], [182.0, 182.0, 182.0])
+
+
 def test_the_linear_transformation_follows_the_unit_conversion(tmp_path, fmus):
     """SSP 1.0 7.1.1 (suppressUnitConversion) and 4.5.2.1: the value is converted into the target's unit
     first, then transformed: 2500 mm is 2.5 m, times 2 plus 0.5 is 5.5 m (the integrator's x0 is in m,
@@ -141,6 +160,29 @@ def test_the_linear_transformation_follows_the_unit_conversion(tmp_path, fmus):
         return cosim.run_ssp(package(tmp_path / f"units{len(extra)}.ssp", text, fmus)).series["integrator.x"][0]
     assert run("") == 5500.0
     assert run(' suppressUnitConversion="true"') == 5000500.0
+
+
+def test_a_mapped_transformation_at_the_system_level_follows_the_conversion_too(tmp_path, fmus):
+    """The same 2500 mm, factor 2, offset 0.5 from a system's binding: to integrator.x0 (m), 5.5 m; to a
+    system connector in m passed on to x0, converted there first, 5.5 m again; to a system connector
+    without a unit (it has the value's mm), transformed in mm, 5000.5 mm, then converted to x0's m."""
+    transformation = '<ssc:LinearTransformation factor="2" offset="0.5"/>'
+    units = '<ssd:Units><ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit><ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit></ssd:Units>'
+
+    def run(target: str, unit: str | None = None) -> float:
+        connectors = connector("x_in", "parameter", unit) if target == "x_in" else ""
+        passed = ('<ssd:Connection startConnector="x_in" endElement="integrator" endConnector="x0"/>'
+                  if target == "x_in" else "")
+        text = decay_bound(system=binding(_values(("start", "Real", "2500", "mm")),
+                                          _entries(("start", target, transformation))),
+                           gain=binding(_values(("k", "Real", "-2.0"))), system_connectors=connectors,
+                           extra_connections=passed).replace("<ssd:DefaultExperiment", units + "<ssd:DefaultExperiment")
+        text = text.replace(connector("x", "output"), connector("x", "output") + connector("x0", "parameter"))
+        ssp = package(tmp_path / f"{target}{unit}.ssp", text, fmus)
+        return cosim.run_ssp(ssp).series["integrator.x"][0]
+    assert run("integrator.x0") == 5500.0
+    assert run("x_in", "m") == 5500.0
+    assert run("x_in") == pytest.approx(5000.5, rel=1e-15)
 
 
 def test_parameters_the_mapping_does_not_reference_are_not_applied(tmp_path, fmus, direct):
