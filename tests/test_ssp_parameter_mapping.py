@@ -329,3 +329,22 @@ def test_a_bad_mapping_gets_one_line_naming_the_file_and_the_element(tmp_path, f
     lines = [x for x in done.stderr.splitlines() if x.strip()]
     assert done.returncode == 2 and len(lines) == 1 and words in lines[0], done.stderr
     assert lines[0].count(str(ssp)) == 1 and not out.exists()
+
+
+# ---------------------------------------------------------------------------- connections, the same order
+
+def test_a_connections_transformation_follows_the_unit_conversion(tmp_path, fmus):
+    """SSP 1.0/2.0 4.5.2.1 (the order 7.1.1 gives mappings): a connection's linear transformation applies
+    to the value already converted to the end connector's unit, as OMSimulator's SystemWC does: the
+    integrator's 1000 mm into the gain's u in m with offset 0.5 is 1.5 m (it was (1000 + 0.5) mm, 1.0005 m),
+    so gain.y at the start is k u = -2 * 1.5; with suppressUnitConversion, 1000 + 0.5 taken as metres."""
+    def first_y(extra: str) -> float:
+        text = decay_bound(integrator=binding(_values(("x0", "Real", "1.0"))), gain=binding(_values(("k", "Real", "-2.0"))))
+        text = text.replace('<ssd:Connection startElement="integrator" startConnector="x" endElement="gain" endConnector="u" '
+                            'suppressUnitConversion="true"><ssc:LinearTransformation factor="0.001" offset="0"/>',
+                            '<ssd:Connection startElement="integrator" startConnector="x" endElement="gain" endConnector="u"'
+                            f'{extra}><ssc:LinearTransformation factor="1" offset="0.5"/>')
+        assert 'offset="0.5"' in text
+        return cosim.run_ssp(package(tmp_path / f"c{len(extra)}.ssp", text, fmus)).series["gain.y"][0]
+    assert first_y("") == -3.0
+    assert first_y(' suppressUnitConversion="true"') == -2001.0

@@ -98,7 +98,7 @@ class SspComponent:
 @dataclass(frozen=True)
 class SspConnection:
     """A connection between two components' connectors, with its transformation: destination value =
-    factor * source value + offset (the linear transformation, then the unit conversion)."""
+    factor * source value + offset (the unit conversion, then the linear transformation)."""
 
     start: tuple[str, str]
     end: tuple[str, str]
@@ -730,8 +730,9 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                                        f"{end[0]}.{end[1]} in {ub!r}, which no conversion joins "
                                        "(suppressUnitConversion is not set)")
                     scale, shift = conversion(ua, ub, da, db)
-                # the linear transformation in the start connector's unit, then the unit conversion
-                k_hop, o_hop = factor * scale, offset * scale + shift
+                # the unit conversion, then the linear transformation in the end connector's unit (SSP 1.0
+                # 4.5.2.1: "the value of source is already converted to the target unit in the formula")
+                k_hop, o_hop = factor * scale, factor * shift + offset
                 k_all, o_all = k_hop * k, k_hop * o + o_hop
                 if end[0] in components and bound is not None:
                     passed.setdefault(end[0], []).append(_passed(bound, end, (ub, db), k_all, o_all,
