@@ -63,7 +63,8 @@ def binding(parameters: str = "", entries: str | None = None, source: str | None
     mapping = (f'<ssd:ParameterMapping source="{mapping_source}"/>' if mapping_source else
                f'<ssd:ParameterMapping><ssm:ParameterMapping version="1.0">{entries}</ssm:ParameterMapping>'
                "</ssd:ParameterMapping>" if entries is not None else "")
-    return f"<ssd:ParameterBindings><ssd:ParameterBinding{attributes}>{values}{mapping}</ssd:ParameterBinding></ssd:ParameterBindings>"
+    return (f"<ssd:ParameterBindings><ssd:ParameterBinding{attributes}>{values}{mapping}</ssd:ParameterBinding>"
+            "</ssd:ParameterBindings>")
 
 
 def decay_bound(integrator: str = "", gain: str = "", system: str = "", system_connectors: str = "",
@@ -167,7 +168,8 @@ def test_a_mapped_transformation_at_the_system_level_follows_the_conversion_too(
     system connector in m passed on to x0, converted there first, 5.5 m again; to a system connector
     without a unit (it has the value's mm), transformed in mm, 5000.5 mm, then converted to x0's m."""
     transformation = '<ssc:LinearTransformation factor="2" offset="0.5"/>'
-    units = '<ssd:Units><ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit><ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit></ssd:Units>'
+    units = ('<ssd:Units><ssc:Unit name="m"><ssc:BaseUnit m="1"/></ssc:Unit>'
+             '<ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit></ssd:Units>')
 
     def run(target: str, unit: str | None = None) -> float:
         connectors = connector("x_in", "parameter", unit) if target == "x_in" else ""
