@@ -282,7 +282,7 @@ def test_a_sweep_and_a_tune_of_a_layout_angle_name_their_values(tmp_path):
     proc = run_cli("tune", str(path), "--vary", "mechanism.layout.angle", "--bounds", "30 deg", "150 deg",
                    "--minimise", "shaking_force_h1")
     assert proc.returncode == 0, proc.stderr
-    assert "optimum 1.5708" in proc.stdout
+    assert "mechanism.layout.angle optimum 90 deg" in proc.stdout  # in the unit the user wrote (--bounds in deg)
 
 
 def test_design_of_a_vertical_machine_has_the_eq_2_61_preload(tmp_path):
