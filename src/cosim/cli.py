@@ -532,7 +532,7 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
 
 
 def cmd_study(args: argparse.Namespace) -> int:
-    """Run one application study and write its Markdown report with figures."""
+    """Run one application study and write its report with figures (index.html, and README.md for GitHub)."""
     from .report.studies import study_builder
     from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
@@ -540,7 +540,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     out = check_out_dir(Path(args.out))
     refuse_overwriting_inputs([], folder_inputs(scenarios_dir(args.study), f"scenarios of study {args.study}"), [out])
     with exclusive(out):
-        print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
+        print(f"report: {study_builder(args.study)(out, progress=not args.quiet).page}")
     return EXIT_OK
 
 
@@ -638,7 +638,7 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
         if not args.quiet:
             print(f"study {name} ...", flush=True)
         report = study_builder(name)(out / name, progress=False)
-        studies[name] = report.path.relative_to(out)
+        studies[name] = report.page.relative_to(out)
         study_rows += report.rows
     for f in designs:  # every committed design: `cosim design` of its scenario
         if not args.quiet:

@@ -1,5 +1,5 @@
 """Shared plotting conventions: matplotlib on the Agg backend, atomic PNG writes, variant colours
-(conventional red, resonance blue, everywhere)."""
+(conventional red, resonance blue, and every variant one colour in every figure: `colour`)."""
 
 from __future__ import annotations
 
@@ -7,15 +7,30 @@ from pathlib import Path
 
 #: colours used for the conventional and resonance setups in every plot
 VARIANT_COLOURS = {"conventional": "tab:red", "resonance": "tab:blue"}
+#: the colours of the committed scenarios' other variants, by name: a variant has one colour in every figure
+#: (the report's, its study's, a design's); variants of one scenario have different ones
+NAMED_COLOURS = {
+    "spring": "tab:blue", "resonance-case2": "tab:purple", "resonance-published": "tab:cyan",
+    "resonance-two-parameter": "tab:green", "gravity-conventional": "tab:red", "gravity-without-preload": "tab:gray",
+    "gravity-with-preload": "black", "no-gravity": "tab:gray", "vertical": "tab:green", "horizontal": "tab:orange",
+    "inclined": "tab:purple", "relief-2.5bar": "tab:green", "relief-5bar": "tab:orange", "relief-7.5bar": "tab:purple",
+    "relief-10bar": "tab:brown", "spline": "tab:green", "coupled": "tab:purple", "smooth": "tab:green",
+    "switching": "tab:purple", "smooth-relief-2bar": "tab:olive", "switching-relief-2bar": "tab:brown",
+    "base": "tab:green", "loaded-7.5bar": "tab:purple"}
 OTHER_COLOURS = ["tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:gray", "tab:olive", "tab:cyan", "black"]
 
 
-def colour(variant: str, index: int) -> str:
-    """The colour of a variant: by its conventional/resonance name part, else the index-th other colour."""
-    for key, c in VARIANT_COLOURS.items():
-        if variant == key or variant.endswith(f"-{key}") or variant.startswith(f"{key}-"):
+def colour(variant: str, index: int = 0) -> str:
+    """The colour of a variant, the same in every figure: its own (`NAMED_COLOURS`), else by its
+    conventional/resonance name part (a-conventional, 5bar-resonance, 1bar-126.4-spring), else one fixed
+    by its name (crc32; `index` is not used, kept for the callers that pass it)."""
+    import zlib
+    if variant in VARIANT_COLOURS or variant in NAMED_COLOURS:
+        return VARIANT_COLOURS.get(variant) or NAMED_COLOURS[variant]
+    for key, c in (*VARIANT_COLOURS.items(), ("spring", VARIANT_COLOURS["resonance"])):
+        if variant.endswith(f"-{key}") or variant.startswith(f"{key}-"):
             return c
-    return OTHER_COLOURS[index % len(OTHER_COLOURS)]
+    return OTHER_COLOURS[zlib.crc32(variant.encode()) % len(OTHER_COLOURS)]
 
 
 def plt():

@@ -222,23 +222,52 @@ def _scoreboard_md(groups: dict[str, list[Row]]) -> list[str]:
 
 
 def _scoreboard_html(groups: dict[str, list[Row]]) -> str:
-    """One row per table or figure: its counts per verdict as coloured badges, linked to its rows."""
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in ("table or figure", *VERDICTS, "values"))
+    """One row per table or figure: its counts per verdict as coloured badges, linked to its rows, and the
+    answer in short (yes, partly, no)."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in ("table or figure", *VERDICTS, "values", "reproduced?"))
     body = []
     for group, rows in groups.items():
         c = counts(rows)
         badges = "".join(f'<td><span class="badge {v.replace(" ", "-") if c[v] else "none"}">{c[v]}</span></td>'
                          for v in VERDICTS)
         body.append(f'<tr><td><a href="#{_anchor(group)}">{html.escape(group)}</a></td>{badges}'
-                    f"<td>{len(rows)}</td></tr>")
+                    f"<td>{len(rows)}</td><td>{html.escape(_scoreboard_in_short(rows))}</td></tr>")
     return f'<table class="scoreboard"><tr>{head}</tr>{"".join(body)}</table>'
 
 
+def _details(summary: str, body: str, ident: str = "") -> str:
+    """A folded section: its summary line shown, its body on a click (or when a link lands in it)."""
+    ident = f' id="{html.escape(ident)}"' if ident else ""
+    return f"<details{ident}><summary>{summary}</summary>\n{body}\n</details>"
+
+
+#: opens the folded sections a link lands in (an in-page link, or the page opened at an anchor)
+UNFOLD = ("<script>function unfold(){var t=location.hash&&document.getElementById(decodeURIComponent("
+          "location.hash.slice(1)));for(var e=t;e;e=e.parentElement){if(e.tagName==='DETAILS')e.open=true;}"
+          "if(t)t.scrollIntoView();}window.addEventListener('hashchange',unfold);window.addEventListener('load',unfold);"
+          "</script>")
+#: the findings' own style: figures side by side, headline tables compact
+FINDINGS_STYLE = (".figures{display:flex;gap:8px;flex-wrap:wrap}.figures figure{margin:0;flex:1 1 380px;max-width:49%}"
+                  ".figures img{width:100%;max-height:300px;object-fit:contain}figcaption{font-size:12px;color:#444}"
+                  "section.chapter{border-top:2px solid #888;margin-top:10px}ul.causes{font-size:13px;margin:4px 0}"
+                  ".headline td{font-size:13px}table.glance{width:100%;table-layout:fixed}table.glance td{font-size:12px}img.thumb{width:100%}")
+
+
+def _scoreboard_in_short(rows: list[Row]) -> str:
+    c = counts(rows)
+    if c["reproduced"] + c["fitted"] == len(rows):
+        return "yes" if not c["fitted"] else "yes, with fitted values"
+    return "no" if not c["reproduced"] else f"partly: {c['reproduced']} of {len(rows)} reproduced"
+
+
 def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] | None = None,
-                 extra_rows: list[Row] | None = None) -> Path:
-    """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path. The
-    verdict of every published value (of the runs, and `extra_rows` of the studies) is one table at
-    the top."""
+                 extra_rows: list[Row] | None = None, findings: dict[str, list[str]] | None = None) -> Path:
+    """Write out/index.html and out/report.md for the runs in `folders`; returns the HTML path. index.html
+    opens with the findings per chapter (report.findings: the scoreboard, key figures, savings, resonance
+    speeds, the studies' `findings`, what is not reproduced and why); the verdict tables and the runs follow
+    folded. The verdict of every published value (of the runs, and `extra_rows` of the studies) is counted."""
+    from . import findings as fd
+    from .published import display_unit, shown_in
     runs = [read_run(Path(f)) for f in folders]
     out.mkdir(parents=True, exist_ok=True)
     previous = _previous_verdicts(out)
@@ -247,14 +276,11 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
               if extra_reports and r.computed_by in extra_reports}
     prov = provenance(runs)
     md = ["# cosim report", "", f"Git commit `{prov['git_commit']}`, generated {prov['report_date']}.", ""]
-    body = ["<h1>cosim report</h1>", f"<p>Git commit <code>{html.escape(prov['git_commit'])}</code>, generated "
-            f"{html.escape(prov['report_date'])}.</p>"]
-    head_md, head_html = len(md), len(body)
+    head_md = len(md)
     if extra_reports:
         md += ["Study reports: " + ", ".join(f"[{k}]({v})" for k, v in extra_reports.items()), ""]
-        body.append("<p>Study reports: " + ", ".join(f'<a href="{html.escape(str(v))}">{html.escape(k)}</a>'
-                                                     for k, v in extra_reports.items()) + "</p>")
     all_rows: list[Row] = list(extra_rows or [])
+    run_sections, key_series = [], {}
     for run in runs:
         summary = run["summary"]
         name = summary["scenario"]
@@ -263,7 +289,7 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         links |= row_links
         reproduces = summary.get("reproduces", "")
         md += [f"## {name}", "", f"Reproduces: {reproduces}", "", *(f"![{name}]({image})" for _, image in figures), ""]
-        body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>"]
+        body = [f"<p>Reproduces: {html.escape(reproduces)}</p>"]
         body += [f'<img id="{html.escape(key)}" src="{html.escape(image)}" alt="{html.escape(name)}: {html.escape(key)}">'
                  for key, image in figures]
         over_time = _time_figure(run, out)
@@ -276,19 +302,29 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         metrics = [(m, u) for m, u in MAIN_METRICS if any(m in v["metrics"] for v in summary["variants"].values())]
         head = ["variant"] + [f"{m} [{u}]" for m, u in metrics]
         md += ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
-        body.append("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
+        body.append("<table><tr><th>variant</th>" + "".join(f"<th>{html.escape(m)} [{html.escape(display_unit(u)[0])}]</th>"
+                                                           for m, u in metrics) + "</tr>")
         scales = {m: max((abs(v["metrics"].get(m, 0.0)) for v in summary["variants"].values()), default=0.0)
                   for m, _ in metrics}
         for variant, v in summary["variants"].items():
             cells = [variant] + [_shown(v["metrics"][m], scales[m]) if m in v["metrics"] else "" for m, _ in metrics]
             md.append("| " + " | ".join(cells) + " |")
-            body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+            shown_cells = [variant] + [shown_in(v["metrics"][m], u, scales[m], "{:.4g}") if m in v["metrics"] else ""
+                                       for m, u in metrics]
+            body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in shown_cells) + "</tr>")
         body.append("</table>")
         md.append("")
         all_rows += rows
         if rows:
             md += markdown_table(rows, previous) + [""]
             body.append(html_table(rows, previous, row_links))
+        tally = badges_of(rows)
+        run_sections.append(_details(f"<b>{html.escape(name)}</b>: {html.escape(_short(reproduces))} {tally}",
+                                     "\n".join(body), name))
+        if any(target == f"torque:{name}" for figures_ in fd.KEY_FIGURES.values() for target, _ in figures_):
+            windows = {v: d["window"] for v, d in summary["variants"].items()}
+            key_series[name] = fd.torque_overview(name, last_cycle_series(run["folder"], windows,
+                                                                          ["crank_angle", "torque"]), out)
     unique = distinct(all_rows)
     tally = ", ".join(f"{n} {v}" for v, n in counts(unique).items())
     again = len(all_rows) - len(unique)
@@ -297,29 +333,74 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         if again else "")
     groups = _grouped(all_rows)
     verdicts_md = ["## Verdicts of every published value", "", total, "", *_scoreboard_md(groups), ""]
-    verdicts_html = ["<h2>Verdicts of every published value</h2>", f"<p>{html.escape(total)}</p>",
-                     _scoreboard_html(groups)]
     changed = [r for r in all_rows if previous.get(row_key(r), r.verdict) != r.verdict]
+    note = ""
     if previous:
         note = (f"{len(changed)} of them changed verdict since the last report ({VERDICTS_FILE} of {out}), marked "
                 "'changed: was ...'" if changed else f"No verdict changed since the last report ({VERDICTS_FILE} of {out}).")
         verdicts_md[4:4] = [note, ""]
-        verdicts_html.insert(2, f"<p>{html.escape(note)}</p>")
+    group_of = {row_key(r): group for group, rows in groups.items() for r in rows}
+    detail_tables = []
     for group, rows in groups.items():
         verdicts_md += [f"### {group}", "", *markdown_table(rows, previous), ""]
-        verdicts_html += [f'<h3 id="{_anchor(group)}">{html.escape(group)}</h3>', html_table(rows, previous, links)]
+        detail_tables.append(_details(f"<b>{html.escape(group)}</b> {badges_of(rows)}",
+                                      html_table(rows, previous, links), _anchor(group)))
     md[head_md:head_md] = verdicts_md
-    body[head_html:head_html] = verdicts_html
     md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", ""]
-    body += ["<h2>Provenance</h2>", f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>"]
-    style = ("body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}img{max-width:100%}"
-             ".badge{display:inline-block;min-width:1.6em;text-align:center;border-radius:8px;padding:0 4px;"
-             "color:#fff;font-weight:bold}.reproduced{background:#2e7d32}.fitted{background:#1565c0}"
-             ".deviates{background:#c62828}.not-reproducible{background:#6d4c41}.none{background:#bbb}"
-             "tr.changed td{background:#fff3c4}")
+    # the findings, per chapter
+    item_of = _dissertation_item
+    study_of = {run["summary"]["scenario"]: Path(run["folder"]).parent.name for run in runs}
+
+    def label(r: Row) -> str:
+        """A row's setup in a few words: its table, its study (a chapter 5 machine) and its mechanism."""
+        study = (r.computed_by or study_of.get(r.source, "")).replace("_", " ")
+        kind = next((k for k in ("slider-crank", "scotch-yoke") if k in r.source), "")
+        return " ".join(w for w in (item_of(r), "" if study.startswith("chapter") else study, kind) if w)
+    anchor_of = lambda r: _anchor(group_of[row_key(r)])  # noqa: E731
+    chapters: dict[int | None, list[str]] = {}
+    for group in groups:
+        chapters.setdefault(fd.chapter_of(group), []).append(group)
+    sections, glance = [], []
+    for chapter in sorted(chapters, key=lambda c: (c is None, c or 0)):
+        rows = [r for g in chapters[chapter] for r in groups[g]]
+        title = fd.CHAPTERS.get(chapter, f"Chapter {chapter}" if chapter else "Other published values")
+        said = [line for study, lines in (findings or {}).items() if fd.STUDY_CHAPTERS.get(study) == chapter
+                for line in lines]
+        parts = [f'<section class="chapter" id="chapter-{chapter or "other"}"><h2>{html.escape(title)}</h2>',
+                 f"<p>{len(distinct(rows))} published values: {badges_of(distinct(rows))}</p>",
+                 _scoreboard_html({g: groups[g] for g in chapters[chapter]}),
+                 fd.key_figures(chapter or 0, out, key_series.get),
+                 fd.savings_table(rows, item_of, links), fd.speeds_table(rows, item_of)]
+        if said:
+            parts.append("<p><b>The studies found:</b></p><ul>" + "".join(f"<li>{html.escape(s)}</li>" for s in said)
+                         + "</ul>")
+        parts += ["<p><b>Not reproduced, and why:</b></p>", fd.not_reproduced(rows, item_of, anchor_of), "</section>"]
+        sections.append("\n".join(p for p in parts if p))
+        glance.append(fd.glance_row(chapter, title, rows, {g: groups[g] for g in chapters[chapter]}, item_of, label, said,
+                                    fd.first_figure(chapter, out, key_series.get), _scoreboard_in_short, _anchor))
+    pages = [(k, v) for k, v in (extra_reports or {}).items()]
+    pages += [(f"calibration {p.parent.name.removeprefix('calibration-')}", p.relative_to(out))
+              for p in sorted(out.glob("*/calibration-*/calibration.html"))]
+    nav = ("<p>Study pages, design sheets and calibrations: " + ", ".join(
+        f'<a href="{html.escape(str(v))}">{html.escape(k)}</a>' for k, v in pages) + "</p>") if pages else ""
+    body = ["<h1>cosim: the dissertation reproduced</h1>",
+            f"<p>{html.escape(total)} <b>Reproduced</b>: within the published rounding plus a model tolerance fixed in "
+            "advance; <b>fitted</b>: a parameter was chosen on it; <b>deviates</b>: outside, with the cause; <b>not "
+            "reproducible</b>: the text's data contradict each other. Pressures in bar, speeds in rad/s and rpm.</p>",
+            fd.GLANCE_HEAD + "".join(glance) + "</table>",
+            nav, *([f"<p>{html.escape(note)}</p>"] if note else []),
+            "<h2>Findings by chapter</h2>", *sections,
+            "<h2>Verdicts of every published value</h2>",
+            f"<p>By table or figure of the dissertation (click to unfold); each table states its readings once, "
+            f"under it.</p>", *detail_tables,
+            "<h2>The runs</h2><p>Each scenario's figures, main metrics and published values (click to unfold).</p>",
+            *run_sections,
+            _details("<b>Provenance</b>: git commit, packages, scenario and FMU hashes, run dates and wall times",
+                     f"<pre>{html.escape(json.dumps(prov, indent=2))}</pre>", "provenance")]
+    from .pages import STYLE
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
-            f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+            f"<style>{STYLE}{FINDINGS_STYLE}</style></head><body>\n" + "\n".join(b for b in body if b)
+            + f"\n{UNFOLD}\n</body></html>\n")
     atomic_write_text(out / "report.md", "\n".join(md) + "\n")
     atomic_write_text(out / COVERAGE_FILE, "\n".join(
         ["# Coverage of the dissertation's published values", "",
@@ -331,6 +412,16 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
                                                       "fits": fit_record(all_rows)}, indent=0, sort_keys=True) + "\n")
     atomic_write_text(out / "index.html", page)
     return out / "index.html"
+
+
+def badges_of(rows: list[Row]) -> str:
+    """The verdict counts of rows as coloured badges (none: '')."""
+    c = counts(rows)
+    return " ".join(f'<span class="badge {v.replace(" ", "-")}" title="{v}">{c[v]}</span>' for v in VERDICTS if c[v])
+
+
+def _short(text: str, limit: int = 160) -> str:
+    return text if len(text) <= limit else text[:limit].rsplit(" ", 1)[0] + " ..."
 
 
 #: every row's verdict of the last report in its folder, which the next one marks changes against

@@ -175,6 +175,22 @@ def shown(value: float, scale: float, fmt: str = "{:.5g}") -> str:
 HEAD = ["source", "variant", "metric", "unit", "published", "cosim", "deviation", "allowance", "verdict",
         "cause / fitted", "reading"]
 
+#: 1 rpm in rad/s
+RPM = 2 * 3.141592653589793 / 60
+
+
+def display_unit(unit: str) -> tuple[str, float]:
+    """The unit a table shows an SI value in and the factor to it: pressures in bar (the dissertation's),
+    speeds in rad/s with rpm beside them (`shown_in`); others as they are."""
+    return ("bar", 1e-5) if unit == "Pa" else ("rad/s (rpm)", 1.0) if unit == "rad/s" else (unit, 1.0)
+
+
+def shown_in(value: float, unit: str, scale: float, fmt: str = "{:.5g}") -> str:
+    """An SI value in its table unit (`display_unit`): a pressure in bar, a speed in rad/s and rpm."""
+    shown_unit, factor = display_unit(unit)
+    text = shown(value * factor, scale * factor, fmt)
+    return f"{text} ({value / RPM:.5g})" if unit == "rad/s" and not text.startswith("0 (<") else text
+
 
 def row_key(r: Row) -> str:
     """A row's identity across reports: its scenario or study, the table it is published in, its variant
@@ -206,39 +222,59 @@ def drifted_fits(rows: list[Row], record: dict[str, float]) -> list[str]:
 
 
 def cells(r: Row, previous: dict[str, str] | None = None) -> list[str]:
-    """A row's table cells; its verdict says what it was when `previous` (row_key -> verdict of the last
-    report) had another one."""
+    """A row's table cells (pressures in bar, speeds in rad/s and rpm: `display_unit`); its verdict says
+    what it was when `previous` (row_key -> verdict of the last report) had another one."""
     from ..results.metrics import metric_unit
     verdict = r.verdict
     before = (previous or {}).get(row_key(r))
     if before is not None and before != verdict:
         verdict = f"{verdict} (changed: was {before})"
-    return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, r.unit or metric_unit(r.metric) or "-",
-            f"{r.published:.5g}",
-            "-" if r.simulated is None else shown(r.simulated, r.published),
+    unit = r.unit or metric_unit(r.metric)
+    shown_unit, factor = display_unit(unit)
+    return [f"{r.source}{' (' + r.where + ')' if r.where else ''}", r.variant, r.metric, shown_unit or "-",
+            shown_in(r.published, unit, 0.0),
+            "-" if r.simulated is None else shown_in(r.simulated, unit, r.published),
             "-" if r.deviation is None else f"{100 * r.deviation:+.2f} %",
-            f"{r.rounding:.3g} + {100 * r.tolerance:.1f} %", verdict, r.explanation, r.read_as]
+            f"{r.rounding * factor:.3g} + {100 * r.tolerance:.1f} %", verdict, r.explanation, r.read_as]
+
+
+def readings(rows: list[Row]) -> list[str]:
+    """The distinct readings of a table's rows, in order: a table states each once, its rows refer to them
+    by number (`reading_note`)."""
+    return list(dict.fromkeys(r.read_as for r in rows))
+
+
+def reading_ref(r: Row, notes: list[str]) -> str:
+    """A row's reading cell: the number of its reading among the table's `notes` ([1], [2], ...)."""
+    return f"[{notes.index(r.read_as) + 1}]"
 
 
 def markdown_table(rows: list[Row], previous: dict[str, str] | None = None) -> list[str]:
+    """The rows as a Markdown table; each reading stated once under it, the rows giving its number."""
+    notes = readings(rows)
     lines = ["| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD)]
-    return lines + ["| " + " | ".join(c.replace("|", "/") for c in cells(r, previous)) + " |" for r in rows]
+    lines += ["| " + " | ".join(c.replace("|", "/") for c in [*cells(r, previous)[:-1], reading_ref(r, notes)]) + " |"
+              for r in rows]
+    return lines + ([""] + [f"* Reading [{i}]: {note}" for i, note in enumerate(notes, 1)] if rows else [])
 
 
 def html_table(rows: list[Row], previous: dict[str, str] | None = None, links: dict[str, str] | None = None) -> str:
     """The rows as an HTML table; a row whose verdict changed since `previous` is marked (class changed),
-    its source links to `links[row_key]` (the plot of its quantity) or else `links[source]` (a study's report)."""
+    its source links to `links[row_key]` (the plot of its quantity) or else `links[source]` (a study's report).
+    Each reading is stated once, under the table; the rows give its number."""
+    notes = readings(rows)
     head = "".join(f"<th>{html.escape(h)}</th>" for h in HEAD)
     body = []
     for r in rows:
-        values = cells(r, previous)
+        values = [*cells(r, previous)[:-1], reading_ref(r, notes)]
         first = html.escape(values[0])
         target = (links or {}).get(row_key(r)) or (links or {}).get(r.source)
         if target:
             first = f'<a href="{html.escape(target)}">{first}</a>'
         changed = " class=\"changed\"" if "(changed: was" in values[8] else ""
         body.append(f"<tr{changed}><td>{first}</td>" + "".join(f"<td>{html.escape(c)}</td>" for c in values[1:]) + "</tr>")
-    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
+    note = "".join(f"<li>[{i}] {html.escape(n)}</li>" for i, n in enumerate(notes, 1))
+    return f"<table><tr>{head}</tr>{''.join(body)}</table>" + (f'<ul class="reading">{note}</ul>' if notes else "")
 
 
 #: the four verdicts, in the order the tables and the scoreboard give them

@@ -12,9 +12,9 @@ from pathlib import Path
 
 from ...analysis.calibrate import run_calibration
 from ...analysis.sweep import SweepPoint, SweepSetup, run_points
-from ...results.files import atomic_write_text
 from ..calibration import write_calibration
 from ..published import Row, counts, markdown_table
+from ..pages import write_study_page
 from .common import StudyReport, plt, save, scenarios_dir
 
 TITLE = "Chapter 4 prototypes: calibration and prediction"
@@ -231,8 +231,26 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "| prototype | added mass | measured | predicted | within 40-55 % (predicted) |", "| --- | --- | --- | --- | --- |",
            *[f"| {kind} | {m:g} kg | {meas:.0%} at {n_meas:.0f} rpm | {pred:.0%} at {n_pred:.0f} rpm | "
              f"{'yes' if 0.40 <= pred <= 0.55 else 'no'} |" for kind, table in savings for m, meas, n_meas, pred, n_pred in table],
-           "",
-           f"Study time {time.perf_counter() - started:.0f} s.", ""]
-    path = out / "README.md"
-    atomic_write_text(path, "\n".join(md) + "\n")
-    return StudyReport(path, rows)
+           ""]
+    path = write_study_page(out, md, TITLE, time.perf_counter() - started)
+    return StudyReport(path, rows, _findings(summary, savings, rows))
+
+
+def _findings(summary: list, savings: list, rows: list[Row]) -> list[str]:
+    """The study's findings in three sentences, from the calibrations and predictions above."""
+    stiffness = "; ".join(f"{kind} {p['spring.stiffness']['value']:.0f} N/m ({p['spring.stiffness']['value'] / NOMINAL:.0%})"
+                          for kind, p, _ in summary)
+    predicted = [r for r in rows if r.verdict != "fitted"]
+    tally = "; ".join(f"{quantity}: " + ", ".join(f"{n} {v}" for v, n in counts(mine).items() if n)
+                      for quantity in ("speed", "force", "power")
+                      if (mine := [r for r in predicted if _kind_of(r.metric) == quantity]))
+    def span(values: list[float]) -> str:
+        low, high = f"{min(values):.0%}", f"{max(values):.0%}"
+        return low if low == high else f"{low}-{high}"
+    spans = "; ".join(f"{kind}: measured {span([t[1] for t in table])}, predicted {span([t[3] for t in table])}"
+                      for kind, table in savings if table)
+    return [f"Calibrated on the resonance speeds and the no-spring power, the {NOMINAL:g} N/m spring acts as "
+            f"{stiffness} of nominal.",
+            f"Predicted without refitting, {len(predicted)} measured values ({tally}); each "
+            "deviation's cause is in the verdict table.",
+            f"Section 6.2's 40-55 % power saving by the spring (no load, largest over the speeds): {spans}."]

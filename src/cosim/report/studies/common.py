@@ -27,11 +27,19 @@ def scenarios_dir(study: str) -> Path:
 
 @dataclass
 class StudyReport:
-    """What a study wrote (its Markdown report) and the verdicts of the quantities it computes beyond
+    """What a study wrote (its Markdown report, and the HTML page beside it) and the verdicts of the quantities it computes beyond
     the run metrics (`cosim reproduce` puts them in its verdict table beside the runs' rows)."""
 
     path: Path
     rows: list[Row] = field(default_factory=list)
+    #: what the study found, in a few sentences computed from its runs (the report's findings show them)
+    findings: list[str] = field(default_factory=list)
+
+    @property
+    def page(self) -> Path:
+        """The study's HTML page (index.html beside its README.md, report.pages.write_study_page)."""
+        html = self.path.with_name("index.html")
+        return html if html.is_file() else self.path
 
 
 class Checks:

@@ -15,9 +15,9 @@ import numpy as np
 
 from ...api import load
 from ...plotting import VARIANT_COLOURS
-from ...results.files import atomic_write_text
 from ...analysis.sweep import SweepSetup, parse_values, run_points
 from ...analysis.tune import tune
+from ..pages import write_study_page
 from .common import (Checks, StudyReport, last_cycle, load_scenario_published, per_revolution, plt, run_scenario, save,
                      scenarios_dir)
 
@@ -455,8 +455,6 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "* Fig. 5.4's 84.69 rad/s follows from two springs of 6.25 kN/m in parallel with M = 1.5 kg as the whole"
            " slider: sqrt(12500 / 1.65) = 87.0 rad/s, shifted by the rod's rotation to the model's resonance.",
            "* Fig. 5.6's 300 W and 1400 W are the peak instantaneous positive power, not its cycle mean.",
-           "* The tank fill time differs because the Amesim prime mover's speed is not given.", "",
-           f"Run time {time.perf_counter() - started:.0f} s."]
-    path = out / "README.md"
-    atomic_write_text(path, "\n".join(md) + "\n")
+           "* The tank fill time differs because the Amesim prime mover's speed is not given."]
+    path = write_study_page(out, md, TITLE, time.perf_counter() - started)
     return checks.report(path)

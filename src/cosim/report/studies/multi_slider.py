@@ -13,7 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ...results.files import atomic_write_text
+from ...plotting import colour
+from ..pages import write_study_page
 from .common import Checks, StudyReport, per_revolution, plt, run_scenario, save, scenarios_dir
 
 TITLE = "Multi-slider machines (Section 3.10, Fig. 3.26)"
@@ -21,7 +22,6 @@ SCENARIOS = scenarios_dir("multi_slider")
 run = partial(run_scenario, SCENARIOS)
 FIG_3_26 = tuple(f"fig-3.26-{layout}-{kind}" for kind in ("slider-crank", "scotch-yoke")
                  for layout in ("in-line", "opposed"))
-COLOURS = {"conventional": "tab:red", "resonance": "tab:blue"}
 
 
 def torque_range(r) -> tuple[np.ndarray, np.ndarray]:
@@ -57,7 +57,7 @@ def fig_3_26(pyplot, out: Path, checks: Checks, progress: bool) -> list[str]:
         for variant, r in runs.items():
             speed, low = per_revolution(r.series, "torque", np.min)
             high = per_revolution(r.series, "torque", np.max)[1]
-            ax.fill_between(speed, low, high, color=COLOURS.get(variant, "grey"), alpha=0.45, label=variant)
+            ax.fill_between(speed, low, high, color=colour(variant), alpha=0.45, label=variant)
         ax.axvline(found["resonance_speed"], color="k", lw=0.8, ls="--")
         ax.set_title(name.removeprefix("fig-3.26-"))
         ax.set_ylabel("input torque [N m]")
@@ -115,7 +115,5 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     lines, _ = compressor(progress)
     md += lines
     md += checks.table()
-    md.append(f"Built in {time.perf_counter() - started:.1f} s.")
-    path = out / "README.md"
-    atomic_write_text(path, "\n".join(md) + "\n")
+    path = write_study_page(out, md, TITLE, time.perf_counter() - started)
     return checks.report(path)

@@ -11,16 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ...plotting import VARIANT_COLOURS
-from ...results.files import atomic_write_text
+from ...plotting import colour
+from ..pages import write_study_page
 from .common import Checks, StudyReport, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 TITLE = "Punch press study (Section 5.2)"
 SCENARIOS = scenarios_dir("punch_press")
 run = partial(run_scenario, SCENARIOS)
-#: colours beyond conventional (red) and resonance (blue)
-COLOURS = {**VARIANT_COLOURS, "resonance-published": "tab:cyan", "resonance-two-parameter": "tab:green", "gravity-conventional": "tab:red",
-           "gravity-without-preload": "tab:gray", "gravity-with-preload": "black"}
 
 
 def _envelope(r):
@@ -161,7 +158,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
                                  "Fig. 5.13: gravity along the slider axis")):
         for v in variants:
             speed, low, high = _envelope(ramp[v])
-            ax.fill_between(speed, low, high, color=COLOURS[v], alpha=0.35, label=v)
+            ax.fill_between(speed, low, high, color=colour(v), alpha=0.35, label=v)
         ax.set(xlabel="crank speed [rad/s]", title=title)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
@@ -183,11 +180,11 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     fig, axes = pyplot.subplots(1, 3, figsize=(14, 3.8))
     for v, r in const.items():
         angle, torque = last_cycle(r, "torque")
-        axes[0].plot(angle, torque, color=COLOURS[v], label=v)
+        axes[0].plot(angle, torque, color=colour(v), label=v)
         for ax, j in ((axes[1], "A"), (axes[2], "C")):
             _, fx = last_cycle(r, f"joint_{j}_x")
             _, fy = last_cycle(r, f"joint_{j}_y")
-            ax.plot(angle, np.hypot(fx, fy), color=COLOURS[v], label=v)
+            ax.plot(angle, np.hypot(fx, fy), color=colour(v), label=v)
     axes[0].set(xlabel="crank angle [deg]", ylabel="input torque [N m]", title="Fig. 5.14: 17.1 rad/s")
     axes[1].set(xlabel="crank angle [deg]", ylabel="|F| [N]", title="Fig. 5.15: joint A (crank-frame)")
     axes[2].set(xlabel="crank angle [deg]", ylabel="|F| [N]", title="Fig. 5.15: joint C (slider-rod)")
@@ -227,7 +224,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for v, r in punch.items():
         angle, torque = last_cycle(r, "torque")
-        ax.plot(angle, torque, color=COLOURS[v], label=v)
+        ax.plot(angle, torque, color=colour(v), label=v)
     ax.set(xlabel="crank angle [deg, 180 = ram bottom]", ylabel="input torque [N m]", title="Fig. 5.18: punching at 17.1 rad/s")
     ax.grid(alpha=0.3)
     ax.legend()
@@ -248,7 +245,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     fig, ax = pyplot.subplots(figsize=(7, 3.8))
     for v, rr in servo.items():
         angle, power = last_cycle(rr, "servo.P_el")
-        ax.plot(angle, power, color=COLOURS[v.replace("-punching", "")], ls="--" if "punching" in v else "-", label=v)
+        ax.plot(angle, power, color=colour(v.replace("-punching", "")), ls="--" if "punching" in v else "-", label=v)
     ax.set(xlabel="crank angle [deg]", ylabel="mains active power [W]", title="Fig. 5.22 / Table 5.9: servo drive at 1787 rpm")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
@@ -278,8 +275,6 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "* Every servo-drive parameter the dissertation does not give (speed-loop gains, torque limit, torque"
            " constant, winding resistance, inverter efficiency, the 20 W standby loss, bus capacitor, rectifier,"
            " braking chopper, belt ratio) is an assumption; docs/drive-assumptions.md lists each with the datasheet"
-           " range it comes from. The prototype's ~200 W of friction and motor losses are not modelled.", "",
-           f"Run time {time.perf_counter() - started:.0f} s."]
-    path = out / "README.md"
-    atomic_write_text(path, "\n".join(md) + "\n")
+           " range it comes from. The prototype's ~200 W of friction and motor losses are not modelled."]
+    path = write_study_page(out, md, TITLE, time.perf_counter() - started)
     return checks.report(path)
