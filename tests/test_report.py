@@ -68,8 +68,9 @@ def test_report_tables_agree_with_summaries(report):
             assert f"{variant['metrics']['joint_A_peak']:.4g}" in cells
     text = (folder / "index.html").read_text()
     assert "Provenance" in text and "git_commit" in text and "scenario" in text
-    # the verdict table of every published value comes first, before the runs
-    assert text.index("Verdicts of every published value") < text.index("<h2 id=")
+    # the findings come first, then the verdict table of every published value, then the runs
+    assert text.index("Findings by chapter") < text.index("Verdicts of every published value") < \
+        text.index("<h2>The runs</h2>")
     assert "reproduced" in text and "fitted" in text  # Table 3.1 reproduces; the 70 % preload rows are fitted
 
 
@@ -142,8 +143,11 @@ def test_the_report_reads_at_a_glance(tmp_path, scenario_output):
     page.feed(build_report(folders, tmp_path / "report").read_text())
     assert page.links and all(link in page.ids for link in page.links)
     assert all((tmp_path / "report" / src).is_file() for src in page.images)
-    scoreboard = page.tables[0]
-    assert scoreboard[0] == ["table or figure", "reproduced", "fitted", "deviates", "not reproducible", "values"]
+    # one scoreboard per chapter (in the findings), their rows in the order of the verdict tables below
+    boards = [t for t in page.tables if t and t[0] and t[0][0] == "table or figure"]
+    scoreboard = [boards[0][0], *(row for board in boards for row in board[1:])]
+    assert scoreboard[0] == ["table or figure", "reproduced", "fitted", "deviates", "not reproducible", "values",
+                             "reproduced?"]
     verdict_tables = [t for t in page.tables if t and t[0] and t[0][0] == "source"]
     for (group, *numbers), rows in zip(scoreboard[1:], verdict_tables):
         assert sum(map(int, numbers[:4])) == int(numbers[4]) == len(rows) - 1, group
@@ -300,7 +304,9 @@ def test_every_row_says_the_reading_it_uses(tmp_path):
     assert rows and all(r["reading"] == "a reading for the test" for r in rows)
     assert run_cli("report", str(out), "--out", str(tmp_path / "r")).returncode == 0
     page = (tmp_path / "r" / "index.html").read_text()
-    assert "<th>reading</th>" in page and "; a reading for the test</td>" in page
+    # stated once per table, under it; its rows refer to it by number
+    assert "<th>reading</th>" in page and "; a reading for the test</li>" in page and "<td>[1]</td>" in page
+    assert "; a reading for the test</td>" not in page
 
 
 def test_the_scoreboard_groups_by_the_dissertations_table_or_figure():

@@ -1,5 +1,6 @@
 """The report as a reader sees it, in a real browser: headless Chromium renders index.html and its
-scoreboard's coloured badges are on the screenshot. Skipped where no Chromium is installed (Debian's
+scoreboard's coloured badges are on the screenshot; folded, it is at most 15,000 px tall at 1400 px wide and
+no table runs off the page; the pages the reproduced report links are HTML. Skipped where no Chromium is installed (Debian's
 `chromium` package: apt-get install chromium); the HTML itself is parsed in tests/test_report.py."""
 
 from __future__ import annotations
@@ -9,6 +10,8 @@ import subprocess
 
 import numpy as np
 import pytest
+
+from conftest import ROOT
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = [pytest.mark.browser,
@@ -43,3 +46,58 @@ def test_the_report_renders_with_its_scoreboard_in_chromium(tmp_path, scenario_o
     assert float(np.std(image[..., :3])) > 0.05  # not a blank page
     # the badges of reproduced, deviating and not reproducible rows
     assert _has_colour(image, GREEN) and _has_colour(image, RED) and _has_colour(image, BROWN)
+
+
+#: the report's budget (issue 36): index.html at 1400 px wide, everything folded, at most this tall
+MAX_HEIGHT_PX, WIDTH_PX = 15_000, 1400
+
+
+def _measure(page, tmp_path, unfold: bool = False) -> tuple[int, int]:
+    """(height, width) in px of a page as headless Chromium lays it out WIDTH_PX wide, images loaded; with
+    `unfold` every <details> opened. A copy of the page beside it carries the measuring script."""
+    import re
+    script = ("<script>window.addEventListener('load',()=>{" + ("document.querySelectorAll('details')"
+              ".forEach(d=>d.open=true);" if unfold else "") + "var e=document.documentElement;"
+              "document.title='size '+e.scrollHeight+' '+e.scrollWidth;});</script>")
+    probe = page.with_name(f".measure-{page.name}")
+    probe.write_text(page.read_text().replace("</body>", script + "</body>"))
+    try:
+        done = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                               "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                               f"--user-data-dir={tmp_path / 'profile'}", f"--window-size={WIDTH_PX},1000",
+                               "--hide-scrollbars", "--virtual-time-budget=20000", "--dump-dom", probe.as_uri()],
+                              capture_output=True, text=True, timeout=180)
+    finally:
+        probe.unlink()
+    found = re.search(r"<title>size (\d+) (\d+)</title>", done.stdout)
+    assert found, done.stderr[-2000:]
+    return int(found.group(1)), int(found.group(2))
+
+
+def test_the_folded_index_fits_its_height_and_the_page_width(tmp_path, scenario_output):
+    from cosim.report.html import build_report
+    index = build_report([scenario_output("chapter3/table-3.1-slider-crank.yaml"),
+                          scenario_output("chapter3/table-3.4-scotch-yoke.yaml")], tmp_path / "report")
+    height, width = _measure(index, tmp_path)
+    assert height <= MAX_HEIGHT_PX and width <= WIDTH_PX  # no table runs off the page
+    open_height, open_width = _measure(index, tmp_path, unfold=True)
+    assert open_height > 2 * height and open_width <= WIDTH_PX  # the detail is there, folded, and fits the width
+
+
+REPORT = ROOT / "reports" / "index.html"
+
+
+@pytest.mark.skipif(not REPORT.is_file(), reason="no reports/index.html (cosim reproduce --out reports writes it)")
+def test_the_reproduced_report_fits_and_links_only_html_pages(tmp_path):
+    """The report `cosim reproduce` wrote: index.html at most MAX_HEIGHT_PX tall folded, no wider than the page;
+    every page it links is there and is HTML (never Markdown shown as text), and no wider than the page."""
+    import re
+    text = REPORT.read_text()
+    height, width = _measure(REPORT, tmp_path)
+    assert height <= MAX_HEIGHT_PX and width <= WIDTH_PX, (height, width)
+    links = {link.split("#")[0] for link in re.findall(r'href="([^"#][^"]*)"', text)}
+    pages = {p for p in links if not p.endswith(".png")}  # the key figures link to their images
+    assert pages and all(p.endswith(".html") for p in pages), sorted(pages)
+    for page in sorted(pages):
+        assert (REPORT.parent / page).is_file(), page
+        assert _measure(REPORT.parent / page, tmp_path)[1] <= WIDTH_PX, page

@@ -633,13 +633,14 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
         write_results(target, summary, list(runs.values()), compress=True)  # 252 MB of CSV text -> 108 MB
         run_dirs.append(target)
     bar.close()
-    studies, study_rows = {}, []
+    studies, study_rows, findings = {}, [], {}
     for name in STUDIES:
         if not args.quiet:
             print(f"study {name} ...", flush=True)
         report = study_builder(name)(out / name, progress=False)
         studies[name] = report.page.relative_to(out)
         study_rows += report.rows
+        findings[name] = report.findings
     for f in designs:  # every committed design: `cosim design` of its scenario
         if not args.quiet:
             print(f"design {f.stem} ...", flush=True)
@@ -656,7 +657,7 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
             continue
         studies[f"design {f.stem}"] = page.relative_to(out)
         study_rows += rows
-    path = build_report(run_dirs, out, studies, study_rows)
+    path = build_report(run_dirs, out, studies, study_rows, findings)
     print(f"{len(run_dirs)} of {len(files)} scenarios and {len(studies)} studies in "
           f"{time.perf_counter() - started:.0f} s; report: {path}")
     return EXIT_FAILED if failed else EXIT_OK

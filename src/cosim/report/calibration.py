@@ -83,7 +83,7 @@ def _html(r: dict, plot: str | None) -> str:
                      f"<th>predicted</th><th>standard error</th></tr>{pred}</table>")
     if plot:
         parts.append(f'<p><img src="{html.escape(plot)}" alt="measured vs cosim"></p>')
-    style = ("body{font-family:sans-serif;max-width:70em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}")
+    from .pages import STYLE
+    style = STYLE + "td,th{text-align:left}"  # the report's style: tables and figures within the page width
     return (f"<!doctype html><html><head><meta charset=utf-8><title>calibration {html.escape(r['scenario'])}</title>"
             f"<style>{style}</style></head><body>{''.join(parts)}</body></html>\n")

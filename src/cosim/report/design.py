@@ -200,7 +200,7 @@ def _html(r: dict, plots: list[str], published: list) -> str:
         parts.append(f"<h2>Published vs this design</h2><p>{len(published)} published values: {html.escape(tally)}</p>"
                      + html_table(published))
     parts += [f'<p><img src="{html.escape(p)}" alt="{html.escape(p)}"></p>' for p in plots]
-    style = ("body{font-family:sans-serif;max-width:70em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}.ok{color:#070}.bad{color:#b00}")
+    from .pages import STYLE
+    style = STYLE + "td,th{text-align:left}.ok{color:#070}.bad{color:#b00}"  # the report's style, within the page width
     return (f"<!doctype html><html><head><meta charset=utf-8><title>design {html.escape(r['scenario'])}</title>"
             f"<style>{style}</style></head><body>{''.join(parts)}</body></html>\n")

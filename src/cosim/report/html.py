@@ -349,7 +349,8 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     md += ["## Provenance", "", "```json", json.dumps(prov, indent=2), "```", ""]
     # the findings, per chapter
     item_of = _dissertation_item
-    study_of = {run["summary"]["scenario"]: Path(run["folder"]).parent.name for run in runs}
+    study_of = {run["summary"]["scenario"]: Path(run["folder"]).parent.name for run in runs
+                if Path(run["folder"]).parent.name in fd.STUDY_CHAPTERS}  # cosim reproduce's runs/<study>/<scenario>
 
     def label(r: Row) -> str:
         """A row's setup in a few words: its table, its study (a chapter 5 machine) and its mechanism."""
