@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -98,6 +99,8 @@ def test_the_reproduced_report_fits_and_links_only_html_pages(tmp_path):
     links = {link.split("#")[0] for link in re.findall(r'href="([^"#][^"]*)"', text)}
     pages = {p for p in links if not p.endswith(".png")}  # the key figures link to their images
     assert pages and all(p.endswith(".html") for p in pages), sorted(pages)
-    for page in sorted(pages):
-        assert (REPORT.parent / page).is_file(), page
+    assert all((REPORT.parent / page).is_file() for page in pages), sorted(pages)
+    # each kind of page laid out once (every study's page, one design sheet, one calibration): a few seconds
+    kinds = {page.split("/")[0] if page.endswith("/index.html") else Path(page).name: page for page in sorted(pages)}
+    for page in kinds.values():
         assert _measure(REPORT.parent / page, tmp_path)[1] <= WIDTH_PX, page

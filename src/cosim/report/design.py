@@ -180,9 +180,10 @@ def _html(r: dict, plots: list[str], published: list) -> str:
         rows = []
         for body, e in s["bodies"].items():
             for q in ("axial_stress_peak", "bending_stress_peak", "combined_stress_peak", "strain_energy_peak", "strain_energy_mean"):
-                rows.append([html.escape(body), html.escape(q), _f(e["conventional"][q]), _f(e["resonance"][q])])
+                scale = 1e-6 if q.endswith("stress_peak") else 1.0  # stresses in MPa
+                rows.append([html.escape(body), html.escape(q), _f(e["conventional"][q], scale), _f(e["resonance"][q], scale)])
         parts.append("<h2>6. Body stresses (Euler-Bernoulli beams, not ADAMS' modal flexible bodies)</h2>" +
-                     _table(rows, ["body", "quantity (Pa, J)", "without spring", "with spring"]))
+                     _table(rows, ["body", "quantity (stresses MPa, energies J)", "without spring", "with spring"]))
     if "tolerances" in s:
         t = s["tolerances"]
         rows = [[html.escape(m), _f(b["min"]), _f(b["max"])] for m, b in t["band"].items()]
