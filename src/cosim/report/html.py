@@ -1,11 +1,13 @@
 """`cosim report RESULTS_DIR... --out DIR`: a self-contained HTML (and Markdown) report of runs.
 
-For every results folder (written by `cosim run`) the report shows what the scenario reproduces,
-the input torque over the last revolution of every variant (conventional red, resonance blue, the
-same colours everywhere), the main metrics of each variant, and, where the scenario declares
-`published:` values, each published value beside the simulated one with deviation, tolerance and
-pass/fail. Provenance: git commit, hashes of scenario files and FMUs, package versions, run dates
-and wall times.
+index.html opens with the findings (report.findings): a table at a glance, one row per chapter of the
+dissertation, then per chapter its scoreboard, key figures, what the spring saves and the resonance speeds
+(cosim's value beside the published one, with the verdict) and what is not reproduced, with the cause.
+The detail follows folded (<details>): the verdict table of each dissertation table or figure (each reading
+stated once, under it), and per results folder (written by `cosim run`) what the scenario reproduces, the
+input torque and every quantity with published rows over the last revolution (one colour per variant,
+plotting.colour), the main metrics (pressures in bar, speeds in rad/s and rpm) and its published values.
+Provenance: git commit, hashes of scenario files and FMUs, package versions, run dates and wall times.
 """
 
 from __future__ import annotations
@@ -15,7 +17,6 @@ import html
 import json
 import platform
 import re
-import subprocess
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
@@ -24,6 +25,7 @@ import numpy as np
 
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
+from .pages import git_commit
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
                         row_key, shown)
 from .row_plots import Quantity, anchor, parts, quantity_figure, quantity_of
@@ -62,14 +64,6 @@ def last_cycle_series(folder: Path, windows: dict[str, dict], columns: list[str]
     return out
 
 
-def _git_commit() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
-                              timeout=10).stdout.strip()
-    except Exception:
-        return "unknown (not a git checkout)"
-
-
 def provenance(runs: list[dict]) -> dict:
     versions = {}
     for p in PACKAGES:
@@ -82,7 +76,7 @@ def provenance(runs: list[dict]) -> dict:
         for v in run["summary"]["variants"].values():
             for name, f in (v.get("fmus") or {}).items():
                 fmus[str(f["path"])] = f.get("sha256", "not recorded")
-    return {"git_commit": _git_commit(), "report_date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    return {"git_commit": git_commit(), "report_date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "python": platform.python_version(), "packages": versions, "fmus": fmus,
             "scenarios": {str(r["summary"].get("scenario_file", "")): r["summary"].get("scenario_sha256", "") for r in runs},
             "runs": {r["summary"]["scenario"]: {"run_at": r["summary"]["provenance"]["run_at"],
