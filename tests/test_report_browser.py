@@ -51,15 +51,19 @@ def test_the_report_renders_with_its_scoreboard_in_chromium(tmp_path, scenario_o
 
 #: the report's budget (issue 36): index.html at 1400 px wide, everything folded, at most this tall
 MAX_HEIGHT_PX, WIDTH_PX = 15_000, 1400
+#: ... and its findings at a glance within the first screen (a 1400 x 1050 px window)
+FIRST_SCREEN_PX = 1050
 
 
-def _measure(page, tmp_path, unfold: bool = False) -> tuple[int, int]:
-    """(height, width) in px of a page as headless Chromium lays it out WIDTH_PX wide, images loaded; with
-    `unfold` every <details> opened. A copy of the page beside it carries the measuring script."""
+def _measure(page, tmp_path, unfold: bool = False, element: str = "") -> tuple[int, ...]:
+    """(height, width) in px of a page as headless Chromium lays it out WIDTH_PX wide, images loaded, and
+    the bottom of the first `element` (a CSS selector) when given; with `unfold` every <details> opened. A
+    copy of the page beside it carries the measuring script."""
     import re
+    bottom = (f"+' '+Math.round(document.querySelector('{element}').getBoundingClientRect().bottom)" if element else "")
     script = ("<script>window.addEventListener('load',()=>{" + ("document.querySelectorAll('details')"
               ".forEach(d=>d.open=true);" if unfold else "") + "var e=document.documentElement;"
-              "document.title='size '+e.scrollHeight+' '+e.scrollWidth;});</script>")
+              f"document.title='size '+e.scrollHeight+' '+e.scrollWidth{bottom};}});</script>")
     probe = page.with_name(f".measure-{page.name}")
     probe.write_text(page.read_text().replace("</body>", script + "</body>"))
     try:
@@ -70,9 +74,9 @@ def _measure(page, tmp_path, unfold: bool = False) -> tuple[int, int]:
                               capture_output=True, text=True, timeout=180)
     finally:
         probe.unlink()
-    found = re.search(r"<title>size (\d+) (\d+)</title>", done.stdout)
+    found = re.search(r"<title>size ([\d ]+)</title>", done.stdout)
     assert found, done.stderr[-2000:]
-    return int(found.group(1)), int(found.group(2))
+    return tuple(int(x) for x in found.group(1).split())
 
 
 def test_the_folded_index_fits_its_height_and_the_page_width(tmp_path, scenario_output):
@@ -94,8 +98,9 @@ def test_the_reproduced_report_fits_and_links_only_html_pages(tmp_path):
     every page it links is there and is HTML (never Markdown shown as text), and no wider than the page."""
     import re
     text = REPORT.read_text()
-    height, width = _measure(REPORT, tmp_path)
+    height, width, glance = _measure(REPORT, tmp_path, element="table.glance")
     assert height <= MAX_HEIGHT_PX and width <= WIDTH_PX, (height, width)
+    assert glance <= FIRST_SCREEN_PX, glance  # the findings at a glance, one row per chapter, on the first screen
     links = {link.split("#")[0] for link in re.findall(r'href="([^"#][^"]*)"', text)}
     pages = {p for p in links if not p.endswith(".png")}  # the key figures link to their images
     assert pages and all(p.endswith(".html") for p in pages), sorted(pages)

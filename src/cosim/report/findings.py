@@ -34,7 +34,10 @@ KEY_FIGURES = {
     4: [("chapter4/chapter4.png", "Chapter 4: measured against cosim (fitted in blue, predicted in orange)")],
     5: [("compressor/fig-5.4-5.6.png", "Compressor, Figs. 5.4-5.6: torque and power over speed, conventional against "
          "resonance"),
-        ("torque:table-5.5-5.6-constant-speed", "Punch press, Tables 5.5-5.6: input torque over a revolution")],
+        ("torque:table-5.5-5.6-constant-speed", "Punch press, Tables 5.5-5.6: input torque over a revolution"),
+        ("design/compressor-section-5.1/design-window.png", "Compressor savings map (cosim design): torque RMS with "
+         "spring / without, over speed and stiffness"),
+        ("design/punch-press-section-5.2/design-window.png", "Punch press savings map (cosim design)")],
 }
 #: the statistics of the input torque a saving is shown for, then the other quantities a spring lowers
 SAVING_METRICS = ("torque_peak", "torque_rms", "electrical_power_per_phase_mean", "electrical_power_per_phase_rms",
@@ -245,7 +248,7 @@ def speed(x: float | None) -> str:
 
 
 def _speed_line(r: Row, label) -> str:
-    what = "resonance" if "reson" in r.metric else r.metric.replace("_", " ")
+    what = "resonance" if r.metric in ("resonance_speed", "resonant_speed") else r.metric.replace("_", " ")
     return (f"{html.escape(label(r))}: {html.escape(what)} at <b>{speed(r.simulated)}</b>, dissertation {speed(r.published)} "
             f"{_badge(r.verdict)}")
 
