@@ -567,7 +567,7 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
 
 
 def cmd_study(args: argparse.Namespace) -> int:
-    """Run one application study and write its Markdown report with figures."""
+    """Run one application study and write its report with figures (index.html, and README.md for GitHub)."""
     from .report.studies import study_builder
     from .report.studies.common import scenarios_dir
     from .results.files import check_out_dir, exclusive
@@ -575,7 +575,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     out = check_out_dir(Path(args.out))
     refuse_overwriting_inputs([], folder_inputs(scenarios_dir(args.study), f"scenarios of study {args.study}"), [out])
     with exclusive(out):
-        print(f"report: {study_builder(args.study)(out, progress=not args.quiet).path}")
+        print(f"report: {study_builder(args.study)(out, progress=not args.quiet).page}")
     return EXIT_OK
 
 
@@ -668,13 +668,14 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
         write_results(target, summary, list(runs.values()), compress=True)  # 252 MB of CSV text -> 108 MB
         run_dirs.append(target)
     bar.close()
-    studies, study_rows = {}, []
+    studies, study_rows, findings = {}, [], {}
     for name in STUDIES:
         if not args.quiet:
             print(f"study {name} ...", flush=True)
         report = study_builder(name)(out / name, progress=False)
-        studies[name] = report.path.relative_to(out)
+        studies[name] = report.page.relative_to(out)
         study_rows += report.rows
+        findings[name] = report.findings
     for f in designs:  # every committed design: `cosim design` of its scenario
         if not args.quiet:
             print(f"design {f.stem} ...", flush=True)
@@ -691,7 +692,7 @@ def _reproduce(args: argparse.Namespace, out: Path, files: list[Path]) -> int:
             continue
         studies[f"design {f.stem}"] = page.relative_to(out)
         study_rows += rows
-    path = build_report(run_dirs, out, studies, study_rows)
+    path = build_report(run_dirs, out, studies, study_rows, findings)
     print(f"{len(run_dirs)} of {len(files)} scenarios and {len(studies)} studies in "
           f"{time.perf_counter() - started:.0f} s; report: {path}")
     return EXIT_FAILED if failed else EXIT_OK
