@@ -42,6 +42,8 @@ from ..fmi.types import STRING
 JACOBI, GAUSS_SEIDEL = "jacobi", "gauss-seidel"
 #: a run has at most this many communication steps (a memory and time bound)
 MAX_STEPS = 50_000_000
+#: the latest time [s] libcosim's clock holds (int64 nanoseconds, about 292 years)
+MAX_TIME = (2 ** 63 - 1) / 1e9
 
 
 class StepControlNeeded(Exception):
@@ -174,14 +176,16 @@ class _Block:
 def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, object]],
                    connections: list[FixedStepConnection], record: dict[str, list[str]], start: float, stop: float,
                    step: float, order: str = JACOBI, time_offset: bool = False,
-                   factors: dict[str, int] | None = None, texts: dict[str, str] | None = None):
+                   factors: dict[str, int] | None = None, texts: dict[str, str] | None = None,
+                   passes: int | None = None):
     """Run CS FMUs (name -> FMU or FMU file) with the fixed-step master; returns (time [s], series
     "FMU.variable" -> array over the communication points). `parameters` are set in the instantiated
     state (in each variable's own unit and type); `record` names the outputs kept per FMU;
     `time_offset`: whether an FMU's default-experiment start shifts its time (a scenario's FMUs; an
     SSP's run on the SSD's own time); `factors`: decimation factors (FMU -> whole number of steps,
     default 1; see the module's text); `texts`, when given, receives the connected String outputs
-    ("FMU.variable") as they are at the stop."""
+    ("FMU.variable") as they are at the stop; `passes`: the initialisation's passes (default one per FMU;
+    libcosim takes one more per transformed connection, see `run_ssp`)."""
     factors = factors or {}
     n_steps = step_count(start, stop, step)
     if n_steps > MAX_STEPS:
@@ -216,7 +220,7 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
                         block.sources.append((source, source.outputs.names.index(c.source[1]), c.factor, c.offset,
                                               period))
         ordered = [blocks[n] for n in order_names]
-        _initialize(ordered, parameters, start, stop)
+        _initialize(ordered, parameters, start, stop, passes)
         kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
         columns = [(b, f"{b.name}.{b.outputs.names[i]}", i) for b in ordered for i in kept[b.name]]
         data = np.empty((n_steps + 1, len(columns)))
@@ -278,15 +282,18 @@ def _order(names: list[str], connections: list[FixedStepConnection]) -> list[str
     return seen + [n for n in names if n not in seen]
 
 
-def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], start: float, stop: float) -> None:
+def _initialize(blocks: list[_Block], parameters: dict[str, dict[str, object]], start: float, stop: float,
+                passes: int | None = None) -> None:
     """libcosim's initialisation: each FMU's experiment, parameters and start values and initialisation
     mode in the one calling sequence of every master (`Instance.enter_initialization`: FMI 2 setup
     experiment, values, enter; FMI 3 values, enter), one pass per FMU of (set transferred inputs, read
-    outputs, transfer), leave initialisation mode (the values set read back), read and transfer."""
+    outputs, transfer), leave initialisation mode (the values set read back), read and transfer. `passes`
+    (default one per FMU) matters where outputs feed through to inputs in a loop (an algebraic loop):
+    each pass carries the values one more hop around it."""
     for b in blocks:
         b.instance.enter_initialization(start, parameters.get(b.name, {}),
                                         connected=[*b.inputs.names, *(name for name, *_ in b.text_sources)])
-    for _ in range(len(blocks)):
+    for _ in range(len(blocks) if passes is None else passes):
         for b in blocks:
             if b.pending:
                 b.inputs.write()
@@ -321,18 +328,29 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
         raise ValueError(f"{system.path}: no step: the SSD has no osp:FixedStepAlgorithm baseStepSize; give --step")
     if not stop > system.start_time:
         raise ValueError(f"{system.path}: the stop time {stop:g} s is not after the start time {system.start_time:g} s")
+    for what, t in (("start time", system.start_time), ("stop time", stop), ("step", step)):
+        if math.isfinite(t) and not math.isfinite(t * 1e9):  # no integer nanosecond (libcosim's clock)
+            raise ValueError(f"{system.path}: the {what} {t:g} s lies beyond the fixed-step master's clock "
+                             "(integer nanoseconds, as libcosim's)")
     if not math.isfinite(stop):
         raise ValueError(f"{system.path}: the stop time {stop:g} s is not finite")
     if not (math.isfinite(step) and nanoseconds(step) >= 1):
         raise ValueError(f"{system.path}: the step {step:g} s is not a positive time of at least 1 ns (libcosim's "
                          "time resolution)")
+    too_many = step_count(system.start_time, stop, step) > MAX_STEPS  # named by run_fixed_step
+    for what, t in (("start time", system.start_time), ("stop time", stop), ("step", step)):
+        if not too_many and not abs(t) <= MAX_TIME:
+            raise ValueError(f"{system.path}: the {what} {t:g} s lies beyond libcosim's clock (integer nanoseconds, "
+                             f"at most {MAX_TIME:.4g} s)")
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     started = clock.perf_counter()
     texts: dict[str, str] = {}
     try:
+        # libcosim's initialisation: one pass per simulator and per function (a transformed connection)
         time, series = run_fixed_step(dict(plan.fmus), plan.parameters, connections, plan.record, system.start_time,
-                                      stop, step, order, factors=factors, texts=texts)
+                                      stop, step, order, factors=factors, texts=texts,
+                                      passes=len(plan.fmus) + system.transformations)
     except ValueError as exc:  # a bound of the run (its step count): the file named
         raise ValueError(f"{system.path}: {exc}") from None
     status, message = 0, "complete"

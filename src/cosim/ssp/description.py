@@ -92,7 +92,8 @@ class SspComponent:
 @dataclass(frozen=True)
 class SspConnection:
     """A connection between two components' connectors, with its transformation: destination value =
-    factor * source value + offset (the linear transformation, then the unit conversion)."""
+    factor * source value + offset (the unit conversion, then the linear transformation: SSP 1.0,
+    ssc:LinearTransformation, "the value of source is already converted to the target unit")."""
 
     start: tuple[str, str]
     end: tuple[str, str]
@@ -116,6 +117,9 @@ class SspSystem:
     step: float | None = None
     #: cosim's annotation: the scenario an export keeps (YAML text), or None
     cosim_scenario: str | None = None
+    #: connections that carry an ssc:LinearTransformation: libcosim makes each a function of its
+    #: execution, and its initialisation takes one pass per simulator and function
+    transformations: int = 0
 
     def component(self, name: str) -> SspComponent:
         return next(c for c in self.components if c.name == name)
@@ -208,8 +212,13 @@ def _connectors(element) -> dict[str, SspConnector]:
 def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
     """The parameters of an ssv:ParameterSet with `prefix` removed from their names."""
     out = []
+    seen: set[str] = set()
     for p in node.findall("ssv:Parameters/ssv:Parameter", NS):
         name = p.get("name", "")
+        if name in seen:
+            raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) is given twice in one ssv:ParameterSet; "
+                           "give each parameter once")
+        seen.add(name)
         value_node = next((child for child in p if child.tag.rsplit("}", 1)[-1] in TYPES), None)
         if value_node is None:
             raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) has no value element "
@@ -314,6 +323,8 @@ class _Flat:
     edges: list[tuple[tuple[str, str], tuple[str, str], float, float, bool, str]] = field(default_factory=list)
     #: connectors of the systems by path ("" the root, "Sub" a subsystem)
     system_connectors: dict[str, dict[str, SspConnector]] = field(default_factory=dict)
+    #: connections with an ssc:LinearTransformation (SspSystem.transformations)
+    transformations: int = 0
 
 
 def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, archive: Path, beside: Path,
@@ -369,6 +380,9 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         implementation = e.get("implementation", "any")
         if implementation not in ("any", "ModelExchange", "CoSimulation"):
             raise SspError(f"{where}: implementation {implementation!r}; expected any, ModelExchange or CoSimulation")
+        if any(c.name == full for c in flat.components):
+            raise SspError(f"{where}: cosim names the components of a nested system 'System.Component', and "
+                           f"{full!r} is then two components; rename one")
         flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint, implementation))
     # a system's own bindings name "Element.variable" below it
     for p in system_parameters:
@@ -396,9 +410,13 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
             element, connector = c.get(f"{role}Element"), c.get(f"{role}Connector")
             if not connector:
                 raise SspError(f"{where}: no {role}Connector")
+            if element is not None and element not in names:
+                raise SspError(f"{where}: {role}Element {element!r}: no element of that name in {_where(system)} "
+                               f"(expected one of {sorted(names)})")
             path = prefix if element is None else (f"{prefix}.{element}" if prefix else element)
             ends.append((path, connector))
         flat.edges.append((ends[0], ends[1], factor, offset, suppress, where))
+        flat.transformations += linear is not None
 
 
 def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
@@ -428,7 +446,7 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
         node = next((child for child in cosim if isinstance(child.tag, str)), None)
         scenario = node.text if node is not None else None
     return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(flat.components), tuple(connections),
-                     units, start, stop, _step(root, what), scenario)
+                     units, start, stop, _step(root, what), scenario, flat.transformations)
 
 
 def _fmu_units(components) -> dict[str, dict[str, tuple[str, tuple | None]]]:
@@ -455,7 +473,7 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
     transformations and unit conversions of each hop composed into one. A connector's unit is its own,
     else (a component's) its FMU variable's, else (a system's) that of the value flowing into it (none
     when that hop suppresses the unit conversion)."""
-    from ..fmi.plan import compatible, conversion
+    from ..fmi.plan import compatible, conversion, unit_map
     components = {c.name: c for c in flat.components}
 
     def connector(end: tuple[str, str], where: str) -> SspConnector:
@@ -497,13 +515,19 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                 ub, db = unit_of(end, b) or (("", None) if suppress else (ua, da))
                 scale, shift = 1.0, 0.0
                 if not suppress and ua and ub and ua != ub:
+                    unknown = [u for u, d in ((ua, da), (ub, db)) if u != "1" and unit_map(u, d) is None]
+                    if unknown:
+                        raise SspError(f"{where}: {node[0]}.{node[1]} is in {ua!r} and {end[0]}.{end[1]} in {ub!r}, "
+                                       f"and {unknown[0]!r} is neither defined in ssd:Units nor a unit cosim knows, "
+                                       "so no conversion can be made; define it (ssc:Unit with ssc:BaseUnit) or set "
+                                       "suppressUnitConversion")
                     if not compatible(ua, ub, da, db):
                         raise SspError(f"{where}: unit mismatch, {node[0]}.{node[1]} is in {ua!r} and "
                                        f"{end[0]}.{end[1]} in {ub!r}, which no conversion joins "
                                        "(suppressUnitConversion is not set)")
                     scale, shift = conversion(ua, ub, da, db)
-                # the linear transformation in the start connector's unit, then the unit conversion
-                k_hop, o_hop = factor * scale, offset * scale + shift
+                # the unit conversion, then the linear transformation (in the end connector's unit)
+                k_hop, o_hop = factor * scale, factor * shift + offset
                 k_all, o_all = k_hop * k, k_hop * o + o_hop
                 if end[0] in components:
                     out.append(SspConnection(start, end, k_all, o_all, where))

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..errors import FMUError
 from ..fmi.description import FMU
-from ..fmi.plan import compatible, conversion
+from ..fmi.plan import compatible, conversion, unit_map
 from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
@@ -118,6 +118,12 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 value = p.value
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
                     definition = _definition(system, p.unit)
+                    if unit_map(p.unit, definition) is None or unit_map(info.unit, info.unit_base) is None:
+                        unknown = p.unit if unit_map(p.unit, definition) is None else info.unit
+                        raise SspError(f"{p.where}: unit {unknown!r} is neither defined in ssd:Units nor a unit "
+                                       f"cosim knows, so {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
+                                       f"{info.unit!r}; define it (ssc:Unit with ssc:BaseUnit) or give the value in "
+                                       "the variable's unit")
                     if not compatible(p.unit, info.unit, definition, info.unit_base):
                         raise SspError(f"{p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
                                        f"{info.unit!r}")
@@ -151,6 +157,14 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                                f"{conn.end[0]}.{conn.end[1]} is {ends[1].type}: a type mismatch")
             if ends[0].kind == STRING and (conn.factor, conn.offset) != (1.0, 0.0):
                 raise SspError(f"{conn.where}: a linear transformation on a String connection")
+            if {ends[0].kind, ends[1].kind} == {INTEGER, BOOLEAN}:
+                raise SspError(f"{conn.where}: {conn.start[0]}.{conn.start[1]} is {ends[0].type}, "
+                               f"{conn.end[0]}.{conn.end[1]} is {ends[1].type}: a type mismatch (SSP maps them only "
+                               "by a mapping transformation, which cosim does not read)")
+            if ends[1].kind in (INTEGER, BOOLEAN) and (conn.factor, conn.offset) != (1.0, 0.0):
+                raise SspError(f"{conn.where}: a linear transformation (factor {conn.factor:g}, offset "
+                               f"{conn.offset:g}) into the {ends[1].type} {conn.end[0]}.{conn.end[1]}; SSP's "
+                               "ssc:LinearTransformation is for continuous (Real) values")
             end = ends[1]
             if end.causality == "parameter" and end.variability != "tunable":
                 raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is a {end.variability} parameter; a "
