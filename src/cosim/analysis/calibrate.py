@@ -199,8 +199,10 @@ class _Model:
                 if r.error is not None:
                     raise RunError(f"{self.prob.setup.path}: {points[i].file} row {points[i].row} ({ob.column}): {r.error}")
                 key = "resonance_speed" if ob.quantity == "resonance_speed" else ob.quantity
-                if key not in r.metrics:
-                    raise RunError(f"{self.prob.setup.path}: {points[i].file} row {points[i].row}: the run has no {key!r}")
+                if key not in r.metrics:  # bad input, though found by the first run
+                    raise InputError(f"{self.prob.setup.path.parent / points[i].file}: row {points[i].row}, column "
+                                     f"{ob.column!r}: variant {points[i].variant!r} computes no {key!r} (docs/scenarios.md "
+                                     "says which sections add which metrics: `motor` adds electrical_power_mean)")
                 row.append(r.metrics[key])
             out.append(np.array(row, dtype=float))
         return out

@@ -127,6 +127,14 @@ def read_points(path: Path, variants: list[str], joints: tuple[str, ...]) -> lis
     names = [c.header for c in columns]
     if len(set(names)) != len(names):
         raise InputError(f"{where}: a column appears twice in the header {names}")
+    given: dict[tuple[str, str], _Column] = {}
+    for c in columns:  # one column per key or measured quantity: `speed [rpm]` is drive.speed too
+        if c.kind in ("key", "metric", "resonance", "sigma"):
+            name = f"resonance_speed({c.resonance_of})" if c.kind == "resonance" else c.name
+            other = given.setdefault((c.kind, name), c)
+            if other is not c:
+                raise InputError(f"{where}: columns {other.header!r} and {c.header!r} both give "
+                                 f"{f'sigma({name})' if c.kind == 'sigma' else name}; give each quantity in one column")
     measured = {c.name: c for c in columns if c.kind in ("metric", "resonance")}
     for c in columns:
         if c.kind == "sigma":
@@ -172,6 +180,10 @@ def read_points(path: Path, variants: list[str], joints: tuple[str, ...]) -> lis
                 value = _value(where, number, c, cell)
                 if c.kind == "resonance" and not value > 0:
                     raise InputError(f"{where}: row {number}, column {c.header!r}: a resonance speed must be positive")
+                if value == 0 and c.name not in sigmas:
+                    raise InputError(f"{where}: row {number}, column {c.header!r}: a measured 0 without its uncertainty; "
+                                     f"the residual is relative to the measured value where none is given, so give "
+                                     f"sigma({c.name}) for this row")
                 observations.append(Observation(c.header, "resonance_speed" if c.kind == "resonance" else c.name,
                                                 value, sigmas.get(c.name), c.resonance_of))
             elif c.kind in ("metric", "resonance") and c.name in sigmas:

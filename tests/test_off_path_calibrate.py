@@ -1,0 +1,71 @@
+"""`cosim calibrate` with measurement files one step off the committed paths (issue 34): each probe
+asserts its class. Found and fixed: a measured 0 without its uncertainty made the relative residual
+infinite, and scipy's fit died as an internal error after a page of overflow warnings; two columns of
+one quantity (`drive.speed [rad/s]` and `speed [rpm]`, a metric in two units) were taken both, the
+later override silently winning (or, with too few rows, named as too few values); a measured metric
+the scenario cannot compute (`electrical_power_mean` without a `motor`) was exit 1, as a run failure.
+Each is one line naming the file, the row or column and what is expected, exit 2, nothing written."""
+
+from pathlib import Path
+
+import pytest
+
+from conftest import run_cli
+from test_calibrate import _scenario
+
+HEAD = "variant,drive.speed [rad/s],torque_rms [N*m]"
+ROWS = ["conventional,15.0,1.2", "conventional,25.0,3.0", "resonance,15.0,0.9", "resonance,25.0,1.5"]
+
+
+def _calibrate(tmp_path: Path, lines: list[str]):
+    """`cosim calibrate` of the Table 3.1 slider-crank (slider mass and spring stiffness unknown) on the
+    measurement file `lines`: (exit code, stderr lines, out folder)."""
+    f = _scenario(tmp_path)
+    (tmp_path / "data.csv").write_text("\n".join(lines) + "\n")
+    out = tmp_path / "out"
+    done = run_cli("calibrate", str(f), "--out", str(out), "-q", "--workers", "1")
+    return done.returncode, [x for x in done.stderr.splitlines() if x.strip()], out
+
+
+@pytest.mark.parametrize("lines, words", [
+    # were crashes (an internal error after scipy's overflow warnings)
+    ([HEAD, *ROWS, "resonance,30,0"], "row 5, column 'torque_rms [N*m]': a measured 0 without its uncertainty; "
+                                      "the residual is relative to the measured value where none is given, so give "
+                                      "sigma(torque_rms) for this row"),
+    (["variant,drive.speed [rad/s],torque_rms [N*m],sigma(torque_rms) [N*m]", "conventional,15,1.2,0.1",
+      "resonance,30,0,", "resonance,35,1.0,0.1"], "row 2, column 'torque_rms [N*m]': a measured 0 without its uncertainty"),
+    # were taken both (the later override winning) or named as too few values
+    (["variant,drive.speed [rad/s],speed [rpm],torque_rms [N*m]", "conventional,15,100,1.2", "resonance,15,100,0.9",
+      "resonance,25,200,1.5"], "columns 'drive.speed [rad/s]' and 'speed [rpm]' both give drive.speed; give each "
+                               "quantity in one column"),
+    (["variant,drive.speed [rad/s],torque_rms [N*m],torque_rms [kN*m]", "conventional,15,1.2,0.0012"],
+     "columns 'torque_rms [N*m]' and 'torque_rms [kN*m]' both give torque_rms"),
+    (["variant,drive.speed [rad/s],resonance_speed [rpm],resonance_speed(torque_rms) [rad/s]", "resonance,15,100,10"],
+     "columns 'resonance_speed [rpm]' and 'resonance_speed(torque_rms) [rad/s]' both give resonance_speed(torque_rms)"),
+    # were one line already, kept so
+    ([HEAD, "conventional,15.0", *ROWS[1:]], "row 1: 2 cells, the header has 3"),
+    ([HEAD, *ROWS, "resonance,20,nan"], "row 5, column 'torque_rms [N*m]': 'nan': every measurement must be finite"),
+    ([HEAD.replace("[N*m]", "[N]"), *ROWS], "row 1, column 'torque_rms [N]': expected a torque"),
+    ([x.replace(",", ";") for x in [HEAD, *ROWS]], "column 1 'variant;drive.speed [rad/s];torque_rms [N*m]': "
+                                                   "expected NAME or NAME [UNIT]"),
+    ([HEAD, 'conventional,"15,0",1.2', *ROWS[1:]], "row 1, column 'drive.speed [rad/s]': '15,0' is not a number"),
+    ([HEAD, *ROWS, "resonance,-20,1.0"], "row 5: drive.speed: expected a angular velocity greater than 0"),
+    (["variant,drive.speed [rad/s],mechanism.slider.mass [kg],torque_rms [N*m]", "conventional,15,1,1.2"],
+     "row 1: column 'mechanism.slider.mass' is a calibrated parameter; a measured point cannot also set it"),
+])
+def test_a_bad_measurement_file_is_one_line(lines, words, tmp_path):
+    code, err, out = _calibrate(tmp_path, lines)
+    assert code == 2 and len(err) == 1, err
+    assert words in err[0] and str(tmp_path / "data.csv") in err[0] and "internal error" not in err[0], err[0]
+    assert not out.exists()
+
+
+def test_a_metric_the_scenario_cannot_compute_is_bad_input(tmp_path):
+    """electrical_power_mean needs a `motor` section (or FMUs with P_el): the first batch of runs finds
+    it missing, and that is the measurement file's problem (exit 2), not a failed run (exit 1)."""
+    code, err, out = _calibrate(tmp_path, ["variant,drive.speed [rad/s],electrical_power_mean [W]",
+                                           "conventional,15,1", "resonance,20,2", "resonance,25,3"])
+    assert code == 2 and len(err) == 1, err
+    assert (f"{tmp_path / 'data.csv'}: row 1, column 'electrical_power_mean [W]': variant 'conventional' computes no "
+            "'electrical_power_mean'") in err[0], err[0]
+    assert not out.exists()
