@@ -309,3 +309,31 @@ def test_bad_input_raises_input_error_from_the_api(tmp_path, files):
     """The API raises the same InputError the CLI prints."""
     with pytest.raises(InputError, match="given twice in one ssv:ParameterSet"):
         cosim.run_ssp(package(tmp_path / "api.ssp", _decay().replace(_real("x0", 2.0), _real("x0", 2.0) * 2), files))
+
+
+def test_a_run_too_large_to_keep_is_one_line(tmp_path, files):
+    """45 million steps (under the step bound) of six recorded outputs: 2.7e8 samples, 2.2 GB of floats,
+    refused before the first step rather than left to exhaust the memory."""
+    text = ssd("".join(_integrator(f"i{n}", 1.0) + _gain(f"g{n}", -1.0) for n in range(3)),
+               "".join(connection(f"i{n}.x", f"g{n}.u", 0.001) + connection(f"g{n}.y", f"i{n}.u") for n in range(3)),
+               stop=0.45, step=1e-8)
+    _one_line(package(tmp_path / "big.ssp", text, files), tmp_path,
+              "45000000 communication steps of 1e-08 s, 6 outputs recorded at each: 270000006 values exceed 200000000")
+
+
+def test_export_refuses_to_write_over_the_scenarios_system(tmp_path, files):
+    """`cosim export-ssp S --out decay.ssp`, decay.ssp being the scenario's `system:`: the export replaced the
+    input it packs (file loss)."""
+    import hashlib
+
+    from conftest import MECHANISM_YAML
+    ssp = package(tmp_path / "decay.ssp", _decay(), files)
+    before = hashlib.sha256(ssp.read_bytes()).hexdigest()
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text("name: s\n" + MECHANISM_YAML + "system: decay.ssp\ndrive: {type: constant-speed, speed: 25 rad/s}\n"
+                        "simulation: {duration: 0.2 s, output_step: 10 ms, master: fixed-step}\n")
+    done = run_cli("export-ssp", str(scenario), "--out", str(ssp))
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1 and f"would write over its input {ssp}" in lines[0], done.stderr
+    assert hashlib.sha256(ssp.read_bytes()).hexdigest() == before
+    assert run_cli("export-ssp", str(scenario), "--out", str(tmp_path / "other.ssp")).returncode == 0

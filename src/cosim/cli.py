@@ -124,8 +124,10 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_file():
         raise InputError(f"--out {out}: exists and is not a file")
     system = next(s for s in systems if s.name == variant)
-    refuse_overwriting_inputs([out], _inputs(scenario, [system]))
     spec = next(v.spec for v in scenario.variants if v.name == variant)
+    from .fmi.plan import resolve_path
+    packed = resolve_path(spec.system, scenario.path.parent) if spec.system else None  # the `system:` SSP, packed whole
+    refuse_overwriting_inputs([out], _inputs(scenario, [system]) + ([packed] if packed else []))
     export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
     print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")
     others = _not_fmi2_co_simulation(system.plan.fmus if system.plan else [])

@@ -42,6 +42,8 @@ from ..fmi.types import STRING
 JACOBI, GAUSS_SEIDEL = "jacobi", "gauss-seidel"
 #: a run has at most this many communication steps (a memory and time bound)
 MAX_STEPS = 50_000_000
+#: a run keeps at most this many sampled values (steps x recorded outputs: 1.6 GB of floats)
+MAX_VALUES = 200_000_000
 #: the latest time [s] libcosim's clock holds (int64 nanoseconds, about 292 years)
 MAX_TIME = (2 ** 63 - 1) / 1e9
 
@@ -223,6 +225,10 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         _initialize(ordered, parameters, start, stop, passes)
         kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
         columns = [(b, f"{b.name}.{b.outputs.names[i]}", i) for b in ordered for i in kept[b.name]]
+        if (n_steps + 1) * len(columns) > MAX_VALUES:
+            raise ValueError(f"{n_steps} communication steps of {step:g} s, {len(columns)} outputs recorded at each: "
+                             f"{(n_steps + 1) * len(columns)} values exceed {MAX_VALUES}; lengthen the step (--step) "
+                             "or shorten the run (--stop)")
         data = np.empty((n_steps + 1, len(columns)))
         t0 = nanoseconds(start)
         h_ns = nanoseconds(step)
