@@ -337,3 +337,27 @@ def test_export_refuses_to_write_over_the_scenarios_system(tmp_path, files):
     assert done.returncode == 2 and len(lines) == 1 and f"would write over its input {ssp}" in lines[0], done.stderr
     assert hashlib.sha256(ssp.read_bytes()).hexdigest() == before
     assert run_cli("export-ssp", str(scenario), "--out", str(tmp_path / "other.ssp")).returncode == 0
+
+
+def test_a_parameter_on_a_calculated_output_is_refused(tmp_path, files):
+    """The integrator's x is computed by the FMU (initial="calculated"): a binding of it was an FMU error at
+    fmi2SetReal, exit 1; it is the file's problem, named before anything runs."""
+    text = _decay().replace(_real("x0", 2.0), _real("x", 5.0) + _real("x0", 2.0))
+    _one_line(package(tmp_path / "calc.ssp", text, files), tmp_path,
+              "parameter 'x': 'x' is a calculated output of 'integrator' (FMI: initial=\"calculated\"), which the FMU "
+              "computes and a parameter cannot set")
+
+
+@pytest.mark.parametrize("name", ["a/b", "../../escaped", "integ rator"])
+def test_any_component_name_runs_and_writes_nowhere_else(name, tmp_path, files, monkeypatch):
+    """SSP names are any text: 'a/b' could not be instantiated (its name went into the FMU's temporary
+    folder's name) and '../../escaped' put that folder two levels above the temporary folder."""
+    import tempfile
+    temp = tmp_path / "temp" / "a" / "b"
+    temp.mkdir(parents=True)
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))
+    text = _decay().replace('name="integrator"', f'name="{name}"').replace('Element="integrator"', f'Element="{name}"')
+    run = cosim.run_ssp(package(tmp_path / "named.ssp", text, files))
+    np.testing.assert_allclose(run.series[f"{name}.x"] / 1000, _jacobi_decay(-2.0, 2.0, 21), rtol=1e-14)
+    assert sorted(p.name for p in (tmp_path / "temp").iterdir()) == ["a"]
+    assert sorted(p.name for p in (tmp_path / "temp" / "a").iterdir()) == ["b"]

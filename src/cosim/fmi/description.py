@@ -280,7 +280,9 @@ class FMU:
     # ----------------------------------------------------------------- life cycle
     def _unzipped(self) -> Path:
         if self._dir is None:
-            self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{self.name}-"))
+            # the name only as a hint in the folder's name: an SSP name may hold '/' or '..'
+            tag = "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in self.name)[:40]
+            self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{tag}-"))
             try:
                 shutil.unpack_archive(str(self.path), str(self._dir), "zip")
             except Exception as exc:

@@ -112,6 +112,9 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
                     raise SspError(f"{p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality} of {c.name!r}, which a parameter cannot set")
+                if info.causality in ("output", "local") and info.initial == "calculated":
+                    raise SspError(f"{p.where}: {p.name!r} is a calculated {info.causality} of {c.name!r} (FMI: "
+                                   "initial=\"calculated\"), which the FMU computes and a parameter cannot set")
                 if info.kind not in _TAKES or p.type not in _TAKES[info.kind]:
                     raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
                                    f"{info.type} variable (a parameter of the wrong type)")
