@@ -361,3 +361,23 @@ def test_any_component_name_runs_and_writes_nowhere_else(name, tmp_path, files, 
     np.testing.assert_allclose(run.series[f"{name}.x"] / 1000, _jacobi_decay(-2.0, 2.0, 21), rtol=1e-14)
     assert sorted(p.name for p in (tmp_path / "temp").iterdir()) == ["a"]
     assert sorted(p.name for p in (tmp_path / "temp" / "a").iterdir()) == ["b"]
+
+
+def test_an_exported_package_runs_to_the_scenarios_rows_and_names_itself(tmp_path, integrator_fmu, gain_fmu):
+    """`cosim run loop.yaml` and `cosim run loop.ssp` (its export): the exported variant's rows of
+    timeseries.csv are the same text, and summary.json names each FMU inside the package, not inside its
+    temporary extraction (a folder gone after the run)."""
+    import json
+
+    from test_ssp import LOOP_SCENARIO
+    scenario = tmp_path / "loop.yaml"
+    scenario.write_text(LOOP_SCENARIO.format(integrator=integrator_fmu, gain=gain_fmu))
+    ssp = tmp_path / "loop.ssp"
+    assert run_cli("export-ssp", str(scenario), "--variant", "other", "--out", str(ssp)).returncode == 0
+    assert run_cli("run", str(scenario), "--out", str(tmp_path / "a"), "-q").returncode == 0
+    assert run_cli("run", str(ssp), "--out", str(tmp_path / "b"), "-q").returncode == 0
+    rows = [[x for x in (tmp_path / d / "timeseries.csv").read_text().splitlines() if x.startswith(("variant,", "other,"))]
+            for d in ("a", "b")]
+    assert rows[0] == rows[1] and len(rows[0]) == 102
+    fmus = json.loads((tmp_path / "b" / "summary.json").read_text())["variants"]["other"]["fmus"]
+    assert {k: v["path"] for k, v in fmus.items()} == {k: f"{ssp}:resources/{k}.fmu" for k in ("integrator", "gain", "probe")}

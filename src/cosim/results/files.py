@@ -72,7 +72,7 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
         "joints": (JOINT_DESCRIPTIONS[kind] if kind in JOINT_DESCRIPTIONS else
                    {name: JOINT_DESCRIPTIONS[u.type] for name, u in spec.mechanism.units.items()}),
         "variants": {
-            r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **r.info,
+            r.name: {"metrics": r.metrics, "window": r.window.as_dict(), **_packaged(scenario, r.info),
                      **({} if r.complete else {"status": "incomplete", "error": r.error,
                                                "reached_time": float(r.series["time"][-1])})}
             for r in results
@@ -83,6 +83,21 @@ def summary_dict(scenario, results: Iterable[Run], wall_time: float) -> dict:
             "wall_time_s": round(wall_time, 3),
         },
     }
+
+
+def _packaged(scenario, info: dict) -> dict:
+    """A run's info with the FMU paths of a scenario read from an SSP package (cosim export-ssp) named inside
+    that package (`PACKAGE.ssp:resources/NAME.fmu`), not inside its temporary extraction, gone after the run."""
+    if scenario.package is None or "fmus" not in info:
+        return info
+    folder = Path(scenario.path).parent.resolve()
+    fmus = {}
+    for name, entry in info["fmus"].items():
+        path = Path(entry["path"]).resolve()
+        inside = path.is_relative_to(folder)
+        fmus[name] = {**entry, "path": f"{scenario.package}:{path.relative_to(folder).as_posix()}" if inside
+                      else entry["path"]}
+    return {**info, "fmus": fmus}
 
 
 def safe_file_name(name: str) -> str:
