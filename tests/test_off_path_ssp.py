@@ -381,3 +381,25 @@ def test_an_exported_package_runs_to_the_scenarios_rows_and_names_itself(tmp_pat
     assert rows[0] == rows[1] and len(rows[0]) == 102
     fmus = json.loads((tmp_path / "b" / "summary.json").read_text())["variants"]["other"]["fmus"]
     assert {k: v["path"] for k, v in fmus.items()} == {k: f"{ssp}:resources/{k}.fmu" for k in ("integrator", "gain", "probe")}
+
+
+@pytest.mark.parametrize("duration, step", [("0.4005 s", "1 ms"), ("0.4 s", "3 ms"), ("0.4 s", "1 s")])
+def test_a_fixed_step_scenario_off_the_step_grid_is_bad_input(duration, step, tmp_path, cs_motor_fmu):
+    """simulation.master: fixed-step with a duration that is no whole number of output steps was found by
+    the run (exit 1, as a failed run); it is the scenario's problem, named before anything runs."""
+    from test_ssp import MOTOR_SCENARIO
+    scenario = tmp_path / "grid.yaml"
+    scenario.write_text(MOTOR_SCENARIO.format(fmu=cs_motor_fmu, drive="{type: constant-speed, speed: 20 rad/s}",
+                                              step=step, master="fixed-step", extra="", parameters="", duration=duration)
+                        .replace("  - [motor.tau, mechanism.crank_torque]\n", ""))
+    out = tmp_path / "out"
+    done = run_cli("run", str(scenario), "--out", str(out), "-q")
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert f"{scenario}: simulation.duration ({duration.split()[0]} s) is not a whole number of fixed steps" in lines[0]
+    assert not out.exists()
+
+
+def test_a_folder_named_like_a_package_is_named_so(tmp_path):
+    (tmp_path / "dir.ssp").mkdir()
+    _one_line(tmp_path / "dir.ssp", tmp_path, "dir.ssp: a folder, not an SSP file (an .ssp archive or a bare .ssd)")

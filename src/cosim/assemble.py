@@ -193,6 +193,12 @@ def _fixed_step_problems(spec: ScenarioSpec, plan, step_hints: dict[str, float])
                             f"simulation.output_step ({h:g} s)")
     if spec.simulation.isolation == "process":
         problems.append("simulation.isolation: process runs the error-controlled master only")
+    duration = spec.simulation.duration
+    if duration and h > 0:  # in the master's integer nanoseconds, as engine.fixed_step counts its steps
+        d_ns, h_ns = round(duration * 1e9), round(h * 1e9)
+        if h_ns < 1 or abs(round(d_ns / h_ns) * h_ns - d_ns) > 1 or d_ns < h_ns:
+            problems.append(f"simulation.duration ({duration:g} s) is not a whole number of fixed steps "
+                            f"(simulation.output_step {h:g} s)")
     return problems
 
 

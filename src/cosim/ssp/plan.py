@@ -52,7 +52,8 @@ def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
     """Read an `.ssp` (extracted into a temporary folder that `stack` removes) or a bare `.ssd`."""
     path = Path(path)
     if not path.is_file():
-        raise SspError(f"{path}: no such SSP file")
+        raise SspError(f"{path}: {'a folder, not an' if path.is_dir() else 'no such'} SSP file (an .ssp archive or a "
+                       "bare .ssd)")
     if path.suffix.lower() == ".ssd":
         return read_ssd(path, path, str(path))
     folder = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cosim-ssp-")))
@@ -214,7 +215,8 @@ def extracted_ssp(path: Path) -> SspSystem:
     from ..cache import cache_dir, prune
     path = Path(path)
     if not path.is_file():
-        raise SspError(f"{path}: no such SSP file")
+        raise SspError(f"{path}: {'a folder, not an' if path.is_dir() else 'no such'} SSP file (an .ssp archive or a "
+                       "bare .ssd)")
     if path.suffix.lower() == ".ssd":
         return read_ssd(path, path, str(path))
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
