@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import _c_fmu_fixture, run_cli
+from conftest import _c_fmu_fixture, decay3_fmu, run_cli  # noqa: F401
 from test_ssp import component, connection, connector, libcosim_run, package, ssd, tally_fmu  # noqa: F401
 import cosim
 from cosim.errors import InputError
@@ -403,3 +403,24 @@ def test_a_fixed_step_scenario_off_the_step_grid_is_bad_input(duration, step, tm
 def test_a_folder_named_like_a_package_is_named_so(tmp_path):
     (tmp_path / "dir.ssp").mkdir()
     _one_line(tmp_path / "dir.ssp", tmp_path, "dir.ssp: a folder, not an SSP file (an .ssp archive or a bare .ssd)")
+
+
+@pytest.mark.parametrize("name, value", [("big", 2 ** 53 + 1), ("ubig", 2 ** 64 - 1), ("big", -(2 ** 53) - 1)])
+def test_a_64_bit_integer_beyond_2_53_is_never_carried_as_another(name, value, decay3_fmu):
+    """Values are read as floats for the series and the connections: the Reference FMUs' Feedthrough passed
+    an Int64 of 2^53 + 1 on as 2^53 and a UInt64 of 2^64 - 1 as 0 (2^64 wrapped), reported complete. Such a
+    value is an FMU error now, naming the variable; 2^53 itself is exact and read as it is."""
+    from cosim.errors import FMUError
+    from cosim.fmi.description import FMU
+    from cosim.fmi.instance import model_exchange
+    with FMU(decay3_fmu, "d") as fmu:
+        instance = model_exchange(fmu, "d")
+        try:
+            instance.enter_initialization(0.0, {name: value})
+            with pytest.raises(FMUError, match=rf"'{name}' is {value}, beyond 2\^53: cosim's series and connections "
+                                               "hold numbers as floats, which cannot hold it exactly"):
+                instance.values([name]).read()
+            instance.values([name]).set([2 ** 53])
+            assert instance.values([name]).read()[0] == 2 ** 53
+        finally:
+            instance.close()

@@ -253,6 +253,10 @@ class RealAccessor:
             self.write()
 
 
+#: the largest integer every float64 near it holds exactly (2^53)
+EXACT_INTEGER = 2 ** 53
+
+
 class ValueAccessor:
     """get/set of a fixed list of variables of mixed FMI types (Integer, Boolean, String, Enumeration,
     FMI 3 Float32 and Int/UInt of every width, Float64, and FMI 3 arrays of them), through each type's C
@@ -300,12 +304,19 @@ class ValueAccessor:
                                  f"{set_name} of {names}"))
 
     def read(self) -> np.ndarray:
-        """The variables' current values as floats (a String reads as NaN)."""
+        """The variables' current values as floats (a String reads as NaN); FMUError for a 64-bit integer
+        beyond 2^53, which a float cannot hold exactly (the series and connections would carry another)."""
         self.fetch()
-        for _, places, buffer, is_string, *_ in self._groups:
-            for position, offset, size in places:
+        for indices, places, buffer, is_string, ctype, *_ in self._groups:
+            wide = ctype in (ctypes.c_int64, ctypes.c_uint64)
+            for index, (position, offset, size) in zip(indices, places):
                 for k in range(size):
-                    self.values[offset + k] = math.nan if is_string else float(buffer[position + k])
+                    v = buffer[position + k]
+                    if wide and not -EXACT_INTEGER <= v <= EXACT_INTEGER:
+                        raise FMUError(self.instance.name, f"{self.names[index]!r} is {v}, beyond 2^53: cosim's "
+                                                           "series and connections hold numbers as floats, which "
+                                                           "cannot hold it exactly")
+                    self.values[offset + k] = math.nan if is_string else float(v)
         return self.values
 
     def get(self) -> np.ndarray:
