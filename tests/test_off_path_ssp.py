@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import _c_fmu_fixture, decay3_fmu, run_cli  # noqa: F401
+from conftest import _c_fmu_fixture, bouncing_ball3_fmu, decay3_fmu, run_cli  # noqa: F401
 from test_ssp import component, connection, connector, libcosim_run, package, ssd, tally_fmu  # noqa: F401
 import cosim
 from cosim.errors import InputError
@@ -424,3 +424,32 @@ def test_a_64_bit_integer_beyond_2_53_is_never_carried_as_another(name, value, d
             assert instance.values([name]).read()[0] == 2 ** 53
         finally:
             instance.close()
+
+
+@pytest.mark.parametrize("codes, words", [([300, 0], "would be set to 300, outside an UInt8's range [0, 255]"),
+                                          ([-1, 0], "would be set to -1, outside an UInt8's range [0, 255]"),
+                                          ([float("nan"), 0], "would be set to nan, outside an UInt8's range")])
+def test_an_integer_out_of_its_types_range_is_never_wrapped(codes, words, bouncing_ball3_fmu):
+    """A C integer of a narrower type wrapped what it was given: an Int32 output of 300 into the Reference
+    FMUs' Feedthrough Int8 input arrived as 44, -1 into a UInt8 as 255, reported complete (a NaN was an
+    internal error). Setting such a value is an FMU error naming the variable and the range."""
+    from cosim.errors import FMUError
+    from cosim.fmi.description import FMU
+    from cosim.fmi.instance import co_simulation
+    with FMU(bouncing_ball3_fmu, "ball") as fmu:
+        instance = co_simulation(fmu, "ball")
+        try:
+            with pytest.raises(FMUError, match=words.replace("[", r"\[").replace("]", r"\]")):
+                instance.values(["codes"]).set([codes])
+            instance.values(["codes"]).set([[255, 0]])
+        finally:
+            instance.close()
+
+
+def test_an_integer_parameter_out_of_its_types_range_is_one_line(tmp_path, bouncing_ball3_fmu):
+    text = ssd(component("ball", "resources/Ball3.fmu", connector("h", "output", type_="Float64"),
+                         '<ssv:Parameter name="max_bounces"><ssv:Int32 value="2147483648"/></ssv:Parameter>'),
+               "", stop=0.1, version="2.0").replace('<ssv:ParameterSet version="1.0"', '<ssv:ParameterSet version="2.0"')
+    _one_line(package(tmp_path / "range.ssp", text, {"resources/Ball3.fmu": bouncing_ball3_fmu}), tmp_path,
+              "parameter 'max_bounces': 2147483648 is outside the range of ball.max_bounces, an Int32 variable "
+              "[-2147483648, 2147483647]")

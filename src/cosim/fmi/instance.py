@@ -265,7 +265,7 @@ class ValueAccessor:
     array (a String variable is set from a str)."""
 
     def __init__(self, instance: Instance, infos: list):
-        from .types import BOOLEAN, STRING, c_access, kind
+        from .types import BOOLEAN, INTEGER, STRING, c_access, integer_range, kind
         self.instance = instance
         self.names = [i.name for i in infos]
         offsets, total = [], 0
@@ -286,6 +286,9 @@ class ValueAccessor:
         self._groups = []
         self._arrays = [bool(i.shape) for i in infos]
         self._boolean = [kind(i.type) == BOOLEAN for i in infos]  # FMI 2 passes a Boolean as an int
+        self._types = [i.type for i in infos]
+        #: an integer variable's range (types.integer_range), None for the others
+        self._limits = [integer_range(i.type) if kind(i.type) == INTEGER else None for i in infos]
         for type_name, indices in by_type.items():
             get_name, set_name, ctype = c_access(version, type_name)
             count = sum(infos[i].size for i in indices)
@@ -338,7 +341,11 @@ class ValueAccessor:
                 if len(elements) != size:
                     raise FMUError(self.instance.name, f"{set_what}: {self.names[index]!r} takes {size} values, "
                                                        f"got {len(elements)}")
+                limits = self._limits[index]
                 for k, v in enumerate(elements):
+                    if limits is not None and not limits[0] <= v <= limits[1]:  # a C integer would wrap
+                        raise FMUError(self.instance.name, f"{set_what}: {self.names[index]!r} would be set to {v}, "
+                                                           f"outside an {self._types[index]}'s range {list(limits)}")
                     buffer[position + k] = (v.encode() if is_string else float(v) if ctype in (ctypes.c_double, ctypes.c_float)
                                             else bool(v) if ctype is ctypes.c_bool else int(v))
 

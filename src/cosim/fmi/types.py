@@ -41,6 +41,13 @@ def c_access(fmi_version: str, type_name: str) -> tuple[str, str, type]:
     return f"fmi3Get{name}", f"fmi3Set{name}", ctype
 
 
+def integer_range(type_name: str) -> tuple[int, int]:
+    """The values an integer variable of `type_name` holds: FMI 3's Int8 .. UInt64 by their width, FMI 2's
+    Integer and Enumeration as a C int (32 bits)."""
+    signed, bits = _BITS.get(type_name, ("", 32))
+    return (0, 2 ** bits - 1) if signed == "U" else (-2 ** (bits - 1), 2 ** (bits - 1) - 1)
+
+
 def scenario_value(value, type_name: str, items: dict[str, int] | None = None):
     """A scenario's parameter or start value for a non-float variable, as the Python value to set;
     ValueError saying what is expected."""
@@ -60,8 +67,7 @@ def scenario_value(value, type_name: str, items: dict[str, int] | None = None):
         if number is None:
             expect = f"an integer or one of {sorted(items)}" if items else "an integer"
             raise ValueError(f"expected {expect} for an {type_name} variable, got {value!r}")
-        signed, bits = _BITS.get(type_name, ("", 32))
-        low, high = (0, 2 ** bits - 1) if signed == "U" else (-2 ** (bits - 1), 2 ** (bits - 1) - 1)
+        low, high = integer_range(type_name)
         if not low <= number <= high:
             raise ValueError(f"{number} is out of the range of an {type_name} variable [{low}, {high}]")
         return number

@@ -12,7 +12,7 @@ from pathlib import Path
 from ..errors import FMUError
 from ..fmi.description import FMU
 from ..fmi.plan import compatible, conversion, unit_map
-from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING
+from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING, integer_range
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
 
@@ -120,6 +120,11 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                     raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, which is a "
                                    f"{info.type} variable (a parameter of the wrong type)")
                 value = p.value
+                if info.kind == INTEGER and not isinstance(value, str):
+                    low, high = integer_range(info.type)
+                    if not low <= value <= high:
+                        raise SspError(f"{p.where}: {value} is outside the range of {c.name}.{p.name}, an "
+                                       f"{info.type} variable [{low}, {high}]")
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
                     definition = _definition(system, p.unit)
                     if unit_map(p.unit, definition) is None or unit_map(info.unit, info.unit_base) is None:
