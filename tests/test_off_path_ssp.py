@@ -453,3 +453,18 @@ def test_an_integer_parameter_out_of_its_types_range_is_one_line(tmp_path, bounc
     _one_line(package(tmp_path / "range.ssp", text, {"resources/Ball3.fmu": bouncing_ball3_fmu}), tmp_path,
               "parameter 'max_bounces': 2147483648 is outside the range of ball.max_bounces, an Int32 variable "
               "[-2147483648, 2147483647]")
+
+
+@pytest.mark.parametrize("units, words", [
+    ('<ssc:Unit name="z"><ssc:BaseUnit m="1" factor="0"/></ssc:Unit>',
+     "ssc:Unit 'z' (line 2): ssc:BaseUnit factor=\"0\"; a unit's factor (value in SI = factor * value + offset) must "
+     "not be zero"),
+    ('<ssc:Unit name="z"><ssc:BaseUnit m="1" factor="2"/></ssc:Unit><ssc:Unit name="z"><ssc:BaseUnit m="1" factor="3"/>'
+     "</ssc:Unit>", "ssc:Unit 'z' (line 2): a second ssc:Unit named 'z'; define each unit once"),
+])
+def test_a_unit_definition_that_cannot_convert_is_one_line(units, words, tmp_path, files):
+    """A zero factor was a division by zero (internal error) into a connector, and made a parameter 0; a
+    unit defined twice silently took the second definition."""
+    text = ssd(_integrator("i", 1.0) + _relay("b", u="z"), connection("i.x", "b.u"), stop=0.05, units=units)
+    ssp = package(tmp_path / "units.ssp", text, files)
+    _one_line(ssp, tmp_path, f"{ssp}: SystemStructure.ssd: {words}")

@@ -170,11 +170,13 @@ def validate(tree, what: str) -> None:
         raise SspError(f"{what}: not valid against the SSP 1.0 schema (line {error.line}): {error.message}")
 
 
-def _units(root) -> dict[str, SspUnit]:
+def _units(root, what: str) -> dict[str, SspUnit]:
     units = {}
     for u in root.findall("ssd:Units/ssc:Unit", NS):
         base = u.find("ssc:BaseUnit", NS)
-        where = _where(u)
+        where = f"{what}: {_where(u)}"
+        if u.get("name") in units:
+            raise SspError(f"{where}: a second ssc:Unit named {u.get('name')!r}; define each unit once")
         if base is None:
             units[u.get("name")] = SspUnit(u.get("name"))
             continue
@@ -185,8 +187,11 @@ def _units(root) -> dict[str, SspUnit]:
                 exponents.append(int(text))
             except ValueError:
                 raise SspError(f"{where}: ssc:BaseUnit {b}={text!r} is not an integer exponent") from None
-        units[u.get("name")] = SspUnit(u.get("name"), _float(base, "factor", 1.0, where),
-                                       _float(base, "offset", 0.0, where), tuple(exponents))
+        factor = _float(base, "factor", 1.0, where)
+        if factor == 0:
+            raise SspError(f"{where}: ssc:BaseUnit factor=\"0\"; a unit's factor (value in SI = factor * value + "
+                           "offset) must not be zero")
+        units[u.get("name")] = SspUnit(u.get("name"), factor, _float(base, "offset", 0.0, where), tuple(exponents))
     return units
 
 
@@ -435,7 +440,7 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
         raise SspError(f"{what}: no ssd:System")
     flat = _Flat()
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
-    units = _units(root)
+    units = _units(root, what)
     connections = _resolve(flat, units, _fmu_units(flat.components), what)
     experiment = root.find("ssd:DefaultExperiment", NS)
     start = _float(experiment, "startTime", 0.0, what) if experiment is not None else 0.0
