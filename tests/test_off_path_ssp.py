@@ -468,3 +468,14 @@ def test_a_unit_definition_that_cannot_convert_is_one_line(units, words, tmp_pat
     text = ssd(_integrator("i", 1.0) + _relay("b", u="z"), connection("i.x", "b.u"), stop=0.05, units=units)
     ssp = package(tmp_path / "units.ssp", text, files)
     _one_line(ssp, tmp_path, f"{ssp}: SystemStructure.ssd: {words}")
+
+
+def test_an_fmu_unit_with_a_zero_factor_is_one_line(tmp_path, files):
+    """The gain's unit m defined with factor 0: the conversion of the integrator's mm into it divided by zero."""
+    from conftest import patched_fmu
+    bad = patched_fmu(files["resources/Gain.fmu"], tmp_path / "Gain0.fmu", b'<BaseUnit m="1"/>', b'<BaseUnit m="1" factor="0"/>')
+    text = ssd(_integrator("integrator") + _gain("gain", -2.0),
+               connection("integrator.x", "gain.u") + connection("gain.y", "integrator.u"))
+    _one_line(package(tmp_path / "zero.ssp", text, {**files, "resources/Gain.fmu": bad}), tmp_path,
+              "component 'gain' (resources/Gain.fmu): FMU 'gain': cannot read resources/Gain.fmu: unit 'm': BaseUnit "
+              "factor=0.0 offset=0.0; the factor must be finite and not zero, the offset finite")

@@ -8,6 +8,7 @@ Co-Simulation) are in `cosim.fmi.instance`.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import shutil
 import tempfile
@@ -203,6 +204,10 @@ class FMU:
         for u in getattr(md, "unitDefinitions", None) or []:
             b = u.baseUnit
             if b is not None:
+                if not (math.isfinite(float(b.factor)) and float(b.factor) != 0 and math.isfinite(float(b.offset))):
+                    raise FMUError(self.name, f"cannot read {self.path}: unit {u.name!r}: BaseUnit factor="
+                                              f"{b.factor!r} offset={b.offset!r}; the factor must be finite and not "
+                                              "zero, the offset finite")
                 definitions[u.name] = (float(b.factor), float(b.offset), *(int(getattr(b, e) or 0) for e in BASE_UNITS))
         self.variables: dict[str, VariableInfo] = {}
         by_reference = {v.valueReference: v for v in md.modelVariables}
