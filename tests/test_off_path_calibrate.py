@@ -69,3 +69,23 @@ def test_a_metric_the_scenario_cannot_compute_is_bad_input(tmp_path):
     assert (f"{tmp_path / 'data.csv'}: row 1, column 'electrical_power_mean [W]': variant 'conventional' computes no "
             "'electrical_power_mean'") in err[0], err[0]
     assert not out.exists()
+
+
+@pytest.mark.parametrize("parameter, bounds, words", [
+    ("spring.stiffness", ["0 N/m", "3000 N/m"], "calibration.parameters.spring.stiffness.bounds: '0 N/m' makes variant "
+                                                "'resonance' invalid: spring.stiffness: expected a stiffness greater than 0"),
+    ("slider.mass", ["-1 kg", "3 kg"], "calibration.parameters.slider.mass.bounds: '-1 kg' makes variant 'conventional' "
+                                       "invalid: mechanism.slider.mass: expected a mass at least 0"),
+])
+def test_a_bound_the_scenario_cannot_take_is_one_line(parameter, bounds, words, tmp_path):
+    """The fit may try any value within the bounds: a bound that makes no valid scenario (a stiffness of 0, a
+    mass of -1 kg) was accepted and only failed where the fit went there (these fits converged without)."""
+    f = _scenario(tmp_path, calibration={"parameters": {parameter: {"bounds": bounds, "start": "1000 N/m"
+                                                                    if parameter.startswith("spring") else "1 kg"}},
+                                         "data": "data.csv"})
+    (tmp_path / "data.csv").write_text("\n".join([HEAD, *ROWS]) + "\n")
+    out = tmp_path / "out"
+    done = run_cli("calibrate", str(f), "--out", str(out), "-q", "--workers", "1")
+    err = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(err) == 1 and f"{f}: {words}" in err[0], err
+    assert not out.exists()

@@ -130,6 +130,22 @@ def problem(path: str | Path) -> Problem:
             _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)
             if problems:
                 raise InputError(f"{base / point.file}: row {point.row}: {problems[0]}")
+    # the fit may take any value within the bounds: each bound must make a valid scenario (a mass of -1 kg
+    # was taken as a bound and only failed, or not, where the fit happened to go)
+    first = {}
+    for point in data + predict:
+        first.setdefault(point.variant, point)
+    for point in first.values():
+        takes = applies[_key("data" if point in data else "predict", point)]
+        for i, (q, spec) in enumerate(zip(params, section.parameters.values())):
+            for bound, given in zip((q.low, q.high), spec.bounds):
+                values = [r.start for r in params]
+                values[i] = bound
+                sp = _sweep_point(params, values, point, takes, section.resonance_search, None)
+                _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)
+                if problems:
+                    raise InputError(f"{where}: calibration.parameters.{list(section.parameters)[i]}.bounds: "
+                                     f"{given!r} makes variant {point.variant!r} invalid: {problems[0]}")
     if sum(len(p.observations) for p in data) < len(params):
         raise InputError(f"{where}: calibration.data: {sum(len(p.observations) for p in data)} measured values cannot "
                          f"determine {len(params)} parameters")
