@@ -451,7 +451,7 @@ def test_an_integer_parameter_out_of_its_types_range_is_one_line(tmp_path, bounc
                          '<ssv:Parameter name="max_bounces"><ssv:Int32 value="2147483648"/></ssv:Parameter>'),
                "", stop=0.1, version="2.0").replace('<ssv:ParameterSet version="1.0"', '<ssv:ParameterSet version="2.0"')
     _one_line(package(tmp_path / "range.ssp", text, {"resources/Ball3.fmu": bouncing_ball3_fmu}), tmp_path,
-              "parameter 'max_bounces': 2147483648 is outside the range of ball.max_bounces, an Int32 variable "
+              "parameter 'max_bounces': ball.max_bounces: 2147483648 is out of the range of an Int32 variable "
               "[-2147483648, 2147483647]")
 
 

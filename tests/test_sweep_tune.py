@@ -36,11 +36,18 @@ def test_sweep_cli_table_and_failed_points(tmp_path):
     out = tmp_path / "sweep"
     proc = run_cli("sweep", str(SC), "--param", "drive.speed=20:30:5rad/s", "--param",
                    "mechanism.rod.length=40,150mm", "--out", str(out), "--workers", "2", "-q")
-    # rod 40 mm is shorter than the crank: those points fail, are reported, and stay out of the table
-    assert proc.returncode == 0, proc.stderr
+    # rod 40 mm is shorter than the crank: those points fail, are reported, and their rows say failed and
+    # why; the exit code says not every point ran
+    assert proc.returncode == 1, proc.stderr
     assert "must be longer than crank.length" in proc.stderr and "Traceback" not in proc.stderr
-    rows = read_csv(out / "sweep.csv")
-    assert len(rows) == 3 * 3  # 3 variants x 3 speeds x the valid rod length
+    assert "9 of 18 points failed" in proc.stderr
+    table = read_csv(out / "sweep.csv")
+    failed = [r for r in table if r["status"] == "failed"]
+    assert len(table) == 18 and len(failed) == 9
+    assert all(float(r["mechanism.rod.length"]) == pytest.approx(0.04) and r["torque_rms"] == ""
+               and "must be longer than crank.length" in r["reason"] for r in failed)
+    rows = [r for r in table if r["status"] == "ok"]
+    assert len(rows) == 3 * 3 and all(r["reason"] == "" for r in rows)  # 3 variants x 3 speeds x the valid rod length
     assert {r["variant"] for r in rows} == {"conventional", "resonance", "resonance-case2"}
     assert all(float(r["mechanism.rod.length"]) == pytest.approx(0.15) for r in rows)
     at25 = [r for r in rows if float(r["drive.speed"]) == 25 and r["variant"] == "conventional"][0]
@@ -165,17 +172,16 @@ def test_a_coupled_sweep_keeps_its_duration_and_opens_each_fmu_once(tmp_path, mo
     """An FMU-coupled constant-speed scenario sweeps like any other: its points keep simulation.duration
     (the FMU's tank must fill), the FMU file is read and extracted once for all points, and the table is
     the same on one and on two workers; each point equals the scenario run at that speed."""
-    import shutil
-
     import cosim
     scenario = tmp_path / "coupled.yaml"
     scenario.write_text((SCENARIOS / "compressor/spline-vs-coupled.yaml").read_text()
                         .replace("fmus/CompressorStage.fmu", str(SCENARIOS.parent / "fmus/CompressorStage.fmu"))
                         .replace("splines/relief-5bar.csv", str(SCENARIOS / "compressor/splines/relief-5bar.csv"))
                         .replace("duration: 0.5 s, output_step: 0.05 ms", "duration: 0.3 s, output_step: 0.1 ms"))
+    import cosim.fmi.description as description
     extracted = []
-    unpack = shutil.unpack_archive
-    monkeypatch.setattr(shutil, "unpack_archive", lambda *a, **k: (extracted.append(a[0]), unpack(*a, **k))[1])
+    unpack = description.extract  # cosim.safezip's checked extraction of an FMU
+    monkeypatch.setattr(description, "extract", lambda *a, **k: (extracted.append(a[0]), unpack(*a, **k))[1])
     setup = SweepSetup(scenario)
     points = setup.points({"drive.speed": parse_values("60, 70, 80 rad/s")}, ["coupled"])
     serial = run_points(setup, points, workers=1, progress=False)

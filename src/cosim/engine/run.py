@@ -130,13 +130,19 @@ def _uncontrolled(coupled) -> bool:
 def _integrated(system, progress: bool) -> Run:
     from .integrate import CoupledSystem, integrate
     try:
-        if system.simulation.master == "fixed-step":
+        if system.coupled and system.simulation.isolation == "process":  # either master, watched
+            from .isolation import integrate_isolated
+            runner = None  # the error-controlled master's
+            if system.simulation.master == "fixed-step":
+                from .fixed_step import integrate_fixed_step
+
+                def runner(coupled, channel):
+                    return integrate_fixed_step(coupled, False, channel=channel)
+            run = integrate_isolated(system, system.simulation.fmu_timeout, runner)
+        elif system.simulation.master == "fixed-step":
             from .fixed_step import integrate_fixed_step
             with CoupledSystem(system) as coupled:
                 run = integrate_fixed_step(coupled, progress)
-        elif system.coupled and system.simulation.isolation == "process":
-            from .isolation import integrate_isolated
-            run = integrate_isolated(system, system.simulation.fmu_timeout)
         else:
             run = None
             with CoupledSystem(system) as coupled:
@@ -175,16 +181,12 @@ def _integrated(system, progress: bool) -> Run:
     status, message = (0, "complete") if run.complete else (-1, run.error)
     if run.complete and run.terminated:
         message = f"complete: {run.terminated}"
+    warning = None
     if run.coupling_defect is not None and status == 0:
-        in_window = run.coupling_defect[window.start:window.stop + 1]
-        tolerance = run.communication["tolerance"]
-        if in_window.size and float(np.max(in_window)) > tolerance:
-            worst = window.start + int(np.argmax(in_window))
-            status, message = -1, (
-                f"the co-simulation is not converged over the last revolution: the coupling defect of the "
-                f"co-simulation FMUs reaches {float(np.max(in_window)):.3g} (tolerance {tolerance:.3g}) near t = "
-                f"{run.time[worst]:.6g} s, so the coupled signals there are not trustworthy; give the FMU a smaller "
-                f"communication step (fmus.<name>.step, now {run.communication['step']:.3g} s)")
+        from .clock import coupling_verdict
+        why, warning = coupling_verdict(run.coupling_defect, run.time, window, run.communication)
+        if why:
+            status, message = -1, why
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
@@ -193,7 +195,7 @@ def _integrated(system, progress: bool) -> Run:
         info["units"] = run.units
         info["fmu_parameters"] = run.parameters
         if run.communication:
-            info["communication"] = run.communication
+            info["communication"] = run.communication | ({"warning": warning} if warning else {})
         if run.terminated:
             info["terminated"] = run.terminated
         if run.events:

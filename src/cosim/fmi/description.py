@@ -12,11 +12,13 @@ import math
 import os
 import shutil
 import tempfile
+import zipfile
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FMUError
+from ..safezip import archive_problem, extract
 
 
 def file_sha256(path: Path) -> str:
@@ -168,6 +170,40 @@ def _bound(variable, declared, side: str) -> float | None:
     return None
 
 
+def _archive_problem(path: Path) -> str | None:
+    """The FMU archive's first unsafe entry (cosim.safezip: zip-slip, a link, a name that runs through
+    another entry, a bomb), None when it is safe or not a zip (fmpy then says what it is)."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return archive_problem(archive)
+    except (zipfile.BadZipFile, OSError):
+        return None
+
+
+def _declared_version(path: Path) -> str | None:
+    """The fmiVersion attribute modelDescription.xml declares (read from its first 64 KiB, no XML parser),
+    None when there is none to read (fmpy then says what is wrong)."""
+    import re
+    try:
+        with zipfile.ZipFile(path) as archive, archive.open("modelDescription.xml") as fh:
+            head = fh.read(65536).decode("utf-8", "replace")
+    except (KeyError, zipfile.BadZipFile, OSError, RuntimeError):
+        return None
+    match = re.search(r"<fmiModelDescription\b[^>]*?\bfmiVersion\s*=\s*[\"']([^\"']{1,20})[\"']", head)
+    return match.group(1) if match else None
+
+
+def _reason(exc: Exception) -> str:
+    """Why fmpy could not read a model description, whole and on one line: fmpy's ValidationError lists
+    its problems one a line (they are joined with '; '), another error is its text with its lines joined."""
+    problems = getattr(exc, "problems", None)
+    if problems:
+        text = "modelDescription.xml is not valid: " + "; ".join(" ".join(str(p).split()).rstrip(".") for p in problems)
+    else:
+        text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 2000 else text[:2000] + " ..."
+
+
 class FMU:
     """An FMU archive: its model description and extracted binaries. Close it to clean up."""
 
@@ -194,10 +230,17 @@ class FMU:
         self.name = name or self.path.stem
         if not self.path.is_file():
             raise FMUError(self.name, f"file not found: {self.path}")
+        problem = _archive_problem(self.path)
+        if problem:
+            raise FMUError(self.name, f"{self.path}: {problem}; refused, nothing extracted")
+        version = _declared_version(self.path)  # before fmpy's validation, which an FMI 1.0 FMU may fail
+        if version is not None and not version.startswith(("2.", "3.")):
+            raise FMUError(self.name, f"{self.path} is an FMI {version} FMU: FMI {version} is not supported "
+                           "(FMI 2.0 and 3.0 are)")
         try:
             self.description = _model_description(self.path)
         except Exception as exc:
-            raise FMUError(self.name, f"cannot read {self.path}: {str(exc).splitlines()[0]}") from None
+            raise FMUError(self.name, f"cannot read {self.path}: {_reason(exc)}") from None
         md = self.description
         self.fmi_version = md.fmiVersion.split(".")[0]
         definitions = {}
@@ -289,9 +332,12 @@ class FMU:
             tag = "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in self.name)[:40]
             self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{tag}-"))
             try:
-                shutil.unpack_archive(str(self.path), str(self._dir), "zip")
+                with zipfile.ZipFile(self.path) as archive:
+                    problem = extract(archive, self._dir)
             except Exception as exc:
                 raise FMUError(self.name, f"cannot extract {self.path}: {exc}") from None
+            if problem:
+                raise FMUError(self.name, f"{self.path}: {problem}; refused")
         return self._dir
 
     def close(self) -> None:
