@@ -223,6 +223,9 @@ def test_an_algebraic_loop_gives_libcosims_numbers(transformed, tmp_path, files)
     for (name, variable), (t, values) in theirs.items():
         np.testing.assert_array_equal(ours.series["time"], t)
         np.testing.assert_array_equal(ours.series[f"{name}.{variable}"], values)
+    isolated = cosim.run_ssp(ssp, isolation="process")  # the child takes the same passes
+    for key, values in ours.series.items():
+        np.testing.assert_array_equal(isolated.series[key], values)
 
 
 # ---------------------------------------------------------------------------- were crashes
@@ -311,14 +314,17 @@ def test_bad_input_raises_input_error_from_the_api(tmp_path, files):
         cosim.run_ssp(package(tmp_path / "api.ssp", _decay().replace(_real("x0", 2.0), _real("x0", 2.0) * 2), files))
 
 
-def test_a_run_too_large_to_keep_is_one_line(tmp_path, files):
+@pytest.mark.parametrize("isolation", [(), ("--isolation", "process")])
+def test_a_run_too_large_to_keep_is_one_line(isolation, tmp_path, files):
     """45 million steps (under the step bound) of six recorded outputs: 2.7e8 samples, 2.2 GB of floats,
-    refused before the first step rather than left to exhaust the memory."""
+    refused before the first step rather than left to exhaust the memory (in an isolated run too, before
+    the child)."""
     text = ssd("".join(_integrator(f"i{n}", 1.0) + _gain(f"g{n}", -1.0) for n in range(3)),
                "".join(connection(f"i{n}.x", f"g{n}.u", 0.001) + connection(f"g{n}.y", f"i{n}.u") for n in range(3)),
                stop=0.45, step=1e-8)
     _one_line(package(tmp_path / "big.ssp", text, files), tmp_path,
-              "45000000 communication steps of 1e-08 s, 6 outputs recorded at each: 270000006 values exceed 200000000")
+              "45000000 communication steps of 1e-08 s, 6 outputs recorded at each: 270000006 values exceed 200000000",
+              *isolation)
 
 
 def test_export_refuses_to_write_over_the_scenarios_system(tmp_path, files):

@@ -91,6 +91,15 @@ def bounded_step_count(start: float, stop: float, step: float) -> int:
     return n_steps
 
 
+def bound_values(n_steps: int, n_columns: int, step: float) -> None:
+    """ValueError when a run of `n_steps` steps [of `step` s] recording `n_columns` outputs would keep more
+    than MAX_VALUES samples."""
+    if (n_steps + 1) * n_columns > MAX_VALUES:
+        raise ValueError(f"{n_steps} communication steps of {step:g} s, {n_columns} outputs recorded at each: "
+                         f"{(n_steps + 1) * n_columns} values exceed {MAX_VALUES}; lengthen the step (--step) "
+                         "or shorten the run (--stop)")
+
+
 def decimation_factor(hint: float, step: float) -> int:
     """The whole number of base steps `step` a component of step-size hint `hint` [s] takes at a time:
     libcosim's `calculate_decimation_factor`, the quotient of the two in integer nanoseconds, at least 1
@@ -273,10 +282,7 @@ def run_fixed_step(fmus: dict[str, FMU | str], parameters: dict[str, dict[str, o
         _initialize(ordered, parameters, start, stop, passes)
         kept = {name: [b.outputs.names.index(v) for v in record.get(name, [])] for name, b in blocks.items()}
         columns = [(b, f"{b.name}.{b.outputs.names[i]}", i) for b in ordered for i in kept[b.name]]
-        if (n_steps + 1) * len(columns) > MAX_VALUES:
-            raise ValueError(f"{n_steps} communication steps of {step:g} s, {len(columns)} outputs recorded at each: "
-                             f"{(n_steps + 1) * len(columns)} values exceed {MAX_VALUES}; lengthen the step (--step) "
-                             "or shorten the run (--stop)")
+        bound_values(n_steps, len(columns), step)
         data = np.empty((n_steps + 1, len(columns)))
         t0 = nanoseconds(start)
         h_ns = nanoseconds(step)
@@ -443,6 +449,11 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
         if not too_many and not abs(t) <= MAX_TIME:
             raise ValueError(f"{system.path}: the {what} {t:g} s lies beyond libcosim's clock (integer nanoseconds, "
                              f"at most {MAX_TIME:.4g} s)")
+    try:  # before any FMU is opened (in a child too)
+        if not too_many:
+            bound_values(step_count(system.start_time, stop, step), sum(len(v) for v in plan.record.values()), step)
+    except ValueError as exc:
+        raise ValueError(f"{system.path}: {exc}") from None
     connections = [FixedStepConnection(c.source, c.destination, c.factor, c.offset) for c in plan.connections]
     factors = {name: decimation_factor(hint, step) for name, hint in plan.step_hints.items()}
     if isolation not in ("none", "process"):
