@@ -485,3 +485,28 @@ def test_an_fmu_unit_with_a_zero_factor_is_one_line(tmp_path, files):
     _one_line(package(tmp_path / "zero.ssp", text, {**files, "resources/Gain.fmu": bad}), tmp_path,
               "component 'gain' (resources/Gain.fmu): FMU 'gain': cannot read resources/Gain.fmu: unit 'm': BaseUnit "
               "factor=0.0 offset=0.0; the factor must be finite and not zero, the offset finite")
+
+
+@pytest.mark.parametrize("master", ["fixed-step", "error-controlled"])
+def test_a_start_value_of_a_connected_input_is_a_key_that_cannot_act(master, tmp_path, files):
+    """A feed-through loop (y = u, then y = 2.5 u back) with `start: {u: 1.0}` on the first input: either
+    master sets the input from the connection before the first outputs are read, so the run was all zeros
+    and the start did nothing, while its export started libcosim from it (2.5, 6.25, 15.6, ...)."""
+    from conftest import MECHANISM_YAML
+    scenario = tmp_path / "loop.yaml"
+    scenario.write_text("name: loop\n" + MECHANISM_YAML + f"""fmus:
+  g1: {{path: {files['resources/FeedThrough.fmu']}, start: {{u: 1.0}}}}
+  g2: {{path: {files['resources/Gain.fmu']}, parameters: {{k: 2.5}}}}
+connections:
+  - [g1.y, g2.u]
+  - [g2.y, g1.u]
+drive: {{type: constant-speed, speed: 25 rad/s}}
+simulation: {{duration: 0.05 s, output_step: 10 ms, master: {master}}}
+""")
+    out = tmp_path / "out"
+    done = run_cli("run", str(scenario), "--out", str(out), "-q")
+    lines = [x for x in done.stderr.splitlines() if x.strip()]
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert (f"{scenario}: fmus.g1.start.u: g1.u is set by connections[1] before the first outputs are read, so a "
+            "start value cannot act") in lines[0]
+    assert not out.exists()

@@ -545,6 +545,9 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
             continue
         destinations[str(d_end)] = index
         plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit, s_base, d_base)))
+        if d_end.owner in spec.fmus and d_end.variable in spec.fmus[d_end.owner].start:  # a key that cannot act
+            problems.append(f"fmus.{d_end.owner}.start.{d_end.variable}: {d_end} is set by {key} before the first "
+                            "outputs are read, so a start value cannot act; remove it (or the connection)")
 
     for c in (system.connections if system is not None else []):  # the SSP's own, with their transformations
         source, destination = Endpoint(*c.source), Endpoint(*c.destination)
