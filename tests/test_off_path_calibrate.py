@@ -89,3 +89,18 @@ def test_a_bound_the_scenario_cannot_take_is_one_line(parameter, bounds, words, 
     err = [x for x in done.stderr.splitlines() if x.strip()]
     assert done.returncode == 2 and len(err) == 1 and f"{f}: {words}" in err[0], err
     assert not out.exists()
+
+
+def test_a_predicted_zero_needs_no_uncertainty(tmp_path):
+    """A measured 0 is refused only where it is fitted (its relative residual divides by it): a held-out
+    point's measured 0 is just compared with its prediction."""
+    import json
+    f = _scenario(tmp_path, calibration={"parameters": {"spring.stiffness": {"bounds": ["500 N/m", "3000 N/m"]}},
+                                         "data": "data.csv", "predict": "held-out.csv", "max_evaluations": 3})
+    (tmp_path / "data.csv").write_text("\n".join([HEAD, "resonance,15.0,0.9", "resonance,25.0,1.5"]) + "\n")
+    (tmp_path / "held-out.csv").write_text("\n".join([HEAD, "resonance,20.0,0"]) + "\n")
+    out = tmp_path / "out"
+    done = run_cli("calibrate", str(f), "--out", str(out), "-q", "--workers", "1")
+    assert done.returncode in (0, 1), done.stderr  # converged or not within 3 evaluations; never bad input
+    [row] = json.loads((out / "calibration.json").read_text())["predictions"]
+    assert row["measured"] == 0.0 and row["predicted"] > 0

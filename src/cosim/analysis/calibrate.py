@@ -114,6 +114,12 @@ def problem(path: str | Path) -> Problem:
     joints = _joints(setup)
     base = setup.path.parent
     data = [p for f in section.data_files for p in read_points(base / f, variants, joints)]
+    for point in data:  # a fitted 0 without its uncertainty has no relative residual (a predicted one is fine)
+        for ob in point.observations:
+            if ob.value == 0 and ob.sigma is None:
+                raise InputError(f"{base / point.file}: row {point.row}, column {ob.column!r}: a measured 0 without "
+                                 "its uncertainty; the residual is relative to the measured value where none is "
+                                 f"given, so give sigma({ob.column.split(' [')[0]}) for this row")
     predict = [p for f in section.predict_files for p in read_points(base / f, variants, joints)]
     applies = {}
     for label, points in (("data", data), ("predict", predict)):

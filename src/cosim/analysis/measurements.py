@@ -180,10 +180,6 @@ def read_points(path: Path, variants: list[str], joints: tuple[str, ...]) -> lis
                 value = _value(where, number, c, cell)
                 if c.kind == "resonance" and not value > 0:
                     raise InputError(f"{where}: row {number}, column {c.header!r}: a resonance speed must be positive")
-                if value == 0 and c.name not in sigmas:
-                    raise InputError(f"{where}: row {number}, column {c.header!r}: a measured 0 without its uncertainty; "
-                                     f"the residual is relative to the measured value where none is given, so give "
-                                     f"sigma({c.name}) for this row")
                 observations.append(Observation(c.header, "resonance_speed" if c.kind == "resonance" else c.name,
                                                 value, sigmas.get(c.name), c.resonance_of))
             elif c.kind in ("metric", "resonance") and c.name in sigmas:
