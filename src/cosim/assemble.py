@@ -191,6 +191,12 @@ def _fixed_step_problems(spec: ScenarioSpec, plan, step_hints: dict[str, float])
                      else f"fmus.{f.name}.step: {step:g} s")
             problems.append(f"{given}; the fixed-step master of a scenario steps every FMU at "
                             f"simulation.output_step ({h:g} s)")
+    duration = spec.simulation.duration
+    if duration and h > 0:  # in the master's integer nanoseconds, as engine.fixed_step counts its steps
+        d_ns, h_ns = round(duration * 1e9), round(h * 1e9)
+        if h_ns < 1 or abs(round(d_ns / h_ns) * h_ns - d_ns) > 1 or d_ns < h_ns:
+            problems.append(f"simulation.duration ({duration:g} s) is not a whole number of fixed steps "
+                            f"(simulation.output_step {h:g} s)")
     return problems
 
 

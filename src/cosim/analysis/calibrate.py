@@ -114,6 +114,12 @@ def problem(path: str | Path) -> Problem:
     joints = _joints(setup)
     base = setup.path.parent
     data = [p for f in section.data_files for p in read_points(base / f, variants, joints)]
+    for point in data:  # a fitted 0 without its uncertainty has no relative residual (a predicted one is fine)
+        for ob in point.observations:
+            if ob.value == 0 and ob.sigma is None:
+                raise InputError(f"{base / point.file}: row {point.row}, column {ob.column!r}: a measured 0 without "
+                                 "its uncertainty; the residual is relative to the measured value where none is "
+                                 f"given, so give sigma({ob.column.split(' [')[0]}) for this row")
     predict = [p for f in section.predict_files for p in read_points(base / f, variants, joints)]
     applies = {}
     for label, points in (("data", data), ("predict", predict)):
@@ -133,6 +139,22 @@ def problem(path: str | Path) -> Problem:
             _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)
             if problems:
                 raise InputError(f"{base / point.file}: row {point.row}: {problems[0]}")
+    # the fit may take any value within the bounds: each bound must make a valid scenario (a mass of -1 kg
+    # was taken as a bound and only failed, or not, where the fit happened to go)
+    first = {}
+    for point in data + predict:
+        first.setdefault(point.variant, point)
+    for point in first.values():
+        takes = applies[_key("data" if point in data else "predict", point)]
+        for i, (q, spec) in enumerate(zip(params, section.parameters.values())):
+            for bound, given in zip((q.low, q.high), spec.bounds):
+                values = [r.start for r in params]
+                values[i] = bound
+                sp = _sweep_point(params, values, point, takes, section.resonance_search, None)
+                _, _, problems = build_variant(point.variant, setup.variant_raw(sp), base)
+                if problems:
+                    raise InputError(f"{where}: calibration.parameters.{list(section.parameters)[i]}.bounds: "
+                                     f"{given!r} makes variant {point.variant!r} invalid: {problems[0]}")
     values = sum(len(p.observations) for p in data)
     if values < len(params):
         raise InputError(f"{where}: calibration.data: {', '.join(section.data_files)} give {values} measured "
@@ -204,8 +226,10 @@ class _Model:
                 if r.error is not None:
                     raise RunError(f"{self.prob.setup.path}: {points[i].file} row {points[i].row} ({ob.column}): {r.error}")
                 key = "resonance_speed" if ob.quantity == "resonance_speed" else ob.quantity
-                if key not in r.metrics:
-                    raise RunError(f"{self.prob.setup.path}: {points[i].file} row {points[i].row}: the run has no {key!r}")
+                if key not in r.metrics:  # bad input, though found by the first run
+                    raise InputError(f"{self.prob.setup.path.parent / points[i].file}: row {points[i].row}, column "
+                                     f"{ob.column!r}: variant {points[i].variant!r} computes no {key!r} (docs/scenarios.md "
+                                     "says which sections add which metrics: `motor` adds electrical_power_mean)")
                 row.append(r.metrics[key])
             out.append(np.array(row, dtype=float))
         return out

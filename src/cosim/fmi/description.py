@@ -8,6 +8,7 @@ Co-Simulation) are in `cosim.fmi.instance`.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import shutil
 import tempfile
@@ -246,6 +247,10 @@ class FMU:
         for u in getattr(md, "unitDefinitions", None) or []:
             b = u.baseUnit
             if b is not None:
+                if not (math.isfinite(float(b.factor)) and float(b.factor) != 0 and math.isfinite(float(b.offset))):
+                    raise FMUError(self.name, f"cannot read {self.path}: unit {u.name!r}: BaseUnit factor="
+                                              f"{b.factor!r} offset={b.offset!r}; the factor must be finite and not "
+                                              "zero, the offset finite")
                 definitions[u.name] = (float(b.factor), float(b.offset), *(int(getattr(b, e) or 0) for e in BASE_UNITS))
         self.variables: dict[str, VariableInfo] = {}
         by_reference = {v.valueReference: v for v in md.modelVariables}
@@ -323,7 +328,9 @@ class FMU:
     # ----------------------------------------------------------------- life cycle
     def _unzipped(self) -> Path:
         if self._dir is None:
-            self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{self.name}-"))
+            # the name only as a hint in the folder's name: an SSP name may hold '/' or '..'
+            tag = "".join(ch if ch.isalnum() or ch in "_-" else "_" for ch in self.name)[:40]
+            self._dir = Path(tempfile.mkdtemp(prefix=f"cosim-{tag}-"))
             try:
                 with zipfile.ZipFile(self.path) as archive:
                     problem = extract(archive, self._dir)

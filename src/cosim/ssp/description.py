@@ -98,7 +98,8 @@ class SspComponent:
 @dataclass(frozen=True)
 class SspConnection:
     """A connection between two components' connectors, with its transformation: destination value =
-    factor * source value + offset (the unit conversion, then the linear transformation)."""
+    factor * source value + offset (the unit conversion, then the linear transformation: SSP 1.0,
+    ssc:LinearTransformation, "the value of source is already converted to the target unit")."""
 
     start: tuple[str, str]
     end: tuple[str, str]
@@ -124,6 +125,9 @@ class SspSystem:
     cosim_scenario: str | None = None
     #: what was read in a way the user should know (a connection's value over a direct binding), one line each
     notes: tuple[str, ...] = ()
+    #: connections that carry an ssc:LinearTransformation: libcosim makes each a function of its
+    #: execution, and its initialisation takes one pass per simulator and function
+    transformations: int = 0
 
     def component(self, name: str) -> SspComponent:
         return next(c for c in self.components if c.name == name)
@@ -175,11 +179,13 @@ def validate(tree, what: str) -> None:
         raise SspError(f"{what}: not valid against the SSP 1.0 schema (line {error.line}): {error.message}")
 
 
-def _units(root) -> dict[str, SspUnit]:
+def _units(root, what: str) -> dict[str, SspUnit]:
     units = {}
     for u in root.findall("ssd:Units/ssc:Unit", NS):
         base = u.find("ssc:BaseUnit", NS)
-        where = _where(u)
+        where = f"{what}: {_where(u)}"
+        if u.get("name") in units:
+            raise SspError(f"{where}: a second ssc:Unit named {u.get('name')!r}; define each unit once")
         if base is None:
             units[u.get("name")] = SspUnit(u.get("name"))
             continue
@@ -190,8 +196,11 @@ def _units(root) -> dict[str, SspUnit]:
                 exponents.append(int(text))
             except ValueError:
                 raise SspError(f"{where}: ssc:BaseUnit {b}={text!r} is not an integer exponent") from None
-        units[u.get("name")] = SspUnit(u.get("name"), _float(base, "factor", 1.0, where),
-                                       _float(base, "offset", 0.0, where), tuple(exponents))
+        factor = _float(base, "factor", 1.0, where)
+        if factor == 0:
+            raise SspError(f"{where}: ssc:BaseUnit factor=\"0\"; a unit's factor (value in SI = factor * value + "
+                           "offset) must not be zero")
+        units[u.get("name")] = SspUnit(u.get("name"), factor, _float(base, "offset", 0.0, where), tuple(exponents))
     return units
 
 
@@ -219,8 +228,13 @@ def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
     specified prefix is prepended to all names in the parameter source prior to processing the normal name
     resolution or name mapping rules")."""
     out = []
+    seen: set[str] = set()
     for p in node.findall("ssv:Parameters/ssv:Parameter", NS):
         name = p.get("name", "")
+        if name in seen:
+            raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) is given twice in one ssv:ParameterSet; "
+                           "give each parameter once")
+        seen.add(name)
         value_node = next((child for child in p if child.tag.rsplit("}", 1)[-1] in TYPES), None)
         if value_node is None:
             raise SspError(f"{where}: parameter {name!r} (line {p.sourceline}) has no value element "
@@ -486,6 +500,8 @@ class _Flat:
     system_values: dict[tuple[str, str], SspParameter] = field(default_factory=dict)
     #: what was read in a way the user should know (parameters a mapping leaves unapplied), one line each
     notes: list[str] = field(default_factory=list)
+    #: connections with an ssc:LinearTransformation (SspSystem.transformations)
+    transformations: int = 0
 
 
 def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, archive: Path, beside: Path,
@@ -542,6 +558,9 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
         implementation = e.get("implementation", "any")
         if implementation not in ("any", "ModelExchange", "CoSimulation"):
             raise SspError(f"{where}: implementation {implementation!r}; expected any, ModelExchange or CoSimulation")
+        if any(c.name == full for c in flat.components):
+            raise SspError(f"{where}: cosim names the components of a nested system 'System.Component', and "
+                           f"{full!r} is then two components; rename one")
         flat.components.append(SspComponent(full, source, path, _connectors(e), parameters, hint, implementation))
     # a system's own bindings name one of its connectors ("connector", OMSimulator's usual form, passed on
     # by the connections from it), a subsystem's connector ("Sub.connector") or "Component.variable"
@@ -576,10 +595,14 @@ def _read_system(system, prefix: str, depth: int, flat: _Flat, folder: Path, arc
             element, connector = c.get(f"{role}Element"), c.get(f"{role}Connector")
             if not connector:
                 raise SspError(f"{where}: no {role}Connector")
+            if element and element not in names:
+                raise SspError(f"{where}: {role}Element {element!r}: no element of that name in {_where(system)} "
+                               f"(expected one of {sorted(names)})")
             # an empty or absent element: a connector of the system itself (SSP 1.0, 5.3.5 ssd:Connection)
             path = prefix if not element else (f"{prefix}.{element}" if prefix else element)
             ends.append((path, connector))
         flat.edges.append((ends[0], ends[1], factor, offset, suppress, where))
+        flat.transformations += linear is not None
 
 
 def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
@@ -598,7 +621,7 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
         raise SspError(f"{what}: no ssd:System")
     flat = _Flat()
     _read_system(system, "", 0, flat, ssd.parent, archive, archive.parent, what)
-    units = _units(root)
+    units = _units(root, what)
     connections, passed = _resolve(flat, units, _fmu_units(flat.components), what)
     notes: list[str] = list(flat.notes)
     components = [_with_passed(c, passed.get(c.name, []), notes) for c in flat.components]
@@ -611,7 +634,8 @@ def read_ssd(ssd: Path, archive: Path, what: str) -> SspSystem:
         node = next((child for child in cosim if isinstance(child.tag, str)), None)
         scenario = node.text if node is not None else None
     return SspSystem(root.get("name", ""), version, archive, ssd.parent, tuple(components), tuple(connections),
-                     units, start, stop, _step(root, what), scenario, tuple(notes))
+                     units, start, stop, _step(root, what), scenario, tuple(notes),
+                     flat.transformations)
 
 
 def _with_passed(component: SspComponent, passed: list[SspParameter], notes: list[str]) -> SspComponent:
@@ -673,7 +697,7 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
     A value bound to a system's own connector (OMSimulator's usual form of a parameter) is followed the
     same way: each component connector it reaches gets it, transformed and converted, as a bound value
     (a parameter's, or an input's start value): the second result, by component."""
-    from ..fmi.plan import compatible, conversion
+    from ..fmi.plan import compatible, conversion, unit_map
     components = {c.name: c for c in flat.components}
 
     def connector(end: tuple[str, str], where: str) -> SspConnector:
@@ -725,6 +749,12 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                 ub, db = unit_of(end, b) or (("", None) if suppress else (ua, da))
                 scale, shift = 1.0, 0.0
                 if not suppress and ua and ub and ua != ub:
+                    unknown = [u for u, d in ((ua, da), (ub, db)) if u != "1" and unit_map(u, d) is None]
+                    if unknown:
+                        raise SspError(f"{where}: {node[0]}.{node[1]} is in {ua!r} and {end[0]}.{end[1]} in {ub!r}, "
+                                       f"and {unknown[0]!r} is neither defined in ssd:Units nor a unit cosim knows, "
+                                       "so no conversion can be made; define it (ssc:Unit with ssc:BaseUnit) or set "
+                                       "suppressUnitConversion")
                     if not compatible(ua, ub, da, db):
                         raise SspError(f"{where}: unit mismatch, {node[0]}.{node[1]} is in {ua!r} and "
                                        f"{end[0]}.{end[1]} in {ub!r}, which no conversion joins "

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..errors import FMUError
 from ..fmi.description import FMU
-from ..fmi.plan import _platforms, compatible, conversion
+from ..fmi.plan import _platforms, compatible, conversion, unit_map
 from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
@@ -52,7 +52,8 @@ def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
     """Read an `.ssp` (extracted into a temporary folder that `stack` removes) or a bare `.ssd`."""
     path = Path(path)
     if not path.is_file():
-        raise SspError(f"{path}: no such SSP file")
+        raise SspError(f"{path}: {'a folder, not an' if path.is_dir() else 'no such'} SSP file (an .ssp archive or a "
+                       "bare .ssd)")
     if path.suffix.lower() == ".ssd":
         return read_ssd(path, path, str(path))
     folder = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cosim-ssp-")))
@@ -117,6 +118,9 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
                     raise SspError(f"{p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
                                    f"{info.causality} of {c.name!r}, which a parameter cannot set")
+                if info.causality in ("output", "local") and info.initial == "calculated":
+                    raise SspError(f"{p.where}: {p.name!r} is a calculated {info.causality} of {c.name!r} (FMI: "
+                                   "initial=\"calculated\"), which the FMU computes and a parameter cannot set")
                 if info.type == "Binary":
                     raise SspError(f"{p.where}: a {p.type} value for {c.name}.{p.name}, a {info.type} variable: "
                                    "cosim does not set Binary variables (FMI 3 Binary); leave it at its start")
@@ -131,6 +135,12 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                         raise SspError(f"{p.where}: {c.name}.{p.name}: {exc}") from None
                 if info.kind == FLOAT and p.unit and info.unit and p.unit != info.unit:
                     definition = _definition(system, p.unit)
+                    if unit_map(p.unit, definition) is None or unit_map(info.unit, info.unit_base) is None:
+                        unknown = p.unit if unit_map(p.unit, definition) is None else info.unit
+                        raise SspError(f"{p.where}: unit {unknown!r} is neither defined in ssd:Units nor a unit "
+                                       f"cosim knows, so {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
+                                       f"{info.unit!r}; define it (ssc:Unit with ssc:BaseUnit) or give the value in "
+                                       "the variable's unit")
                     if not compatible(p.unit, info.unit, definition, info.unit_base):
                         raise SspError(f"{p.where}: unit {p.unit!r} cannot be converted to {c.name}.{p.name}'s "
                                        f"{info.unit!r}")
@@ -166,6 +176,14 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                                f"{conn.end[0]}.{conn.end[1]} is {ends[1].type}: a type mismatch")
             if ends[0].kind == STRING and (conn.factor, conn.offset) != (1.0, 0.0):
                 raise SspError(f"{conn.where}: a linear transformation on a String connection")
+            if {ends[0].kind, ends[1].kind} == {INTEGER, BOOLEAN}:
+                raise SspError(f"{conn.where}: {conn.start[0]}.{conn.start[1]} is {ends[0].type}, "
+                               f"{conn.end[0]}.{conn.end[1]} is {ends[1].type}: a type mismatch (SSP maps them only "
+                               "by a mapping transformation, which cosim does not read)")
+            if ends[1].kind in (INTEGER, BOOLEAN) and (conn.factor, conn.offset) != (1.0, 0.0):
+                raise SspError(f"{conn.where}: a linear transformation (factor {conn.factor:g}, offset "
+                               f"{conn.offset:g}) into the {ends[1].type} {conn.end[0]}.{conn.end[1]}; SSP's "
+                               "ssc:LinearTransformation is for continuous (Real) values")
             end = ends[1]
             if end.causality == "parameter" and end.variability != "tunable":
                 raise SspError(f"{conn.where}: {conn.end[0]}.{conn.end[1]} is a {end.variability} parameter; a "
@@ -226,7 +244,8 @@ def extracted_ssp(path: Path) -> SspSystem:
     from ..cache import cache_dir, prune
     path = Path(path)
     if not path.is_file():
-        raise SspError(f"{path}: no such SSP file")
+        raise SspError(f"{path}: {'a folder, not an' if path.is_dir() else 'no such'} SSP file (an .ssp archive or a "
+                       "bare .ssd)")
     if path.suffix.lower() == ".ssd":
         return read_ssd(path, path, str(path))
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
