@@ -300,7 +300,7 @@ def test_an_fmu_cosim_cannot_read_is_named_with_the_whole_reason(case, words, tm
 
 @pytest.mark.parametrize("case, code, words", [
     ("no binary", 2, "has no binary for this platform"),
-    ("broken binary", 1, "cannot instantiate: Failed to load shared library binaries/"),
+    ("broken binary", 1, "cannot instantiate: Failed to load shared library resources/Gain.fmu/binaries/"),
 ])
 def test_an_ssp_components_binary_is_named_by_the_package(case, code, words, tmp_path, gain_fmu, integrator_fmu):
     """An FMU of the package without a binary for this platform is refused before the run (exit 2); one
@@ -436,3 +436,39 @@ def test_an_ssp_whose_entry_runs_through_another_is_refused_naming_it(tmp_path, 
     assert done.returncode == 2
     _one_line(done, str(ssp), "archive entry 'resources' is a file", "'resources/Integrator.fmu' is written through it",
               "nothing extracted")
+
+
+@pytest.mark.parametrize("where", ["fmus", "system"])
+def test_a_broken_binary_in_a_scenario_is_named_by_the_users_file(where, tmp_path, gain_fmu, integrator_fmu):
+    """A scenario's FMU (fmus.g.path) or its system: SSP's component whose binary cannot be loaded: exit 1,
+    one line naming the user's FMU file or the .ssp and its component, never the temporary extraction."""
+    import tempfile
+    import textwrap
+    bad = _copy(gain_fmu, tmp_path / "Bad.fmu", lambda n, d: b"\x7fELF, not a library" if n.endswith(".so") else d)
+    body = textwrap.dedent("""\
+        name: broken
+        mechanism:
+          type: slider-crank
+          crank:  {length: 50 mm, mass: 1 kg}
+          rod:    {length: 150 mm, mass: 1 kg}
+          slider: {mass: 1 kg}
+        drive: {type: constant-speed, speed: 25 rad/s}
+        simulation: {duration: 0.3 s, output_step: 1 ms, master: fixed-step}
+        """)
+    if where == "fmus":
+        body += f"fmus:\n  g: {{path: {bad}}}\n"
+        named = [str(bad)]
+    else:
+        ssp = package(tmp_path / "sys.ssp", decay_system(), {"resources/Integrator.fmu": integrator_fmu,
+                                                              "resources/Gain.fmu": bad})
+        body += f"system: {ssp.name}\n"
+        named = [str(ssp), "gain"]
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(body)
+    done = run_cli("run", str(scenario), "--out", str(tmp_path / "out"))
+    assert done.returncode == 1, done.stderr
+    line = _one_line(done, *named)
+    rest = line.removeprefix("cosim: error: ").replace(str(scenario), "")
+    for n in named:
+        rest = rest.replace(n, "")
+    assert "cosim-" not in rest and tempfile.gettempdir() not in rest and ".cache" not in rest, line

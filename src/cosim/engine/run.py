@@ -158,7 +158,11 @@ def _integrated(system, progress: bool) -> Run:
                 with CoupledSystem(system) as coupled:
                     run = integrate(coupled, progress)
     except (CouplingError, FMUError) as exc:
-        raise SimulationError(f"variant {system.name!r}: {exc}") from None
+        text = str(exc)
+        for f in system.plan.fmus if system.plan is not None else ():
+            if f.origin:  # a system: SSP's component, named inside the package the user gave
+                text = text.replace(str(f.path), f.origin)
+        raise SimulationError(f"variant {system.name!r}: {text}") from None
     sig = run.signals
     angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
     acc = run.accel if system.drive.torque_driven else system.drive.motion(run.time)[2]

@@ -100,8 +100,9 @@ class Instance:
             self.raw.instantiate()
         except FMUError:
             raise
-        except Exception as exc:
-            raise FMUError(self.name, f"cannot instantiate: {exc}") from None
+        except Exception as exc:  # its files named inside the FMU the user gave, not cosim's extraction of it
+            raise FMUError(self.name, f"cannot instantiate: {str(exc).replace(str(fmu.unzipped()), str(fmu.path))}"
+                           ) from None
         self.component = self.raw.component
         #: the FMU's time at the run's t = 0: its default experiment's startTime (FMU time = run time + this)
         self.time_offset = fmu.start_time

@@ -181,6 +181,9 @@ class FMUPlan:
     inputs: list[str]
     fmi_version: str
     sha256: str = ""
+    #: how the user names the FMU's file where `path` is cosim's own extraction: "SYSTEM.ssp:resources/X.fmu"
+    #: for a component of the scenario's system: SSP ("" for the scenario's own fmus:, whose path is the user's)
+    origin: str = ""
 
 
 def communication_step(given: float | None, fmu_default: float | None, output_step: float | None) -> float:
@@ -473,7 +476,8 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
         if name in imported:
             params.update(system.parameters.get(name, {}))
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
-                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
+                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path),
+                                 system.origin(name) if name in imported else ""))
         if interface is Interface.CO_SIMULATION and not fmu.variable_step:
             fixed_steps[name] = step
         fmu.close()

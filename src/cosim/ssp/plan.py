@@ -47,6 +47,12 @@ class SspPlan:
     #: the components to be co-simulated whatever else their FMU offers (implementation="CoSimulation", a hint)
     co_simulated: set[str] = field(default_factory=set)
 
+    def origin(self, component: str) -> str:
+        """The component's FMU as the user names it: its source inside the package ("sys.ssp:resources/X.fmu"),
+        not cosim's extraction of the package."""
+        found = next((c for c in self.system.components if c.name == component), None)
+        return f"{self.system.path}:{found.source}" if found is not None else str(self.fmus[component])
+
 
 def open_ssp(path: Path, stack: ExitStack) -> SspSystem:
     """Read an `.ssp` (extracted into a temporary folder that `stack` removes) or a bare `.ssd`."""
