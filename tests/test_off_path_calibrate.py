@@ -104,3 +104,28 @@ def test_a_predicted_zero_needs_no_uncertainty(tmp_path):
     assert done.returncode in (0, 1), done.stderr  # converged or not within 3 evaluations; never bad input
     [row] = json.loads((out / "calibration.json").read_text())["predictions"]
     assert row["measured"] == 0.0 and row["predicted"] > 0
+
+
+def test_a_parameter_on_its_bound_gets_no_standard_error(tmp_path):
+    """Data made with a slider mass of 2 kg, calibrated within [0.5, 1.5] kg: the fit ends on the upper
+    bound, where the linearised covariance (valid at an interior minimum) means nothing. The mass is
+    reported on its bound with no standard error and not identifiable, and the status says so (it was
+    'converged' with a standard error, as if 1.5 kg were an estimate)."""
+    import json
+
+    from test_calibrate import _truth_runs, _write_data
+    f = _scenario(tmp_path, calibration={
+        "parameters": {"slider.mass": {"bounds": ["0.5 kg", "1.5 kg"]},
+                       "spring.stiffness": {"bounds": ["500 N/m", "3000 N/m"], "start": "1000 N/m"}},
+        "data": "data.csv"})
+    rows = _truth_runs(f, {"mechanism.slider.mass": 2.0, "spring.stiffness": 1400.0})
+    _write_data(f, rows, (("torque_rms", "N*m"), ("joint_B_peak", "N")))
+    out = tmp_path / "out"
+    done = run_cli("calibrate", str(f), "--out", str(out), "-q", "--workers", "1")
+    assert done.returncode == 0, done.stderr
+    record = json.loads((out / "calibration.json").read_text())
+    mass = record["parameters"]["mechanism.slider.mass"]
+    assert mass["on_bound"] and mass["value"] == pytest.approx(1.5, rel=1e-6)
+    assert mass["standard_error"] is None and not mass["identifiable"]
+    assert "on its upper bound" in mass["note"]
+    assert record["status"] != "converged"

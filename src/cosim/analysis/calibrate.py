@@ -403,6 +403,14 @@ def run_calibration(path: str | Path, workers: int | None = None, scheduler: str
                     notes.setdefault(a, f"correlated {corr[i, j]:+.4f} with {params[b].path}: not determined "
                                         "separately from it, its value only one of many that fit almost as well")
     on_bound = [bool(min(x, 1.0 - x) <= 1e-6) for x in u]
+    for i in range(k):
+        if on_bound[i] and not weak[i]:  # the linearised covariance holds at an interior minimum only
+            weak[i] = True
+            notes.setdefault(i, f"on its {'lower' if u[i] <= 0.5 else 'upper'} bound: the fit would take it beyond "
+                                f"[{format_quantity(params[i].low, key_dimension(params[i].path))}, "
+                                f"{format_quantity(params[i].high, key_dimension(params[i].path))}], so the value is the "
+                                "bound's, not an estimate, and the linearised covariance (valid at an interior minimum) "
+                                "gives it no standard error; widen the bounds if they are not physical limits")
     model_values = (r * sigma) + measured
     record: dict[str, Any] = {
         "scenario": prob.setup.scenario.name, "file": _as_given(prob.setup.path), "units": "SI",
