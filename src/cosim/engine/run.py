@@ -13,6 +13,8 @@ from ..mechanism.multi_slider import MultiSlider
 from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle, machine_metrics, motor_metrics
 from ..results.run import Run
 from ..results.series import machine_series, series_from
+from .books import account, run_books
+from .faults import inject_force, reset_speed
 from .prescribed import inverse_dynamics, prescribed_motion
 
 
@@ -27,7 +29,9 @@ def run_system(system, progress: bool = True) -> Run:
         return _prescribed_machine(system)
     mech = Mechanism(system.mechanism)
     t, angle, speed, acc = prescribed_motion(system)
+    speed = reset_speed(t, angle, speed)  # a test's injected fault (engine/faults.py) only
     dyn = inverse_dynamics(system, mech, angle, speed, acc)
+    dyn = inject_force(dyn, lambda force: inverse_dynamics(system, mech, angle, speed, acc, force))
     if not np.all(np.isfinite(dyn.torque)):
         raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
     series = series_from(t, dyn, mech.kind)
@@ -41,13 +45,26 @@ def run_system(system, progress: bool = True) -> Run:
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
-    return Run(system.name, series, metrics, window, info)
+    status, message = _energy(info, run_books(system, t, dyn), window, too_few, None)
+    return Run(system.name, series, metrics, window, info, status, message)
+
+
+def _energy(info: dict, books, window, too_few, rtol: float | None, status: int = 0,
+            message: str = "complete") -> tuple[int, str]:
+    """The energy books into `info["energy"]` over a full window with enough samples; a complete run
+    whose books do not balance becomes incomplete, with the reason (cosim.results.energy)."""
+    if not window.complete or too_few:
+        return status, message
+    info["energy"], failure = account(books, window, rtol)
+    if failure and status == 0:
+        return -1, failure
+    return status, message
 
 
 def _prescribed_machine(system) -> Run:
     """A multi-slider machine under a prescribed motion: every unit's inverse dynamics, vectorised."""
     t, angle, speed, acc = prescribed_motion(system)
-    series = _machine_series(system, t, angle, speed, acc, {})
+    series, dyn = _machine_series(system, t, angle, speed, acc, {})
     if not np.all(np.isfinite(series["torque"])):
         raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
     window = last_cycle(t, angle)
@@ -56,13 +73,16 @@ def _prescribed_machine(system) -> Run:
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
-    return Run(system.name, series, metrics, window, info)
+    status, message = _energy(info, run_books(system, t, dyn), window, too_few, None)
+    return Run(system.name, series, metrics, window, info, status, message)
 
 
-def _machine_series(system, t, angle, speed, acc, forces: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The series of a multi-slider run; `forces`: per unit, the FMUs' force on its slider [N]."""
+def _machine_series(system, t, angle, speed, acc, forces: dict[str, np.ndarray]):
+    """The series of a multi-slider run and its inverse dynamics (MultiDynamics); `forces`: per unit,
+    the FMUs' force on its slider [N]."""
     machine = MultiSlider(system.mechanism)
-    return machine_series(t, machine.inverse_dynamics(angle, speed, acc, forces), system.mechanism)
+    dyn = machine.inverse_dynamics(angle, speed, acc, forces)
+    return machine_series(t, dyn, system.mechanism), dyn
 
 
 def _metrics(system, series: dict[str, np.ndarray], window) -> dict[str, float]:
@@ -160,14 +180,17 @@ def _integrated(system, progress: bool) -> Run:
     except (CouplingError, FMUError) as exc:
         raise SimulationError(f"variant {system.name!r}: {exc}") from None
     sig = run.signals
-    angle, speed = sig["mechanism.crank_angle"], sig["mechanism.crank_speed"]
+    angle, speed = sig["mechanism.crank_angle"], reset_speed(run.time, sig["mechanism.crank_angle"],
+                                                             sig["mechanism.crank_speed"])
     acc = run.accel if system.drive.torque_driven else system.drive.motion(run.time)[2]
+    torque = sig["mechanism.crank_torque"] if system.coupled else None
     if system.multi_slider:
         forces = {u: sig[f"mechanism.{u}.slider_force"] for u in system.mechanism.unit_names}
-        series = _machine_series(system, run.time, angle, speed, acc, forces)
+        series, dyn = _machine_series(system, run.time, angle, speed, acc, forces)
     else:
         mech = Mechanism(system.mechanism)
-        dyn = inverse_dynamics(system, mech, angle, speed, acc, sig["mechanism.slider_force"])
+        forces = sig["mechanism.slider_force"]
+        dyn = inject_force(inverse_dynamics(system, mech, angle, speed, acc, forces), None)
         series = series_from(run.time, dyn, mech.kind)
     if system.coupled:
         series["drive_torque"] = sig["mechanism.crank_torque"]
@@ -190,6 +213,9 @@ def _integrated(system, progress: bool) -> Run:
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
+    rtol = system.simulation.rtol if system.simulation.master != "fixed-step" else None
+    status, message = _energy(info, run_books(system, run.time, dyn, forces, torque), window, too_few, rtol,
+                              status, message)
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units

@@ -16,7 +16,7 @@ Units: SI throughout (rad, rad/s, m, N, N m, J, W).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import partial
 
 import numpy as np
@@ -62,6 +62,10 @@ class Dynamics:
     energy_rate: np.ndarray
     #: shaking moment of Section 3.3: slider-guide normal force times slider-joint distance [N m]
     shaking_moment: np.ndarray
+    #: each body's kinetic energy {"crank", "rod" (a Scotch yoke's yoke), "slider"} [J]
+    body_kinetic: dict[str, np.ndarray] = field(default_factory=dict)
+    #: each friction joint's dissipated power {joint: (n,)} (>= 0) [W]; the slider damping's is c v^2
+    joint_losses: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def power(self) -> np.ndarray:
@@ -132,13 +136,20 @@ class Mechanism:
         f_ext = np.broadcast_to(np.asarray(external_force, dtype=float), k.angle.shape).astype(float)
         f_spring = self.spring_force(k.slider_position)
         f_damp = -p.slider_damping * k.slider_velocity
-        torque, joints, friction_loss = self._solve(k, f_spring + f_damp + f_ext)
+        torque, joints, joint_losses = self._solve(k, f_spring + f_damp + f_ext)
+        friction_loss = sum(joint_losses.values()) if joint_losses else np.zeros_like(k.angle)
 
         kinetic = 0.5 * (p.crank.mass * np.einsum("ij,ij->i", k.crank_com_velocity, k.crank_com_velocity)
                          + p.crank.inertia * k.speed ** 2
                          + p.rod.mass * np.einsum("ij,ij->i", k.rod_com_velocity, k.rod_com_velocity)
                          + p.rod.inertia * k.rod_speed ** 2
                          + p.slider_mass * k.slider_velocity ** 2)
+        body_kinetic = {
+            "crank": 0.5 * (p.crank.mass * np.einsum("ij,ij->i", k.crank_com_velocity, k.crank_com_velocity)
+                            + p.crank.inertia * k.speed ** 2),
+            "rod": 0.5 * (p.rod.mass * np.einsum("ij,ij->i", k.rod_com_velocity, k.rod_com_velocity)
+                          + p.rod.inertia * k.rod_speed ** 2),
+            "slider": 0.5 * p.slider_mass * k.slider_velocity ** 2}
         g = self.gravity_xy
         gravity = -(p.crank.mass * k.crank_com @ g + p.rod.mass * k.rod_com @ g
                     + p.slider_mass * k.slider_position * g[0])
@@ -160,10 +171,11 @@ class Mechanism:
             external_force=f_ext, power_loss=friction_loss + p.slider_damping * k.slider_velocity ** 2,
             kinetic_energy=kinetic, gravity_energy=gravity, spring_energy=spring_energy,
             energy_rate=energy_rate, shaking_moment=k.slider_position * guide[:, 1],
+            body_kinetic=body_kinetic, joint_losses=joint_losses,
         )
 
     def _solve(self, k: Kinematics, slider_force: np.ndarray):
-        """Torque, joint forces and friction loss for kinematics `k` and a force on the slider along x
+        """Torque, joint forces and each joint's friction loss [W] for kinematics `k` and a force on the slider along x
         (spring, damping, external; gravity is added here). Friction depends on the joint forces: a pin
         joint's on the magnitude of its whole force, a sliding joint's on its normal component only
         (the friction component is not part of the normal force). It is iterated to a fixed point; one

@@ -94,7 +94,7 @@ class MechanismKind:
         return None
 
     def solve(self, mech: "Mechanism", k: Kinematics, applied: np.ndarray, magnitudes: dict[str, np.ndarray]):
-        """Input torque, joint forces {name: (n, 2)} and friction loss [W] for kinematics `k` and the
+        """Input torque, joint forces {name: (n, 2)} and each joint's friction loss {name: (n,)} [W] for kinematics `k` and the
         force `applied` on the slider along x (gravity on the slider included); friction is taken from
         the joint-force `magnitudes` of the previous fixed-point iterate."""
         raise NotImplementedError

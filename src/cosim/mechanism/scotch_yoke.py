@@ -176,7 +176,9 @@ class ScotchYoke(MechanismKind):
                   + cross(k.pin - k.crank_com, f_b) - t_a - t_b)
         joints = {"A": f_a, "B": f_b, "C": np.stack([f_cx, f_cy], axis=-1),
                   "D": np.stack([f_dx, f_dy], axis=-1), "E": np.stack([f_ex, n_e], axis=-1)}
-        loss = -(t_a * k.speed + t_b * k.speed - f_by * slot_velocity + (f_cx + f_ex) * x_d)
+        # each joint's friction power [W] (>= 0): B's pin torque and its sliding in the slot
+        loss = {"A": -(t_a * k.speed), "B": -(t_b * k.speed - f_by * slot_velocity), "C": -(f_cx * x_d),
+                "E": -(f_ex * x_d)}
         return torque, joints, loss
 
     def rod_force(self, joints, rod_angle):

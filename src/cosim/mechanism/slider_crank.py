@@ -236,7 +236,9 @@ class SliderCrank(MechanismKind):
         torque = (p.crank.inertia * k.acceleration + cross(k.crank_com, f_a)
                   + cross(k.pin - k.crank_com, f_b) - t_a + t_b)
         joints = {"A": f_a, "B": f_b, "C": f_c, "D": np.stack([f_d, n_d], axis=-1)}
-        loss = -(t_a * k.speed + t_b * (k.rod_speed - k.speed) + t_c * k.rod_speed + f_d * k.slider_velocity)
+        # each joint's friction power [W] (>= 0); their sum in this order is the former single expression's
+        loss = {"A": -(t_a * k.speed), "B": -(t_b * (k.rod_speed - k.speed)), "C": -(t_c * k.rod_speed),
+                "D": -(f_d * k.slider_velocity)}
         return torque, joints, loss
 
     def rod_force(self, joints, rod_angle):

@@ -1,0 +1,176 @@
+"""The energy books of one run over its window (the last full revolution): where the energy went, and
+whether the books balance.
+
+Every flow is integrated from the recorded samples; every store is the difference of its value at
+the window's two ends. With every sign taken out of the mechanism (a sink is positive),
+
+    residual = W_drive - sum dKE_body - dPE_spring - dPE_gravity - sum W_friction_joint - W_damping
+               - W_load - sum W_bond                                                        [J]
+
+and it is recorded relative to the energy that flowed through the window, the throughput
+sum over flows of int |P| dt plus sum over stores of their total variation [J]. The residual of a
+correct run is the error of the quadrature plus the solver's; the bound (`balance_bound`) is derived
+from both (docs/energy.md), and a run over it is marked incomplete.
+
+Quadrature: composite Simpson (scipy.integrate.simpson, non-uniform samples allowed), O(h^4). Its
+error on the net power is estimated by Richardson's comparison with Simpson on every other sample
+(S_h - S_2h = 15 E_h for an O(h^4) rule); the bound takes |S_h - S_2h|, 15 times that estimate.
+Units: J, W, s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: the multiple of the solver's relative tolerance the balance may miss by (docs/energy.md): each
+#: error-controlled step keeps the local error of the crank's state below rtol of its size, and the
+#: energy is quadratic in the speed, so 2 rtol per step of the energy that flows in it, summed over the
+#: steps of the window, is at most 2 rtol of the throughput per step in the worst case; the bound takes
+#: 2 rtol per output sample of the window (the steps are at most the output step)
+SOLVER_FACTOR = 2.0
+#: the floor of the bound [relative]: the round-off of the sums (a few hundred terms of 1e-16)
+ROUND_OFF = 1e-12
+
+
+def _simpson(t: np.ndarray, p: np.ndarray) -> float:
+    from scipy.integrate import simpson
+    if len(t) < 3:
+        return float(np.trapezoid(p, t)) if len(t) == 2 else 0.0
+    return float(simpson(p, x=t))
+
+
+def integral(t: np.ndarray, p: np.ndarray) -> float:
+    """int p dt over the samples [J from W], by composite Simpson."""
+    return _simpson(t, p)
+
+
+def quadrature_error(t: np.ndarray, p: np.ndarray) -> float:
+    """|S_h - S_2h| of int p dt: 15 times Richardson's estimate of Simpson's error on these samples [J]."""
+    if len(t) < 5:
+        return float("inf")
+    tc, pc = t[::2], p[::2]
+    if tc[-1] != t[-1]:  # keep the window's end: the last interval at the fine spacing
+        tc, pc = np.append(tc, t[-1]), np.append(pc, p[-1])
+    return abs(_simpson(t, p) - _simpson(tc, pc))
+
+
+@dataclass
+class Bond:
+    """A power bond: effort times flow, positive into the FMU (out of the mechanism) [W]."""
+
+    name: str
+    power: np.ndarray
+    description: str = ""
+
+
+@dataclass
+class Books:
+    """What goes into the books of one run: every series over the whole run (the window is cut here).
+
+    drive: power into the mechanism from its drive [W]; stores: energies {name: J} (kinetic per body,
+    spring and gravity potential); dissipation: {name: W >= 0} (friction per joint, damping); load:
+    power into the slider load [W]; bonds: power into each FMU [W]."""
+
+    time: np.ndarray
+    drive: np.ndarray
+    kinetic: dict[str, np.ndarray]
+    potential: dict[str, np.ndarray]
+    dissipation: dict[str, np.ndarray]
+    load: np.ndarray
+    bonds: list[Bond] = field(default_factory=list)
+
+
+def _bond_figures(t: np.ndarray, p: np.ndarray, period: float) -> dict[str, float]:
+    into, out = np.maximum(p, 0.0), np.maximum(-p, 0.0)
+    work = integral(t, p)
+    return {"work": work, "work_in": integral(t, into), "work_out": integral(t, out),
+            "power_mean": work / period if period > 0 else 0.0,
+            "power_peak_in": float(np.max(into)), "power_peak_out": float(np.max(out))}
+
+
+def energy_books(books: Books, start: int, stop: int, rtol: float | None = None) -> dict:
+    """The books over samples [start, stop] (inclusive): every term [J], the residual [J] and
+    `balance_residual` relative to the throughput, with the bound it is held to (`balance_bound`):
+    the quadrature's |S_h - S_2h| of the net power, plus SOLVER_FACTOR rtol per output sample of the
+    window for a run through an error-controlled solver (rtol None: a prescribed motion, exact at its
+    samples), both relative to the throughput, never below ROUND_OFF."""
+    sl = slice(start, stop + 1)
+    t = books.time[sl]
+    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    drive = integral(t, books.drive[sl])
+    kinetic = {k: float(v[stop] - v[start]) for k, v in books.kinetic.items()}
+    potential = {k: float(v[stop] - v[start]) for k, v in books.potential.items()}
+    dissipated = {k: integral(t, v[sl]) for k, v in books.dissipation.items()}
+    load = integral(t, books.load[sl])
+    bonds = {b.name: _bond_figures(t, b.power[sl], period) | ({"description": b.description} if b.description else {})
+             for b in books.bonds}
+    residual = (drive - sum(kinetic.values()) - sum(potential.values()) - sum(dissipated.values()) - load
+                - sum(b["work"] for b in bonds.values()))
+    flows = [books.drive[sl], books.load[sl], *(v[sl] for v in books.dissipation.values()),
+             *(b.power[sl] for b in books.bonds)]
+    throughput = (sum(float(np.trapezoid(np.abs(p), t)) for p in flows)
+                  + sum(float(np.sum(np.abs(np.diff(v[sl])))) for v in (*books.kinetic.values(), *books.potential.values())))
+    net = books.drive[sl] - books.load[sl] - sum((v[sl] for v in books.dissipation.values()), np.zeros(len(t)))
+    net = net - sum((b.power[sl] for b in books.bonds), np.zeros(len(t)))
+    quadrature = quadrature_error(t, net)
+    relative = abs(residual) / throughput if throughput > 0 else 0.0
+    solver = SOLVER_FACTOR * rtol * (stop - start) if rtol is not None else 0.0
+    bound = max(ROUND_OFF, (quadrature / throughput if throughput > 0 else 0.0) + solver)
+    return {
+        "drive_work": drive, "kinetic_energy_change": kinetic, "potential_energy_change": potential,
+        "dissipated": dissipated, "load_work": load, "bonds": bonds,
+        "residual": residual, "throughput": throughput, "balance_residual": relative, "balance_bound": bound,
+        "bound_terms": {"quadrature": quadrature / throughput if throughput > 0 else 0.0, "solver": solver,
+                        "round_off": ROUND_OFF},
+        "window": {"start_time": float(t[0]), "end_time": float(t[-1]), "samples": len(t)},
+    }
+
+
+def balance_failure(energy: dict) -> str | None:
+    """The one-line reason a run's books do not balance, or None when they do."""
+    if energy["balance_residual"] <= energy["balance_bound"]:
+        return None
+    return (f"energy balance residual {energy['balance_residual']:.3g} exceeds bound {energy['balance_bound']:.3g}: "
+            f"{energy['residual']:.6g} J of {energy['throughput']:.6g} J flowed over t = "
+            f"{energy['window']['start_time']:.6g}-{energy['window']['end_time']:.6g} s is unaccounted for "
+            "(a force applied but not recorded, or a lost event)")
+
+
+def sink_metrics(energy: dict) -> dict[str, float]:
+    """The books as flat metric columns for a sweep (J): energy_drive_work, energy_kinetic_<body>, ..."""
+    out = {"energy_drive_work": energy["drive_work"], "energy_load_work": energy["load_work"]}
+    out |= {f"energy_kinetic_{k}": v for k, v in energy["kinetic_energy_change"].items()}
+    out |= {f"energy_potential_{k}": v for k, v in energy["potential_energy_change"].items()}
+    out |= {f"energy_dissipated_{k}": v for k, v in energy["dissipated"].items()}
+    out |= {f"energy_bond_{k}": v["work"] for k, v in energy["bonds"].items()}
+    out["energy_balance_residual"] = energy["balance_residual"]
+    return out
+
+
+def unit_books(time: np.ndarray, dyn, params, fmu_force: np.ndarray | float = 0.0, prefix: str = "",
+               bond_name: str = "slider_force") -> Books:
+    """The books' terms of one mechanism (a multi-slider machine's unit, prefixed `NAME.`) from its inverse
+    dynamics `dyn` (cosim.mechanism.Dynamics) and parameters (MechanismParameters), with no drive:
+    kinetic energy per body, spring and gravity potential, friction per friction joint, damping c v^2,
+    the slider load's power (the external force less the FMUs' `fmu_force` [N], into the load) and,
+    where an FMU pushes the slider, its bond (-F v, into the FMU)."""
+    v = dyn.kin.slider_velocity
+    fmu = np.broadcast_to(np.asarray(fmu_force, dtype=float), v.shape)
+    dissipation = {f"{prefix}friction_{j}": dyn.joint_losses[j] for j in dyn.joint_losses if j in params.friction}
+    if params.slider_damping:
+        dissipation[f"{prefix}damping"] = params.slider_damping * v * v
+    bonds = [Bond(f"{prefix}{bond_name}", -fmu * v, "FMU force on the slider times the slider velocity")] \
+        if np.any(fmu != 0.0) else []
+    return Books(time, np.zeros_like(time), {f"{prefix}{k}": e for k, e in dyn.body_kinetic.items()},
+                 {f"{prefix}spring": dyn.spring_energy, f"{prefix}gravity": dyn.gravity_energy},
+                 dissipation, -(dyn.external_force - fmu) * v, bonds)
+
+
+def merge(time: np.ndarray, drive: np.ndarray, parts: list[Books], bonds: list[Bond] = ()) -> Books:
+    """One machine's books from its units' and the drive's power into it [W]."""
+    return Books(time, drive, {k: e for b in parts for k, e in b.kinetic.items()},
+                 {k: e for b in parts for k, e in b.potential.items()},
+                 {k: e for b in parts for k, e in b.dissipation.items()},
+                 sum((b.load for b in parts), np.zeros_like(time)), [x for b in parts for x in b.bonds] + list(bonds))
