@@ -161,3 +161,15 @@ class MotorLosses:
         motor_torque = np.asarray(torque, dtype=float) + self.loss_torque * np.sign(speed)
         power = motor_torque * speed + self.copper_loss * motor_torque ** 2
         return power if self.regenerates else np.maximum(power, 0.0)
+
+    def power_split(self, torque: np.ndarray, speed: np.ndarray) -> dict[str, np.ndarray]:
+        """Where the electrical power goes [W]: the shaft's tau w, the drag's loss_torque |w|, the copper's
+        copper_loss tau_m^2, and the power the supply refuses to take back (max(-P_el, 0) unless it
+        regenerates: dissipated outside the motor, a brake resistor's); electrical = their sum."""
+        torque, speed = np.asarray(torque, dtype=float), np.asarray(speed, dtype=float)
+        motor_torque = torque + self.loss_torque * np.sign(speed)
+        power = motor_torque * speed + self.copper_loss * motor_torque ** 2
+        refused = np.zeros_like(power) if self.regenerates else np.maximum(-power, 0.0)
+        return {"electrical": self.electrical_power(torque, speed), "shaft": torque * speed,
+                "drag": self.loss_torque * np.abs(speed), "copper": self.copper_loss * motor_torque ** 2,
+                "refused": refused}

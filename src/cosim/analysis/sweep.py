@@ -262,6 +262,7 @@ class SweepSetup:
 def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> PointResult:
     """Run one point (in a worker). Never raises: a failure is returned as the result's error."""
     from ..engine.run import run_system  # imported in the worker
+    from ..results.energy import sink_metrics
 
     result = PointResult(point)
     try:
@@ -279,7 +280,7 @@ def evaluate_point(setup_path: str, raw: dict[str, Any], point: SweepPoint) -> P
         run = run_system(system, progress=False)
         if not run.complete:
             raise RuntimeError(run.message)
-        result.metrics = run.metrics
+        result.metrics = run.metrics | (sink_metrics(run.energy) if run.energy else {})  # the books' sinks
     except Exception as exc:  # a failed point is reported and kept out of the table
         result.error = f"{type(exc).__name__}: {exc}"
     return result

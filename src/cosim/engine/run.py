@@ -46,6 +46,10 @@ def run_system(system, progress: bool = True) -> Run:
     if too_few:
         info["cycle_metrics"] = too_few
     status, message = _energy(info, run_books(system, t, dyn), window, too_few, None)
+    if system.motor is not None and "energy" in info:
+        from ..results.energy import motor_books
+        split = system.motor.power_split(series["torque"], series["crank_speed"])
+        info["energy"]["motor"] = motor_books(t, split, window.start, window.stop)
     return Run(system.name, series, metrics, window, info, status, message)
 
 

@@ -92,7 +92,7 @@ def _bond_figures(t: np.ndarray, p: np.ndarray, period: float) -> dict[str, floa
 
 def energy_books(books: Books, start: int, stop: int, rtol: float | None = None) -> dict:
     """The books over samples [start, stop] (inclusive): every term [J], the residual [J] and
-    `balance_residual` relative to the throughput, with the bound it is held to (`balance_bound`):
+    `balance_residual` relative to the throughput, each store's swing (largest less least) [J], with the bound it is held to (`balance_bound`):
     the quadrature's |S_h - S_2h| of the net power, plus SOLVER_FACTOR rtol per output sample of the
     window for a run through an error-controlled solver (rtol None: a prescribed motion, exact at its
     samples), both relative to the throughput, never below ROUND_OFF."""
@@ -101,6 +101,7 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
     drive = integral(t, books.drive[sl])
     kinetic = {k: float(v[stop] - v[start]) for k, v in books.kinetic.items()}
+    swing = {k: float(np.ptp(v[sl])) for k, v in (*books.kinetic.items(), *books.potential.items())}
     potential = {k: float(v[stop] - v[start]) for k, v in books.potential.items()}
     dissipated = {k: integral(t, v[sl]) for k, v in books.dissipation.items()}
     load = integral(t, books.load[sl])
@@ -120,7 +121,7 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     bound = max(ROUND_OFF, (quadrature / throughput if throughput > 0 else 0.0) + solver)
     return {
         "drive_work": drive, "kinetic_energy_change": kinetic, "potential_energy_change": potential,
-        "dissipated": dissipated, "load_work": load, "bonds": bonds,
+        "dissipated": dissipated, "load_work": load, "bonds": bonds, "swing": swing,
         "residual": residual, "throughput": throughput, "balance_residual": relative, "balance_bound": bound,
         "bound_terms": {"quadrature": quadrature / throughput if throughput > 0 else 0.0, "solver": solver,
                         "round_off": ROUND_OFF},
@@ -138,13 +139,21 @@ def balance_failure(energy: dict) -> str | None:
             "(a force applied but not recorded, or a lost event)")
 
 
+def _column(group: str, name: str) -> str:
+    """`energy_<group>_<name>`, a multi-slider unit's prefix kept in front (`c1.energy_kinetic_crank`)."""
+    unit, _, own = name.rpartition(".")
+    return f"{unit + '.' if unit else ''}energy_{group}_{own}"
+
+
 def sink_metrics(energy: dict) -> dict[str, float]:
-    """The books as flat metric columns for a sweep (J): energy_drive_work, energy_kinetic_<body>, ..."""
+    """The books as flat metric columns for a sweep [J]: energy_drive_work, energy_load_work,
+    energy_kinetic_<body>, energy_potential_<store>, energy_dissipated_<friction_J | damping>,
+    energy_bond_<bond>, and energy_balance_residual (relative)."""
     out = {"energy_drive_work": energy["drive_work"], "energy_load_work": energy["load_work"]}
-    out |= {f"energy_kinetic_{k}": v for k, v in energy["kinetic_energy_change"].items()}
-    out |= {f"energy_potential_{k}": v for k, v in energy["potential_energy_change"].items()}
-    out |= {f"energy_dissipated_{k}": v for k, v in energy["dissipated"].items()}
-    out |= {f"energy_bond_{k}": v["work"] for k, v in energy["bonds"].items()}
+    out |= {_column("kinetic", k): v for k, v in energy["kinetic_energy_change"].items()}
+    out |= {_column("potential", k): v for k, v in energy["potential_energy_change"].items()}
+    out |= {_column("dissipated", k): v for k, v in energy["dissipated"].items()}
+    out |= {_column("bond", k): v["work"] for k, v in energy["bonds"].items()}
     out["energy_balance_residual"] = energy["balance_residual"]
     return out
 
@@ -174,3 +183,14 @@ def merge(time: np.ndarray, drive: np.ndarray, parts: list[Books], bonds: list[B
                  {k: e for b in parts for k, e in b.potential.items()},
                  {k: e for b in parts for k, e in b.dissipation.items()},
                  sum((b.load for b in parts), np.zeros_like(time)), [x for b in parts for x in b.bonds] + list(bonds))
+
+
+def motor_books(time: np.ndarray, split: dict[str, np.ndarray], start: int, stop: int) -> dict:
+    """A motor's books over samples [start, stop] [J] from its power split (cosim.drives.MotorLosses.
+    power_split): electrical work in = shaft work out + drag + copper + refused, and the residual."""
+    sl = slice(start, stop + 1)
+    work = {k: integral(time[sl], v[sl]) for k, v in split.items()}
+    out = {"electrical_work": work["electrical"], "shaft_work": work["shaft"], "drag_loss": work["drag"],
+           "copper_loss": work["copper"], "refused": work["refused"]}
+    out["residual"] = work["electrical"] - work["shaft"] - work["drag"] - work["copper"] - work["refused"]
+    return out

@@ -289,7 +289,7 @@ _STUDY_UNITS = (("resonance_speed", "rad/s"), ("resonant_speed", "rad/s"), ("_sp
                 ("free_air_delivery", "m**3/s"), ("indicated_work_per_cycle", "J"), ("specific_energy", "J/kg"),
                 ("discharge_temperature_max", "K"), ("cylinder_gauge_pressure_max", "Pa"), ("_efficiency", ""),
                 ("strain_energy", "J"), ("torque_range", "N*m"), ("_reduction", "%"), ("_saving", "W"),
-                ("electrical_power", "W"), ("_work", "J"))
+                ("electrical_power", "W"), ("energy_balance_residual", ""), ("energy_", "J"), ("_work", "J"))
 
 
 def metric_unit(name: str) -> str:

@@ -36,6 +36,13 @@ class Run:
         return None if self.complete else self.message
 
     @property
+    def energy(self) -> dict[str, Any] | None:
+        """The energy books over `window` (cosim.results.energy.energy_books: drive work, kinetic energy
+        change per body, potential, dissipation per joint, load and FMU bond work [J], the balance residual
+        and its bound), or None when the run has no full revolution."""
+        return self.info.get("energy")
+
+    @property
     def units(self) -> dict[str, str]:
         """SI unit of every series ("" where unknown, e.g. an FMU output without a declared unit)."""
         fmu_units = self.info.get("units", {})

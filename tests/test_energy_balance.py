@@ -1,0 +1,191 @@
+"""The energy books of every run (issue 38): drive work, kinetic energy per body, spring and gravity
+potential, dissipation per joint, load and FMU bond work over the last revolution, their balance,
+and a fault in the engine tripping it. Independent calculations from the recorded series and the
+scenario's parameters, never from the books' own code."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cosim
+from cosim.results.energy import Books, energy_books, sink_metrics
+
+ROOT = Path(__file__).resolve().parents[1]
+CH3 = ROOT / "scenarios" / "chapter3"
+
+
+def _window(run):
+    w = run.window
+    return slice(w.start, w.stop + 1)
+
+
+def _trapz(run, values) -> float:
+    sl = _window(run)
+    return float(np.trapezoid(values[sl], run.series["time"][sl]))
+
+
+def test_table_3_1_resonance_books():
+    """At resonance without losses: no drive work per cycle, no dissipation, nothing unaccounted for;
+    the spring's energy swing equals the kinetic energy's swing (the spring gives back what the
+    reciprocating masses store: the drive's torque is the mismatch only)."""
+    run = cosim.load(CH3 / "table-3.1-slider-crank.yaml").run("resonance")
+    e = run.energy
+    assert run.complete and e is not None
+    assert abs(e["drive_work"]) <= 1e-9 * e["throughput"]
+    assert e["dissipated"] == {} and e["load_work"] == 0.0 and e["bonds"] == {}
+    assert e["balance_residual"] <= 1e-9
+    # over one revolution at constant speed every store comes back
+    for change in (*e["kinetic_energy_change"].values(), *e["potential_energy_change"].values()):
+        assert abs(change) <= 1e-9 * e["throughput"]
+    # the spring's swing: k s^2 / 2 with s the half stroke (crank 50 mm, k = (m2 + m3) w^2 = 1250 N/m)
+    assert e["swing"]["spring"] == pytest.approx(0.5 * 1250 * 0.05 ** 2, rel=1e-6)
+    # the drive's work per cycle from the torque series independently (trapezoid): zero as well
+    assert abs(_trapz(run, run.series["torque"] * run.series["crank_speed"])) <= 1e-9 * e["throughput"]
+
+
+@pytest.mark.parametrize("variant,reciprocating", [("resonance", ("rod", "slider")), ("resonance-case2", ("slider",))])
+def test_scotch_yoke_spring_swing_is_the_reciprocating_kinetic_swing(variant, reciprocating):
+    """The Scotch yoke's slider moves harmonically: at resonance the spring's energy swing is exactly the
+    kinetic energy swing of the masses it is tuned to (k = m w^2; case 2 the slider's alone), 1/2 m (r w)^2."""
+    run = cosim.load(CH3 / "table-3.1-scotch-yoke.yaml").run(variant)
+    e = run.energy
+    assert e["swing"]["spring"] == pytest.approx(sum(e["swing"][b] for b in reciprocating), rel=1e-9)
+    assert e["swing"]["slider"] == pytest.approx(0.5 * 1.0 * (0.05 * 25.0) ** 2, rel=1e-9)
+    assert abs(e["drive_work"]) <= 1e-9 * e["throughput"] and e["balance_residual"] <= 1e-9
+
+
+@pytest.mark.parametrize("variant", ["b-conventional", "b-resonance", "d-conventional", "d-resonance"])
+def test_table_3_4_friction_dissipation_is_the_drive_work(variant):
+    """With joint friction (and damping in d) at constant speed, what the drive puts in over a
+    revolution is what friction and damping take out; each joint's share from the joint forces."""
+    run = cosim.load(CH3 / "table-3.4-slider-crank.yaml").run(variant)
+    e = run.energy
+    assert run.complete
+    assert sum(e["dissipated"].values()) == pytest.approx(e["drive_work"], rel=1e-9)
+    assert e["drive_work"] == pytest.approx(run.metrics["work_per_cycle"], rel=1e-6)
+    # joint A (crank-ground pin, radius 10 mm, dynamic 0.25 while turning): mu r |F_A| |w| [W]
+    s = run.series
+    pin_a = 0.25 * 0.010 * np.hypot(s["joint_A_x"], s["joint_A_y"]) * np.abs(s["crank_speed"])
+    assert e["dissipated"]["friction_A"] == pytest.approx(_trapz(run, pin_a), rel=1e-6)
+    assert set(e["dissipated"]) >= {"friction_A", "friction_B", "friction_C", "friction_D"}
+    if variant.startswith("d"):
+        damping = 5.0 * s["slider_velocity"] ** 2
+        assert e["dissipated"]["damping"] == pytest.approx(_trapz(run, damping), rel=1e-6)
+    assert e["balance_residual"] <= e["balance_bound"]
+
+
+def test_dc_motor_books():
+    """The DC motor FMU on the crank (a torque-driven co-simulation): its bond carries the shaft work
+    (torque times speed, from the recorded series), and the books balance to the solver's tolerance."""
+    run = cosim.load(CH3 / "section-3.9-dc-motor-slider-crank.yaml").run("resonance")
+    e = run.energy
+    assert run.complete
+    bond = e["bonds"]["crank_torque"]
+    shaft = _trapz(run, run.series["drive_torque"] * run.series["crank_speed"])
+    assert -bond["work"] == pytest.approx(shaft, rel=1e-4, abs=1e-6 * e["throughput"])
+    assert bond["work_in"] >= 0 and bond["work_out"] >= 0
+    assert bond["work"] == pytest.approx(bond["work_in"] - bond["work_out"], abs=1e-9 * e["throughput"])
+    assert e["balance_residual"] <= 1e-6
+
+
+def test_prescribed_motor_electrical_in_is_shaft_plus_copper_plus_drag():
+    """chapter 4's prototype: a DC motor with drag and a supply that cannot take power back:
+    electrical in = shaft out + drag + copper + the power the supply refuses."""
+    path = ROOT / "scenarios" / "chapter4" / "prototype-slider-crank.yaml"
+    run = cosim.load(path).run("resonance", **{"motor.copper_loss": "0.3 W/(N*m)^2"})
+    m = run.energy["motor"]
+    s = run.series
+    tau_m = s["torque"] + 0.05 * np.sign(s["crank_speed"])
+    copper = _trapz(run, 0.3 * tau_m ** 2)
+    drag = _trapz(run, 0.05 * np.abs(s["crank_speed"]))
+    # the books' Simpson against the trapezoid here: the brake's friction kinks the torque, O(h^2) apart
+    assert m["copper_loss"] == pytest.approx(copper, rel=1e-3)
+    assert m["drag_loss"] == pytest.approx(drag, rel=1e-6)
+    assert m["shaft_work"] == pytest.approx(run.energy["drive_work"], rel=1e-12)
+    assert m["electrical_work"] == pytest.approx(_trapz(run, s["electrical_power"]), rel=1e-3)
+    assert abs(m["residual"]) <= 1e-9 * m["electrical_work"]
+
+
+def test_multi_slider_books_are_the_sum_over_units():
+    """A two-unit machine: each unit's bodies, spring and joints in its books; the machine's drive work
+    is the total torque's, and the books balance."""
+    path = ROOT / "scenarios" / "multi_slider" / "compressor-two-cylinder.yaml"
+    run = cosim.load(path).run("opposed-resonance")
+    e = run.energy
+    assert run.complete
+    units = {k.split(".", 1)[0] for k in e["kinetic_energy_change"] if "." in k}
+    assert len(units) == 2
+    assert e["drive_work"] == pytest.approx(run.metrics["work_per_cycle"], rel=1e-5)
+    # the cylinders' FMU bonds, one per unit: each unit's from its own series
+    assert {f"{u}.slider_force" for u in units} <= set(e["bonds"])
+    gas = sum(_trapz(run, -run.series[f"{u}.external_force"] * run.series[f"{u}.slider_velocity"]) for u in units)
+    assert e["load_work"] + sum(b["work"] for b in e["bonds"].values()) == pytest.approx(gas, rel=1e-4)
+    assert e["balance_residual"] <= 1e-6
+
+
+def test_ramp_books_balance_with_a_changing_kinetic_energy():
+    """A speed ramp: the kinetic energy grows over the window and the drive pays for it."""
+    run = cosim.load(CH3 / "fig-2.11-ramp-slider-crank.yaml").run("conventional")
+    e = run.energy
+    kinetic = sum(e["kinetic_energy_change"].values())
+    assert kinetic > 0
+    stored = kinetic + sum(e["potential_energy_change"].values())
+    assert abs(e["drive_work"] - stored) <= 1e-6 * e["throughput"]
+    assert e["balance_residual"] <= e["balance_bound"] and e["balance_residual"] <= 1e-6
+
+
+@pytest.mark.parametrize("fault", ["unrecorded_force", "unapplied_force", "state_reset"])
+@pytest.mark.parametrize("path,variant", [(CH3 / "table-3.4-slider-crank.yaml", "d-resonance"),
+                                          (CH3 / "section-3.9-linear-motor-slider-crank.yaml", "resonance")])
+def test_an_injected_fault_trips_the_balance(monkeypatch, fault, path, variant):
+    """A force applied to the equations but not recorded, recorded but not applied, or a state reset
+    without an impulse: the run is marked incomplete with the one-line reason."""
+    scenario = cosim.load(path)
+    monkeypatch.setenv("COSIM_TEST_FAULT", fault)
+    run = scenario.run(variant, progress=False, **{"drive.initial_angle": "0 rad"})  # overrides: never the cache
+    assert not run.complete
+    assert run.message.startswith("energy balance residual ")
+    assert "\n" not in run.message
+    assert run.energy["balance_residual"] > run.energy["balance_bound"]
+
+
+def test_no_fault_without_the_variable(monkeypatch):
+    monkeypatch.delenv("COSIM_TEST_FAULT", raising=False)
+    run = cosim.load(CH3 / "section-3.9-linear-motor-slider-crank.yaml").run("resonance", **{"drive.initial_angle": "0 rad"})
+    assert run.complete and run.energy["balance_residual"] <= run.energy["balance_bound"]
+
+
+def test_books_of_a_made_up_case():
+    """energy_books on series with a known answer: P = 2 W in for 1 s, 0.5 J stored, 1.5 J dissipated."""
+    t = np.linspace(0.0, 1.0, 101)
+    books = Books(t, np.full_like(t, 2.0), {"slider": 0.5 * t}, {}, {"friction_A": np.full_like(t, 1.5)},
+                  np.zeros_like(t))
+    e = energy_books(books, 0, 100, None)
+    assert e["drive_work"] == pytest.approx(2.0) and e["dissipated"]["friction_A"] == pytest.approx(1.5)
+    assert abs(e["residual"]) < 1e-14 and e["throughput"] == pytest.approx(4.0)
+    broken = Books(t, np.full_like(t, 2.0), {"slider": 0.6 * t}, {}, {"friction_A": np.full_like(t, 1.5)},
+                   np.zeros_like(t))
+    assert energy_books(broken, 0, 100, None)["balance_residual"] == pytest.approx(0.1 / 4.1)
+
+
+def test_summary_json_and_sweep_carry_the_books(tmp_path):
+    from cosim.results.files import summary_dict
+    from cosim.scenario import load_scenario
+    path = CH3 / "table-3.4-slider-crank.yaml"
+    scenario = cosim.load(path)
+    summary = summary_dict(load_scenario(path), scenario.run_all().values(), 0.0)
+    energy = json.loads(json.dumps(summary, allow_nan=False))["variants"]["d-resonance"]["energy"]
+    assert set(energy) >= {"drive_work", "kinetic_energy_change", "potential_energy_change", "dissipated",
+                           "load_work", "bonds", "balance_residual", "balance_bound", "throughput"}
+    points = cosim.sweep(path, {"drive.speed": [20.0, 25.0]}, variants=["d-resonance"])
+    assert all(p.error is None for p in points)
+    for p in points:
+        assert p.metrics["energy_dissipated_friction_A"] > 0
+        assert p.metrics["energy_drive_work"] == pytest.approx(
+            sum(v for k, v in p.metrics.items() if k.startswith("energy_dissipated_")), rel=1e-9)
+    run = scenario.run("d-resonance")
+    assert sink_metrics(run.energy)["energy_drive_work"] == run.energy["drive_work"]
