@@ -111,7 +111,9 @@ def test_a_co_simulation_fmu_that_cannot_change_its_step_keeps_it(tmp_path, cs_m
 
 def test_fmu_parameters_take_units(tmp_path):
     """E_s = 24 V halves the no-load speed (Eq. 3.21/3.22); the converted value reaches the FMU."""
-    proc, summary = run(tmp_path, scenario(tmp_path, extra=", parameters: {E_s: 24 V}"))
+    # 1.2 s: the last revolution after the start, whose 0.5 ms transient the output step cannot resolve
+    # (the energy books of a first revolution from rest do not balance at that output step)
+    proc, summary = run(tmp_path, scenario(tmp_path, extra=", parameters: {E_s: 24 V}", duration="1.2 s"))
     assert proc.returncode == 0, proc.stderr
     m = summary["variants"]["base"]["metrics"]
     k_phi = 100 * 8 * 0.025 / (2 * np.pi * 2)

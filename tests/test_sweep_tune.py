@@ -190,7 +190,8 @@ def test_a_coupled_sweep_keeps_its_duration_and_opens_each_fmu_once(tmp_path, mo
     assert [r.metrics for r in serial] == [r.metrics for r in parallel]
     at70 = cosim.load(scenario).run("coupled", **{"drive.speed": "70 rad/s"})
     assert at70.series["time"][-1] == pytest.approx(0.3)
-    assert serial[1].metrics == at70.metrics
+    from cosim.results.energy import sink_metrics
+    assert serial[1].metrics == at70.metrics | sink_metrics(at70.energy)  # the run's metrics and its books' sinks
     assert serial[0].metrics["torque_rms"] != serial[2].metrics["torque_rms"]
 
 

@@ -26,6 +26,9 @@ from ..mechanism.kernel import ScalarKernel
 from ..mechanism.multi_slider import MultiKernel
 from .faults import force_amplitude
 
+#: the amplitude of a test's injected force on the slider [N] (engine/faults.py), set by each CoupledSystem
+_FAULT_FORCE = 0.0
+
 #: the mechanism's signals, first in every signal list (their indices below)
 MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
                      "mechanism.slider_velocity", "mechanism.slider_force", "mechanism.crank_torque")
@@ -164,8 +167,8 @@ class CoupledSystem:
         #: and its connected sources (set when the FMUs open)
         self._unit_forces: list | None = None if units is None else []
         self.torque_driven = system.drive.torque_driven
-        #: a test's injected force on the slider [N amplitude] (engine/faults.py; 0 in every real run)
-        self._fault_force = force_amplitude("unrecorded_force")
+        global _FAULT_FORCE  # a test's injected force on the slider [N amplitude] (engine/faults.py; 0 in every real run)
+        _FAULT_FORCE = force_amplitude("unrecorded_force")
         self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
         self.blocks: list[_Coupled] = []
@@ -404,8 +407,8 @@ class CoupledSystem:
             v[FORCE], v[TORQUE] = force, torque
             if self.torque_driven:
                 load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
-                if self._fault_force:  # a test's injected fault (engine/faults.py), never in a real run
-                    load += self._fault_force * math.sin(angle)
+                if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                    load += _FAULT_FORCE * math.sin(angle)
                 acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
                                                               force + load)
         return acceleration

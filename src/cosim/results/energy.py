@@ -136,7 +136,7 @@ def balance_failure(energy: dict) -> str | None:
     return (f"energy balance residual {energy['balance_residual']:.3g} exceeds bound {energy['balance_bound']:.3g}: "
             f"{energy['residual']:.6g} J of {energy['throughput']:.6g} J flowed over t = "
             f"{energy['window']['start_time']:.6g}-{energy['window']['end_time']:.6g} s is unaccounted for "
-            "(a force applied but not recorded, or a lost event)")
+            "(a force applied but not recorded, a lost event, or a transient faster than simulation.output_step)")
 
 
 def _column(group: str, name: str) -> str:
