@@ -38,11 +38,11 @@ def write(tmp_path, fmu, extra="", duration="0.3 s", simulation="", name="s.yaml
     return path
 
 
-def pair(tmp_path, cs_motor_fmu, step="0.1 ms", **kw):
+def pair(tmp_path, cs_motor_fmu, step="0.1 ms", me_complete=True, **kw):
     """The CS motor at `step` and the Model Exchange motor on the same scenario."""
     cs = cosim.load(write(tmp_path, cs_motor_fmu, f", step: {step}", name="cs.yaml", **kw)).run()
     me = cosim.load(write(tmp_path, ME_MOTOR, name="me.yaml", **kw)).run()
-    assert me.complete, me.message
+    assert me.complete == me_complete, me.message
     return cs, me
 
 
@@ -51,7 +51,10 @@ def test_the_issue_run_includes_the_start_up_and_says_so(tmp_path, cs_motor_fmu)
     inside the metrics' window (the issue took it to be outside). The run is incomplete and says where (the
     first sample interval, the start-up), how large, what the step control did (its halvings, the smallest
     step, the floor) and what helps: a longer duration (test below)."""
-    cs, me = pair(tmp_path, cs_motor_fmu)
+    cs, me = pair(tmp_path, cs_motor_fmu, me_complete=False)
+    # the ME run's energy books cannot balance either: its 1 ms output step misses the stall start's transient
+    assert me.message.startswith("energy balance residual") and "between t = 0 and 0.001 s" in me.message
+    assert "which begins at the run start: give a longer simulation.duration" in me.message
     assert cs.window.start_time == 0.0 and cs.window.end_time == pytest.approx(0.209)
     assert not cs.complete
     c = cs.info["communication"]

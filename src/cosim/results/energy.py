@@ -116,6 +116,9 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     net = books.drive[sl] - books.load[sl] - sum((v[sl] for v in books.dissipation.values()), np.zeros(len(t)))
     net = net - sum((b.power[sl] for b in books.bonds), np.zeros(len(t)))
     quadrature = quadrature_error(t, net)
+    stored = sum((v[sl] for v in (*books.kinetic.values(), *books.potential.values())), np.zeros(len(t)))
+    local = np.diff(stored) - 0.5 * np.diff(t) * (net[1:] + net[:-1])  # each sample interval's imbalance [J]
+    worst = int(np.argmax(np.abs(local))) if len(local) else 0
     relative = abs(residual) / throughput if throughput > 0 else 0.0
     solver = SOLVER_FACTOR * rtol * (stop - start) if rtol is not None else 0.0
     bound = max(ROUND_OFF, (quadrature / throughput if throughput > 0 else 0.0) + solver)
@@ -126,6 +129,8 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
         "bound_terms": {"quadrature": quadrature / throughput if throughput > 0 else 0.0, "solver": solver,
                         "round_off": ROUND_OFF},
         "window": {"start_time": float(t[0]), "end_time": float(t[-1]), "samples": len(t)},
+        "largest_interval": {"start_time": float(t[worst]), "end_time": float(t[min(worst + 1, len(t) - 1)]),
+                             "imbalance": float(local[worst]) if len(local) else 0.0},
     }
 
 
@@ -133,10 +138,14 @@ def balance_failure(energy: dict) -> str | None:
     """The one-line reason a run's books do not balance, or None when they do."""
     if energy["balance_residual"] <= energy["balance_bound"]:
         return None
+    w, worst = energy["window"], energy["largest_interval"]
+    start = (", which begins at the run start: give a longer simulation.duration, so that the last revolution "
+             "leaves the start-up, or a smaller simulation.output_step") if w["start_time"] == 0.0 else ""
     return (f"energy balance residual {energy['balance_residual']:.3g} exceeds bound {energy['balance_bound']:.3g}: "
             f"{energy['residual']:.6g} J of {energy['throughput']:.6g} J flowed over t = "
-            f"{energy['window']['start_time']:.6g}-{energy['window']['end_time']:.6g} s is unaccounted for "
-            "(a force applied but not recorded, a lost event, or a transient faster than simulation.output_step)")
+            f"{w['start_time']:.6g}-{w['end_time']:.6g} s is unaccounted for, most ({worst['imbalance']:.3g} J) between "
+            f"t = {worst['start_time']:.6g} and {worst['end_time']:.6g} s (a force applied but not recorded, a lost "
+            f"event, or a transient faster than simulation.output_step{start})")
 
 
 def _column(group: str, name: str) -> str:
