@@ -224,7 +224,7 @@ def test_connections_convert_units_of_the_same_dimension(tmp_path):
     for name, path in (("rad/s", ROOT / "fmus/DCShuntMotor.fmu"), ("rpm", fmu)):
         scenario = tmp_path / f"{name.replace('/', '')}.yaml"
         scenario.write_text(MOTOR.replace(str(ROOT / "fmus/DCShuntMotor.fmu"), str(path))
-                            .replace("duration: 0.2 s", "duration: 3 s"))
+                            .replace("duration: 0.2 s", "duration: 6 s"))  # the rpm run's last revolution past its start
         runs[name] = load(scenario).run()
     assert runs["rpm"].complete
     ratio = runs["rpm"].metrics["speed_mean"] / runs["rad/s"].metrics["speed_mean"]

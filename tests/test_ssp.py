@@ -961,4 +961,6 @@ def test_a_sweep_of_a_scenario_whose_fmus_come_from_its_system(tmp_path, decay):
     assert len(points) == 2 and all(p.error is None for p in points), [p.error for p in points]
     direct = cosim.load(scenario).run()
     at_25 = next(p for p in points if p.parameters["drive.speed"] == pytest.approx(25.0))
-    assert at_25.metrics and at_25.metrics == pytest.approx({k: direct.metrics[k] for k in at_25.metrics}, rel=1e-12)
+    from cosim.results.energy import sink_metrics
+    expected = direct.metrics | sink_metrics(direct.energy)  # the run's metrics and its energy books' sinks
+    assert at_25.metrics and at_25.metrics == pytest.approx({k: expected[k] for k in at_25.metrics}, rel=1e-12)

@@ -217,7 +217,9 @@ def _integrated(system, progress: bool) -> Run:
     info = system.info()
     if too_few:
         info["cycle_metrics"] = too_few
-    rtol = system.simulation.rtol if system.simulation.master != "fixed-step" else None
+    # the solver's share of the energy bound: rtol for a stepped mechanism or solver-integrated FMU states; the
+    # fixed-step master's prescribed motion is exact at its samples (docs/energy.md)
+    rtol = system.simulation.rtol if system.drive.torque_driven or system.simulation.master != "fixed-step" else None
     status, message = _energy(info, run_books(system, run.time, dyn, forces, torque), window, too_few, rtol,
                               status, message)
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
