@@ -189,3 +189,38 @@ def test_summary_json_and_sweep_carry_the_books(tmp_path):
             sum(v for k, v in p.metrics.items() if k.startswith("energy_dissipated_")), rel=1e-9)
     run = scenario.run("d-resonance")
     assert sink_metrics(run.energy)["energy_drive_work"] == run.energy["drive_work"]
+
+
+def test_a_declared_fmu_bond_and_the_dc_motor_fmus_electrical_books(tmp_path):
+    """`bonds:` between FMU outputs: the DC motor's back EMF times its armature current is the power it
+    converts (E_b I_a = tau w, Eq. 3.19-3.22): the bond's work is the shaft work the crank bond carries,
+    and the electrical input P_el is that plus the copper loss R_a I_a^2 (no friction in this motor)."""
+    text = (CH3 / "section-3.9-dc-motor-slider-crank.yaml").read_text()
+    text = text.replace("fmus/DCShuntMotor.fmu", str(ROOT / "fmus/DCShuntMotor.fmu"))
+    text += "\nbonds:\n  emf: {effort: motor.E_b, flow: motor.I_a}\n"
+    path = tmp_path / "bonded.yaml"
+    path.write_text(text)
+    run = cosim.load(path).run("resonance")
+    e = run.energy
+    assert run.complete
+    emf = e["fmu_bonds"]["emf"]
+    shaft = -e["bonds"]["crank_torque"]["work"]  # the crank bond is into the FMU: the shaft work is its negative
+    assert emf["work"] == pytest.approx(shaft, rel=1e-6, abs=1e-7 * e["throughput"])
+    s = run.series
+    copper = _trapz(run, 0.2 * s["motor.I_a"] ** 2)  # R_a = 0.2 Ohm
+    electrical = _trapz(run, s["motor.P_el"])
+    assert electrical == pytest.approx(_trapz(run, s["motor.E_b"] * s["motor.I_a"]) + copper, rel=1e-9)
+    assert emf["work_in"] - emf["work_out"] == pytest.approx(emf["work"], abs=1e-9 * e["throughput"])
+    assert emf["power_peak_in"] >= emf["power_mean"]
+
+
+def test_a_bond_on_no_fmu_output_is_refused_before_the_run(tmp_path):
+    text = (CH3 / "section-3.9-dc-motor-slider-crank.yaml").read_text()
+    text = text.replace("fmus/DCShuntMotor.fmu", str(ROOT / "fmus/DCShuntMotor.fmu"))
+    text += "\nbonds:\n  emf: {effort: motor.E_b, flow: motor.nothing}\n"
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    from cosim.errors import ScenarioError
+    with pytest.raises(ScenarioError) as info:
+        cosim.load(path)
+    assert "bonds.emf.flow: 'motor.nothing' is no recorded FMU output" in str(info.value)

@@ -42,6 +42,8 @@ class System:
     gas_parameters: dict[str, dict[str, float]] = field(default_factory=dict)
     #: the DC motor's losses for the electrical power of a prescribed motion (`motor:`), or None
     motor: MotorLosses | None = None
+    #: power bonds between FMUs (`bonds:`): name -> (effort, flow, sign), FMU outputs "FMU.VARIABLE"
+    bonds: dict[str, tuple[str, str, int]] = field(default_factory=dict)
 
     @property
     def coupled(self) -> bool:
@@ -244,10 +246,17 @@ def assemble(name: str, spec: ScenarioSpec, base_dir: Path) -> tuple[System | No
                      enumerate(spec.simulation.keep) if name not in known]
         if problems:
             return None, problems
+    if spec.bonds:
+        record = {f"{f}.{v}" for f, names in (plan.record.items() if plan is not None else []) for v in names}
+        problems += [f"bonds.{b}.{side}: {getattr(bond, side)!r} is no recorded FMU output of this run (FMU.VARIABLE)"
+                     for b, bond in spec.bonds.items() for side in ("effort", "flow") if getattr(bond, side) not in record]
+        if problems:
+            return None, problems
     motor = None if spec.motor is None else MotorLosses(spec.motor.loss_torque, spec.motor.copper_loss,
                                                         spec.motor.regenerates)
+    bonds = {b: (bond.effort, bond.flow, bond.sign) for b, bond in (spec.bonds or {}).items()}
     return System(name, mechanism, drive, spec.simulation, load, plan,
-                  _gas_parameters(spec, plan), motor), []
+                  _gas_parameters(spec, plan), motor, bonds), []
 
 
 def build_variant(name: str, merged: dict[str, Any], base_dir: Path) -> tuple[System | None, ScenarioSpec | None,

@@ -222,6 +222,9 @@ def _integrated(system, progress: bool) -> Run:
     rtol = system.simulation.rtol if system.drive.torque_driven or system.simulation.master != "fixed-step" else None
     status, message = _energy(info, run_books(system, run.time, dyn, forces, torque), window, too_few, rtol,
                               status, message)
+    if system.bonds and "energy" in info:
+        from ..results.energy import fmu_bonds
+        info["energy"]["fmu_bonds"] = fmu_bonds(run.time, series, system.bonds, window.start, window.stop)
     info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units

@@ -203,3 +203,14 @@ def motor_books(time: np.ndarray, split: dict[str, np.ndarray], start: int, stop
            "copper_loss": work["copper"], "refused": work["refused"]}
     out["residual"] = work["electrical"] - work["shaft"] - work["drag"] - work["copper"] - work["refused"]
     return out
+
+
+def fmu_bonds(time: np.ndarray, series: dict[str, np.ndarray], bonds: dict[str, tuple[str, str, int]],
+              start: int, stop: int) -> dict[str, dict[str, float]]:
+    """The FMU-FMU bonds over samples [start, stop]: per bond, sign * effort * flow [W] integrated both ways
+    [J], its mean and peaks each way [W] (outside the mechanism's balance: the energy passes between FMUs)."""
+    sl = slice(start, stop + 1)
+    t = time[sl]
+    period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    return {name: _bond_figures(t, sign * series[effort][sl] * series[flow][sl], period) | {
+        "effort": effort, "flow": flow, "sign": sign} for name, (effort, flow, sign) in bonds.items()}

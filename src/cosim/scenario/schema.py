@@ -498,6 +498,15 @@ class MotorSpec(Strict):
     regenerates: bool = Field(False, description="the supply takes power back (default: it cannot, Eq. 3.13)")
 
 
+class BondSpec(Strict):
+    """A power bond between two FMUs: a pair of their outputs, effort and flow, whose product times `sign` is the
+    power passed along the bond (docs/energy.md); recorded in the energy books, outside the mechanism's balance."""
+
+    effort: str = Field(description="an FMU output FMU.VARIABLE: the effort (force, torque, voltage, pressure)")
+    flow: str = Field(description="an FMU output FMU.VARIABLE: the flow (velocity, speed, current, volume flow)")
+    sign: Literal[1, -1] = Field(1, description="+1: effort times flow is the power in the bond's positive direction")
+
+
 class GasSpec(Strict):
     """Ambient state at which CoolProp air properties are evaluated for FMUs with gas: coolprop."""
 
@@ -795,6 +804,7 @@ class ScenarioSpec(Strict):
     connections: list[tuple[str, str]] = Field(default_factory=list)
     gas: GasSpec = GasSpec()
     motor: MotorSpec | None = None
+    bonds: dict[SafeName, BondSpec] | None = Field(None, description="power bonds between FMUs (docs/energy.md)")
     record: list[str] | None = Field(None, description="FMU variables to record (default: every FMU output)")
     system: str | None = Field(None, description="an SSP file (.ssp or .ssd) whose FMUs, connections and parameter "
                                                  "sets join the scenario's own")
