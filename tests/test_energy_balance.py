@@ -224,3 +224,21 @@ def test_a_bond_on_no_fmu_output_is_refused_before_the_run(tmp_path):
     with pytest.raises(ScenarioError) as info:
         cosim.load(path)
     assert "bonds.emf.flow: 'motor.nothing' is no recorded FMU output" in str(info.value)
+
+
+@pytest.mark.parametrize("path,variant", [(CH3 / "table-3.4-slider-crank.yaml", "d-resonance"),
+                                          (ROOT / "scenarios/multi_slider/compressor-two-cylinder.yaml", "v90-resonance")])
+def test_every_sink_column_is_a_known_metric_with_a_dimension(path, variant):
+    """A sweep's energy columns are metrics like any other: known before the run, with a unit (J; the
+    residual dimensionless), so --metric, calibrate and the printed units take them."""
+    from cosim.results.metrics import machine_metric_names, metric_dimension, metric_names, metric_unit
+    scenario = cosim.load(path)
+    system, run = scenario.system(variant), scenario.run(variant)
+    joints = ({u.name: u.params.joints for u in system.mechanism.units} if system.multi_slider
+              else system.mechanism.joints)
+    names = set(machine_metric_names(joints) if system.multi_slider else metric_names(joints))
+    columns = sink_metrics(run.energy)
+    assert set(columns) <= names, set(columns) - names
+    assert all(metric_dimension(c, joints) for c in columns)
+    assert {metric_unit(c) for c in columns if c != "energy_balance_residual"} == {"J"}
+    assert metric_unit("energy_balance_residual") == ""

@@ -226,7 +226,7 @@ def fmu_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, floa
 
 
 #: the dimension (cosim.units.DIMENSIONS) of every cycle and FMU metric, by name prefix
-_METRIC_DIMENSIONS = (("torque_", "torque"), ("work_", "torque"), ("power_", "power"), ("speed_", "angular_velocity"),
+_METRIC_DIMENSIONS = (("energy_balance_residual", "dimensionless"), ("energy_", "torque"), ("torque_", "torque"), ("work_", "torque"), ("power_", "power"), ("speed_", "angular_velocity"),
                       ("cycle_period", "time"), ("joint_", "force"), ("shaking_force_", "force"),
                       ("shaking_moment_", "torque"), ("rod_force_", "force"), ("electrical_power", "power"),
                       ("cylinder_pressure_max", "pressure"), ("piston_force_peak", "force"),
@@ -250,10 +250,24 @@ def motor_metrics(series: dict[str, np.ndarray], window: Window) -> dict[str, fl
             "electrical_power_peak": float(np.max(p))}
 
 
+def energy_metric_names(joints: tuple[str, ...], prefix: str = "") -> tuple[str, ...]:
+    """The energy books' sinks a sweep reports for a mechanism with `joints` (cosim.results.energy.sink_metrics;
+    a multi-slider unit's with its `prefix`), besides the machine-wide drive, load and residual columns."""
+    return (tuple(f"{prefix}energy_kinetic_{b}" for b in ("crank", "rod", "slider"))
+            + tuple(f"{prefix}energy_potential_{p}" for p in ("spring", "gravity"))
+            + tuple(f"{prefix}energy_dissipated_friction_{j}" for j in joints)
+            + (f"{prefix}energy_dissipated_damping", f"{prefix}energy_bond_slider_force"))
+
+
+#: the energy columns every run's sweep row can have, beside its mechanism's or units'
+ENERGY_METRICS = ("energy_drive_work", "energy_load_work", "energy_bond_crank_torque", "energy_balance_residual")
+
+
 def metric_names(joints: tuple[str, ...]) -> tuple[str, ...]:
-    """Every metric a run of a mechanism with `joints` can have (cycle, joint and FMU-output metrics)."""
+    """Every metric a run of a mechanism with `joints` can have (cycle, joint, FMU-output and energy metrics)."""
     return (CYCLE_METRICS + tuple(f"joint_{j}_{s}" for j in joints for s in JOINT_METRICS)
-            + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions) | dict.fromkeys(MOTOR_METRICS)))
+            + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions) | dict.fromkeys(MOTOR_METRICS))
+            + ENERGY_METRICS + energy_metric_names(joints))
 
 
 #: the metrics of a multi-slider run besides the drive's (CYCLE_METRICS[:15]) and the units'
@@ -270,7 +284,9 @@ def machine_metric_names(units: dict[str, tuple[str, ...]]) -> tuple[str, ...]:
     per_unit = tuple(f"{u}.{m}" for u, joints in units.items()
                      for m in tuple(f"joint_{j}_{s}" for j in joints for s in JOINT_METRICS) + UNIT_METRICS)
     return (CYCLE_METRICS[:15] + MACHINE_METRICS + per_unit
-            + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions)))
+            + tuple(dict.fromkeys(f"{d.metric}_{r}" for d in FMU_METRICS for r in d.reductions))
+            + ENERGY_METRICS + ("energy_kinetic_shaft_and_rotating", "energy_potential_rotating_gravity")
+            + tuple(n for u, joints in units.items() for n in energy_metric_names(joints, f"{u}.")))
 
 
 def metric_dimension(name: str, joints: tuple[str, ...] | dict[str, tuple[str, ...]]) -> str | None:
@@ -289,7 +305,7 @@ _STUDY_UNITS = (("resonance_speed", "rad/s"), ("resonant_speed", "rad/s"), ("_sp
                 ("free_air_delivery", "m**3/s"), ("indicated_work_per_cycle", "J"), ("specific_energy", "J/kg"),
                 ("discharge_temperature_max", "K"), ("cylinder_gauge_pressure_max", "Pa"), ("_efficiency", ""),
                 ("strain_energy", "J"), ("torque_range", "N*m"), ("_reduction", "%"), ("_saving", "W"),
-                ("electrical_power", "W"), ("energy_balance_residual", ""), ("energy_", "J"), ("_work", "J"))
+                ("electrical_power", "W"), ("_work", "J"))
 
 
 def metric_unit(name: str) -> str:
@@ -299,7 +315,7 @@ def metric_unit(name: str) -> str:
     base = name.rsplit(".", 1)[-1]
     for prefix, dimension in _METRIC_DIMENSIONS:
         if base.startswith(prefix):
-            return "J" if base.startswith("work_") else DIMENSIONS[dimension][1]
+            return "J" if base.startswith(("work_", "energy_")) and dimension == "torque" else DIMENSIONS[dimension][1]
     for ending, unit in _STUDY_UNITS:
         if base == ending or base.endswith(ending) or base.startswith(ending):
             return unit
