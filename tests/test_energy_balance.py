@@ -242,3 +242,11 @@ def test_every_sink_column_is_a_known_metric_with_a_dimension(path, variant):
     assert all(metric_dimension(c, joints) for c in columns)
     assert {metric_unit(c) for c in columns if c != "energy_balance_residual"} == {"J"}
     assert metric_unit("energy_balance_residual") == ""
+
+
+def test_an_event_sample_pair_at_one_time_is_integrated_piecewise():
+    """An event's two samples at one instant (before and after) carry no work; Simpson runs on each side."""
+    from cosim.results.energy import integral
+    t = np.concatenate([np.linspace(0.0, 0.5, 51), np.linspace(0.5, 1.0, 51)])
+    p = np.where(np.arange(len(t)) < 51, 1.0, 3.0)
+    assert integral(t, p) == pytest.approx(0.5 * 1.0 + 0.5 * 3.0, rel=1e-12)

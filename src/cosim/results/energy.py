@@ -35,7 +35,13 @@ ROUND_OFF = 1e-12
 
 
 def _simpson(t: np.ndarray, p: np.ndarray) -> float:
+    """Composite Simpson over the samples; split where two samples share a time (an event's before and
+    after), each piece on its own (a zero-length interval carries no work)."""
     from scipy.integrate import simpson
+    cuts = np.flatnonzero(np.diff(t) <= 0) + 1
+    if len(cuts):
+        pieces = zip(np.concatenate([[0], cuts]), np.concatenate([cuts, [len(t)]]))
+        return sum(_simpson(t[a:b], p[a:b]) for a, b in pieces)
     if len(t) < 3:
         return float(np.trapezoid(p, t)) if len(t) == 2 else 0.0
     return float(simpson(p, x=t))
