@@ -139,14 +139,20 @@ def test_ramp_books_balance_with_a_changing_kinetic_energy():
 
 
 @pytest.mark.parametrize("fault", ["unrecorded_force", "unapplied_force", "state_reset"])
-@pytest.mark.parametrize("path,variant", [(CH3 / "table-3.4-slider-crank.yaml", "d-resonance"),
-                                          (CH3 / "section-3.9-linear-motor-slider-crank.yaml", "resonance")])
-def test_an_injected_fault_trips_the_balance(monkeypatch, fault, path, variant):
+@pytest.mark.parametrize("path,variant,master", [(CH3 / "table-3.4-slider-crank.yaml", "d-resonance", "error-controlled"),
+                                                 (CH3 / "section-3.9-linear-motor-slider-crank.yaml", "resonance",
+                                                  "error-controlled"),
+                                                 (CH3 / "section-3.9-linear-motor-slider-crank.yaml", "resonance",
+                                                  "fixed-step")])
+def test_an_injected_fault_trips_the_balance(monkeypatch, fault, path, variant, master):
     """A force applied to the equations but not recorded, recorded but not applied, or a state reset
-    without an impulse: the run is marked incomplete with the one-line reason."""
+    without an impulse, in a prescribed run, a torque-driven run and one under the fixed-step master:
+    the run is marked incomplete with the one-line reason."""
     scenario = cosim.load(path)
+    clean = scenario.run(variant, **{"simulation.master": master})
+    assert clean.complete and clean.energy["balance_residual"] <= clean.energy["balance_bound"]
     monkeypatch.setenv("COSIM_TEST_FAULT", fault)
-    run = scenario.run(variant, progress=False, **{"drive.initial_angle": "0 rad"})  # overrides: never the cache
+    run = scenario.run(variant, **{"simulation.master": master})  # overrides: never the run cache
     assert not run.complete
     assert run.message.startswith("energy balance residual ")
     assert "\n" not in run.message

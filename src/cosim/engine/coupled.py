@@ -585,6 +585,8 @@ class CoupledSystem:
             if not self._no_load:
                 position, velocity = kernel.slider_state(angle, speed)
                 load = self._scenario_load(angle, position, velocity)
+            if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                load += _FAULT_FORCE * math.sin(angle)
             return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), force + load)
         return acceleration
 
