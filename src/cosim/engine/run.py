@@ -59,7 +59,11 @@ def _energy(info: dict, books, window, too_few, rtol: float | None, status: int 
     whose books do not balance becomes incomplete, with the reason (cosim.results.energy)."""
     if not window.complete or too_few:
         return status, message
-    info["energy"], failure = account(books, window, rtol)
+    energy, failure = account(books, window, rtol)
+    if not np.isfinite(energy["residual"]) or not np.isfinite(energy["throughput"]):
+        failure, energy = "energy books not finite over the last revolution (a non-finite series)", None
+    else:
+        info["energy"] = energy
     if failure and status == 0:
         return -1, failure
     return status, message
