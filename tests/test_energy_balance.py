@@ -256,3 +256,24 @@ def test_an_event_sample_pair_at_one_time_is_integrated_piecewise():
     t = np.concatenate([np.linspace(0.0, 0.5, 51), np.linspace(0.5, 1.0, 51)])
     p = np.where(np.arange(len(t)) < 51, 1.0, 3.0)
     assert integral(t, p) == pytest.approx(0.5 * 1.0 + 0.5 * 3.0, rel=1e-12)
+
+
+def test_cosim_run_writes_the_books_and_a_tripped_balance_exits_1(tmp_path, monkeypatch):
+    """`cosim run`: summary.json carries each variant's books; with a fault injected the run ends
+    incomplete (exit 1) with the balance's one line, the partial results kept as for any failed check."""
+    from conftest import run_cli
+    text = (CH3 / "section-3.9-linear-motor-slider-crank.yaml").read_text()
+    path = tmp_path / "motor.yaml"
+    path.write_text(text)
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "ok"), "-q")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads((tmp_path / "ok" / "summary.json").read_text())
+    for variant in summary["variants"].values():
+        assert variant["energy"]["balance_residual"] <= variant["energy"]["balance_bound"]
+    monkeypatch.setenv("COSIM_TEST_FAULT", "unrecorded_force")
+    proc = run_cli("run", str(path), "--out", str(tmp_path / "faulty"), "-q")
+    assert proc.returncode == 1
+    assert "energy balance residual" in proc.stderr and "Traceback" not in proc.stderr
+    summary = json.loads((tmp_path / "faulty" / "summary.json").read_text())
+    assert summary["status"] == "incomplete"
+    assert all(v["error"].startswith("energy balance residual") for v in summary["variants"].values())
