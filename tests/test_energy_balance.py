@@ -277,3 +277,31 @@ def test_cosim_run_writes_the_books_and_a_tripped_balance_exits_1(tmp_path, monk
     summary = json.loads((tmp_path / "faulty" / "summary.json").read_text())
     assert summary["status"] == "incomplete"
     assert all(v["error"].startswith("energy balance residual") for v in summary["variants"].values())
+
+
+@pytest.mark.parametrize("fault", ["unrecorded_force", "unapplied_force", "state_reset"])
+@pytest.mark.parametrize("path,variant,torque_drive", [
+    (ROOT / "scenarios/multi_slider/fig-3.26-opposed-slider-crank.yaml", "resonance", False),
+    (ROOT / "scenarios/multi_slider/fig-3.26-opposed-slider-crank.yaml", "resonance", True),
+    (ROOT / "scenarios/multi_slider/compressor-two-cylinder.yaml", "opposed-resonance", False),
+    (CH3 / "section-3.9-dc-motor-slider-crank.yaml", "resonance", True),  # torque line 0: the FMU drives
+    (ROOT / "scenarios/compressor/spline-vs-coupled.yaml", "coupled", False)])
+def test_a_fault_trips_a_machine_and_a_co_simulation(monkeypatch, tmp_path, fault, path, variant, torque_drive):
+    """The same faults in a multi-slider machine (its first unit's slider; prescribed, torque-driven and
+    coupled to its cylinders' FMUs) and in co-simulations (an FMU on the crank; on the slider)."""
+    overrides = {}
+    if torque_drive and "multi_slider" in str(path):  # the ramp's machine on a torque line near its no-load speed
+        text = path.read_text().replace(
+            "drive: {type: ramp, acceleration: 1 rad/s^2, initial_speed: 0 rad/s, final_speed: 50 rad/s}",
+            "drive: {type: torque, stall_torque: 50 N*m, no_load_speed: 30 rad/s, initial_speed: 29 rad/s}")
+        assert "type: torque" in text and "duration: 2 s" in text.replace(
+            "simulation: {output_step: 1 ms,", "simulation: {duration: 2 s, output_step: 1 ms,")
+        path = tmp_path / "torque-machine.yaml"
+        path.write_text(text.replace("simulation: {output_step: 1 ms,", "simulation: {duration: 2 s, output_step: 1 ms,"))
+    scenario = cosim.load(path)
+    assert scenario.system(variant).drive.torque_driven == torque_drive
+    clean = scenario.run(variant, **overrides, **{"simulation.rtol": 1e-8})
+    assert clean.complete, clean.message
+    monkeypatch.setenv("COSIM_TEST_FAULT", fault)
+    run = scenario.run(variant, **overrides, **{"simulation.rtol": 1e-8})
+    assert not run.complete and run.message.startswith("energy balance residual"), run.message

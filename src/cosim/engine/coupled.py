@@ -434,6 +434,8 @@ class CoupledSystem:
         for j, k, o in self._torque_inputs:
             torque += v[j] * k + o
         v[MACHINE_TORQUE] = torque
+        if _FAULT_FORCE:  # a test's injected fault on the first unit (engine/faults.py), never in a real run
+            forces[0] += _FAULT_FORCE * math.sin(angle + self.kernel.phases[0])
         if self.torque_driven:
             return self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed), forces)
         return acceleration
@@ -576,6 +578,9 @@ class CoupledSystem:
             torque, forces = held[MACHINE_TORQUE], [held[j] for j, _ in self._unit_forces]
 
             def acceleration(angle: float, speed: float) -> float:
+                if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                    return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), [
+                        forces[0] + _FAULT_FORCE * math.sin(angle + kernel.phases[0]), *forces[1:]])
                 return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), forces)
             return acceleration
         torque, force = held[TORQUE], held[FORCE]

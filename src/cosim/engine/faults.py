@@ -7,7 +7,8 @@
 - `state_reset`: the crank speed is reset by 1 % halfway through the last revolution, without an impulse.
 
 The force is `COSIM_TEST_FAULT_FORCE` [N] (10 N unless set) times sin(crank angle), so it does work
-over a cycle. A single mechanism's prescribed and torque-driven runs take the faults.
+over a cycle, on a single mechanism's slider or a multi-slider machine's first unit's (times the sine
+of that unit's own crank angle); prescribed and torque-driven runs, under either master, take the faults.
 """
 
 from __future__ import annotations
@@ -56,3 +57,22 @@ def inject_force(dyn, evaluate):
         return replace(applied, external_force=applied.external_force - force)
         return replace(applied, external_force=applied.external_force - force)
     return replace(dyn, external_force=dyn.external_force + force)
+
+
+def inject_machine_force(dyn, evaluate, unit: str, stepped: bool = False):
+    """A multi-slider machine's inverse dynamics `dyn` (MultiDynamics) with a force fault on unit `unit`'s
+    slider; `evaluate(forces)` is the same inverse dynamics with extra forces per unit [N]; `stepped`: the
+    stepped loop applied the force already (the evaluation is then not needed)."""
+    name = fault()
+    if name not in ("unrecorded_force", "unapplied_force"):
+        return dyn
+    own = dyn.units[unit]
+    force = force_amplitude(name) * np.sin(own.kin.angle)
+    if name == "unrecorded_force":
+        applied = dyn if stepped else evaluate({unit: force})
+        units = dict(applied.units)
+        units[unit] = replace(units[unit], external_force=units[unit].external_force - force)
+        return replace(applied, units=units)
+    units = dict(dyn.units)
+    units[unit] = replace(own, external_force=own.external_force + force)
+    return replace(dyn, units=units)

@@ -14,7 +14,7 @@ from ..results.metrics import cycle_metrics, fmu_metrics, last_cycle, machine_me
 from ..results.run import Run
 from ..results.series import machine_series, series_from
 from .books import account, run_books
-from .faults import inject_force, reset_speed
+from .faults import inject_force, inject_machine_force, reset_speed
 from .prescribed import inverse_dynamics, prescribed_motion
 
 
@@ -72,6 +72,7 @@ def _energy(info: dict, books, window, too_few, rtol: float | None, status: int 
 def _prescribed_machine(system) -> Run:
     """A multi-slider machine under a prescribed motion: every unit's inverse dynamics, vectorised."""
     t, angle, speed, acc = prescribed_motion(system)
+    speed = reset_speed(t, angle, speed)  # a test's injected fault (engine/faults.py) only
     series, dyn = _machine_series(system, t, angle, speed, acc, {})
     if not np.all(np.isfinite(series["torque"])):
         raise SimulationError(f"variant {system.name!r}: non-finite torque; check the geometry and masses")
@@ -85,11 +86,16 @@ def _prescribed_machine(system) -> Run:
     return Run(system.name, series, metrics, window, info, status, message)
 
 
-def _machine_series(system, t, angle, speed, acc, forces: dict[str, np.ndarray]):
+def _machine_series(system, t, angle, speed, acc, forces: dict[str, np.ndarray], stepped: bool = False):
     """The series of a multi-slider run and its inverse dynamics (MultiDynamics); `forces`: per unit,
-    the FMUs' force on its slider [N]."""
+    the FMUs' force on its slider [N]; `stepped`: a run of the stepped loop (a test's fault is in it)."""
     machine = MultiSlider(system.mechanism)
     dyn = machine.inverse_dynamics(angle, speed, acc, forces)
+
+    def with_extra(extra: dict[str, np.ndarray]):
+        return machine.inverse_dynamics(angle, speed, acc, {u: forces.get(u, 0.0) + extra.get(u, 0.0)
+                                                            for u in system.mechanism.unit_names})
+    dyn = inject_machine_force(dyn, with_extra, system.mechanism.unit_names[0], stepped)  # a test's only
     return machine_series(t, dyn, system.mechanism), dyn
 
 
@@ -194,11 +200,13 @@ def _integrated(system, progress: bool) -> Run:
     torque = sig["mechanism.crank_torque"] if system.coupled else None
     if system.multi_slider:
         forces = {u: sig[f"mechanism.{u}.slider_force"] for u in system.mechanism.unit_names}
-        series, dyn = _machine_series(system, run.time, angle, speed, acc, forces)
+        series, dyn = _machine_series(system, run.time, angle, speed, acc, forces, system.drive.torque_driven)
     else:
         mech = Mechanism(system.mechanism)
         forces = sig["mechanism.slider_force"]
-        dyn = inject_force(inverse_dynamics(system, mech, angle, speed, acc, forces), None)
+        dyn = inject_force(inverse_dynamics(system, mech, angle, speed, acc, forces),  # a test's fault only:
+                           None if system.drive.torque_driven else  # the stepped loop applied it
+                           lambda force: inverse_dynamics(system, mech, angle, speed, acc, forces + force))
         series = series_from(run.time, dyn, mech.kind)
     if system.coupled:
         series["drive_torque"] = sig["mechanism.crank_torque"]
