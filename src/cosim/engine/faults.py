@@ -53,7 +53,9 @@ def inject_force(dyn, evaluate):
         return dyn
     force = force_amplitude(name) * np.sin(dyn.kin.angle)
     if name == "unrecorded_force":
-        applied = evaluate(force) if evaluate is not None else dyn  # None: the stepped loop applied it
+        if evaluate is None:  # the stepped loop applied it, and its recorded slider force never had it
+            return dyn
+        applied = evaluate(force)
         return replace(applied, external_force=applied.external_force - force)
         return replace(applied, external_force=applied.external_force - force)
     return replace(dyn, external_force=dyn.external_force + force)
@@ -69,7 +71,9 @@ def inject_machine_force(dyn, evaluate, unit: str, stepped: bool = False):
     own = dyn.units[unit]
     force = force_amplitude(name) * np.sin(own.kin.angle)
     if name == "unrecorded_force":
-        applied = dyn if stepped else evaluate({unit: force})
+        if stepped:  # the stepped loop applied it, and its recorded slider forces never had it
+            return dyn
+        applied = evaluate({unit: force})
         units = dict(applied.units)
         units[unit] = replace(units[unit], external_force=units[unit].external_force - force)
         return replace(applied, units=units)
