@@ -24,6 +24,10 @@ from ..fmi.instance import CoSimulationInstance, ModelExchangeInstance, co_simul
 from ..fmi.plan import CouplingPlan, Endpoint, Interface
 from ..mechanism.kernel import ScalarKernel
 from ..mechanism.multi_slider import MultiKernel
+from .faults import force_amplitude
+
+#: the amplitude of a test's injected force on the slider [N] (engine/faults.py), set by each CoupledSystem
+_FAULT_FORCE = 0.0
 
 #: the mechanism's signals, first in every signal list (their indices below)
 MECHANISM_SIGNALS = ("mechanism.time", "mechanism.crank_angle", "mechanism.crank_speed", "mechanism.slider_position",
@@ -163,6 +167,8 @@ class CoupledSystem:
         #: and its connected sources (set when the FMUs open)
         self._unit_forces: list | None = None if units is None else []
         self.torque_driven = system.drive.torque_driven
+        global _FAULT_FORCE  # a test's injected force on the slider [N amplitude] (engine/faults.py; 0 in every real run)
+        _FAULT_FORCE = force_amplitude("unrecorded_force")
         self.gas_parameters = system.gas_parameters or {}
         self._stack = ExitStack()
         self.blocks: list[_Coupled] = []
@@ -401,6 +407,8 @@ class CoupledSystem:
             v[FORCE], v[TORQUE] = force, torque
             if self.torque_driven:
                 load = 0.0 if self._no_load else self._scenario_load(angle, position, velocity)
+                if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                    load += _FAULT_FORCE * math.sin(angle)
                 acceleration = self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed),
                                                               force + load)
         return acceleration
@@ -426,6 +434,8 @@ class CoupledSystem:
         for j, k, o in self._torque_inputs:
             torque += v[j] * k + o
         v[MACHINE_TORQUE] = torque
+        if _FAULT_FORCE:  # a test's injected fault on the first unit (engine/faults.py), never in a real run
+            forces[0] += _FAULT_FORCE * math.sin(angle + self.kernel.phases[0])
         if self.torque_driven:
             return self.kernel.crank_acceleration(angle, speed, torque + self.drive.torque_at(speed), forces)
         return acceleration
@@ -568,6 +578,9 @@ class CoupledSystem:
             torque, forces = held[MACHINE_TORQUE], [held[j] for j, _ in self._unit_forces]
 
             def acceleration(angle: float, speed: float) -> float:
+                if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                    return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), [
+                        forces[0] + _FAULT_FORCE * math.sin(angle + kernel.phases[0]), *forces[1:]])
                 return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), forces)
             return acceleration
         torque, force = held[TORQUE], held[FORCE]
@@ -577,6 +590,8 @@ class CoupledSystem:
             if not self._no_load:
                 position, velocity = kernel.slider_state(angle, speed)
                 load = self._scenario_load(angle, position, velocity)
+            if _FAULT_FORCE:  # a test's injected fault (engine/faults.py), never in a real run
+                load += _FAULT_FORCE * math.sin(angle)
             return kernel.crank_acceleration(angle, speed, torque + drive.torque_at(speed), force + load)
         return acceleration
 
