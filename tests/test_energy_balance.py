@@ -305,3 +305,16 @@ def test_a_fault_trips_a_machine_and_a_co_simulation(monkeypatch, tmp_path, faul
     monkeypatch.setenv("COSIM_TEST_FAULT", fault)
     run = scenario.run(variant, **overrides, **{"simulation.rtol": 1e-8})
     assert not run.complete and run.message.startswith("energy balance residual"), run.message
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 8, 101, 256])
+def test_the_books_simpson_is_scipys(n):
+    """results.energy.simpson (written out to keep scipy.integrate off a mechanism run's start-up) gives
+    scipy.integrate.simpson's value on irregular samples, odd and even counts, to round-off."""
+    from scipy.integrate import simpson as scipy_simpson
+
+    from cosim.results.energy import simpson
+    rng = np.random.default_rng(n)
+    t = np.cumsum(rng.uniform(0.1, 1.0, n))
+    y = np.sin(t) + rng.normal(0.0, 0.1, n)
+    assert simpson(t, y) == pytest.approx(float(scipy_simpson(y, x=t)), rel=1e-13, abs=1e-14)

@@ -12,8 +12,8 @@ sum over flows of int |P| dt plus sum over stores of their total variation [J]. 
 correct run is the error of the quadrature plus the solver's; the bound (`balance_bound`) is derived
 from both (docs/energy.md), and a run over it is marked incomplete.
 
-Quadrature: composite Simpson (scipy.integrate.simpson, non-uniform samples allowed), O(h^4). Its
-error on the net power is estimated by Richardson's comparison with Simpson on every other sample
+Quadrature: composite Simpson (scipy.integrate.simpson's formula, `simpson`, non-uniform samples
+allowed), O(h^4). Its error on the net power is estimated by Richardson's comparison with Simpson on every other sample
 (S_h - S_2h = 15 E_h for an O(h^4) rule); the bound takes |S_h - S_2h|, 15 times that estimate.
 Units: J, W, s.
 """
@@ -37,14 +37,34 @@ ROUND_OFF = 1e-12
 def _simpson(t: np.ndarray, p: np.ndarray) -> float:
     """Composite Simpson over the samples; split where two samples share a time (an event's before and
     after), each piece on its own (a zero-length interval carries no work)."""
-    from scipy.integrate import simpson
     cuts = np.flatnonzero(np.diff(t) <= 0) + 1
     if len(cuts):
         pieces = zip(np.concatenate([[0], cuts]), np.concatenate([cuts, [len(t)]]))
         return sum(_simpson(t[a:b], p[a:b]) for a, b in pieces)
     if len(t) < 3:
         return float(np.trapezoid(p, t)) if len(t) == 2 else 0.0
-    return float(simpson(p, x=t))
+    return simpson(t, p)
+
+
+def simpson(t: np.ndarray, y: np.ndarray) -> float:
+    """Composite Simpson's rule on increasing, irregularly spaced samples: scipy.integrate.simpson's formula
+    (the parabola through each pair of intervals; with an odd number of intervals, the last one by
+    Cartwright's correction), written out here because importing scipy.integrate costs a mechanism run
+    0.2 s of its start-up (tests/test_start_up.py); tests/test_energy_balance.py holds it to scipy's."""
+    h = np.diff(t)
+    n = len(y)
+    m = n - 1 if n % 2 == 0 else n  # the samples the paired intervals cover
+    h0, h1 = h[0:m - 1:2], h[1:m - 1:2]
+    hsum = h0 + h1
+    total = float(np.sum(hsum / 6.0 * (y[0:m - 2:2] * (2.0 - h1 / h0) + y[1:m - 1:2] * (hsum * hsum / (h0 * h1))
+                                       + y[2:m:2] * (2.0 - h0 / h1))))
+    if n % 2 == 0:  # the last interval
+        a, b = h[-2], h[-1]
+        alpha = (2 * b * b + 3 * a * b) / (6 * (a + b))
+        beta = (b * b + 3 * a * b) / (6 * a)
+        eta = b ** 3 / (6 * a * (a + b))
+        total += float(alpha * y[-1] + beta * y[-2] - eta * y[-3])
+    return total
 
 
 def integral(t: np.ndarray, p: np.ndarray) -> float:
