@@ -406,6 +406,12 @@ def cmd_tune(args: argparse.Namespace) -> int:
         est = "n/a" if r["estimate"] is None else f"{r['estimate']:.6g}"
         print(f"{v}: {r['parameter']} optimum {r['optimum']:.6g} (SI), {r['objective']} {r['value']:.6g}; "
               f"Eq. 2.3 estimate {est}")
+        if r["on_bound"]:  # the least value in the bounds, not a minimum: said even when it is printed
+            _error(f"{args.scenario}: variant {v!r}: the optimum is the {r['on_bound']} bound "
+                   f"{r['bounds'][r['on_bound'] == 'upper']:.6g} (SI) of {r['parameter']}: {r['objective']} may fall "
+                   "further beyond it; widen --bounds")
+    if any(r["optimum"] is not None and (r["on_bound"] or not r["converged"]) for r in results.values()):
+        return EXIT_FAILED  # not an optimum: exit 1 (tune.json has on_bound / converged)
     return EXIT_OK
 
 

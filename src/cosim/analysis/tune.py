@@ -66,19 +66,38 @@ def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any
     lo, hi = (si_value(setup, variant, path, b) for b in bounds)
     if not lo < hi:
         raise ScenarioError([f"{setup.path}: tune bounds: expected lower < upper, got {bounds}"])
+    inside = lo + (hi - lo) / math.pi  # a value between the bounds that no integer key takes
+    try:
+        si_value(setup, variant, path, inside)
+    except ScenarioError as exc:
+        raise ScenarioError([f"{setup.path}: {path}: a tuning varies a real number between the bounds, and "
+                             f"{inside:.6g} is refused ({exc.lines[0].rsplit(': ', 1)[-1]})"]) from None
     evaluations: list[tuple[float, float]] = []
 
     def f(x: float) -> float:
         point = SweepPoint(variant, fixed + ((path, float(x)),))
         r = evaluate_point(str(setup.path), setup.variant_raw(point), point)
         if r.error is not None:
-            raise RunError(f"variant {variant!r} at {path} = {x:.6g}: {r.error}")
+            raise RunError(f"{setup.path}: variant {variant!r} at {path} = {x:.6g}: {r.error}")
         if objective not in r.metrics:
             raise ScenarioError([f"{setup.path}: objective {objective!r} is not a metric; have {sorted(r.metrics)}"])
         evaluations.append((float(x), r.metrics[objective]))
         return r.metrics[objective]
 
-    res = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": xatol * (hi - lo), "maxiter": 200})
-    return {"parameter": path, "optimum": float(res.x), "objective": objective, "value": float(res.fun),
-            "estimate": estimate(setup, variant, path, float(res.x), fixed), "bounds": [lo, hi],
-            "evaluations": len(evaluations), "converged": bool(res.success)}
+    # Brent's tolerance is xatol of the span searched; a span many times the optimum (bounds 1-1e9 rad/s)
+    # would leave the optimum known to less than its own size (537 rad/s for 47.7), so the search is repeated
+    # inside the bracket the last one left (it holds the minimum of a unimodal objective: fminbound ends
+    # with a bracket under 4/3 of its tolerance) until the span is within 10 times the optimum
+    a, b, converged = lo, hi, True
+    for _ in range(6):
+        tol = xatol * (b - a)
+        res = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": tol, "maxiter": 200})
+        converged &= bool(res.success)
+        x = float(res.x)
+        if b - a <= 10 * abs(x) or b - a <= 3 * tol:
+            break
+        a, b = max(lo, x - 3 * tol), min(hi, x + 3 * tol)
+    on_bound = "lower" if x - lo <= 3 * tol else "upper" if hi - x <= 3 * tol else None
+    return {"parameter": path, "optimum": x, "objective": objective, "value": float(res.fun),
+            "estimate": estimate(setup, variant, path, x, fixed), "bounds": [lo, hi],
+            "evaluations": len(evaluations), "converged": converged, "on_bound": on_bound}
