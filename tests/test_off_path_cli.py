@@ -63,3 +63,53 @@ def test_tune_whose_optimum_is_a_bound_says_so(tmp_path):
 def test_tune_of_a_key_that_is_not_a_real_number(key, fragment):
     proc = run_cli("tune", TABLE_2_3, "--vary", key, "--bounds", "1", "5")
     one_line(proc, 2, TABLE_2_3, f"{key}: a tuning varies a real number between the bounds", fragment)
+
+
+# ---------------------------------------------------------------- sweep options
+def test_a_key_swept_twice_is_refused_not_dropped(tmp_path):
+    """--param drive.speed=20,30 --param speed=40,50 ran 40 and 50 only, exit 0 (the first grid dropped
+    without a word)."""
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--param", "speed=40,50", "--out", str(tmp_path / "o"))
+    one_line(proc, 2, YOKE, "--param drive.speed: given twice")
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_variant_named_twice_runs_once(tmp_path):
+    """--variant resonance --variant resonance wrote every row twice."""
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--variant", "resonance", "--variant", "resonance",
+                   "--out", str(tmp_path), "-q", "--workers", "1")
+    assert proc.returncode == 0, proc.stderr
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()[1:]
+    assert [r.split(",")[:2] for r in rows] == [["resonance", "20"], ["resonance", "30"]]
+
+
+def test_sweep_values_with_and_without_units(tmp_path):
+    """Scotch-yoke without a spring: torque = m r^2 w^2 sin(2 theta) / 2 with m r^2 = 1 kg * (50 mm)^2 * 2
+    (slider and yoke rod, 1 kg each, reciprocating) = 0.005 kg m^2: peak 0.0025 w^2 N m. 20 rpm is
+    2.0944 rad/s; a bare number is SI."""
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20rpm,30", "--variant", "conventional",
+                   "--metric", "torque_peak", "--out", str(tmp_path), "-q", "--workers", "1")
+    assert proc.returncode == 0, proc.stderr
+    rows = [r.split(",") for r in (tmp_path / "sweep.csv").read_text().splitlines()]
+    col = rows[0].index("torque_peak")
+    speeds = [float(r[1]) for r in rows[1:]]
+    assert speeds == pytest.approx([20 * 2 * 3.141592653589793 / 60, 30.0], rel=1e-9)
+    assert [float(r[col]) for r in rows[1:]] == pytest.approx([0.0025 * w ** 2 for w in speeds], rel=1e-6)
+
+
+# ---------------------------------------------------------------- report: one section per run
+def test_a_report_of_two_runs_of_one_scenario_name_is_refused(tmp_path):
+    """Two runs of one scenario name at 25 and 30 rad/s: the report drew both sections' torque figure into one
+    file, <name>-torque.png, so the first section showed the second run's torque (WRONG). Refused now, one
+    line naming both folders; the same folder twice is named too."""
+    runs = []
+    for speed in (25, 30):
+        path = tmp_path / f"s{speed}.yaml"
+        path.write_text(GOOD.replace("speed: 25 rad/s", f"speed: {speed} rad/s"))
+        runs.append(tmp_path / f"run{speed}")
+        assert run_cli("run", str(path), "--out", str(runs[-1]), "-q").returncode == 0
+    proc = run_cli("report", str(runs[0]), str(runs[1]), "--out", str(tmp_path / "r"))
+    one_line(proc, 2, str(runs[0]), str(runs[1]), "runs of one scenario name 'offpath'")
+    proc = run_cli("report", str(runs[0]), str(runs[0]) + "/", "--out", str(tmp_path / "r"))
+    one_line(proc, 2, "the same run folder given twice")
+    assert not (tmp_path / "r").exists()

@@ -304,12 +304,16 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
         if not sep or not key.strip():
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
+        if canonical(key.strip()) in grid:  # the first grid would be dropped without a word
+            raise InputError(f"{setup.path}: --param {canonical(key.strip())}: given twice; give each key once "
+                             "(a comma-separated list or start:stop:step holds all its values)")
         try:
             grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
-    return grid, metrics, args.variant or (section.variants if section else None)
+    variants = args.variant or (section.variants if section else None)
+    return grid, list(dict.fromkeys(metrics)), list(dict.fromkeys(variants)) if variants else None
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -386,7 +390,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if not vary or not bounds:
         raise InputError(f"{args.scenario}: give --vary KEY and --bounds LOW HIGH, or a tune: section")
     objective = args.minimise or (section.minimise if section else "torque_rms")
-    variants = args.variant or (section.variants if section else None) or list(setup.variants)
+    variants = list(dict.fromkeys(args.variant or (section.variants if section else None) or list(setup.variants)))
     unknown = [v for v in variants if v not in setup.variants]
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")

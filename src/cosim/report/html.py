@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import html
 import json
+import os
 import platform
 import re
 import subprocess
@@ -22,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ResultsError
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
@@ -240,6 +242,15 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     verdict of every published value (of the runs, and `extra_rows` of the studies) is one table at
     the top."""
     runs = [read_run(Path(f)) for f in folders]
+    first: dict[str, Path] = {}
+    for run in runs:  # a report's sections, anchors and figures are named by the scenario: one run of each
+        name, folder = run["summary"]["scenario"], Path(run["folder"])
+        if safe_file_name(name) in first:
+            if os.path.samefile(first[safe_file_name(name)], folder):
+                raise ResultsError(f"{folder}: the same run folder given twice; give it once")
+            raise ResultsError(f"{first[safe_file_name(name)]} and {folder}: runs of one scenario name {name!r}, "
+                               "whose sections and figures would be one; report them into separate --out folders")
+        first[safe_file_name(name)] = folder
     out.mkdir(parents=True, exist_ok=True)
     previous = _previous_verdicts(out)
     links = {run["summary"]["scenario"]: f"#{run['summary']['scenario']}" for run in runs}
