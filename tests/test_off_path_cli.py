@@ -113,3 +113,92 @@ def test_a_report_of_two_runs_of_one_scenario_name_is_refused(tmp_path):
     proc = run_cli("report", str(runs[0]), str(runs[0]) + "/", "--out", str(tmp_path / "r"))
     one_line(proc, 2, "the same run folder given twice")
     assert not (tmp_path / "r").exists()
+
+
+# ---------------------------------------------------------------- all or nothing: interrupts and full disks
+def _snapshot(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_a_sweep_interrupted_while_it_plots_leaves_the_earlier_sweep_whole(tmp_path, monkeypatch):
+    """Ctrl-C while sweep.png is drawn: sweep.csv had already been replaced by the new table, beside the old
+    plot (a mix). Now the earlier sweep stays as it was, exit 130, no temporary left."""
+    import cosim.analysis.sweep_output as output
+    out = tmp_path / "o"
+    assert run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--out", str(out), "-q", "--workers", "1").returncode == 0
+    before = _snapshot(out)
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(output, "plot_sweep", interrupted)
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=40,50", "--out", str(out), "-q", "--workers", "1")
+    one_line(proc, 130, "interrupted")
+    assert _snapshot(out) == before
+
+
+def test_a_report_that_fails_part_way_leaves_the_earlier_report_whole(tmp_path, monkeypatch):
+    """A full disk while index.html is written: report.md, the figures and verdicts.json were already the new
+    ones beside the old index.html. Now the earlier report stays whole; the one line names the file."""
+    import errno
+    import cosim.report.html as report
+    runs = [tmp_path / "run25", tmp_path / "run30"]
+    for speed, run in zip((25, 30), runs):
+        path = tmp_path / f"s{speed}.yaml"
+        path.write_text(GOOD.replace("speed: 25 rad/s", f"speed: {speed} rad/s"))
+        assert run_cli("run", str(path), "--out", str(run), "-q").returncode == 0
+    out = tmp_path / "r"
+    assert run_cli("report", str(runs[0]), "--out", str(out)).returncode == 0
+    before = _snapshot(out)
+    real = report.atomic_write_text
+
+    def full(target, text):
+        if target.name == "index.html":
+            raise OSError(errno.ENOSPC, "No space left on device", str(target))
+        real(target, text)
+    monkeypatch.setattr(report, "atomic_write_text", full)
+    proc = run_cli("report", str(runs[1]), "--out", str(out))
+    one_line(proc, 1, "index.html", "No space left on device")
+    assert _snapshot(out) == before
+
+
+def test_temporaries_a_killed_run_left_are_removed_by_the_next_write(tmp_path):
+    """kill -9 leaves .sweep.csv.cosim-PID-....tmp or a staging folder behind: the next sweep into the folder
+    removes them (their process is gone); a user's file of a similar name and a live process's stay."""
+    import os
+    import subprocess
+    import sys
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / f".sweep.csv.cosim-{dead}-abc.tmp").write_text("half")
+    (out / f".stage.cosim-{dead}-x.tmp").mkdir()
+    (out / f".stage.cosim-{dead}-x.tmp" / "sweep.csv").write_text("half")
+    (out / f".sweep.png.cosim-{os.getpid()}-abc.tmp").write_text("a live writer's")
+    (out / ".sweep.csv.mine.tmp").write_text("the user's")
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--out", str(out), "-q", "--workers", "1")
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [f".sweep.png.cosim-{os.getpid()}-abc.tmp", ".sweep.csv.mine.tmp", "sweep.csv", "sweep.png"])
+
+
+@pytest.mark.parametrize("command", [
+    ["sweep", YOKE, "--param", "drive.speed=20,30", "--workers", "1", "-q"],
+    ["force-spline", YOKE, "-q"],
+    ["tune", TABLE_2_3],
+])
+def test_a_file_size_limit_is_one_line_naming_the_file(tmp_path, command):
+    """RLIMIT_FSIZE (100 bytes): Python ignores SIGXFSZ, the write fails with EFBIG: one line naming the
+    file ('File too large' alone named none), exit 1, nothing of the command left in the folder."""
+    import resource
+    import subprocess
+    import sys
+    out = tmp_path / "o"
+    script = ("import resource, sys; resource.setrlimit(resource.RLIMIT_FSIZE, (100, 100)); "
+              "from cosim.cli import main; sys.exit(main(sys.argv[1:]))")
+    proc = subprocess.run([sys.executable, "-c", script, *command, "--out", str(out)], capture_output=True,
+                          text=True, timeout=300)
+    assert resource.getrlimit(resource.RLIMIT_FSIZE)[0] != 100
+    err = one_line(proc, 1, "File too large")
+    assert str(out) in err
+    assert [p.name for p in out.iterdir()] == []

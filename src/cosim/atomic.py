@@ -21,13 +21,22 @@ def publish(tmp: str | Path, path: Path) -> None:
 def atomic_write_text(path: Path, text: str) -> None:
     """Write `text` to `path` so that `path` is either the old file or the complete new one."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=temporary_prefix(path), suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w", newline="") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         publish(tmp, path)
+    except OSError as exc:  # a full disk, a file-size limit: the error names the file, not only the cause
+        Path(tmp).unlink(missing_ok=True)
+        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def temporary_prefix(path: Path) -> str:
+    """The name start of a temporary file beside `path`: .NAME.cosim-PID-, so that one a killed process left
+    is known as cosim's own and removed by the next write there (results.files._clean_stale)."""
+    return f".{Path(path).name}.cosim-{os.getpid()}-"

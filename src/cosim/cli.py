@@ -304,9 +304,6 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
         if not sep or not key.strip():
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
-        if canonical(key.strip()) in grid:  # the first grid would be dropped without a word
-            raise InputError(f"{setup.path}: --param {canonical(key.strip())}: given twice; give each key once "
-                             "(a comma-separated list or start:stop:step holds all its values)")
         try:
             grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
         except ValueError as exc:
@@ -317,7 +314,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .analysis.sweep import SweepSetup, run_points
+    from .analysis.sweep import SweepSetup, canonical, run_points
     from .analysis.sweep_output import not_applicable_notes, write_sweep
     from .results.files import check_out_dir, exclusive, results_folder, safe_file_name
     from .results.inputs import refuse_overwriting_inputs, scenario_inputs
@@ -340,6 +337,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise InputError(f"{setup.path}: --metric {unknown[0]}: not a metric of this scenario; expected one of "
                          f"{sorted(names)[:12]}...")
     points = setup.points(grid, variants)
+    given = [canonical(spec.partition("=")[0].strip()) for spec in args.param or []]
+    twice = next((k for k in given if given.count(k) > 1), None)
+    if twice:  # the first grid would be dropped without a word (each grid is checked on its own first)
+        raise InputError(f"{setup.path}: --param {twice}: given twice; give each key once (a comma-separated "
+                         "list or start:stop:step holds all its values)")
     setup.check_any_valid(points)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],

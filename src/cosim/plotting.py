@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 #: colours used for the conventional and resonance setups in every plot
@@ -31,8 +32,14 @@ def save(fig, path: Path, dpi: int = 110, tight: bool = True) -> str:
     returns its file name for the Markdown link."""
     if tight:
         fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp, dpi=dpi)
-    tmp.replace(path)
-    plt().close(fig)
+    from .atomic import temporary_prefix
+    tmp = path.with_name(f"{temporary_prefix(path)}{os.urandom(4).hex()}.tmp")
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        tmp.replace(path)
+    except OSError as exc:  # the error names the figure (a full disk says only 'No space left')
+        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
+    finally:
+        tmp.unlink(missing_ok=True)
+        plt().close(fig)
     return path.name

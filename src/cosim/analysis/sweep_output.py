@@ -5,13 +5,10 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import tempfile
 from pathlib import Path
 
-from ..atomic import publish
 from ..plotting import VARIANT_COLOURS, plt, save
-from ..results.files import atomic_write_text
+from ..results.files import atomic_write_text, staged_files
 from ..scenario.loader import removed_message
 from .sweep import PointResult
 
@@ -83,9 +80,14 @@ def _si(value) -> float | None:
         return None
 
 
+#: the files of a sweep, its table (the record) first
+SWEEP_FILES = ("sweep.csv", "sweep.png", "sweep.parquet")
+
+
 def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[str]) -> list[Path]:
     """Write the table (sweep_rows: every metric per point and variant, failed points marked) and the plot
-    of the points that ran; returns the files."""
+    of the points that ran; returns the files. They appear together (staged_files): an interrupted or
+    failed write leaves an earlier sweep in the folder whole, and none of its files beside the new ones."""
     out_dir = Path(out_dir)
     columns, rows = sweep_rows(results)
     buf = io.StringIO()
@@ -93,27 +95,23 @@ def write_sweep(out_dir: Path, results: list[PointResult], plot_metrics: list[st
     writer.writeheader()
     for row in rows:
         writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
-    atomic_write_text(out_dir / "sweep.csv", buf.getvalue())
-    written = [out_dir / "sweep.csv"]
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        pass
-    else:
-        fd, name = tempfile.mkstemp(prefix=".sweep.parquet.", suffix=".tmp", dir=out_dir)
-        os.close(fd)
+    written = ["sweep.csv"]
+    with staged_files(out_dir, SWEEP_FILES) as stage:
+        atomic_write_text(stage / "sweep.csv", buf.getvalue())
         try:
-            pq.write_table(pa.Table.from_pylist([{c: row.get(c) for c in columns} for row in rows]), name)
-            publish(name, out_dir / "sweep.parquet")
-        except BaseException:
-            Path(name).unlink(missing_ok=True)
-            raise
-        written.append(out_dir / "sweep.parquet")
-    ran = [row for row in rows if row["status"] == "ok"]
-    if ran:
-        written.append(plot_sweep(out_dir / "sweep.png", swept_parameters(results), ran, plot_metrics))
-    return written
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            pass
+        else:
+            pq.write_table(pa.Table.from_pylist([{c: row.get(c) for c in columns} for row in rows]),
+                           stage / "sweep.parquet")
+            written.append("sweep.parquet")
+        ran = [row for row in rows if row["status"] == "ok"]
+        if ran:
+            plot_sweep(stage / "sweep.png", swept_parameters(results), ran, plot_metrics)
+            written.append("sweep.png")
+    return [out_dir / name for name in written]
 
 
 def plot_sweep(path: Path, params: list[str], rows: list[dict], metrics: list[str]) -> Path:

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import ResultsError
 from ..plotting import colour, plt, save
-from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
+from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name, staged_files
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
                         row_key, shown)
 from .row_plots import Quantity, anchor, parts, quantity_figure, quantity_of
@@ -253,6 +253,14 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         first[safe_file_name(name)] = folder
     out.mkdir(parents=True, exist_ok=True)
     previous = _previous_verdicts(out)
+    with staged_files(out, REPORT_FILES, others=True) as stage:  # the whole report appears, or none of it
+        _write_report(runs, out, stage, previous, extra_reports, extra_rows)
+    return out / "index.html"
+
+
+def _write_report(runs: list[dict], out: Path, stage: Path, previous: dict[str, str],
+                  extra_reports: dict[str, Path] | None, extra_rows: list[Row] | None) -> None:
+    """The files of `build_report` for the report folder `out`, written into its staging folder `stage`."""
     links = {run["summary"]["scenario"]: f"#{run['summary']['scenario']}" for run in runs}
     links |= {r.source: str(extra_reports[r.computed_by]) for r in (extra_rows or [])
               if extra_reports and r.computed_by in extra_reports}
@@ -270,14 +278,14 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         summary = run["summary"]
         name = summary["scenario"]
         rows = published_rows(run)
-        figures, row_links = _quantity_figures(run, rows, out)
+        figures, row_links = _quantity_figures(run, rows, stage)
         links |= row_links
         reproduces = summary.get("reproduces", "")
         md += [f"## {name}", "", f"Reproduces: {reproduces}", "", *(f"![{name}]({image})" for _, image in figures), ""]
         body += [f'<h2 id="{html.escape(name)}">{html.escape(name)}</h2>', f"<p>Reproduces: {html.escape(reproduces)}</p>"]
         body += [f'<img id="{html.escape(key)}" src="{html.escape(image)}" alt="{html.escape(name)}: {html.escape(key)}">'
                  for key, image in figures]
-        over_time = _time_figure(run, out)
+        over_time = _time_figure(run, stage)
         if over_time:
             md += [f"![{name} over time]({over_time})", ""]
             body.append(f'<img src="{html.escape(over_time)}" alt="{html.escape(name)} over time">')
@@ -331,17 +339,16 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
              "tr.changed td{background:#fff3c4}")
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
             f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
-    atomic_write_text(out / "report.md", "\n".join(md) + "\n")
-    atomic_write_text(out / COVERAGE_FILE, "\n".join(
+    atomic_write_text(stage / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(stage / COVERAGE_FILE, "\n".join(
         ["# Coverage of the dissertation's published values", "",
          "Written by `cosim report` / `cosim reproduce` beside index.html: per table or figure, its published values "
          "and their verdicts (docs/scenarios.md, published). A value another table publishes too (`same_as`) is shown "
          "in both and counted once in the total.", "", total, "",
          *[line.replace("](#", "](index.html#") for line in _scoreboard_md(groups)]]) + "\n")
-    atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows},
+    atomic_write_text(stage / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows},
                                                       "fits": fit_record(all_rows)}, indent=0, sort_keys=True) + "\n")
-    atomic_write_text(out / "index.html", page)
-    return out / "index.html"
+    atomic_write_text(stage / "index.html", page)
 
 
 #: every row's verdict of the last report in its folder, which the next one marks changes against

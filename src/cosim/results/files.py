@@ -32,16 +32,22 @@ from .timeseries import CSV_DIGITS, timeseries_csv_blocks
 
 
 @contextmanager
-def staged_files(out: Path, names: tuple[str, ...]):
+def staged_files(out: Path, names: tuple[str, ...], others: bool = False):
     """A staging folder inside `out` to write a set of result files into; when the block ends without
     an error, each of `names` written there replaces its namesake in `out` (names[0], the record,
     last), and one not written is removed from `out`, so no file of an earlier result stays beside the
-    new ones. On an error `out` is left as it was. The staging folder is removed either way."""
+    new ones; with `others`, every other file written there (a report's figures) is moved in too, before
+    the names. On an error or an interrupt `out` is left as it was. The staging folder is removed either
+    way (one a killed process left is removed by the next write, `_clean_stale`)."""
     import shutil
     out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".stage-", dir=out))
+    _clean_stale(out)
+    stage = Path(tempfile.mkdtemp(prefix=f".stage.cosim-{os.getpid()}-", suffix=".tmp", dir=out))
     try:
         yield stage
+        for extra in sorted(stage.iterdir()) if others else []:
+            if extra.name not in names and extra.is_file() and not extra.is_symlink():
+                extra.replace(out / extra.name)
         for name in names[1:] + names[:1]:
             if (stage / name).exists():
                 (stage / name).replace(out / name)
@@ -121,13 +127,19 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
 
 
 def _clean_stale(folder: Path) -> None:
-    """Remove cosim's own temporaries in `folder` left by interrupted runs (their process is gone)."""
+    """Remove cosim's own temporaries in `folder` (files, and staging folders of `staged_files`) left by
+    killed runs: named .NAME.cosim-PID-....tmp, whose process PID is gone."""
+    import shutil
     for stale in folder.glob(".*.cosim-*.tmp"):
         pid = stale.name.rsplit(".cosim-", 1)[1].split("-")[0]
         if pid.isdigit() and _alive(int(pid)):
             continue
-        if stale.is_file() and not stale.is_symlink():
+        if stale.is_symlink():
+            continue
+        if stale.is_file():
             stale.unlink(missing_ok=True)
+        elif stale.is_dir() and stale.name.startswith(".stage.cosim-"):
+            shutil.rmtree(stale, ignore_errors=True)
 
 
 def _alive(pid: int) -> bool:
