@@ -202,3 +202,39 @@ def test_a_file_size_limit_is_one_line_naming_the_file(tmp_path, command):
     err = one_line(proc, 1, "File too large")
     assert str(out) in err
     assert [p.name for p in out.iterdir()] == []
+
+
+AFTER_THE_COMMAND = """
+import sys, time, types
+from pathlib import Path
+import cosim.cli as cli
+ready = Path(sys.argv[1])
+cli.main = lambda: (print("results in out/"), 0)[1]  # the command has written everything
+def freeze():  # the exit's last step, slowed down so that the signal lands in it
+    ready.write_text("")
+    time.sleep(20)
+cli.gc = types.SimpleNamespace(freeze=freeze, disable=lambda: None, enable=lambda: None)
+cli.entry()
+"""
+
+
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_a_signal_once_the_command_is_over_keeps_its_exit_code(tmp_path, signame):
+    """Ctrl-C as cosim exits (its results written): a KeyboardInterrupt traceback from entry() and exit -2
+    (crash). Now the exit ends at once with the command's code and output, nothing on stderr."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    ready = tmp_path / "ready"
+    proc = subprocess.Popen([sys.executable, "-c", AFTER_THE_COMMAND, str(ready)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env={**os.environ})
+    deadline = time.monotonic() + 30
+    while not ready.exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    started = time.monotonic()
+    proc.send_signal(getattr(signal, signame))
+    out, err = proc.communicate(timeout=30)
+    assert time.monotonic() - started < 5
+    assert (proc.returncode, out, err) == (0, "results in out/\n", "")

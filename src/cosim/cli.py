@@ -912,13 +912,26 @@ def entry() -> None:
     for signum in handled:  # one the parent ignores (nohup) stays ignored
         signal.signal(signum, _terminate)
     gc.disable()
+    code = None
+
+    def over(signum, frame) -> None:  # the command is over: a signal ends the exit at once, with its code
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(128 + signum if code is None else code)
     try:
-        code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
-    except Terminated as exc:  # before the command started
-        _error(f"terminated ({exc.name})")
-        code = exc.exit_code
-    for signum in handled:  # the command is over: nothing left to clean up
-        signal.signal(signum, signal.SIG_DFL)
+        try:
+            code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+        finally:  # from here a signal has nothing to stop, and no traceback to print
+            interrupt = [signal.SIGINT] if signal.getsignal(signal.SIGINT) is signal.default_int_handler else []
+            for signum in interrupt + handled:
+                signal.signal(signum, over)
+    except KeyboardInterrupt as exc:  # before the command started, or as it returned (its code stands)
+        if code is None:
+            _error(f"terminated ({exc.name})" if isinstance(exc, Terminated) else "interrupted")
+            code = getattr(exc, "exit_code", 130)
     gc.freeze()
     sys.exit(code)
 
