@@ -238,3 +238,35 @@ def test_a_signal_once_the_command_is_over_keeps_its_exit_code(tmp_path, signame
     out, err = proc.communicate(timeout=30)
     assert time.monotonic() - started < 5
     assert (proc.returncode, out, err) == (0, "results in out/\n", "")
+
+
+# ---------------------------------------------------------------- --out and paths
+@pytest.mark.parametrize("command", [
+    ["run", "SCENARIO", "-q"], ["sweep", YOKE, "--param", "drive.speed=20,30", "-q"], ["force-spline", "SCENARIO", "-q"],
+    ["tune", TABLE_2_3], ["report", "RUN"],
+])
+def test_the_file_system_root_is_no_out_folder(tmp_path, command):
+    """--out / (or /tmp/..): as root cosim wrote summary.json, timeseries.csv and a lock file '..cosim-lock'
+    into / (exit 0). Refused now, before any work."""
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    if "RUN" in command:
+        assert run_cli("run", str(path), "--out", str(tmp_path / "run"), "-q").returncode == 0
+    args = [str(path) if c == "SCENARIO" else str(tmp_path / "run") if c == "RUN" else c for c in command]
+    for out in ("/", f"{tmp_path}/" + "../" * len(tmp_path.parts)):
+        one_line(run_cli(*args, "--out", out), 2, "the file system's root")
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["run", "SCENARIO", "--out", "", "-q"], "--out: empty"),  # ran into out/<name> as if no --out were given
+    (["run", "", "-q"], "scenario: empty"),
+    (["sweep", YOKE, "--param", "", "--out", "OUT"], "--param: empty"),
+    (["report", " ", "--out", "OUT"], "results: empty"),
+    (["force-spline", "SCENARIO", "--variant", "", "--out", "OUT"], "--variant: empty"),
+])
+def test_an_empty_value_is_refused(tmp_path, args, fragment):
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    args = [str(path) if a == "SCENARIO" else str(tmp_path / "o") if a == "OUT" else a for a in args]
+    one_line(run_cli(*args, cwd=tmp_path), 2, fragment)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]

@@ -844,6 +844,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     import os
     args = build_parser().parse_args(argv)
+    empty = next((k for k, v in vars(args).items() if any(isinstance(x, str) and not x.strip()
+                                                           for x in (v if isinstance(v, list) else [v]))), None)
+    if empty:  # `--out ""` (an unset shell variable) would be the current folder or the default silently
+        _error(f"{'--' + empty.replace('_', '-') if empty not in ('scenario', 'results', 'study') else empty}: "
+               "empty; expected a path or a value")
+        return EXIT_BAD_INPUT
     if not getattr(args, "loads_scenario", False):
         _start_up_done()  # the others' start-up ends here; these end it once their scenario is parsed
     try:

@@ -106,6 +106,8 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"{what} {out_dir}: exists and is not a folder")
+    if os.path.realpath(out_dir) == os.path.realpath(os.sep):
+        raise InputError(f"{what} {out_dir}: the file system's root; give a folder of the results' own")
     ancestor = out_dir
     while not ancestor.exists():
         if ancestor.parent == ancestor:
