@@ -270,3 +270,22 @@ def test_an_empty_value_is_refused(tmp_path, args, fragment):
     args = [str(path) if a == "SCENARIO" else str(tmp_path / "o") if a == "OUT" else a for a in args]
     one_line(run_cli(*args, cwd=tmp_path), 2, fragment)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+# ---------------------------------------------------------------- scenario files that are not scenarios
+def test_a_file_that_is_no_scenario_is_one_line(tmp_path):
+    """A run's summary.json given as the scenario printed 12 lines (name missing, mechanism.single, pydantic's
+    'Input should be a valid dictionary', one per key), /etc/passwd-like files one line per entry and their
+    text. Now one line, naming what the file is, never echoing its contents."""
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    assert run_cli("run", str(path), "--out", str(tmp_path / "run"), "-q").returncode == 0
+    summary = tmp_path / "run" / "summary.json"
+    one_line(run_cli("run", str(summary), "-q"), 2, str(summary), "not a cosim scenario",
+             f"a run's summary.json (of {path})")
+    secret = tmp_path / "shadow"
+    secret.write_text("".join(f"user{i}:$6$hash{i}:20228:0:99999:7:::\n" for i in range(25)))
+    err = one_line(run_cli("run", str(secret), "-q"), 2, str(secret), "25 top-level keys, none of them")
+    assert "$6$" not in err
+    (tmp_path / "empty.yaml").write_text("{}\n")
+    one_line(run_cli("run", str(tmp_path / "empty.yaml"), "-q"), 2, "not a cosim scenario", ": empty")

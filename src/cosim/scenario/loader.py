@@ -309,6 +309,12 @@ def load_scenario(path: str | Path, package: Path | None = None) -> Scenario:
     path = Path(path)
     where = f"{package} (its cosim scenario): " if package is not None else f"{path}: "
     text, raw = read_yaml(path)
+    made = raw.get("scenario_file", raw.get("ssp_file")) if "timeseries_sha256" in raw else None
+    if made is not None or not any(key in raw for key in ("name", "mechanism", "drive")):
+        what = (f"a run's summary.json (of {made})" if made is not None else "empty" if not raw else
+                f"{len(raw)} top-level keys, none of them")  # not one line per key of another file, nor its text
+        raise ScenarioError([f"{where}(top level): not a cosim scenario (its required keys are name, mechanism "
+                             f"and drive): {what}"])
     base, problems = parse_variant(raw)
     if base is None:
         raise ScenarioError([where + m for m in problems])
