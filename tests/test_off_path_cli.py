@@ -289,3 +289,26 @@ def test_a_file_that_is_no_scenario_is_one_line(tmp_path):
     assert "$6$" not in err
     (tmp_path / "empty.yaml").write_text("{}\n")
     one_line(run_cli("run", str(tmp_path / "empty.yaml"), "-q"), 2, "not a cosim scenario", ": empty")
+
+
+# ---------------------------------------------------------------- build-fmus
+def test_build_fmus_into_a_folder_another_cosim_writes_is_refused(tmp_path):
+    """Two build-fmus into one folder both wrote .NAME.fmu.tmp, one over the other, and moved the mix into
+    place (no lock). Now the folder is held as a run's is: the second is one line, exit 2, nothing built."""
+    from conftest import ROOT
+    from cosim.results.files import exclusive
+    fmus = tmp_path / "fmus"
+    with exclusive(fmus):
+        proc = run_cli("build-fmus", "--modelica", str(ROOT / "Modelica"), "--fmus", str(fmus), "--model",
+                       "DCShuntMotor", "-q")
+    one_line(proc, 2, str(fmus), "another cosim")
+    assert not fmus.exists() or not any(fmus.iterdir())
+
+
+def test_build_fmus_builds_a_model_named_twice_once(tmp_path):
+    from conftest import ROOT
+    proc = run_cli("build-fmus", "--modelica", str(ROOT / "Modelica"), "--fmus", str(tmp_path), "--model",
+                   "DCShuntMotor", "--model", "DCShuntMotor")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.count("DCShuntMotor.fmu:") == 1 and "built 1 FMUs" in proc.stdout
+    assert (tmp_path / "DCShuntMotor.fmu").read_bytes() == (ROOT / "fmus/DCShuntMotor.fmu").read_bytes()

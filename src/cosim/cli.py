@@ -688,7 +688,7 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     if not args.check:
         from .results.files import check_out_dir
         check_out_dir(fmus, "--fmus")
-    models = tuple(args.model) if args.model else MODELS
+    models = tuple(dict.fromkeys(args.model)) if args.model else MODELS
     unknown = [m for m in models if m not in MODELS]
     if unknown:
         raise InputError(f"--model {unknown[0]}: not an exported model; expected one of {list(MODELS)}")
@@ -703,7 +703,9 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
                 return EXIT_FAILED
             print(f"fmus/ is up to date with {modelica}/ ({len(models)} FMUs, {time.perf_counter() - started:.1f} s)")
             return EXIT_OK
-        build_all(modelica, fmus, models, progress=report)
+        from .results.files import exclusive
+        with exclusive(fmus):  # a second build-fmus into the folder is refused, as a second run is
+            build_all(modelica, fmus, models, progress=report)
     except (ModelicaExportError, FMUBuildError) as exc:
         raise type(exc)(str(exc).splitlines()[0]) from None
     if not args.quiet:
