@@ -312,3 +312,17 @@ def test_build_fmus_builds_a_model_named_twice_once(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.count("DCShuntMotor.fmu:") == 1 and "built 1 FMUs" in proc.stdout
     assert (tmp_path / "DCShuntMotor.fmu").read_bytes() == (ROOT / "fmus/DCShuntMotor.fmu").read_bytes()
+
+
+@pytest.mark.parametrize("args, option", [
+    (["run", "SCENARIO", "--out", "A", "--out", "B", "-q"], "--out"),  # ran into B: A was dropped silently
+    (["sweep", YOKE, "--param", "drive.speed=20,30", "--workers", "1", "--workers", "2", "--out", "A"], "--workers"),
+    (["force-spline", "SCENARIO", "--out", "A", "--step", "1", "--step", "2"], "--step"),
+    (["tune", TABLE_2_3, "--bounds", "1rad/s", "2rad/s", "--bounds", "3rad/s", "4rad/s"], "--bounds"),
+])
+def test_an_option_of_one_value_given_twice_is_refused(tmp_path, args, option):
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    args = [str(path) if a == "SCENARIO" else str(tmp_path / a) if a in ("A", "B") else a for a in args]
+    one_line(run_cli(*args), 2, f"argument {option}: given twice")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]

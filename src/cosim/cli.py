@@ -734,7 +734,23 @@ def _angle_step(text: str) -> float:
     return step
 
 
+class _StoreOnce(argparse._StoreAction):
+    """An option of one value given twice (`--out a --out b`) is an error: argparse kept the last silently."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        given = namespace.__dict__.setdefault("_given", {})
+        if self.dest in given and option_string:
+            parser.error(f"argument {option_string}: given twice ({given[self.dest]!r}, then {values!r}); give it once")
+        given[self.dest] = values
+        super().__call__(parser, namespace, values, option_string)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _StoreOnce)
+        self.register("action", "store", _StoreOnce)
+
     def error(self, message: str) -> None:  # one line and exit code 2, as for bad scenarios
         _error(message)
         sys.exit(EXIT_BAD_INPUT)
@@ -846,6 +862,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     import os
     args = build_parser().parse_args(argv)
+    args.__dict__.pop("_given", None)
     empty = next((k for k, v in vars(args).items() if any(isinstance(x, str) and not x.strip()
                                                            for x in (v if isinstance(v, list) else [v]))), None)
     if empty:  # `--out ""` (an unset shell variable) would be the current folder or the default silently
