@@ -326,3 +326,19 @@ def test_an_option_of_one_value_given_twice_is_refused(tmp_path, args, option):
     args = [str(path) if a == "SCENARIO" else str(tmp_path / a) if a in ("A", "B") else a for a in args]
     one_line(run_cli(*args), 2, f"argument {option}: given twice")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+def test_a_forced_worker_count_starts_no_more_processes_than_batches(tmp_path, monkeypatch):
+    """--workers 1000 --force for 6 points forked 1000 processes (36 s on 2 cores, class: bound). Now 6."""
+    import cosim.analysis.sweep as sweep
+    started = []
+    real = sweep.ProcessPoolExecutor
+
+    def pool(max_workers, **kwargs):
+        started.append(max_workers)
+        return real(max_workers=max_workers, **kwargs)
+    monkeypatch.setattr(sweep, "ProcessPoolExecutor", pool)
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--workers", "1000", "--force", "--out",
+                   str(tmp_path), "-q")
+    assert proc.returncode == 0, proc.stderr
+    assert started == [6]

@@ -509,7 +509,9 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
             for b in batches:
                 collect(_evaluate_batch(str(setup.path), b))
         else:
-            with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent) as pool:
+            # no more processes than batches (a forked pool starts all of them: --workers 1000 --force took 36 s
+            # to start 1000 processes for 6 points)
+            with ProcessPoolExecutor(max_workers=min(workers, len(batches)), initializer=_die_with_parent) as pool:
                 try:
                     for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
                         collect(fut.result())
