@@ -342,3 +342,23 @@ def test_a_forced_worker_count_starts_no_more_processes_than_batches(tmp_path, m
                    str(tmp_path), "-q")
     assert proc.returncode == 0, proc.stderr
     assert started == [6]
+
+
+def test_force_spline_interrupted_between_its_files_leaves_the_earlier_ones(tmp_path, monkeypatch):
+    """Ctrl-C after the first of three splines was written: it was new, the other two old (a mix). Now the
+    three appear together or not at all."""
+    import cosim.analysis.splines as splines
+    out = tmp_path / "o"
+    assert run_cli("force-spline", YOKE, "--out", str(out), "-q").returncode == 0
+    before = _snapshot(out)
+    real, calls = splines.write_force_spline, []
+
+    def second_interrupted(*args):
+        calls.append(args[0])
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        real(*args)
+    monkeypatch.setattr(splines, "write_force_spline", second_interrupted)
+    proc = run_cli("force-spline", YOKE, "--out", str(out), "--step", "2", "-q")
+    one_line(proc, 130, "interrupted")
+    assert _snapshot(out) == before and len(calls) == 2

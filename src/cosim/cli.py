@@ -536,10 +536,12 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
                    f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline"
                    + (f"\nWARNING: {warning} (exported with --allow-no-delivery)" if warning else ""))
         tables.append((out_dir / f"{system.name}.csv", angles, forces, comment))
-    for path, angles, forces, comment in tables:
-        write_force_spline(path, angles, forces, comment)
-        if not args.quiet:
-            print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
+    from .results.files import staged_files
+    with staged_files(out_dir, tuple(path.name for path, *_ in tables)) as stage:  # they appear together
+        for path, angles, forces, comment in tables:
+            write_force_spline(stage / path.name, angles, forces, comment)
+    for path, angles, forces, comment in tables if not args.quiet else []:
+        print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
     return EXIT_OK
 
 
