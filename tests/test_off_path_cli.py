@@ -362,3 +362,20 @@ def test_force_spline_interrupted_between_its_files_leaves_the_earlier_ones(tmp_
     proc = run_cli("force-spline", YOKE, "--out", str(out), "--step", "2", "-q")
     one_line(proc, 130, "interrupted")
     assert _snapshot(out) == before and len(calls) == 2
+
+
+def test_force_spline_never_replaces_a_users_csv_of_a_variants_name(tmp_path):
+    """--out the scenario's own folder, which holds the user's measured resonance.csv: force-spline replaced it
+    with its spline (loss). Refused now before any run; a spline force-spline wrote is replaced as before."""
+    out = tmp_path / "data"
+    out.mkdir()
+    mine = out / "resonance.csv"
+    mine.write_text("angle_deg,force_N\n0,1\n90,2\n")
+    proc = run_cli("force-spline", YOKE, "--out", str(out), "--variant", "resonance", "-q")
+    one_line(proc, 2, str(mine), "not a spline cosim force-spline wrote")
+    assert mine.read_text() == "angle_deg,force_N\n0,1\n90,2\n"
+    mine.unlink()
+    for step in ("1", "2"):
+        assert run_cli("force-spline", YOKE, "--out", str(out), "--variant", "resonance", "--step", step,
+                       "-q").returncode == 0
+    assert "\n358,0\n" in mine.read_text()

@@ -509,6 +509,12 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     out_dir = check_out_dir(Path(args.out))
     refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected],
                               scenario_inputs(scenario, systems))
+    from .analysis.splines import written_by_force_spline
+    foreign = [p for s in selected if (p := results_folder(out_dir) / f"{s.name}.csv").exists()
+               and not written_by_force_spline(p)]
+    if foreign:  # no command touches a file it did not make
+        raise InputError(f"{foreign[0]}: exists and is not a spline cosim force-spline wrote (variant "
+                         f"{foreign[0].stem!r} would replace it); move it or choose another --out")
     with exclusive(out_dir):
         return _force_splines(args, scenario, selected, out_dir)
 

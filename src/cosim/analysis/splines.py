@@ -47,6 +47,21 @@ def no_delivery(result: Run) -> str | None:
             f"{100 * eta:.2g} % (below {100 * MIN_VOLUMETRIC_EFFICIENCY:g} %)")
 
 
+#: the words every spline `write_force_spline` writes carries in its comment lines
+SIGNATURE = "written by cosim force-spline"
+
+
+def written_by_force_spline(path: Path) -> bool:
+    """Whether the file at `path` is a spline cosim force-spline wrote (its comment lines say so), so that
+    a user's own file of a variant's name (measured data, resonance.csv) is never replaced."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(2000)
+    except OSError:
+        return False
+    return all(line.startswith(b"#") for line in head.split(b"\n")[:2]) and SIGNATURE.encode() in head
+
+
 def write_force_spline(path: Path, angles: np.ndarray, forces: np.ndarray, comment: str) -> None:
     out = io.StringIO()
     for line in comment.splitlines():
