@@ -379,3 +379,17 @@ def test_force_spline_never_replaces_a_users_csv_of_a_variants_name(tmp_path):
         assert run_cli("force-spline", YOKE, "--out", str(out), "--variant", "resonance", "--step", step,
                        "-q").returncode == 0
     assert "\n358,0\n" in mine.read_text()
+
+
+@pytest.mark.parametrize("name", ["bad\nname.yaml", "bad\x1b[31mred.yaml"])
+def test_a_control_character_in_a_path_stays_in_its_one_line(tmp_path, name):
+    """A newline in the scenario's or --out's path split the error into two lines; a terminal escape was
+    printed as it is (it recolours or retitles the user's terminal). Both are shown escaped, one line."""
+    path = tmp_path / name
+    path.write_text(GOOD.replace("speed: 25 rad/s", "speed: -5 rad/s"))
+    err = one_line(run_cli("run", str(path), "-q"), 2, "drive.speed", repr(name)[1:-1])
+    assert "\x1b" not in err
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "s.yaml").write_text(GOOD)
+    one_line(run_cli("run", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "afile" / name), "-q"), 2,
+             "is a file, so the folder cannot be made")

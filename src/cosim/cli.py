@@ -27,7 +27,10 @@ _MAIN_PID = -1
 
 
 def _error(message: str) -> None:
-    print(f"cosim: error: {message}", file=sys.stderr)
+    """One line on stderr: a control character (a newline or a terminal escape in a file name) is shown
+    escaped, never acted on."""
+    shown = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
+    print(f"cosim: error: {shown}", file=sys.stderr)
 
 
 def _start_up_done() -> None:

@@ -18,8 +18,9 @@ class CosimError(Exception):
 
     @property
     def lines(self) -> list[str]:
-        """The message, one line per problem."""
-        return str(self).splitlines() or [type(self).__name__]
+        """The message, one line per problem: one for a message (a newline in it, a file name's, is shown
+        escaped by the CLI, not a second line); a ScenarioError has one per problem."""
+        return [str(self) or type(self).__name__]
 
 
 class InputError(CosimError, ValueError):
