@@ -200,7 +200,7 @@ def test_a_file_size_limit_is_one_line_naming_the_file(tmp_path, command):
                           text=True, timeout=300)
     assert resource.getrlimit(resource.RLIMIT_FSIZE)[0] != 100
     err = one_line(proc, 1, "File too large")
-    assert str(out) in err
+    assert str(out) in err and ".stage" not in err and ".tmp" not in err  # the result's name, not a temporary's
     assert [p.name for p in out.iterdir()] == []
 
 

@@ -44,7 +44,12 @@ def staged_files(out: Path, names: tuple[str, ...], others: bool = False):
     _clean_stale(out)
     stage = Path(tempfile.mkdtemp(prefix=f".stage.cosim-{os.getpid()}-", suffix=".tmp", dir=out))
     try:
-        yield stage
+        try:
+            yield stage
+        except OSError as exc:  # a full disk names the result file, not the staging folder
+            if exc.filename is None or Path(exc.filename).parent != stage:
+                raise
+            raise OSError(exc.errno, exc.strerror, str(out / Path(exc.filename).name)) from None
         for extra in sorted(stage.iterdir()) if others else []:
             if extra.name not in names and extra.is_file() and not extra.is_symlink():
                 extra.replace(out / extra.name)
