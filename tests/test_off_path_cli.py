@@ -393,3 +393,13 @@ def test_a_control_character_in_a_path_stays_in_its_one_line(tmp_path, name):
     (tmp_path / "s.yaml").write_text(GOOD)
     one_line(run_cli("run", str(tmp_path / "s.yaml"), "--out", str(tmp_path / "afile" / name), "-q"), 2,
              "is a file, so the folder cannot be made")
+
+
+def test_a_forced_grid_is_still_bounded(tmp_path):
+    """--force allowed 10^9 values: drive.speed=1:1000:1e-6 built a list of 999 million strings (and a scenario
+    tree per point, about 7 kB each) before any check (class: hang, memory). At most 2,000,000 now."""
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=1:1000:1e-6", "--force", "--out", str(tmp_path / "o"))
+    one_line(proc, 2, "9.99e+08 values; at most 2000000")
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=1:1000:1e-3", "--param", "spring.stiffness=1:100:1",
+                   "--force", "--out", str(tmp_path / "o"))
+    one_line(proc, 2, "the grid has 200799201 points", "at most 2000000")

@@ -294,7 +294,7 @@ def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
 
 def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], list[str] | None]:
     """Grid from --param options, or else from the scenario's sweep: section."""
-    from .analysis.sweep import canonical, parse_values
+    from .analysis.sweep import MAX_FORCED_POINTS, canonical, parse_values
     section = setup.scenario.spec.sweep
     specs = args.param or [f"{k}={v if isinstance(v, str) else ','.join(map(str, v))}"
                            for k, v in (section.parameters if section else {}).items()]
@@ -308,7 +308,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
         try:
-            grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
+            grid[canonical(key.strip())] = parse_values(values, MAX_FORCED_POINTS if getattr(args, "force", False) else None)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
@@ -317,7 +317,7 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .analysis.sweep import SweepSetup, canonical, run_points
+    from .analysis.sweep import MAX_FORCED_POINTS, SweepSetup, canonical, run_points
     from .analysis.sweep_output import not_applicable_notes, write_sweep
     from .results.files import check_out_dir, exclusive, results_folder, safe_file_name
     from .results.inputs import refuse_overwriting_inputs, scenario_inputs
@@ -326,7 +326,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from .results.catalogue import known_metrics
     setup = SweepSetup(args.scenario)
     if args.force:
-        setup.max_points = 10 ** 9
+        setup.max_points = MAX_FORCED_POINTS
     systems = assemble_scenario(setup.scenario)  # the scenario itself must be valid
     workers = 1 if args.scheduler else check_workers(args.workers, args.force)
     if args.scheduler:
@@ -797,7 +797,7 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--variant", action="append", help="only these variants (repeatable)")
     sweep.add_argument("--out", help="output directory (default: out/<scenario>-sweep)")
     sweep.add_argument("--workers", type=int, help="local worker processes (default: available cores)")
-    sweep.add_argument("--force", action="store_true", help="allow more workers than cores and grids over 100,000 points")
+    sweep.add_argument("--force", action="store_true", help="allow more workers than cores and grids over 100,000 points (up to 2,000,000)")
     sweep.add_argument("--scheduler", help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
     sweep.add_argument("-q", "--quiet", action="store_true")
     sweep.set_defaults(func=cmd_sweep)

@@ -60,7 +60,7 @@ def parse_values(text: str, limit: int | None = None) -> list[str]:
         n = int(np.floor((stop - start) / step + 1e-9)) + 1
         limit = MAX_POINTS if limit is None else limit
         if n > limit:
-            raise ValueError(f"range {text!r} has {n:.3g} values; at most {limit} run without --force")
+            raise ValueError(f"range {text!r} has {n:.3g} values; at most {limit} {_beyond(limit)}")
         values = start + step * np.arange(n)
         return [f"{v:.12g} {unit}".strip() for v in values]
     parts = [p.strip() for p in text.split(",") if p.strip()]
@@ -227,7 +227,7 @@ class SweepSetup:
         count = sum(int(np.prod([len(values[k]) for k in keys if k not in removed[v]])) for v in names)
         if count > self.max_points:
             raise ScenarioError([f"{self.path}: the grid has {count} points (variants x values); at most "
-                                 f"{self.max_points} run without --force"])
+                                 f"{self.max_points} {_beyond(self.max_points)}"])
         points = []
         for v in names:
             taken = [k for k in keys if k not in removed[v]]
@@ -326,6 +326,14 @@ CONNECT_TIMEOUT = 5.0
 NO_WORKER_TIMEOUT = 60.0
 #: the largest grid run without an explicit force (points times variants)
 MAX_POINTS = 100_000
+#: the most points even with --force: each holds its scenario tree and then its metrics in memory (about
+#: 7 kB), so 10^9 points (1:1000:1e-6) would fill any machine's memory before the first ran
+MAX_FORCED_POINTS = 2_000_000
+
+
+def _beyond(limit: int) -> str:
+    """What a grid over `limit` points can do: --force, or nothing (every point is held in memory)."""
+    return "run without --force" if limit < MAX_FORCED_POINTS else "run at all (each point is held in memory)"
 
 
 def _die_with_parent() -> None:
