@@ -308,7 +308,8 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
         try:
-            grid[canonical(key.strip())] = parse_values(values, MAX_FORCED_POINTS if getattr(args, "force", False) else None)
+            limit = MAX_FORCED_POINTS if getattr(args, "force", False) else None
+            grid[canonical(key.strip())] = parse_values(values, limit)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
@@ -797,7 +798,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--variant", action="append", help="only these variants (repeatable)")
     sweep.add_argument("--out", help="output directory (default: out/<scenario>-sweep)")
     sweep.add_argument("--workers", type=int, help="local worker processes (default: available cores)")
-    sweep.add_argument("--force", action="store_true", help="allow more workers than cores and grids over 100,000 points (up to 2,000,000)")
+    sweep.add_argument("--force", action="store_true",
+                       help="allow more workers than cores and grids over 100,000 points (up to 2,000,000)")
     sweep.add_argument("--scheduler", help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
     sweep.add_argument("-q", "--quiet", action="store_true")
     sweep.set_defaults(func=cmd_sweep)
