@@ -33,26 +33,30 @@ def one_line(proc, code, *fragments):
 
 
 # ---------------------------------------------------------------- tune: never a wrong optimum reported as one
-def test_tune_over_bounds_far_wider_than_the_optimum_finds_it():
+def test_tune_over_bounds_far_wider_than_the_optimum_finds_it(tmp_path):
     """Bounds 1 rad/s to 1e9 rad/s: Brent's tolerance, relative to the span, was 1000 rad/s, and cosim
     printed 'optimum 537.345, torque_rms 941.7' (WRONG: the committed bounds give 48.1481, 1.55394). The
-    search is repeated inside the bracket it left: the same optimum as the committed bounds to 1e-5."""
-    wide = run_cli("tune", TABLE_2_3, "--vary", "drive.speed", "--bounds", "1rad/s", "1e9rad/s")
-    committed = run_cli("tune", TABLE_2_3)
+    search is repeated inside the bracket it left: the same optimum as the committed bounds to 1e-5, not
+    on a bound."""
+    wide = run_cli("tune", TABLE_2_3, "--vary", "drive.speed", "--bounds", "1rad/s", "1e9rad/s", "--out",
+                   str(tmp_path / "wide"))
+    committed = run_cli("tune", TABLE_2_3, "--out", str(tmp_path / "committed"))
     assert wide.returncode == 0 and committed.returncode == 0, (wide.stderr, committed.stderr)
-    value = lambda out: float(out.split("optimum ")[1].split()[0])  # noqa: E731
-    assert value(committed.stdout) == pytest.approx(48.1481, abs=1e-4)
-    assert value(wide.stdout) == pytest.approx(value(committed.stdout), rel=1e-5)
+    read = lambda name: json.loads((tmp_path / name / "tune.json").read_text())["variants"]["base"]  # noqa: E731
+    assert read("committed")["optimum"] == pytest.approx(48.1481, abs=1e-4)
+    assert read("wide")["optimum"] == pytest.approx(read("committed")["optimum"], rel=1e-5)
+    assert read("wide")["on_bound"] is None and read("wide")["value"] == pytest.approx(1.55394, rel=1e-5)
+    assert "optimum 48.148" in wide.stdout
 
 
-def test_tune_whose_optimum_is_a_bound_says_so(tmp_path):
-    """Bounds 1-10 rad/s hold no minimum (it is at 48 rad/s): the least value is the upper bound, which was
-    printed as 'optimum 10' with exit 0 (WRONG). Now one line says it is the bound, exit 1, and tune.json
-    has on_bound: upper."""
-    proc = run_cli("tune", TABLE_2_3, "--vary", "drive.speed", "--bounds", "1rad/s", "10rad/s", "--out", str(tmp_path))
-    one_line(proc, 1, TABLE_2_3, "the optimum is the upper bound 10 (SI) of drive.speed", "widen --bounds")
-    record = json.loads((tmp_path / "tune.json").read_text())["variants"]["base"]
-    assert record["on_bound"] == "upper" and record["optimum"] == pytest.approx(10, abs=1e-4)
+def test_tune_whose_optimum_is_a_bound_says_so_after_a_repeated_search(tmp_path):
+    """Bounds 1 rad/s to 1e6 rad/s with the minimum at the lower end (no spring: the RMS torque grows with the
+    speed): the repeated search still ends on the bound and says so."""
+    proc = run_cli("tune", YOKE, "--vary", "drive.speed", "--bounds", "1rad/s", "1e6rad/s", "--variant",
+                   "conventional", "--out", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr
+    assert "at the lower bound 1 rad/s (the optimum may lie beyond it)" in proc.stdout
+    assert json.loads((tmp_path / "tune.json").read_text())["variants"]["conventional"]["on_bound"] == "lower"
 
 
 @pytest.mark.parametrize("key, fragment", [

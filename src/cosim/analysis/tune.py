@@ -10,12 +10,13 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..assemble import build_variant
 from ..errors import RunError, ScenarioError
 from ..scenario.loader import removed_message
-from ..scenario.schema import unit_key
+from ..scenario.schema import unit_key, validated_si
 from .sweep import SweepPoint, SweepSetup, canonical, evaluate_point, get_path
 
 TUNABLE = ("drive.speed", "mechanism.slider.mass", "spring.stiffness")
@@ -29,7 +30,7 @@ def si_value(setup: SweepSetup, variant: str, path: str, value: Any) -> float:
         raise ScenarioError([f"{setup.path}: {path} = {value!r}: {p}" for p in problems])
     dumped = spec.model_dump()
     units = list(dumped["mechanism"].get("units") or [])
-    return float(get_path(dumped, unit_key(path, units)))  # a layout's key: read off the unit it sets
+    return float(validated_si(path, get_path(dumped, unit_key(path, units))))  # a layout's key: off the unit it sets
 
 
 def estimate(setup: SweepSetup, variant: str, path: str, optimum: float,
@@ -97,7 +98,17 @@ def tune(setup: SweepSetup, variant: str, parameter: str, bounds: tuple[Any, Any
         if b - a <= 10 * abs(x) or b - a <= 3 * tol:
             break
         a, b = max(lo, x - 3 * tol), min(hi, x + 3 * tol)
-    on_bound = "lower" if x - lo <= 3 * tol else "upper" if hi - x <= 3 * tol else None
     return {"parameter": path, "optimum": x, "objective": objective, "value": float(res.fun),
             "estimate": estimate(setup, variant, path, x, fixed), "bounds": [lo, hi],
-            "evaluations": len(evaluations), "converged": converged, "on_bound": on_bound}
+            # the last search's tolerance, with fminbound's own relative part (sqrt(eps) |x|, in its tol1 / 3)
+            "on_bound": on_bound(x, lo, hi, (tol + 3 * math.sqrt(np.finfo(float).eps) * abs(x)) / (hi - lo)),
+            "evaluations": len(evaluations), "converged": converged}
+
+
+def on_bound(x: float, lo: float, hi: float, xatol: float = 1e-6) -> str | None:
+    """"lower" or "upper" when the bounded minimiser's result `x` lies at a bound of [lo, hi], within
+    ten times its tolerance `xatol` (relative to the span): the bounded Brent method never evaluates a
+    bound itself, it closes in on it to about xatol when the objective still falls there, so such an
+    optimum is the bound and the true minimum may lie beyond it. None for an interior optimum."""
+    near = 10 * xatol * (hi - lo)
+    return "lower" if x - lo <= near else "upper" if hi - x <= near else None
