@@ -407,3 +407,30 @@ def test_a_forced_grid_is_still_bounded(tmp_path):
     proc = run_cli("sweep", YOKE, "--param", "drive.speed=1:1000:1e-3", "--param", "spring.stiffness=1:100:1",
                    "--force", "--out", str(tmp_path / "o"))
     one_line(proc, 2, "the grid has 200799201 points", "at most 2000000")
+
+
+@pytest.mark.parametrize("edit, fragment", [
+    (lambda s: s.update(scenario=12345), "scenario: expected a name, got 12345"),
+    (lambda s: s["variants"]["resonance"]["metrics"].update(torque_rms="abc"),
+     "variants.resonance.metrics.torque_rms: expected a finite number, got 'abc'"),
+    (lambda s: s["variants"].update(resonance=[1, 2]), "variants.resonance: expected a mapping"),
+])
+def test_a_hand_edited_summary_is_one_line_not_an_internal_error(tmp_path, edit, fragment):
+    """cosim report of a summary.json edited by hand (a number for the name, text for a metric): 'internal
+    error: AttributeError' / 'TypeError: bad operand type for abs()', exit 1. Now exit 2 naming the key."""
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    run = tmp_path / "run"
+    assert run_cli("run", str(path), "--out", str(run), "-q").returncode == 0
+    summary = json.loads((run / "summary.json").read_text())
+    edit(summary)
+    (run / "summary.json").write_text(json.dumps(summary))
+    one_line(run_cli("report", str(run), "--out", str(tmp_path / "r")), 2, str(run / "summary.json"), fragment)
+    assert not (tmp_path / "r").exists()
+
+
+def test_workers_with_a_scheduler_cannot_act(tmp_path):
+    """--workers 8 --scheduler ADDRESS ran on the cluster and ignored --workers without a word."""
+    proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--workers", "8", "--scheduler",
+                   "tcp://127.0.0.1:1", "--out", str(tmp_path / "o"), "-q")
+    one_line(proc, 2, "--workers 8: acts on local worker processes only")

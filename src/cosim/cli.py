@@ -333,6 +333,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.force:
         setup.max_points = MAX_FORCED_POINTS
     systems = assemble_scenario(setup.scenario)  # the scenario itself must be valid
+    if args.scheduler and args.workers is not None:  # the cluster's workers run it: --workers cannot act
+        raise InputError(f"--workers {args.workers}: acts on local worker processes only; with --scheduler the "
+                         "cluster's workers run the points (start more there)")
     workers = 1 if args.scheduler else check_workers(args.workers, args.force)
     if args.scheduler:
         from .analysis.sweep import check_scheduler

@@ -308,6 +308,21 @@ def _fsync_folder(folder: Path) -> None:
         os.close(fd)
 
 
+def _summary_problem(summary: dict) -> str | None:
+    """The first key of a summary.json whose value is not of the kind `summary_dict` writes, or None."""
+    import math
+    if not isinstance(summary["scenario"], str):
+        return f"scenario: expected a name, got {summary['scenario']!r}"
+    for name, variant in summary["variants"].items():
+        if not isinstance(variant, dict) or not isinstance(variant.get("metrics", {}), dict) or not isinstance(
+                variant.get("window", {}), dict):
+            return f"variants.{name}: expected a mapping with metrics and window mappings"
+        for metric, value in variant.get("metrics", {}).items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                return f"variants.{name}.metrics.{metric}: expected a finite number, got {value!r}"
+    return None
+
+
 def read_run(folder: Path) -> dict:
     """A run folder written by `write_results`: {"folder", "summary"}; ResultsError if it is not one."""
     folder = Path(folder)
@@ -320,6 +335,9 @@ def read_run(folder: Path) -> dict:
         raise ResultsError(f"{summary_path}: not a readable summary ({exc})") from None
     if not isinstance(summary, dict) or not isinstance(summary.get("variants"), dict) or "scenario" not in summary:
         raise ResultsError(f"{summary_path}: not a cosim summary (no scenario or variants)")
+    problem = _summary_problem(summary)
+    if problem:  # a hand-edited summary: one line naming the key, not an internal error in the report
+        raise ResultsError(f"{summary_path}: {problem}")
     series = timeseries_path(folder)
     if not series.is_file():
         raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
