@@ -434,3 +434,15 @@ def test_workers_with_a_scheduler_cannot_act(tmp_path):
     proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--workers", "8", "--scheduler",
                    "tcp://127.0.0.1:1", "--out", str(tmp_path / "o"), "-q")
     one_line(proc, 2, "--workers 8: acts on local worker processes only")
+
+
+@pytest.mark.parametrize("make, fragment", [
+    (lambda d: ((d / "a").symlink_to(d / "b"), (d / "b").symlink_to(d / "a"), d / "a")[-1],
+     "Too many levels of symbolic links"),  # ran, then 'cannot write results (File exists)', exit 1
+    (lambda d: d / ("n" * 300), "File name too long"),  # exit 1 from the OSError of Path.exists
+    (lambda d: d / "/".join(["d" * 200] * 25), "File name too long"),
+])
+def test_an_out_that_no_file_system_takes_is_refused_before_the_run(tmp_path, make, fragment):
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    one_line(run_cli("run", str(path), "--out", str(make(tmp_path)), "-q"), 2, fragment)

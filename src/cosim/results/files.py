@@ -10,6 +10,7 @@ deleted, and a symlink DIR is followed, never replaced. One cosim at a time writ
 from __future__ import annotations
 
 import errno
+import errno
 import hashlib
 import json
 import os
@@ -110,6 +111,11 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
     """Refuse an output folder that cannot be written, before any work starts (InputError, exit 2):
     an existing file, a path below a file, or a folder whose nearest existing ancestor is read-only."""
     out_dir = Path(out_dir)
+    try:  # a loop of links or too long a name: one line, before any work
+        os.stat(out_dir)
+    except OSError as exc:
+        if exc.errno in (errno.ELOOP, errno.ENAMETOOLONG):
+            raise InputError(f"{what} {out_dir}: {exc.strerror}") from None
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"{what} {out_dir}: exists and is not a folder")
     if os.path.realpath(out_dir) == os.path.realpath(os.sep):
