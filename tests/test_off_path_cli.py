@@ -446,3 +446,20 @@ def test_an_out_that_no_file_system_takes_is_refused_before_the_run(tmp_path, ma
     path = tmp_path / "s.yaml"
     path.write_text(GOOD)
     one_line(run_cli("run", str(path), "--out", str(make(tmp_path)), "-q"), 2, fragment)
+
+
+def test_output_into_a_closed_pipe_does_not_claim_the_old_results_stand(tmp_path):
+    """`cosim run ... | head -0`: the results were written whole, then printing failed and cosim said 'Broken
+    pipe; the results already in place are left as they were' (false: they were replaced). One line that
+    names standard output, exit 1, and the new results in place."""
+    import subprocess
+    import sys
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD)
+    proc = subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(path), "--out", str(tmp_path / "o")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc.stdout.close()  # the reader is gone before cosim prints
+    err = proc.stderr.read()
+    assert proc.wait(timeout=120) == 1
+    assert err.strip() == "cosim: error: standard output: Broken pipe; no half-written result is left", err
+    assert json.loads((tmp_path / "o" / "summary.json").read_text())["status"] == "complete"

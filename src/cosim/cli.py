@@ -10,6 +10,7 @@ Errors are one line each on stderr, never a traceback.
 from __future__ import annotations
 
 import argparse
+import errno
 import gc
 import math
 import re
@@ -935,14 +936,34 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # the machine refused (a full disk, a folder gone): one line naming the file
         if os.environ.get("COSIM_DEBUG"):
             raise
-        where = f"{exc.filename}: " if exc.filename else ""
-        _error(f"{where}{exc.strerror or exc}; the results already in place are left as they were")
+        if exc.filename is None:  # standard output (`cosim run ... | head -1`, > /dev/full), after or before the
+            # files were written: 'the results in place are left as they were' would be false after a whole run
+            _quiet_stdout()
+            where = "standard output: " if exc.errno == errno.EPIPE else ""
+            _error(f"{where}{exc.strerror or exc}; no half-written result is left")
+            return EXIT_FAILED
+        _error(f"{exc.filename}: {exc.strerror or exc}; the results already in place are left as they were")
         return EXIT_FAILED
     except Exception as exc:  # a bug in cosim, not bad input: one line, traceback on request
         if os.environ.get("COSIM_DEBUG"):
             raise
         _error(f"internal error: {type(exc).__name__}: {exc} (set COSIM_DEBUG=1 for the traceback)")
         return EXIT_FAILED
+
+
+def _quiet_stdout() -> None:
+    """Point a standard output that failed (a closed pipe, a full device) at /dev/null, so that the
+    interpreter's last flush does not fail again with a traceback."""
+    import os
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):
+            pass
 
 
 class Terminated(KeyboardInterrupt):
