@@ -463,3 +463,25 @@ def test_output_into_a_closed_pipe_does_not_claim_the_old_results_stand(tmp_path
     assert proc.wait(timeout=120) == 1
     assert err.strip() == "cosim: error: standard output: Broken pipe; no half-written result is left", err
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["status"] == "complete"
+
+
+def test_a_scheduler_address_that_accepts_but_never_answers_fails_fast(tmp_path):
+    """--scheduler at a port where another service accepts and stays silent: Dask's Client waited past 100 s
+    (class: hang). A Dask scheduler sends its handshake at once; a peer silent for 5 s is one line, exit 1."""
+    import socket
+    import threading
+    import time
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    accepted = []
+    threading.Thread(target=lambda: [accepted.append(server.accept()) for _ in range(4)], daemon=True).start()
+    started = time.monotonic()
+    try:
+        proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--scheduler",
+                       f"tcp://127.0.0.1:{server.getsockname()[1]}", "--out", str(tmp_path / "o"), "-q")
+    finally:
+        server.close()
+    assert time.monotonic() - started < 15
+    one_line(proc, 1, "cannot connect", "sent nothing in 5 s")
+    assert not (tmp_path / "o").exists()

@@ -563,11 +563,19 @@ def _refused_at_once(address: str) -> None:
         return
     host, port = match.group(1).strip("[]"), int(match.group(2))
     try:
-        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
+        conn = socket.create_connection((host, port), timeout=CONNECT_TIMEOUT)
     except ConnectionRefusedError:
         raise
     except OSError:
         return  # unreachable or slow: the Client's own timeout decides
+    with conn:  # a Dask scheduler sends its handshake at once; a silent peer kept the Client waiting for ever
+        try:
+            conn.recv(1, socket.MSG_PEEK)
+        except socket.timeout:
+            raise TimeoutError(f"it accepts connections but sent nothing in {CONNECT_TIMEOUT:g} s, as a Dask "
+                               "scheduler does at once (another service on that port?)") from None
+        except OSError:
+            return
 
 
 def check_scheduler(address: str) -> None:
