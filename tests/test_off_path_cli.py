@@ -485,3 +485,13 @@ def test_a_scheduler_address_that_accepts_but_never_answers_fails_fast(tmp_path)
     assert time.monotonic() - started < 15
     one_line(proc, 1, "cannot connect", "sent nothing in 5 s")
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("make", [lambda p: p.mkdir(), lambda p: __import__("os").mkfifo(p)])
+def test_a_spline_that_is_a_folder_or_a_fifo_is_named_as_such(tmp_path, make):
+    """load.file a folder or a FIFO that exists was 'file not found'; it is 'not a regular file' (and a FIFO is
+    never opened, which would block)."""
+    make(tmp_path / "f.csv")
+    path = tmp_path / "s.yaml"
+    path.write_text(GOOD + "load: {type: spline, file: f.csv}\n")
+    one_line(run_cli("run", str(path), "-q", cwd=tmp_path), 2, "load.file", "f.csv: not a regular file")

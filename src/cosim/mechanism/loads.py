@@ -32,8 +32,8 @@ def read_force_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Read a two-column CSV of crank angle [deg] and force [N]; a header row is allowed."""
     import csv
 
-    if not path.is_file():
-        raise LoadFileError(f"{path}: file not found")
+    if not path.is_file():  # a folder, a FIFO (which would block), a device: named as what it is
+        raise LoadFileError(f"{path}: {'not a regular file' if path.exists() else 'file not found'}")
     if path.stat().st_size > MAX_SPLINE_BYTES:
         raise LoadFileError(f"{path}: {path.stat().st_size} bytes; a force spline is at most {MAX_SPLINE_BYTES} bytes")
     try:
