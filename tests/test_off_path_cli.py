@@ -474,14 +474,27 @@ def test_a_scheduler_address_that_accepts_but_never_answers_fails_fast(tmp_path)
     server = socket.socket()
     server.bind(("127.0.0.1", 0))
     server.listen(4)
-    accepted = []
-    threading.Thread(target=lambda: [accepted.append(server.accept()) for _ in range(4)], daemon=True).start()
+    accepted, done = [], threading.Event()
+    server.settimeout(0.1)
+
+    def accept():  # and say nothing
+        while not done.is_set():
+            try:
+                accepted.append(server.accept()[0])
+            except OSError:  # a timeout: look at `done` again
+                pass
+    listener = threading.Thread(target=accept, daemon=True)
+    listener.start()
     started = time.monotonic()
     try:
         proc = run_cli("sweep", YOKE, "--param", "drive.speed=20,30", "--scheduler",
                        f"tcp://127.0.0.1:{server.getsockname()[1]}", "--out", str(tmp_path / "o"), "-q")
     finally:
+        done.set()
+        listener.join(timeout=5)
         server.close()
+        for conn in accepted:
+            conn.close()
     assert time.monotonic() - started < 15
     one_line(proc, 1, "cannot connect", "sent nothing in 5 s")
     assert not (tmp_path / "o").exists()
