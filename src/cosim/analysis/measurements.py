@@ -127,6 +127,14 @@ def read_points(path: Path, variants: list[str], joints: tuple[str, ...]) -> lis
     names = [c.header for c in columns]
     if len(set(names)) != len(names):
         raise InputError(f"{where}: a column appears twice in the header {names}")
+    given: dict[tuple[str, str], _Column] = {}
+    for c in columns:  # one column per key or measured quantity: `speed [rpm]` is drive.speed too
+        if c.kind in ("key", "metric", "resonance", "sigma"):
+            name = f"resonance_speed({c.resonance_of})" if c.kind == "resonance" else c.name
+            other = given.setdefault((c.kind, name), c)
+            if other is not c:
+                raise InputError(f"{where}: columns {other.header!r} and {c.header!r} both give "
+                                 f"{f'sigma({name})' if c.kind == 'sigma' else name}; give each quantity in one column")
     measured = {c.name: c for c in columns if c.kind in ("metric", "resonance")}
     for c in columns:
         if c.kind == "sigma":

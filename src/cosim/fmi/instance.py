@@ -100,8 +100,9 @@ class Instance:
             self.raw.instantiate()
         except FMUError:
             raise
-        except Exception as exc:
-            raise FMUError(self.name, f"cannot instantiate: {exc}") from None
+        except Exception as exc:  # its files named inside the FMU the user gave, not cosim's extraction of it
+            raise FMUError(self.name, f"cannot instantiate: {str(exc).replace(str(fmu.unzipped()), str(fmu.path))}"
+                           ) from None
         self.component = self.raw.component
         #: the FMU's time at the run's t = 0: its default experiment's startTime (FMU time = run time + this)
         self.time_offset = fmu.start_time
@@ -253,6 +254,10 @@ class RealAccessor:
             self.write()
 
 
+#: the largest integer every float64 near it holds exactly (2^53)
+EXACT_INTEGER = 2 ** 53
+
+
 class ValueAccessor:
     """get/set of a fixed list of variables of mixed FMI types (Integer, Boolean, String, Enumeration,
     FMI 3 Float32 and Int/UInt of every width, Float64, and FMI 3 arrays of them), through each type's C
@@ -261,7 +266,7 @@ class ValueAccessor:
     array (a String variable is set from a str)."""
 
     def __init__(self, instance: Instance, infos: list):
-        from .types import BOOLEAN, STRING, c_access, kind
+        from .types import BOOLEAN, INTEGER, STRING, c_access, integer_range, kind
         self.instance = instance
         self.names = [i.name for i in infos]
         offsets, total = [], 0
@@ -282,6 +287,9 @@ class ValueAccessor:
         self._groups = []
         self._arrays = [bool(i.shape) for i in infos]
         self._boolean = [kind(i.type) == BOOLEAN for i in infos]  # FMI 2 passes a Boolean as an int
+        self._types = [i.type for i in infos]
+        #: an integer variable's range (types.integer_range), None for the others
+        self._limits = [integer_range(i.type) if kind(i.type) == INTEGER else None for i in infos]
         for type_name, indices in by_type.items():
             get_name, set_name, ctype = c_access(version, type_name)
             count = sum(infos[i].size for i in indices)
@@ -300,12 +308,19 @@ class ValueAccessor:
                                  f"{set_name} of {names}"))
 
     def read(self) -> np.ndarray:
-        """The variables' current values as floats (a String reads as NaN)."""
+        """The variables' current values as floats (a String reads as NaN); FMUError for a 64-bit integer
+        beyond 2^53, which a float cannot hold exactly (the series and connections would carry another)."""
         self.fetch()
-        for _, places, buffer, is_string, *_ in self._groups:
-            for position, offset, size in places:
+        for indices, places, buffer, is_string, ctype, *_ in self._groups:
+            wide = ctype in (ctypes.c_int64, ctypes.c_uint64)
+            for index, (position, offset, size) in zip(indices, places):
                 for k in range(size):
-                    self.values[offset + k] = math.nan if is_string else float(buffer[position + k])
+                    v = buffer[position + k]
+                    if wide and not -EXACT_INTEGER <= v <= EXACT_INTEGER:
+                        raise FMUError(self.instance.name, f"{self.names[index]!r} is {v}, beyond 2^53: cosim's "
+                                                           "series and connections hold numbers as floats, which "
+                                                           "cannot hold it exactly")
+                    self.values[offset + k] = math.nan if is_string else float(v)
         return self.values
 
     def get(self) -> np.ndarray:
@@ -327,7 +342,11 @@ class ValueAccessor:
                 if len(elements) != size:
                     raise FMUError(self.instance.name, f"{set_what}: {self.names[index]!r} takes {size} values, "
                                                        f"got {len(elements)}")
+                limits = self._limits[index]
                 for k, v in enumerate(elements):
+                    if limits is not None and not limits[0] <= v <= limits[1]:  # a C integer would wrap
+                        raise FMUError(self.instance.name, f"{set_what}: {self.names[index]!r} would be set to {v}, "
+                                                           f"outside an {self._types[index]}'s range {list(limits)}")
                     buffer[position + k] = (v.encode() if is_string else float(v) if ctype in (ctypes.c_double, ctypes.c_float)
                                             else bool(v) if ctype is ctypes.c_bool else int(v))
 

@@ -181,6 +181,9 @@ class FMUPlan:
     inputs: list[str]
     fmi_version: str
     sha256: str = ""
+    #: how the user names the FMU's file where `path` is cosim's own extraction: "SYSTEM.ssp:resources/X.fmu"
+    #: for a component of the scenario's system: SSP ("" for the scenario's own fmus:, whose path is the user's)
+    origin: str = ""
 
 
 def communication_step(given: float | None, fmu_default: float | None, output_step: float | None) -> float:
@@ -473,7 +476,8 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
         if name in imported:
             params.update(system.parameters.get(name, {}))
         plan.fmus.append(FMUPlan(name, path, interface, params, starts, step, fs.gas,
-                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path)))
+                                 outputs, fmu.names("input"), fmu.fmi_version, file_sha256(path),
+                                 system.origin(name) if name in imported else ""))
         if interface is Interface.CO_SIMULATION and not fmu.variable_step:
             fixed_steps[name] = step
         fmu.close()
@@ -545,6 +549,9 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
             continue
         destinations[str(d_end)] = index
         plan.connections.append(Connection(s_end, d_end, *conversion(s_unit, d_unit, s_base, d_base)))
+        if d_end.owner in spec.fmus and d_end.variable in spec.fmus[d_end.owner].start:  # a key that cannot act
+            problems.append(f"fmus.{d_end.owner}.start.{d_end.variable}: {d_end} is set by {key} before the first "
+                            "outputs are read, so a start value cannot act; remove it (or the connection)")
 
     for c in (system.connections if system is not None else []):  # the SSP's own, with their transformations
         source, destination = Endpoint(*c.source), Endpoint(*c.destination)

@@ -180,9 +180,10 @@ def _html(r: dict, plots: list[str], published: list) -> str:
         rows = []
         for body, e in s["bodies"].items():
             for q in ("axial_stress_peak", "bending_stress_peak", "combined_stress_peak", "strain_energy_peak", "strain_energy_mean"):
-                rows.append([html.escape(body), html.escape(q), _f(e["conventional"][q]), _f(e["resonance"][q])])
+                scale = 1e-6 if q.endswith("stress_peak") else 1.0  # stresses in MPa
+                rows.append([html.escape(body), html.escape(q), _f(e["conventional"][q], scale), _f(e["resonance"][q], scale)])
         parts.append("<h2>6. Body stresses (Euler-Bernoulli beams, not ADAMS' modal flexible bodies)</h2>" +
-                     _table(rows, ["body", "quantity (Pa, J)", "without spring", "with spring"]))
+                     _table(rows, ["body", "quantity (stresses MPa, energies J)", "without spring", "with spring"]))
     if "tolerances" in s:
         t = s["tolerances"]
         rows = [[html.escape(m), _f(b["min"]), _f(b["max"])] for m, b in t["band"].items()]
@@ -200,7 +201,7 @@ def _html(r: dict, plots: list[str], published: list) -> str:
         parts.append(f"<h2>Published vs this design</h2><p>{len(published)} published values: {html.escape(tally)}</p>"
                      + html_table(published))
     parts += [f'<p><img src="{html.escape(p)}" alt="{html.escape(p)}"></p>' for p in plots]
-    style = ("body{font-family:sans-serif;max-width:70em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
-             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}.ok{color:#070}.bad{color:#b00}")
+    from .pages import STYLE
+    style = STYLE + "td,th{text-align:left}.ok{color:#070}.bad{color:#b00}"  # the report's style, within the page width
     return (f"<!doctype html><html><head><meta charset=utf-8><title>design {html.escape(r['scenario'])}</title>"
             f"<style>{style}</style></head><body>{''.join(parts)}</body></html>\n")
