@@ -10,6 +10,7 @@ Errors are one line each on stderr, never a traceback.
 from __future__ import annotations
 
 import argparse
+import errno
 import gc
 import math
 import re
@@ -28,7 +29,10 @@ _MAIN_PID = -1
 
 
 def _error(message: str) -> None:
-    print(f"cosim: error: {message}", file=sys.stderr)
+    """One line on stderr: a control character (a newline or a terminal escape in a file name) is shown
+    escaped, never acted on."""
+    shown = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
+    print(f"cosim: error: {shown}", file=sys.stderr)
 
 
 def _start_up_done() -> None:
@@ -292,7 +296,7 @@ def _record_verdicts(summary: dict, scenario, runs: dict) -> list:
 
 def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], list[str] | None]:
     """Grid from --param options, or else from the scenario's sweep: section."""
-    from .analysis.sweep import canonical, parse_values
+    from .analysis.sweep import MAX_FORCED_POINTS, canonical, parse_values
     section = setup.scenario.spec.sweep
     specs = args.param or [f"{k}={v if isinstance(v, str) else ','.join(map(str, v))}"
                            for k, v in (section.parameters if section else {}).items()]
@@ -306,18 +310,20 @@ def _grid(args: argparse.Namespace, setup) -> tuple[dict[str, list], list[str], 
             raise InputError(f"{setup.path}: --param {spec!r}: expected KEY=start:stop:step[unit], "
                              "e.g. drive.speed=10:120:2rad/s")
         try:
-            grid[canonical(key.strip())] = parse_values(values, 10 ** 9 if getattr(args, "force", False) else None)
+            limit = MAX_FORCED_POINTS if getattr(args, "force", False) else None
+            grid[canonical(key.strip())] = parse_values(values, limit)
         except ValueError as exc:
             raise InputError(f"{setup.path}: --param {spec!r}: {exc}") from None
         if not any(re.match(r"\s*[-+]?(\d|\.\d)", v) for v in grid[canonical(key.strip())]):
             raise InputError(f"{setup.path}: --param {spec!r}: expected numbers or quantities (a sweep's rows are "
                              f"plotted against them); give kinds and layouts as variants")
     metrics = args.metric or (section.metrics if section else None) or ["torque_rms", "torque_peak", "power_positive_mean"]
-    return grid, metrics, args.variant or (section.variants if section else None)
+    variants = args.variant or (section.variants if section else None)
+    return grid, list(dict.fromkeys(metrics)), list(dict.fromkeys(variants)) if variants else None
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from .analysis.sweep import SweepSetup, run_points
+    from .analysis.sweep import MAX_FORCED_POINTS, SweepSetup, canonical, run_points
     from .analysis.sweep_output import not_applicable_notes, write_sweep
     from .results.files import check_out_dir, exclusive, results_folder, safe_file_name
     from .results.inputs import refuse_overwriting_inputs, scenario_inputs
@@ -326,8 +332,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from .results.catalogue import known_metrics
     setup = SweepSetup(args.scenario)
     if args.force:
-        setup.max_points = 10 ** 9
+        setup.max_points = MAX_FORCED_POINTS
     systems = assemble_scenario(setup.scenario)  # the scenario itself must be valid
+    if args.scheduler and args.workers is not None:  # the cluster's workers run it: --workers cannot act
+        raise InputError(f"--workers {args.workers}: acts on local worker processes only; with --scheduler the "
+                         "cluster's workers run the points (start more there)")
     workers = 1 if args.scheduler else check_workers(args.workers, args.force)
     if args.scheduler:
         from .analysis.sweep import check_scheduler
@@ -340,6 +349,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise InputError(f"{setup.path}: --metric {unknown[0]}: not a metric of this scenario; expected one of "
                          f"{sorted(names)[:12]}...")
     points = setup.points(grid, variants)
+    given = [canonical(spec.partition("=")[0].strip()) for spec in args.param or []]
+    twice = next((k for k in given if given.count(k) > 1), None)
+    if twice:  # the first grid would be dropped without a word (each grid is checked on its own first)
+        raise InputError(f"{setup.path}: --param {twice}: given twice; give each key once (a comma-separated "
+                         "list or start:stop:step holds all its values)")
     setup.check_any_valid(points)
     out_dir = check_out_dir(Path(args.out) if args.out else Path("out") / f"{safe_file_name(setup.path.stem)}-sweep")
     refuse_overwriting_inputs([results_folder(out_dir) / f for f in ("sweep.csv", "sweep.png", "sweep.parquet")],
@@ -393,7 +407,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     if not vary or not bounds:
         raise InputError(f"{args.scenario}: give --vary KEY and --bounds LOW HIGH, or a tune: section")
     objective = args.minimise or (section.minimise if section else "torque_rms")
-    variants = args.variant or (section.variants if section else None) or list(setup.variants)
+    variants = list(dict.fromkeys(args.variant or (section.variants if section else None) or list(setup.variants)))
     unknown = [v for v in variants if v not in setup.variants]
     if unknown:
         raise InputError(f"{args.scenario}: no variant named {unknown[0]!r}; have {list(setup.variants)}")
@@ -421,6 +435,10 @@ def cmd_tune(args: argparse.Namespace) -> int:
         objective = format_quantity(r["value"], None) + (f" {metric_unit(r['objective'])}" if metric_unit(r["objective"]) else "")
         est = "n/a" if r["estimate"] is None else shown(r["estimate"])
         print(f"{v}: {r['parameter']} {found}, {r['objective']} {objective}; Eq. 2.3 estimate {est}")
+        if not r["converged"]:  # Brent's iterations ran out: no optimum to report as one
+            _error(f"{args.scenario}: variant {v!r}: the search for the least {r['objective']} did not converge")
+    if any(r["optimum"] is not None and not r["converged"] for r in results.values()):
+        return EXIT_FAILED
     return EXIT_OK
 
 
@@ -532,6 +550,12 @@ def cmd_force_spline(args: argparse.Namespace) -> int:
     out_dir = check_out_dir(Path(args.out))
     refuse_overwriting_inputs([results_folder(out_dir) / f"{s.name}.csv" for s in selected],
                               scenario_inputs(scenario, systems))
+    from .analysis.splines import written_by_force_spline
+    foreign = [p for s in selected if (p := results_folder(out_dir) / f"{s.name}.csv").exists()
+               and not written_by_force_spline(p)]
+    if foreign:  # no command touches a file it did not make
+        raise InputError(f"{foreign[0]}: exists and is not a spline cosim force-spline wrote (variant "
+                         f"{foreign[0].stem!r} would replace it); move it or choose another --out")
     with exclusive(out_dir):
         return _force_splines(args, scenario, selected, out_dir)
 
@@ -559,10 +583,12 @@ def _force_splines(args: argparse.Namespace, scenario, selected, out_dir: Path) 
                    f"(sha256 {scenario.sha256[:12]}), written by cosim force-spline"
                    + (f"\nWARNING: {warning} (exported with --allow-no-delivery)" if warning else ""))
         tables.append((out_dir / f"{system.name}.csv", angles, forces, comment))
-    for path, angles, forces, comment in tables:
-        write_force_spline(path, angles, forces, comment)
-        if not args.quiet:
-            print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
+    from .results.files import staged_files
+    with staged_files(out_dir, tuple(path.name for path, *_ in tables)) as stage:  # they appear together
+        for path, angles, forces, comment in tables:
+            write_force_spline(stage / path.name, angles, forces, comment)
+    for path, angles, forces, comment in tables if not args.quiet else []:
+        print(f"{path}: force {forces.min():.1f} to {forces.max():.1f} N")
     return EXIT_OK
 
 
@@ -712,7 +738,7 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
     if not args.check:
         from .results.files import check_out_dir
         check_out_dir(fmus, "--fmus")
-    models = tuple(args.model) if args.model else MODELS
+    models = tuple(dict.fromkeys(args.model)) if args.model else MODELS
     unknown = [m for m in models if m not in MODELS]
     if unknown:
         raise InputError(f"--model {unknown[0]}: not an exported model; expected one of {list(MODELS)}")
@@ -727,7 +753,9 @@ def cmd_build_fmus(args: argparse.Namespace) -> int:
                 return EXIT_FAILED
             print(f"fmus/ is up to date with {modelica}/ ({len(models)} FMUs, {time.perf_counter() - started:.1f} s)")
             return EXIT_OK
-        build_all(modelica, fmus, models, progress=report)
+        from .results.files import exclusive
+        with exclusive(fmus):  # a second build-fmus into the folder is refused, as a second run is
+            build_all(modelica, fmus, models, progress=report)
     except (ModelicaExportError, FMUBuildError) as exc:
         raise type(exc)(str(exc).splitlines()[0]) from None
     if not args.quiet:
@@ -756,7 +784,23 @@ def _angle_step(text: str) -> float:
     return step
 
 
+class _StoreOnce(argparse._StoreAction):
+    """An option of one value given twice (`--out a --out b`) is an error: argparse kept the last silently."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        given = namespace.__dict__.setdefault("_given", {})
+        if self.dest in given and option_string:
+            parser.error(f"argument {option_string}: given twice ({given[self.dest]!r}, then {values!r}); give it once")
+        given[self.dest] = values
+        super().__call__(parser, namespace, values, option_string)
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _StoreOnce)
+        self.register("action", "store", _StoreOnce)
+
     def error(self, message: str) -> None:  # one line and exit code 2, as for bad scenarios
         _error(message)
         sys.exit(EXIT_BAD_INPUT)
@@ -792,7 +836,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--variant", action="append", help="only these variants (repeatable)")
     sweep.add_argument("--out", help="output directory (default: out/<scenario>-sweep)")
     sweep.add_argument("--workers", type=int, help="local worker processes (default: available cores)")
-    sweep.add_argument("--force", action="store_true", help="allow more workers than cores and grids over 100,000 points")
+    sweep.add_argument("--force", action="store_true",
+                       help="allow more workers than cores and grids over 100,000 points (up to 2,000,000)")
     sweep.add_argument("--scheduler", help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
     sweep.add_argument("-q", "--quiet", action="store_true")
     sweep.set_defaults(func=cmd_sweep)
@@ -868,6 +913,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     import os
     args = build_parser().parse_args(argv)
+    args.__dict__.pop("_given", None)
+    empty = next((k for k, v in vars(args).items() if any(isinstance(x, str) and not x.strip()
+                                                           for x in (v if isinstance(v, list) else [v]))), None)
+    if empty:  # `--out ""` (an unset shell variable) would be the current folder or the default silently
+        _error(f"{'--' + empty.replace('_', '-') if empty not in ('scenario', 'results', 'study') else empty}: "
+               "empty; expected a path or a value")
+        return EXIT_BAD_INPUT
     if not getattr(args, "loads_scenario", False):
         _start_up_done()  # the others' start-up ends here; these end it once their scenario is parsed
     try:
@@ -885,14 +937,34 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # the machine refused (a full disk, a folder gone): one line naming the file
         if os.environ.get("COSIM_DEBUG"):
             raise
-        where = f"{exc.filename}: " if exc.filename else ""
-        _error(f"{where}{exc.strerror or exc}; the results already in place are left as they were")
+        if exc.filename is None:  # standard output (`cosim run ... | head -1`, > /dev/full), after or before the
+            # files were written: 'the results in place are left as they were' would be false after a whole run
+            _quiet_stdout()
+            where = "standard output: " if exc.errno == errno.EPIPE else ""
+            _error(f"{where}{exc.strerror or exc}; no half-written result is left")
+            return EXIT_FAILED
+        _error(f"{exc.filename}: {exc.strerror or exc}; the results already in place are left as they were")
         return EXIT_FAILED
     except Exception as exc:  # a bug in cosim, not bad input: one line, traceback on request
         if os.environ.get("COSIM_DEBUG"):
             raise
         _error(f"internal error: {type(exc).__name__}: {exc} (set COSIM_DEBUG=1 for the traceback)")
         return EXIT_FAILED
+
+
+def _quiet_stdout() -> None:
+    """Point a standard output that failed (a closed pipe, a full device) at /dev/null, so that the
+    interpreter's last flush does not fail again with a traceback."""
+    import os
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):
+            pass
 
 
 class Terminated(KeyboardInterrupt):
@@ -936,13 +1008,26 @@ def entry() -> None:
     for signum in handled:  # one the parent ignores (nohup) stays ignored
         signal.signal(signum, _terminate)
     gc.disable()
+    code = None
+
+    def over(signum, frame) -> None:  # the command is over: a signal ends the exit at once, with its code
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(128 + signum if code is None else code)
     try:
-        code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
-    except Terminated as exc:  # before the command started
-        _error(f"terminated ({exc.name})")
-        code = exc.exit_code
-    for signum in handled:  # the command is over: nothing left to clean up
-        signal.signal(signum, signal.SIG_DFL)
+        try:
+            code = main()  # has ended the start-up (`main` or `_load` calls `_start_up_done`)
+        finally:  # from here a signal has nothing to stop, and no traceback to print
+            interrupt = [signal.SIGINT] if signal.getsignal(signal.SIGINT) is signal.default_int_handler else []
+            for signum in interrupt + handled:
+                signal.signal(signum, over)
+    except KeyboardInterrupt as exc:  # before the command started, or as it returned (its code stands)
+        if code is None:
+            _error(f"terminated ({exc.name})" if isinstance(exc, Terminated) else "interrupted")
+            code = getattr(exc, "exit_code", 130)
     gc.freeze()
     sys.exit(code)
 

@@ -61,7 +61,7 @@ def parse_values(text: str, limit: int | None = None) -> list[str]:
         n = int(np.floor((stop - start) / step + 1e-9)) + 1
         limit = MAX_POINTS if limit is None else limit
         if n > limit:
-            raise ValueError(f"range {text!r} has {n:.3g} values; at most {limit} run without --force")
+            raise ValueError(f"range {text!r} has {n:.3g} values; at most {limit} {_beyond(limit)}")
         values = start + step * np.arange(n)
         return [f"{v:.12g} {unit}".strip() for v in values]
     parts = [p.strip() for p in text.split(",") if p.strip()]
@@ -250,7 +250,7 @@ class SweepSetup:
         count = sum(int(np.prod([len(values[k]) for k in keys if k not in removed[v]])) for v in names)
         if count > self.max_points:
             raise ScenarioError([f"{self.path}: the grid has {count} points (variants x values); at most "
-                                 f"{self.max_points} run without --force"])
+                                 f"{self.max_points} {_beyond(self.max_points)}"])
         points = []
         for v in names:
             taken = [k for k in keys if k not in removed[v]]
@@ -350,6 +350,14 @@ CONNECT_TIMEOUT = 5.0
 NO_WORKER_TIMEOUT = 60.0
 #: the largest grid run without an explicit force (points times variants)
 MAX_POINTS = 100_000
+#: the most points even with --force: each holds its scenario tree and then its metrics in memory (about
+#: 7 kB), so 10^9 points (1:1000:1e-6) would fill any machine's memory before the first ran
+MAX_FORCED_POINTS = 2_000_000
+
+
+def _beyond(limit: int) -> str:
+    """What a grid over `limit` points can do: --force, or nothing (every point is held in memory)."""
+    return "run without --force" if limit < MAX_FORCED_POINTS else "run at all (each point is held in memory)"
 
 
 def _die_with_parent() -> None:
@@ -533,7 +541,9 @@ def _run_points(setup, points, workers, scheduler, progress, on_result) -> list[
             for b in batches:
                 collect(_evaluate_batch(str(setup.path), b))
         else:
-            with ProcessPoolExecutor(max_workers=workers, initializer=_die_with_parent) as pool:
+            # no more processes than batches (a forked pool starts all of them: --workers 1000 --force took 36 s
+            # to start 1000 processes for 6 points)
+            with ProcessPoolExecutor(max_workers=min(workers, len(batches)), initializer=_die_with_parent) as pool:
                 try:
                     for fut in as_completed([pool.submit(_evaluate_batch, str(setup.path), b) for b in batches]):
                         collect(fut.result())
@@ -554,11 +564,19 @@ def _refused_at_once(address: str) -> None:
         return
     host, port = match.group(1).strip("[]"), int(match.group(2))
     try:
-        socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
+        conn = socket.create_connection((host, port), timeout=CONNECT_TIMEOUT)
     except ConnectionRefusedError:
         raise
     except OSError:
         return  # unreachable or slow: the Client's own timeout decides
+    with conn:  # a Dask scheduler sends its handshake at once; a silent peer kept the Client waiting for ever
+        try:
+            conn.recv(1, socket.MSG_PEEK)
+        except socket.timeout:
+            raise TimeoutError(f"it accepts connections but sent nothing in {CONNECT_TIMEOUT:g} s, as a Dask "
+                               "scheduler does at once (another service on that port?)") from None
+        except OSError:
+            return
 
 
 def check_scheduler(address: str) -> None:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import csv
 import html
 import json
+import os
 import platform
 import re
 from datetime import datetime, timezone
@@ -23,8 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ResultsError
 from ..plotting import colour, plt, save
-from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name
+from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name, staged_files
 from .pages import git_commit
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
                         row_key, shown)
@@ -260,11 +262,30 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     opens with the findings per chapter (report.findings: the scoreboard, key figures, savings, resonance
     speeds, the studies' `findings`, what is not reproduced and why); the verdict tables and the runs follow
     folded. The verdict of every published value (of the runs, and `extra_rows` of the studies) is counted."""
-    from . import findings as fd
-    from .published import display_unit, shown_in
     runs = [read_run(Path(f)) for f in folders]
+    first: dict[str, Path] = {}
+    for run in runs:  # a report's sections, anchors and figures are named by the scenario: one run of each
+        name, folder = run["summary"]["scenario"], Path(run["folder"])
+        if safe_file_name(name) in first:
+            if os.path.samefile(first[safe_file_name(name)], folder):
+                raise ResultsError(f"{folder}: the same run folder given twice; give it once")
+            raise ResultsError(f"{first[safe_file_name(name)]} and {folder}: runs of one scenario name {name!r}, "
+                               "whose sections and figures would be one; report them into separate --out folders")
+        first[safe_file_name(name)] = folder
     out.mkdir(parents=True, exist_ok=True)
     previous = _previous_verdicts(out)
+    with staged_files(out, REPORT_FILES, others=True) as stage:  # the whole report appears, or none of it
+        _write_report(runs, out, stage, previous, extra_reports, extra_rows, findings)
+    return out / "index.html"
+
+
+def _write_report(runs: list[dict], out: Path, stage: Path, previous: dict[str, str],
+                  extra_reports: dict[str, Path] | None, extra_rows: list[Row] | None,
+                  findings: dict[str, list[str]] | None) -> None:
+    """The files of `build_report` for the report folder `out`, written into its staging folder `stage` (the
+    findings' key torque figures, which it looks for in `out`, straight into `out`)."""
+    from . import findings as fd
+    from .published import display_unit, shown_in
     links = {run["summary"]["scenario"]: f"#{run['summary']['scenario']}" for run in runs}
     links |= {r.source: str(extra_reports[r.computed_by]) for r in (extra_rows or [])
               if extra_reports and r.computed_by in extra_reports}
@@ -279,14 +300,14 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
         summary = run["summary"]
         name = summary["scenario"]
         rows = published_rows(run)
-        figures, row_links = _quantity_figures(run, rows, out)
+        figures, row_links = _quantity_figures(run, rows, stage)
         links |= row_links
         reproduces = summary.get("reproduces", "")
         md += [f"## {name}", "", f"Reproduces: {reproduces}", "", *(f"![{name}]({image})" for _, image in figures), ""]
         body = [f"<p>Reproduces: {html.escape(reproduces)}</p>"]
         body += [f'<img id="{html.escape(key)}" src="{html.escape(image)}" alt="{html.escape(name)}: {html.escape(key)}">'
                  for key, image in figures]
-        over_time = _time_figure(run, out)
+        over_time = _time_figure(run, stage)
         if over_time:
             md += [f"![{name} over time]({over_time})", ""]
             body.append(f'<img src="{html.escape(over_time)}" alt="{html.escape(name)} over time">')
@@ -396,17 +417,16 @@ def build_report(folders: list[Path], out: Path, extra_reports: dict[str, Path] 
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>cosim report</title>"
             f"<style>{STYLE}{FINDINGS_STYLE}</style></head><body>\n" + "\n".join(b for b in body if b)
             + f"\n{UNFOLD}\n</body></html>\n")
-    atomic_write_text(out / "report.md", "\n".join(md) + "\n")
-    atomic_write_text(out / COVERAGE_FILE, "\n".join(
+    atomic_write_text(stage / "report.md", "\n".join(md) + "\n")
+    atomic_write_text(stage / COVERAGE_FILE, "\n".join(
         ["# Coverage of the dissertation's published values", "",
          "Written by `cosim report` / `cosim reproduce` beside index.html: per table or figure, its published values "
          "and their verdicts (docs/scenarios.md, published). A value another table publishes too (`same_as`) is shown "
          "in both and counted once in the total.", "", total, "",
          *[line.replace("](#", "](index.html#") for line in _scoreboard_md(groups)]]) + "\n")
-    atomic_write_text(out / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows},
+    atomic_write_text(stage / VERDICTS_FILE, json.dumps({"rows": {row_key(r): r.verdict for r in all_rows},
                                                       "fits": fit_record(all_rows)}, indent=0, sort_keys=True) + "\n")
-    atomic_write_text(out / "index.html", page)
-    return out / "index.html"
+    atomic_write_text(stage / "index.html", page)
 
 
 def badges_of(rows: list[Row]) -> str:

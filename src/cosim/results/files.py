@@ -10,6 +10,7 @@ deleted, and a symlink DIR is followed, never replaced. One cosim at a time writ
 from __future__ import annotations
 
 import errno
+import errno
 import hashlib
 import json
 import os
@@ -33,16 +34,27 @@ from .timeseries import CSV_DIGITS, timeseries_csv_blocks
 
 
 @contextmanager
-def staged_files(out: Path, names: tuple[str, ...]):
+def staged_files(out: Path, names: tuple[str, ...], others: bool = False):
     """A staging folder inside `out` to write a set of result files into; when the block ends without
     an error, each of `names` written there replaces its namesake in `out` (names[0], the record,
     last), and one not written is removed from `out`, so no file of an earlier result stays beside the
-    new ones. On an error `out` is left as it was. The staging folder is removed either way."""
+    new ones; with `others`, every other file written there (a report's figures) is moved in too, before
+    the names. On an error or an interrupt `out` is left as it was. The staging folder is removed either
+    way (one a killed process left is removed by the next write, `_clean_stale`)."""
     import shutil
     out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".stage-", dir=out))
+    _clean_stale(out)
+    stage = Path(tempfile.mkdtemp(prefix=f".stage.cosim-{os.getpid()}-", suffix=".tmp", dir=out))
     try:
-        yield stage
+        try:
+            yield stage
+        except OSError as exc:  # a full disk names the result file, not the staging folder
+            if exc.filename is None or Path(exc.filename).parent != stage:
+                raise
+            raise OSError(exc.errno, exc.strerror, str(out / Path(exc.filename).name)) from None
+        for extra in sorted(stage.iterdir()) if others else []:
+            if extra.name not in names and extra.is_file() and not extra.is_symlink():
+                extra.replace(out / extra.name)
         for name in names[1:] + names[:1]:
             if (stage / name).exists():
                 (stage / name).replace(out / name)
@@ -114,8 +126,15 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
     """Refuse an output folder that cannot be written, before any work starts (InputError, exit 2):
     an existing file, a path below a file, or a folder whose nearest existing ancestor is read-only."""
     out_dir = Path(out_dir)
+    try:  # a loop of links or too long a name: one line, before any work
+        os.stat(out_dir)
+    except OSError as exc:
+        if exc.errno in (errno.ELOOP, errno.ENAMETOOLONG):
+            raise InputError(f"{what} {out_dir}: {exc.strerror}") from None
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(f"{what} {out_dir}: exists and is not a folder")
+    if os.path.realpath(out_dir) == os.path.realpath(os.sep):
+        raise InputError(f"{what} {out_dir}: the file system's root; give a folder of the results' own")
     ancestor = out_dir
     while not ancestor.exists():
         if ancestor.parent == ancestor:
@@ -136,13 +155,19 @@ def check_out_dir(out_dir: Path, what: str = "--out") -> Path:
 
 
 def _clean_stale(folder: Path) -> None:
-    """Remove cosim's own temporaries in `folder` left by interrupted runs (their process is gone)."""
+    """Remove cosim's own temporaries in `folder` (files, and staging folders of `staged_files`) left by
+    killed runs: named .NAME.cosim-PID-....tmp, whose process PID is gone."""
+    import shutil
     for stale in folder.glob(".*.cosim-*.tmp"):
         pid = stale.name.rsplit(".cosim-", 1)[1].split("-")[0]
         if pid.isdigit() and _alive(int(pid)):
             continue
-        if stale.is_file() and not stale.is_symlink():
+        if stale.is_symlink():
+            continue
+        if stale.is_file():
             stale.unlink(missing_ok=True)
+        elif stale.is_dir() and stale.name.startswith(".stage.cosim-"):
+            shutil.rmtree(stale, ignore_errors=True)
 
 
 def _alive(pid: int) -> bool:
@@ -304,6 +329,21 @@ def _fsync_folder(folder: Path) -> None:
         os.close(fd)
 
 
+def _summary_problem(summary: dict) -> str | None:
+    """The first key of a summary.json whose value is not of the kind `summary_dict` writes, or None."""
+    import math
+    if not isinstance(summary["scenario"], str):
+        return f"scenario: expected a name, got {summary['scenario']!r}"
+    for name, variant in summary["variants"].items():
+        if not isinstance(variant, dict) or not isinstance(variant.get("metrics", {}), dict) or not isinstance(
+                variant.get("window", {}), dict):
+            return f"variants.{name}: expected a mapping with metrics and window mappings"
+        for metric, value in variant.get("metrics", {}).items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                return f"variants.{name}.metrics.{metric}: expected a finite number, got {value!r}"
+    return None
+
+
 def read_run(folder: Path) -> dict:
     """A run folder written by `write_results`: {"folder", "summary"}; ResultsError if it is not one."""
     folder = Path(folder)
@@ -316,6 +356,9 @@ def read_run(folder: Path) -> dict:
         raise ResultsError(f"{summary_path}: not a readable summary ({exc})") from None
     if not isinstance(summary, dict) or not isinstance(summary.get("variants"), dict) or "scenario" not in summary:
         raise ResultsError(f"{summary_path}: not a cosim summary (no scenario or variants)")
+    problem = _summary_problem(summary)
+    if problem:  # a hand-edited summary: one line naming the key, not an internal error in the report
+        raise ResultsError(f"{summary_path}: {problem}")
     series = timeseries_path(folder)
     if not series.is_file():
         raise ResultsError(f"{folder}: no timeseries.csv beside summary.json")
