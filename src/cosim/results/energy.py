@@ -12,8 +12,8 @@ sum over flows of int |P| dt plus sum over stores of their total variation [J]. 
 correct run is the error of the quadrature plus the solver's; the bound (`balance_bound`) is derived
 from both (docs/energy.md), and a run over it is marked incomplete.
 
-Quadrature: composite Simpson (scipy.integrate.simpson's formula, `simpson`, non-uniform samples
-allowed), O(h^4). Its error on the net power is estimated by Richardson's comparison with Simpson on every other sample
+Quadrature: composite Simpson (scipy.integrate.simpson's formula, `simpson`, non-uniform samples allowed),
+O(h^4). Its error on the net power is estimated by Richardson's comparison with Simpson on every other sample
 (S_h - S_2h = 15 E_h for an O(h^4) rule); the bound takes |S_h - S_2h|, 15 times that estimate.
 Units: J, W, s.
 """
