@@ -43,6 +43,22 @@ mechanism:
   slider: {mass: 1 kg}
 """
 
+#: the rest of a two-variant Table 3.1 scenario after MECHANISM_YAML: the 1250 N/m spring, 25 rad/s, and its
+#: conventional (spring removed) and resonance variants
+TWO_VARIANTS_YAML = """\
+spring: {stiffness: 1250 N/m, preload: auto}
+drive: {type: constant-speed, speed: 25 rad/s}
+simulation: {cycles: 2}
+variants:
+  conventional: {spring: null}
+  resonance: {}
+"""
+
+
+def two_variant_scenario(name: str) -> str:
+    """The text of a small two-variant scenario named `name` (the bad-input and file tests' GOOD)."""
+    return f"name: {name}\n" + MECHANISM_YAML + TWO_VARIANTS_YAML
+
 
 def bounce_times(n: int, h0: float = 2.0, e: float = 0.7, g: float = 9.81) -> list[float]:
     """The first n bounce times of a ball dropped from h0: t1 = sqrt(2 h0 / g), t(k+1) = t(k) + 2 e^k t1."""

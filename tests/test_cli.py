@@ -1,21 +1,13 @@
 """`cosim run`: outputs, atomic writes, and one-line errors with exit code 2 for bad scenario files."""
 
 import json
-import textwrap
 
 import numpy as np
 import pytest
 
-from conftest import MECHANISM_YAML, SCENARIOS, read_timeseries, run_cli, run_cli_process
+from conftest import SCENARIOS, read_timeseries, run_cli, run_cli_process, two_variant_scenario
 
-GOOD = "name: cli-check\n" + MECHANISM_YAML + textwrap.dedent("""\
-    spring: {stiffness: 1250 N/m, preload: auto}
-    drive: {type: constant-speed, speed: 25 rad/s}
-    simulation: {cycles: 2}
-    variants:
-      conventional: {spring: null}
-      resonance: {}
-    """)
+GOOD = two_variant_scenario("cli-check")
 
 
 def write(tmp_path, text, name="scenario.yaml"):

@@ -12,16 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from conftest import MECHANISM_YAML, ROOT, run_cli
+from conftest import MECHANISM_YAML, ROOT, run_cli, two_variant_scenario
 
-GOOD = "name: guarded\n" + MECHANISM_YAML + textwrap.dedent("""\
-    spring: {stiffness: 1250 N/m, preload: auto}
-    drive: {type: constant-speed, speed: 25 rad/s}
-    simulation: {cycles: 2}
-    variants:
-      conventional: {spring: null}
-      resonance: {}
-    """)
+GOOD = two_variant_scenario("guarded")
 SPLINE = "angle_deg,force_N\n0,1\n90,2\n180,1\n270,0\n"
 
 

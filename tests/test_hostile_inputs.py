@@ -10,16 +10,9 @@ import zipfile
 
 import pytest
 
-from conftest import MECHANISM_YAML, ROOT, SCENARIOS, run_cli
+from conftest import MECHANISM_YAML, ROOT, SCENARIOS, run_cli, two_variant_scenario
 
-GOOD = "name: hostile\n" + MECHANISM_YAML + textwrap.dedent("""\
-    spring: {stiffness: 1250 N/m, preload: auto}
-    drive: {type: constant-speed, speed: 25 rad/s}
-    simulation: {cycles: 2}
-    variants:
-      conventional: {spring: null}
-      resonance: {}
-    """)
+GOOD = two_variant_scenario("hostile")
 MOTOR = "name: hostile-motor\n" + MECHANISM_YAML + textwrap.dedent(f"""\
     fmus:
       motor: {{path: {ROOT / "fmus/DCShuntMotor.fmu"}}}

@@ -4,20 +4,12 @@ behind. Each case asserts its class: a wrong number is never reported as complet
 half-written, and bad input is one line with exit 2 naming the file or option, the key and what is expected."""
 
 import json
-import textwrap
 
 import pytest
 
-from conftest import MECHANISM_YAML, SCENARIOS, run_cli
+from conftest import SCENARIOS, run_cli, two_variant_scenario
 
-GOOD = "name: offpath\n" + MECHANISM_YAML + textwrap.dedent("""\
-    spring: {stiffness: 1250 N/m, preload: auto}
-    drive: {type: constant-speed, speed: 25 rad/s}
-    simulation: {cycles: 2}
-    variants:
-      conventional: {spring: null}
-      resonance: {}
-    """)
+GOOD = two_variant_scenario("offpath")
 YOKE = str(SCENARIOS / "chapter3/table-3.1-scotch-yoke.yaml")
 TABLE_2_3 = str(SCENARIOS / "chapter2/table-2.3-optimal-speed-slider-crank.yaml")
 
