@@ -157,7 +157,24 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
         "window": {"start_time": float(t[0]), "end_time": float(t[-1]), "samples": len(t)},
         "largest_interval": {"start_time": float(t[worst]), "end_time": float(t[min(worst + 1, len(t) - 1)]),
                              "imbalance": float(local[worst]) if len(local) else 0.0},
+        "power_profile": power_profile(t, {"drive": books.drive[sl], "load": books.load[sl],
+                                           **{k: v[sl] for k, v in books.dissipation.items()},
+                                           **{b.name: b.power[sl] for b in books.bonds}}),
     }
+
+
+#: the most samples of a window `power_profile` keeps (every k-th recorded sample, the window's last kept)
+PROFILE_SAMPLES = 181
+
+
+def power_profile(t: np.ndarray, flows: dict[str, np.ndarray], most: int = PROFILE_SAMPLES) -> dict:
+    """The power through each of the books' flows over the window, for a plot [W]: `time` from the window's
+    start [s] and `power` {flow: W} (drive in, the load, each friction joint and damping, each FMU bond: into
+    the FMU), at every k-th recorded sample (at most `most`, the last one always): the books' own series,
+    not integrated or recomputed (the figures of the books are integrals of the full series)."""
+    keep = np.unique(np.append(np.arange(0, len(t), max(1, -(-len(t) // (most - 1)))), len(t) - 1)) if len(t) else []
+    return {"time": [float(x) for x in t[keep] - t[0]],
+            "power": {k: [float(x) for x in np.asarray(v)[keep]] for k, v in flows.items()}}
 
 
 def balance_failure(energy: dict) -> str | None:
@@ -240,3 +257,85 @@ def fmu_bonds(time: np.ndarray, series: dict[str, np.ndarray], bonds: dict[str, 
     period = float(t[-1] - t[0]) if len(t) > 1 else 0.0
     return {name: _bond_figures(t, sign * series[effort][sl] * series[flow][sl], period) | {
         "effort": effort, "flow": flow, "sign": sign} for name, (effort, flow, sign) in bonds.items()}
+
+
+@dataclass(frozen=True)
+class SavingRow:
+    """One row of `saving_table`: a term of the books of two runs [J] and the saving in it (conventional
+    less resonance; positive: the resonance setup has less of it). `group`: "sink" (a friction joint,
+    damping, the load, an FMU bond: what the drive pays for), "store" (a kinetic or potential energy
+    change over the window, about 0 over a revolution at constant speed), "residual" (the balance's),
+    "drive" (the drive's work: the sum of the rows above it), "motor" (a DC motor's electrical books:
+    electrical work = shaft work + drag + copper + refused, and its residual), "outside" (an FMU-FMU bond:
+    outside the mechanism's balance, not summed)."""
+
+    term: str
+    group: str
+    conventional: float
+    resonance: float
+
+    @property
+    def saving(self) -> float:
+        return self.conventional - self.resonance
+
+
+def _energy_of(run) -> dict:
+    """A run's books: a Run's `energy`, a summary.json variant's `energy`, or the books themselves."""
+    energy = getattr(run, "energy", None) if not isinstance(run, dict) else run.get("energy", run)
+    if not isinstance(energy, dict) or "drive_work" not in energy:
+        raise ValueError("saving_table: a run without energy books (no full last revolution)")
+    return energy
+
+
+def _terms(energy: dict) -> dict[tuple[str, str], float]:
+    """Every term of one run's books as {(group, term): J}, sinks positive (docs/energy.md)."""
+    out = {("sink", f"dissipated {k}"): v for k, v in energy["dissipated"].items()}
+    out[("sink", "load_work")] = energy["load_work"]
+    out |= {("sink", f"bond {k}"): b["work"] for k, b in energy["bonds"].items()}
+    out |= {("store", f"kinetic {k}"): v for k, v in energy["kinetic_energy_change"].items()}
+    out |= {("store", f"potential {k}"): v for k, v in energy["potential_energy_change"].items()}
+    out[("residual", "residual")] = energy["residual"]
+    out[("drive", "drive_work")] = energy["drive_work"]
+    motor = energy.get("motor")
+    if motor:
+        out |= {("motor", f"motor {k}"): motor[k] for k in ("shaft_work", "drag_loss", "copper_loss", "refused",
+                                                             "residual", "electrical_work")}
+    out |= {("outside", f"fmu_bond {k}"): b["work"] for k, b in (energy.get("fmu_bonds") or {}).items()}
+    return out
+
+
+#: the order of the groups in a saving table: what sums to the drive's work, then the drive, the motor, the rest
+GROUP_ORDER = ("sink", "store", "residual", "drive", "motor", "outside")
+
+
+def saving_table(conventional, resonance) -> list[SavingRow]:
+    """The saving in drive work explained, term by term (issue 38 item 4): per term of the books of a
+    conventional and a resonance run (each a Run, a summary.json variant or its `energy` mapping) its
+    value in each [J] and the saving (conventional less resonance). A term one run has and the other not
+    is 0 in that one. The sink, store and residual rows' savings sum to the drive_work row's (the books'
+    definition of the residual; `saving_check` says by how much it misses, the round-off of the sums);
+    a motor's rows sum to its electrical work likewise. Nothing is recomputed: every value is the books'."""
+    a, b = _terms(_energy_of(conventional)), _terms(_energy_of(resonance))
+    keys = list(dict.fromkeys([*a, *b]))
+    keys.sort(key=lambda k: GROUP_ORDER.index(k[0]))
+    return [SavingRow(term, group, a.get((group, term), 0.0), b.get((group, term), 0.0)) for group, term in keys]
+
+
+def saving_check(rows: list[SavingRow]) -> dict[str, float]:
+    """How well a saving table adds up [J]: `drive_saving` (the drive_work row's), `explained` (the sum of
+    the sink and store rows' savings), `residual_saving` (the residual row's) and `miss` (drive_saving less
+    explained less residual_saving: round-off, about 1e-16 of the terms)."""
+    drive = sum(r.saving for r in rows if r.group == "drive")
+    explained = sum(r.saving for r in rows if r.group in ("sink", "store"))
+    residual = sum(r.saving for r in rows if r.group == "residual")
+    return {"drive_saving": drive, "explained": explained, "residual_saving": residual,
+            "miss": drive - explained - residual}
+
+
+def pairs(variants) -> list[tuple[str, str]]:
+    """The (conventional, resonance) pairs among variant names: a name with `conventional` in it and the one
+    with `resonance` in its place (conventional/resonance, b-conventional/b-resonance,
+    conventional-punching/resonance-punching)."""
+    names = list(variants)
+    return [(n, n.replace("conventional", "resonance")) for n in names
+            if "conventional" in n and n.replace("conventional", "resonance") in names]

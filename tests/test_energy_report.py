@@ -1,0 +1,71 @@
+"""The saving explained (issue 38 items 4 and 5): the table of each sink, conventional against
+resonance, whose differences add up to the saving in drive work, checked against an independent
+computation from the recorded series; and the report's energy-flow diagrams and power plots."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cosim
+from cosim.results.energy import pairs, saving_check, saving_table
+
+ROOT = Path(__file__).resolve().parents[1]
+CH3 = ROOT / "scenarios" / "chapter3"
+
+
+def _work(run, power) -> float:
+    """int power dt over the run's window by the trapezoid (not the books' Simpson) [J]."""
+    sl = slice(run.window.start, run.window.stop + 1)
+    return float(np.trapezoid(power[sl], run.series["time"][sl]))
+
+
+def test_table_3_1_saving_is_zero_without_losses():
+    """Table 3.1 at zero losses: neither setup does net work over a revolution, so the saving is ~0, and
+    the table has no sink (nothing dissipated, no load, no bond); the stores come back."""
+    s = cosim.load(CH3 / "table-3.1-slider-crank.yaml")
+    conventional, resonance = s.run("conventional"), s.run("resonance")
+    rows = saving_table(conventional, resonance)
+    check = saving_check(rows)
+    throughput = conventional.energy["throughput"]
+    assert abs(check["drive_saving"]) <= 1e-9 * throughput
+    assert [r.term for r in rows if r.group == "sink"] == ["load_work"] and rows[0].conventional == 0.0
+    assert all(abs(r.saving) <= 1e-9 * throughput for r in rows if r.group == "store")
+    # independently, the drive's work torque x speed over the window: zero for both
+    for run in (conventional, resonance):
+        assert abs(_work(run, run.series["torque"] * run.series["crank_speed"])) <= 1e-9 * throughput
+
+
+def test_table_3_4_saving_adds_up_and_matches_the_series():
+    """Table 3.4 d (joint friction and slider damping): the sinks' savings plus the stores' and the residual's
+    add up to the saving in drive work to round-off; the resonance saves in friction (smaller joint forces),
+    not in damping (the same slider motion); and the saving agrees with the trapezoid of the recorded drive
+    power (torque x speed) and of the losses (power_loss: friction and damping) to the quadrature's size."""
+    s = cosim.load(CH3 / "table-3.4-slider-crank.yaml")
+    conventional, resonance = s.run("d-conventional"), s.run("d-resonance")
+    rows = saving_table(conventional, resonance)
+    by = {r.term: r for r in rows}
+    check = saving_check(rows)
+    assert abs(check["miss"]) <= 1e-12 * conventional.energy["throughput"]
+    assert by["residual"].conventional == conventional.energy["residual"]
+    assert by["drive_work"].saving == conventional.energy["drive_work"] - resonance.energy["drive_work"]
+    assert by["drive_work"].saving > 0.3  # J per revolution, about a third of the conventional's 3.04 J
+    assert by["dissipated damping"].saving == pytest.approx(0.0, abs=1e-9)
+    friction = sum(r.saving for r in rows if r.term.startswith("dissipated friction_"))
+    assert friction == pytest.approx(by["drive_work"].saving, rel=1e-9)
+    # independent: the trapezoid of the recorded series (output step 1/360 rev: a relative 1e-4 of the work)
+    drive = [_work(r, r.series["torque"] * r.series["crank_speed"]) for r in (conventional, resonance)]
+    losses = [_work(r, r.series["power_loss"]) for r in (conventional, resonance)]
+    assert drive[0] - drive[1] == pytest.approx(check["drive_saving"], rel=1e-3)
+    assert losses[0] - losses[1] == pytest.approx(check["explained"], rel=1e-3)
+    assert drive[0] - drive[1] == pytest.approx(losses[0] - losses[1], rel=1e-3)
+
+
+def test_pairs_and_a_run_without_books():
+    assert pairs(["conventional", "resonance", "b-conventional", "b-resonance", "x-conventional"]) == [
+        ("conventional", "resonance"), ("b-conventional", "b-resonance")]
+    assert pairs(["conventional-punching", "resonance-punching"]) == [("conventional-punching", "resonance-punching")]
+    with pytest.raises(ValueError, match="without energy books"):
+        saving_table({"metrics": {}}, {"metrics": {}})
