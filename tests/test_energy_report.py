@@ -69,3 +69,32 @@ def test_pairs_and_a_run_without_books():
     assert pairs(["conventional-punching", "resonance-punching"]) == [("conventional-punching", "resonance-punching")]
     with pytest.raises(ValueError, match="without energy books"):
         saving_table({"metrics": {}}, {"metrics": {}})
+
+
+def test_the_report_shows_the_saving_explained_with_figures_that_decode(tmp_path, scenario_output):
+    """`cosim report` of Tables 3.1 and 3.4: per conventional/resonance pair a folded energy section, its table
+    the books' (the residual row shown) and its figure (Sankey diagrams, power through each flow) decoding;
+    report.md the same."""
+    import json
+    import re
+
+    import matplotlib.image
+
+    from cosim.report.html import build_report
+    folders = [scenario_output("chapter3/table-3.1-slider-crank.yaml"), scenario_output("chapter3/table-3.4-slider-crank.yaml")]
+    build_report(folders, tmp_path / "report")
+    page = (tmp_path / "report" / "index.html").read_text()
+    md = (tmp_path / "report" / "report.md").read_text()
+    names = ["table-3.1-slider-crank-energy-conventional.png"] + [
+        f"table-3.4-slider-crank-energy-{p}-conventional.png" for p in "abcd"]
+    for name in names:
+        assert f'src="{name}"' in page and f"({name})" in md
+        image = matplotlib.image.imread(tmp_path / "report" / name)
+        assert image.shape[0] > 300 and image.shape[1] > 600
+    assert page.count("<b>Energy</b>: the saving in drive work explained") == 2  # one per run section, folded
+    summary = json.loads((folders[1] / "summary.json").read_text())
+    rows = saving_table(summary["variants"]["d-conventional"], summary["variants"]["d-resonance"])
+    saving = next(r for r in rows if r.term == "drive_work").saving
+    assert f"the drive saves {saving:.6g} J per revolution" in page
+    line = re.search(r"\| balance residual \| residual \| ([^|]+) \|", md)
+    assert line is not None

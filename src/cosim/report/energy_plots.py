@@ -30,7 +30,17 @@ GROUP_NAMES = {"sink": "sink", "store": "store change", "residual": "balance res
 
 def energy_pairs(energies: dict[str, dict | None]) -> list[tuple[str, str]]:
     """The (conventional, resonance) variant pairs of a scenario whose books both runs have."""
-    return [(c, r) for c, r in pairs(energies) if energies.get(c) and energies.get(r)]
+    return [(c, r) for c, r in pairs(energies) if _usable(energies.get(c)) and _usable(energies.get(r))]
+
+
+def _usable(energy) -> bool:
+    """Books of the form results.energy writes (a summary.json is read, never trusted: one without books, or
+    with books of another form, has no energy section)."""
+    numbers = ("drive_work", "load_work", "residual", "throughput")
+    maps = ("dissipated", "kinetic_energy_change", "potential_energy_change", "swing", "bonds")
+    return (isinstance(energy, dict) and all(isinstance(energy.get(k), (int, float)) for k in numbers)
+            and all(isinstance(energy.get(k), dict) for k in maps)
+            and all(isinstance(b, dict) and isinstance(b.get("work"), (int, float)) for b in energy["bonds"].values()))
 
 
 def _sankey_flows(energy: dict) -> list[tuple[str, float]]:
@@ -85,7 +95,12 @@ def _sankey(ax, variant: str, energy: dict, scale: float) -> None:
 
 def _power(ax, variant: str, energy: dict) -> None:
     """The power through each flow of one variant over the revolution [W] (the books' power_profile)."""
-    profile = energy["power_profile"]
+    profile = energy.get("power_profile")
+    if not isinstance(profile, dict) or not isinstance(profile.get("power"), dict):
+        ax.set_axis_off()
+        ax.text(0.5, 0.5, f"{variant}: no power profile in its summary.json (written before cosim recorded one)",
+                ha="center", va="center", fontsize=8, transform=ax.transAxes)
+        return
     others = iter(FLOW_COLOURS * (1 + len(profile["power"]) // len(FLOW_COLOURS)))
     for flow, power in profile["power"].items():
         c = colour(variant) if flow == "drive" else next(others)  # the same flow the same colour in both panels
@@ -131,31 +146,21 @@ def _check_line(conventional: str, resonance: str, rows: list[SavingRow]) -> str
             f"(sum missed by {c['miss']:.2g} J).")
 
 
-def saving_markdown(scenario: str, energies: dict[str, dict | None], out: Path) -> list[str]:
-    """Markdown lines: per conventional/resonance pair its saving table, the check it adds up and its figure
-    (written into `out`); [] for a scenario without such a pair."""
-    lines = []
+def saving_sections(scenario: str, energies: dict[str, dict | None], out: Path) -> tuple[list[str], str]:
+    """Per conventional/resonance pair of a scenario's variants (`energies`: variant -> its books or None) its
+    saving table, the check that it adds up and its figure (written into `out`): as Markdown lines and as
+    HTML; ([], '') for a scenario without such a pair."""
+    md, parts = [], []
     for c, r in energy_pairs(energies):
         rows = saving_table(energies[c], energies[r])
         figure = pair_figure(scenario, c, r, energies, out)
-        lines += [f"### {scenario}: the saving explained, {c} against {r}", "", _check_line(c, r, rows), "",
-                  "| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD),
-                  *("| " + " | ".join(cells) + " |" for cells in _rows_shown(rows)), "",
-                  f"![{scenario}: energy flows]({figure})", ""]
-    return lines
-
-
-def saving_html(scenario: str, energies: dict[str, dict | None], out: Path, figures: dict[tuple[str, str], str]) -> str:
-    """HTML: per conventional/resonance pair its saving table, the check and its figure (`figures`, drawn by
-    `saving_markdown`); '' for a scenario without such a pair."""
-    parts = []
-    for c, r in energy_pairs(energies):
-        rows = saving_table(energies[c], energies[r])
+        md += [f"### {scenario}: the saving explained, {c} against {r}", "", _check_line(c, r, rows), "",
+               "| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD),
+               *("| " + " | ".join(cells) + " |" for cells in _rows_shown(rows)), "",
+               f"![{scenario}: energy flows of {c} and {r}]({figure})", ""]
         table = ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in HEAD) + "</tr>"
                  + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in cells) + "</tr>"
                            for cells in _rows_shown(rows)) + "</table>")
-        image = figures.get((c, r))
-        parts.append(f"<p>{html.escape(_check_line(c, r, rows))}</p>{table}"
-                     + (f'<img src="{html.escape(image)}" alt="{html.escape(scenario)}: energy flows of '
-                        f'{html.escape(c)} and {html.escape(r)}">' if image else ""))
-    return "\n".join(parts)
+        parts.append(f"<p>{html.escape(_check_line(c, r, rows))}</p>{table}<img src=\"{html.escape(figure)}\" "
+                     f"alt=\"{html.escape(scenario)}: energy flows of {html.escape(c)} and {html.escape(r)}\">")
+    return md, "\n".join(parts)

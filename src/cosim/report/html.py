@@ -27,6 +27,7 @@ import numpy as np
 from ..errors import ResultsError
 from ..plotting import colour, plt, save
 from ..results.files import atomic_write_text, open_timeseries, read_run, safe_file_name, staged_files
+from .energy_plots import saving_sections
 from .pages import git_commit
 from .published import (VERDICTS, Row, counts, distinct, fit_record, html_table, markdown_table, published_rows,
                         row_key, shown)
@@ -329,6 +330,12 @@ def _write_report(runs: list[dict], out: Path, stage: Path, previous: dict[str, 
             body.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in shown_cells) + "</tr>")
         body.append("</table>")
         md.append("")
+        energy_md, energy_html = saving_sections(name, {v: d.get("energy") for v, d in summary["variants"].items()},
+                                                 stage)
+        if energy_html:
+            md += energy_md
+            body.append(_details("<b>Energy</b>: the saving in drive work explained, sink by sink; energy-flow "
+                                 "diagrams and the power through each flow", energy_html))
         all_rows += rows
         if rows:
             md += markdown_table(rows, previous) + [""]
