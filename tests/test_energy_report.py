@@ -95,6 +95,6 @@ def test_the_report_shows_the_saving_explained_with_figures_that_decode(tmp_path
     summary = json.loads((folders[1] / "summary.json").read_text())
     rows = saving_table(summary["variants"]["d-conventional"], summary["variants"]["d-resonance"])
     saving = next(r for r in rows if r.term == "drive_work").saving
-    assert f"the drive saves {saving:.6g} J per revolution" in page
+    assert f"the drive saves {saving:.6g} J per revolution" in page and "the drive saves 0 (&lt; " in page
     line = re.search(r"\| balance residual \| residual \| ([^|]+) \|", md)
     assert line is not None

@@ -13,6 +13,7 @@ from pathlib import Path
 from ..plotting import colour, plt, save
 from ..results.energy import SavingRow, pairs, saving_check, saving_table
 from ..results.files import safe_file_name
+from .published import shown
 
 #: a flow smaller than this share of the largest is drawn in the diagram's "other" arrow (its sum)
 SMALL_FLOW = 0.01
@@ -72,7 +73,8 @@ def _sankey(ax, variant: str, energy: dict, scale: float) -> None:
     largest = max(abs(v) for _, v in flows)
     if largest <= NO_FLOW * energy["throughput"]:
         swing = ", ".join(f"{k} {v:.3g} J" for k, v in energy["swing"].items() if v > NO_FLOW * energy["throughput"])
-        ax.text(0.5, 0.5, f"no net energy flow: drive work {energy['drive_work']:.2g} J\n(the energy swings between"
+        work = shown(energy["drive_work"], energy["throughput"], "{:.2g}")
+        ax.text(0.5, 0.5, f"no net energy flow: drive work {work} J\n(the energy swings between"
                 f" the stores:\n{swing})", ha="center", va="center", fontsize=8, wrap=True, transform=ax.transAxes)
         return
     outputs = [i for i, (_, v) in enumerate(flows) if v < 0]
@@ -130,20 +132,23 @@ def pair_figure(scenario: str, conventional: str, resonance: str, energies: dict
     return save(fig, out / name, dpi=FIGURE_DPI, tight=False)
 
 
-def _rows_shown(rows: list[SavingRow]) -> list[list[str]]:
+def _rows_shown(rows: list[SavingRow], scale: float) -> list[list[str]]:
+    """The rows' cells, each value in J to 6 digits, or 0 with the noise floor when it is round-off at `scale`
+    (the pair's throughput: report.published.shown)."""
     def j(x: float) -> str:
-        return f"{x:.6g}"
+        return shown(x, scale, "{:.6g}")
     return [[GROUP_NAMES[r.group], r.term, j(r.conventional), j(r.resonance), j(r.saving)] for r in rows]
 
 
 HEAD = ["", "term", "conventional [J]", "resonance [J]", "saving [J]"]
 
 
-def _check_line(conventional: str, resonance: str, rows: list[SavingRow]) -> str:
-    c = saving_check(rows)
-    return (f"{conventional} against {resonance}: the drive saves {c['drive_saving']:.6g} J per revolution; the sinks "
-            f"and stores explain {c['explained']:.6g} J, the balance residuals {c['residual_saving']:.3g} J "
-            f"(sum missed by {c['miss']:.2g} J).")
+def _check_line(conventional: str, resonance: str, rows: list[SavingRow], scale: float) -> str:
+    """The saving and what explains it, in a sentence (values as `_rows_shown`)."""
+    c = {k: shown(v, scale, "{:.6g}") for k, v in saving_check(rows).items()}
+    return (f"{conventional} against {resonance}: the drive saves {c['drive_saving']} J per revolution; the sinks "
+            f"and stores explain {c['explained']} J, the balance residuals {c['residual_saving']} J (the sum misses "
+            f"by {c['miss']} J).")
 
 
 def saving_sections(scenario: str, energies: dict[str, dict | None], out: Path) -> tuple[list[str], str]:
@@ -153,14 +158,15 @@ def saving_sections(scenario: str, energies: dict[str, dict | None], out: Path) 
     md, parts = [], []
     for c, r in energy_pairs(energies):
         rows = saving_table(energies[c], energies[r])
+        scale = max(energies[c]["throughput"], energies[r]["throughput"])
         figure = pair_figure(scenario, c, r, energies, out)
-        md += [f"### {scenario}: the saving explained, {c} against {r}", "", _check_line(c, r, rows), "",
+        md += [f"### {scenario}: the saving explained, {c} against {r}", "", _check_line(c, r, rows, scale), "",
                "| " + " | ".join(HEAD) + " |", "|" + " --- |" * len(HEAD),
-               *("| " + " | ".join(cells) + " |" for cells in _rows_shown(rows)), "",
+               *("| " + " | ".join(cells) + " |" for cells in _rows_shown(rows, scale)), "",
                f"![{scenario}: energy flows of {c} and {r}]({figure})", ""]
         table = ("<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in HEAD) + "</tr>"
                  + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in cells) + "</tr>"
-                           for cells in _rows_shown(rows)) + "</table>")
-        parts.append(f"<p>{html.escape(_check_line(c, r, rows))}</p>{table}<img src=\"{html.escape(figure)}\" "
+                           for cells in _rows_shown(rows, scale)) + "</table>")
+        parts.append(f"<p>{html.escape(_check_line(c, r, rows, scale))}</p>{table}<img src=\"{html.escape(figure)}\" "
                      f"alt=\"{html.escape(scenario)}: energy flows of {html.escape(c)} and {html.escape(r)}\">")
     return md, "\n".join(parts)
