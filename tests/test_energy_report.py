@@ -67,6 +67,7 @@ def test_pairs_and_a_run_without_books():
     assert pairs(["conventional", "resonance", "b-conventional", "b-resonance", "x-conventional"]) == [
         ("conventional", "resonance"), ("b-conventional", "b-resonance")]
     assert pairs(["conventional-punching", "resonance-punching"]) == [("conventional-punching", "resonance-punching")]
+    assert pairs(["1bar-conventional", "1bar-spring", "0bar-conventional"]) == [("1bar-conventional", "1bar-spring")]
     with pytest.raises(ValueError, match="without energy books"):
         saving_table({"metrics": {}}, {"metrics": {}})
 

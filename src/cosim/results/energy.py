@@ -334,8 +334,13 @@ def saving_check(rows: list[SavingRow]) -> dict[str, float]:
 
 def pairs(variants) -> list[tuple[str, str]]:
     """The (conventional, resonance) pairs among variant names: a name with `conventional` in it and the one
-    with `resonance` in its place (conventional/resonance, b-conventional/b-resonance,
-    conventional-punching/resonance-punching)."""
+    with `resonance` (else `spring`) in its place (conventional/resonance, b-conventional/b-resonance,
+    conventional-punching/resonance-punching, 1bar-126.4-conventional/1bar-126.4-spring)."""
     names = list(variants)
-    return [(n, n.replace("conventional", "resonance")) for n in names
-            if "conventional" in n and n.replace("conventional", "resonance") in names]
+    out = []
+    for n in (n for n in names if "conventional" in n):
+        other = next((n.replace("conventional", w) for w in ("resonance", "spring")
+                      if n.replace("conventional", w) in names), None)
+        if other:
+            out.append((n, other))
+    return out

@@ -76,6 +76,22 @@ def run_scenario(folder: Path, name: str, progress: bool) -> dict[str, Run]:
     return cached_runs(load_scenario(folder / f"{name}.yaml"), progress=progress)[0]
 
 
+def energy_section(folder: Path, names: list[str], out: Path, progress: bool) -> list[str]:
+    """Markdown of the section 'Where the drive's energy goes': per scenario folder/<name>.yaml with a
+    conventional and a resonance variant, the saving in drive work explained sink by sink and each variant's
+    energy-flow diagram and power through each flow (report.energy_plots; figures into `out`)."""
+    from ..energy_plots import saving_sections
+    md = []
+    for name in names:
+        runs = run_scenario(folder, name, progress)
+        md += saving_sections(name, {v: r.energy for v, r in runs.items()}, out)[0]
+    return ["## Where the drive's energy goes", "",
+            "From each run's energy books over its last revolution (docs/energy.md): per sink, the conventional "
+            "setup's energy against the resonance setup's, and the saving; the sinks' and stores' savings and the "
+            "balance residuals' add up to the saving in drive work. Each figure: the energy-flow diagrams (the "
+            "drive's work in, each sink out, one scale) over the power through each flow.", "", *md] if md else []
+
+
 def last_cycle(r: Run, key: str) -> tuple[np.ndarray, np.ndarray]:
     """Crank angle [deg from the window start] and `key` over the last full revolution."""
     w = r.window

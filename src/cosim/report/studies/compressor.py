@@ -18,7 +18,7 @@ from ...plotting import VARIANT_COLOURS
 from ...analysis.sweep import SweepSetup, parse_values, run_points
 from ...analysis.tune import tune
 from ..pages import write_study_page
-from .common import (Checks, StudyReport, last_cycle, load_scenario_published, per_revolution, plt, run_scenario, save,
+from .common import (Checks, StudyReport, energy_section, last_cycle, load_scenario_published, per_revolution, plt, run_scenario, save,
                      scenarios_dir)
 
 BAR, P_AMB = 1e5, 1.013e5
@@ -445,6 +445,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
 
     md += _gas_properties_section(build_up, exports)
     md += _valve_forms_section(progress)
+    md += energy_section(SCENARIOS, ["fig-5.4-5.6-torque-speed", "section-5.1.3-vfd-ramp"], out, progress)
     md += checks.table()
     md += ["## Interpretations and deviations", "",
            "* Dead volume: Table 5.1's 0.62 L exceeds the swept volume (0.283 L); the cylinder could then reach only"

@@ -15,7 +15,7 @@ import numpy as np
 
 from ...plotting import colour
 from ..pages import write_study_page
-from .common import Checks, StudyReport, per_revolution, plt, run_scenario, save, scenarios_dir
+from .common import Checks, StudyReport, energy_section, per_revolution, plt, run_scenario, save, scenarios_dir
 
 TITLE = "Multi-slider machines (Section 3.10, Fig. 3.26)"
 SCENARIOS = scenarios_dir("multi_slider")
@@ -114,6 +114,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
     md += fig_3_26(pyplot, out, checks, progress)
     lines, _ = compressor(progress)
     md += lines
+    md += energy_section(SCENARIOS, ["compressor-two-cylinder"], out, progress)
     md += checks.table()
     path = write_study_page(out, md, TITLE, time.perf_counter() - started)
     return checks.report(path)

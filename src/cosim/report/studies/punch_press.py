@@ -13,7 +13,7 @@ import numpy as np
 
 from ...plotting import colour
 from ..pages import write_study_page
-from .common import Checks, StudyReport, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
+from .common import Checks, StudyReport, energy_section, last_cycle, per_revolution, plt, run_scenario, save, scenarios_dir
 
 TITLE = "Punch press study (Section 5.2)"
 SCENARIOS = scenarios_dir("punch_press")
@@ -267,6 +267,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
            "makes, conventional minus resonance:", "",
            "| load | measured saving (mean per phase) | cosim | verdict |", "| --- | --- | --- | --- |",
            *[f"| {r.variant} | {r.published:.1f} W | {r.simulated:.2f} W | {r.verdict} |" for r in savings], ""]
+    md += energy_section(SCENARIOS, ["table-5.8-punching", "table-5.9-servo"], out, progress)
     md += checks.table()
     md += ["## Assumptions", "",
            "* Gravity along the slider axis towards the crank, crank centre of mass 4.5 mm from the axis, rod inertia"
