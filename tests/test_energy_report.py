@@ -99,3 +99,20 @@ def test_the_report_shows_the_saving_explained_with_figures_that_decode(tmp_path
     assert f"the drive saves {saving:.6g} J per revolution" in page and "the drive saves 0 (&lt; " in page
     line = re.search(r"\| balance residual \| residual \| ([^|]+) \|", md)
     assert line is not None
+
+
+def test_the_power_profile_is_the_recorded_power_at_recorded_samples():
+    """The books' power_profile (the power plot's data): at most 361 of the window's recorded samples, its
+    first and last among them, each flow's value there the recorded one (drive: torque x speed; friction and
+    damping together: power_loss)."""
+    run = cosim.load(CH3 / "table-3.4-slider-crank.yaml").run("d-conventional")
+    profile = run.energy["power_profile"]
+    sl = slice(run.window.start, run.window.stop + 1)
+    t = run.series["time"][sl] - run.series["time"][run.window.start]
+    assert len(profile["time"]) <= 361 and profile["time"][0] == 0.0 and profile["time"][-1] == t[-1]
+    at = np.searchsorted(t, profile["time"])
+    assert np.array_equal(t[at], profile["time"])
+    drive = (run.series["torque"] * run.series["crank_speed"])[sl][at]
+    assert np.allclose(profile["power"]["drive"], drive, rtol=1e-12, atol=1e-12 * np.max(np.abs(drive)))
+    losses = sum(np.asarray(v) for k, v in profile["power"].items() if k not in ("drive", "load"))
+    assert np.allclose(losses, run.series["power_loss"][sl][at], rtol=1e-12, atol=1e-12)

@@ -163,8 +163,9 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     }
 
 
-#: the most samples of a window `power_profile` keeps (every k-th recorded sample, the window's last kept)
-PROFILE_SAMPLES = 181
+#: the most samples of a window `power_profile` keeps (every k-th recorded sample, the window's last kept): one per
+#: degree at constant speed
+PROFILE_SAMPLES = 361
 
 
 def power_profile(t: np.ndarray, flows: dict[str, np.ndarray], most: int = PROFILE_SAMPLES) -> dict:
