@@ -116,3 +116,20 @@ def test_the_power_profile_is_the_recorded_power_at_recorded_samples():
     assert np.allclose(profile["power"]["drive"], drive, rtol=1e-12, atol=1e-12 * np.max(np.abs(drive)))
     losses = sum(np.asarray(v) for k, v in profile["power"].items() if k not in ("drive", "load"))
     assert np.allclose(losses, run.series["power_loss"][sl][at], rtol=1e-12, atol=1e-12)
+
+
+def test_an_fmu_on_the_crank_is_the_drive():
+    """A servo or VFD motor FMU drives the crank through the bond crank_torque: its work into the mechanism is a
+    drive row (the bond's work negated), so the saving is the drive's, never '0 saved' because the mechanism's
+    own drive term is 0."""
+    def books(drive, crank, slider):
+        return {"drive_work": drive, "dissipated": {}, "load_work": 0.0, "kinetic_energy_change": {},
+                "potential_energy_change": {}, "residual": drive - crank - slider,
+                "bonds": {"crank_torque": {"work": crank}, "slider_force": {"work": slider}}}
+    rows = saving_table(books(0.0, -25.0, 24.9), books(0.0, -24.0, 23.95))
+    by = {r.term: r for r in rows}
+    assert by["crank_torque in (FMU drive)"].group == "drive" and by["crank_torque in (FMU drive)"].saving == 1.0
+    assert "bond crank_torque" not in by and by["bond slider_force"].group == "sink"
+    check = saving_check(rows)
+    assert check["drive_saving"] == 1.0 and check["explained"] == pytest.approx(0.95)
+    assert check["miss"] == pytest.approx(0.0, abs=1e-14)

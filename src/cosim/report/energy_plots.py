@@ -11,7 +11,7 @@ import html
 from pathlib import Path
 
 from ..plotting import colour, plt, save
-from ..results.energy import SavingRow, pairs, saving_check, saving_table
+from ..results.energy import SavingRow, drives_crank, pairs, saving_check, saving_table
 from ..results.files import safe_file_name
 from .published import shown
 
@@ -50,7 +50,7 @@ def _sankey_flows(energy: dict) -> list[tuple[str, float]]:
     terms = [("drive", energy["drive_work"])]
     terms += [(k, -v) for k, v in energy["dissipated"].items()]
     terms += [("load", -energy["load_work"])] if energy["load_work"] else []
-    terms += [(f"bond {k}", -b["work"]) for k, b in energy["bonds"].items()]
+    terms += [(f"{k} (FMU drive)" if drives_crank(k) else f"bond {k}", -b["work"]) for k, b in energy["bonds"].items()]
     stored = sum(energy["kinetic_energy_change"].values()) + sum(energy["potential_energy_change"].values())
     terms += [("stored", -stored), ("residual", -energy["residual"])]
     largest = max(abs(v) for _, v in terms)

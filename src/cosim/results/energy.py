@@ -266,7 +266,8 @@ class SavingRow:
     less resonance; positive: the resonance setup has less of it). `group`: "sink" (a friction joint,
     damping, the load, an FMU bond: what the drive pays for), "store" (a kinetic or potential energy
     change over the window, about 0 over a revolution at constant speed), "residual" (the balance's),
-    "drive" (the drive's work: the sum of the rows above it), "motor" (a DC motor's electrical books:
+    "drive" (the drive's work, and an FMU's on the crank, `crank_torque in (FMU drive)`: the bond's work
+    negated, the energy it puts in; together the sum of the rows above them), "motor" (a DC motor's electrical books:
     electrical work = shaft work + drag + copper + refused, and its residual), "outside" (an FMU-FMU bond:
     outside the mechanism's balance, not summed)."""
 
@@ -292,17 +293,24 @@ def _terms(energy: dict) -> dict[tuple[str, str], float]:
     """Every term of one run's books as {(group, term): J}, sinks positive (docs/energy.md)."""
     out = {("sink", f"dissipated {k}"): v for k, v in energy["dissipated"].items()}
     out[("sink", "load_work")] = energy["load_work"]
-    out |= {("sink", f"bond {k}"): b["work"] for k, b in energy["bonds"].items()}
+    out |= {("sink", f"bond {k}"): b["work"] for k, b in energy["bonds"].items() if not drives_crank(k)}
     out |= {("store", f"kinetic {k}"): v for k, v in energy["kinetic_energy_change"].items()}
     out |= {("store", f"potential {k}"): v for k, v in energy["potential_energy_change"].items()}
     out[("residual", "residual")] = energy["residual"]
     out[("drive", "drive_work")] = energy["drive_work"]
+    # an FMU that drives the crank (a servo, a motor on a VFD) is the drive: its bond's work into the mechanism
+    out |= {("drive", f"{k} in (FMU drive)"): -b["work"] for k, b in energy["bonds"].items() if drives_crank(k)}
     motor = energy.get("motor")
     if motor:
         out |= {("motor", f"motor {k}"): motor[k] for k in ("shaft_work", "drag_loss", "copper_loss", "refused",
                                                              "residual", "electrical_work")}
     out |= {("outside", f"fmu_bond {k}"): b["work"] for k, b in (energy.get("fmu_bonds") or {}).items()}
     return out
+
+
+def drives_crank(bond: str) -> bool:
+    """An FMU's torque on the crank: the drive's energy (the bond's work out of the mechanism, negated)."""
+    return bond.rpartition(".")[2] == "crank_torque"
 
 
 #: the order of the groups in a saving table: what sums to the drive's work, then the drive, the motor, the rest
@@ -315,7 +323,8 @@ def saving_table(conventional, resonance) -> list[SavingRow]:
     value in each [J] and the saving (conventional less resonance). A term one run has and the other not
     is 0 in that one. The sink, store and residual rows' savings sum to the drive_work row's (the books'
     definition of the residual; `saving_check` says by how much it misses, the round-off of the sums);
-    a motor's rows sum to its electrical work likewise. Nothing is recomputed: every value is the books'."""
+    a motor's rows sum to its electrical work likewise. An FMU driving the crank (a bond `crank_torque`) is a
+    drive row, not a sink: a servo's or a VFD motor's energy is the drive's. Nothing is recomputed: every value is the books'."""
     a, b = _terms(_energy_of(conventional)), _terms(_energy_of(resonance))
     keys = list(dict.fromkeys([*a, *b]))
     keys.sort(key=lambda k: GROUP_ORDER.index(k[0]))
@@ -323,7 +332,7 @@ def saving_table(conventional, resonance) -> list[SavingRow]:
 
 
 def saving_check(rows: list[SavingRow]) -> dict[str, float]:
-    """How well a saving table adds up [J]: `drive_saving` (the drive_work row's), `explained` (the sum of
+    """How well a saving table adds up [J]: `drive_saving` (the drive rows'), `explained` (the sum of
     the sink and store rows' savings), `residual_saving` (the residual row's) and `miss` (drive_saving less
     explained less residual_saving: round-off, about 1e-16 of the terms)."""
     drive = sum(r.saving for r in rows if r.group == "drive")

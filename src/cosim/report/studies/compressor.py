@@ -445,7 +445,7 @@ def build(out: Path, progress: bool = True) -> StudyReport:
 
     md += _gas_properties_section(build_up, exports)
     md += _valve_forms_section(progress)
-    md += energy_section(SCENARIOS, ["fig-5.4-5.6-torque-speed", "section-5.1.3-vfd-ramp"], out, progress)
+    md += energy_section(SCENARIOS, ["section-5.1.3-vfd-ramp"], out, progress)  # Figs. 5.4-5.6: lossless, 0 saved
     md += checks.table()
     md += ["## Interpretations and deviations", "",
            "* Dead volume: Table 5.1's 0.62 L exceeds the swept volume (0.283 L); the cylinder could then reach only"
