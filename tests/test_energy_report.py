@@ -133,3 +133,14 @@ def test_an_fmu_on_the_crank_is_the_drive():
     check = saving_check(rows)
     assert check["drive_saving"] == 1.0 and check["explained"] == pytest.approx(0.95)
     assert check["miss"] == pytest.approx(0.0, abs=1e-14)
+
+
+def test_a_saving_within_the_residuals_is_said_to_be_unresolved():
+    from cosim.report.energy_plots import _check_line
+    def books(drive, residual):
+        return {"drive_work": drive, "dissipated": {"friction_A": drive - residual}, "load_work": 0.0, "bonds": {},
+                "kinetic_energy_change": {}, "potential_energy_change": {}, "residual": residual}
+    small = saving_table(books(10.0, 0.01), books(9.995, -0.01))
+    assert "these books do not resolve it" in _check_line("c", "r", small, 100.0)
+    large = saving_table(books(10.0, 0.01), books(8.0, -0.01))
+    assert "resolve" not in _check_line("c", "r", large, 100.0)

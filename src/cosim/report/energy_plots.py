@@ -13,7 +13,7 @@ from pathlib import Path
 from ..plotting import colour, plt, save
 from ..results.energy import SavingRow, drives_crank, pairs, saving_check, saving_table
 from ..results.files import safe_file_name
-from .published import shown
+from .published import noise_floor, shown
 
 #: a flow smaller than this share of the largest is drawn in the diagram's "other" arrow (its sum)
 SMALL_FLOW = 0.01
@@ -145,10 +145,16 @@ HEAD = ["", "term", "conventional [J]", "resonance [J]", "saving [J]"]
 
 def _check_line(conventional: str, resonance: str, rows: list[SavingRow], scale: float) -> str:
     """The saving and what explains it, in a sentence (values as `_rows_shown`)."""
-    c = {k: shown(v, scale, "{:.6g}") for k, v in saving_check(rows).items()}
-    return (f"{conventional} against {resonance}: the drive saves {c['drive_saving']} J per revolution; the sinks "
+    check = saving_check(rows)
+    c = {k: shown(v, scale, "{:.6g}") for k, v in check.items()}
+    line = (f"{conventional} against {resonance}: the drive saves {c['drive_saving']} J per revolution; the sinks "
             f"and stores explain {c['explained']} J, the balance residuals {c['residual_saving']} J (the sum misses "
             f"by {c['miss']} J).")
+    unresolved = sum(abs(r.conventional) + abs(r.resonance) for r in rows if r.group == "residual")
+    if abs(check["drive_saving"]) > noise_floor(scale) and abs(check["drive_saving"]) <= unresolved:
+        line += (f" The saving is within the two runs' balance residuals together ({unresolved:.3g} J): these books do "
+                 "not resolve it.")
+    return line
 
 
 def saving_sections(scenario: str, energies: dict[str, dict | None], out: Path) -> tuple[list[str], str]:
