@@ -148,7 +148,7 @@ def test_study_report_is_complete(tmp_path):
     table_5_3 = [r for r in study.rows if r.source.startswith("table-5.3-")]
     assert len(table_5_3) == 9  # the study's: 4 resonance speeds, 4 decreases and the text's 1.53 %
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
-    assert len(images) == 4
+    assert len(images) == 4 + 1  # and the energy figure of Section 5.1.3
     for image in images:
         assert (tmp_path / "report" / image).stat().st_size > 10_000
     for reference in ("Fig. 5.3", "Fig. 5.4", "Fig. 5.6", "Fig. 5.7", "Table 5.3", "Published vs simulated"):

@@ -82,7 +82,7 @@ def test_the_report_shows_the_saving_explained_with_figures_that_decode(tmp_path
     import matplotlib.image
 
     from cosim.report.html import build_report
-    folders = [scenario_output("chapter3/table-3.1-slider-crank.yaml"), scenario_output("chapter3/table-3.4-slider-crank.yaml")]
+    folders = [scenario_output(f"chapter3/table-{t}-slider-crank.yaml") for t in ("3.1", "3.4")]
     build_report(folders, tmp_path / "report")
     page = (tmp_path / "report" / "index.html").read_text()
     md = (tmp_path / "report" / "report.md").read_text()

@@ -142,7 +142,8 @@ def test_study_report_is_complete(tmp_path):
     study = study_builder("punch_press")(tmp_path / "report", progress=False)
     text = (tmp_path / "report" / "README.md").read_text()
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
-    assert len(images) == 4 and all((tmp_path / "report" / i).stat().st_size > 10_000 for i in images)
+    # and the energy figures of Tables 5.8 and 5.9 (two pairs)
+    assert len(images) == 4 + 3 and all((tmp_path / "report" / i).stat().st_size > 10_000 for i in images)
     for reference in ("5.12", "5.13", "Table 5.5", "Table 5.6", "Table 5.7", "Table 5.8", "Table 5.9"):
         assert reference in text
     table = text[text.index("## Published vs simulated"):].split("\n## ")[0]

@@ -25,7 +25,8 @@ FIGURE_DPI = 80
 FLOW_COLOURS = ["tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:gray", "tab:olive", "tab:cyan", "tab:pink",
                 "black"]
 #: the groups of a saving table shown, and how they are named
-GROUP_NAMES = {"sink": "sink", "store": "store change", "residual": "balance residual", "drive": "drive work (the saving)",
+GROUP_NAMES = {"sink": "sink", "store": "store change", "residual": "balance residual",
+               "drive": "drive work (the saving)",
                "motor": "motor", "outside": "FMU-FMU bond (outside the balance)"}
 
 

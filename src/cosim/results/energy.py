@@ -324,7 +324,8 @@ def saving_table(conventional, resonance) -> list[SavingRow]:
     is 0 in that one. The sink, store and residual rows' savings sum to the drive_work row's (the books'
     definition of the residual; `saving_check` says by how much it misses, the round-off of the sums);
     a motor's rows sum to its electrical work likewise. An FMU driving the crank (a bond `crank_torque`) is a
-    drive row, not a sink: a servo's or a VFD motor's energy is the drive's. Nothing is recomputed: every value is the books'."""
+    drive row, not a sink: a servo's or a VFD motor's energy is the drive's. Nothing is recomputed: every value
+    is the books'."""
     a, b = _terms(_energy_of(conventional)), _terms(_energy_of(resonance))
     keys = list(dict.fromkeys([*a, *b]))
     keys.sort(key=lambda k: GROUP_ORDER.index(k[0]))
