@@ -102,20 +102,23 @@ def test_the_report_shows_the_saving_explained_with_figures_that_decode(tmp_path
 
 
 def test_the_power_profile_is_the_recorded_power_at_recorded_samples():
-    """The books' power_profile (the power plot's data): at most 361 of the window's recorded samples, its
-    first and last among them, each flow's value there the recorded one (drive: torque x speed; friction and
-    damping together: power_loss)."""
+    """The books' power_profile (the power plot's data): about 181 of the window's recorded samples, its first
+    and last and each flow's largest and least among them, each flow's value there the recorded one to 5
+    significant digits (drive: torque x speed; friction and damping together: power_loss)."""
+    R = 5e-5  # 5 significant digits: half a unit of the fifth, relative
     run = cosim.load(CH3 / "table-3.4-slider-crank.yaml").run("d-conventional")
     profile = run.energy["power_profile"]
     sl = slice(run.window.start, run.window.stop + 1)
     t = run.series["time"][sl] - run.series["time"][run.window.start]
-    assert len(profile["time"]) <= 361 and profile["time"][0] == 0.0 and profile["time"][-1] == t[-1]
-    at = np.searchsorted(t, profile["time"])
-    assert np.array_equal(t[at], profile["time"])
-    drive = (run.series["torque"] * run.series["crank_speed"])[sl][at]
-    assert np.allclose(profile["power"]["drive"], drive, rtol=1e-12, atol=1e-12 * np.max(np.abs(drive)))
+    assert len(profile["time"]) <= 181 + 2 * len(profile["power"])
+    assert profile["time"][0] == 0.0 and profile["time"][-1] == pytest.approx(t[-1], rel=R)
+    at = np.searchsorted(t, np.asarray(profile["time"]) * (1 - R))  # the recorded sample each is, rounded
+    assert np.allclose(t[at], profile["time"], rtol=R, atol=0)
+    drive = (run.series["torque"] * run.series["crank_speed"])[sl]
+    assert np.allclose(profile["power"]["drive"], drive[at], rtol=R, atol=1e-9 * np.max(np.abs(drive)))
+    assert max(profile["power"]["drive"]) == pytest.approx(np.max(drive), rel=R)  # the peak kept
     losses = sum(np.asarray(v) for k, v in profile["power"].items() if k not in ("drive", "load"))
-    assert np.allclose(losses, run.series["power_loss"][sl][at], rtol=1e-12, atol=1e-12)
+    assert np.allclose(losses, run.series["power_loss"][sl][at], rtol=R, atol=1e-9)
 
 
 def test_an_fmu_on_the_crank_is_the_drive():

@@ -42,15 +42,22 @@ def plt():
     return plt
 
 
-def save(fig, path: Path, dpi: int = 110, tight: bool = True) -> str:
+def save(fig, path: Path, dpi: int = 110, tight: bool = True, palette: bool = False) -> str:
     """Write a figure atomically as PNG (laid out tight, unless its own margins are set: `tight` False);
-    returns its file name for the Markdown link."""
+    returns its file name for the Markdown link. `palette`: as 256 colours (Pillow's octree quantiser, no
+    dither: the same bytes every time, a quarter of the size; for a figure drawn once per scenario pair)."""
     if tight:
         fig.tight_layout()
     from .atomic import temporary_prefix
     tmp = path.with_name(f"{temporary_prefix(path)}{os.urandom(4).hex()}.tmp")
     try:
         fig.savefig(tmp, dpi=dpi, format="png")
+        if palette:
+            from PIL import Image
+            with Image.open(tmp) as image:
+                quantised = image.convert("RGB").quantize(256, method=Image.Quantize.FASTOCTREE,
+                                                          dither=Image.Dither.NONE)
+            quantised.save(tmp, format="png", optimize=True)
         tmp.replace(path)
     except OSError as exc:  # the error names the figure (a full disk says only 'No space left')
         raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None

@@ -88,7 +88,7 @@ def _sankey(ax, variant: str, energy: dict, scale: float) -> None:
     sankey = Sankey(ax=ax, scale=1.0 / scale, unit=None, format="%.3g", gap=0.35, margin=0.3,
                     tolerance=1e-6 * largest, offset=0.15)
     sankey.add(flows=[v for _, v in flows], labels=[f"{k}\n{abs(v):.3g}" for k, v in flows],
-               orientations=orientations, pathlengths=[0.4] * len(flows), facecolor=colour(variant), alpha=0.35,
+               orientations=orientations, pathlengths=[0.25 + 0.35 * (n % 2) for n in range(len(flows))], facecolor=colour(variant), alpha=0.35,
                edgecolor=colour(variant))
     for d in sankey.finish():
         for t in d.texts:
@@ -121,16 +121,16 @@ def pair_figure(scenario: str, conventional: str, resonance: str, energies: dict
     """Write <scenario>-energy-<conventional>.png: each variant's energy-flow diagram over its power through
     each flow, side by side; returns the file name."""
     pyplot = plt()
-    fig, axes = pyplot.subplots(2, 2, figsize=(11, 7), gridspec_kw={"height_ratios": [1.2, 1]})
+    fig, axes = pyplot.subplots(2, 2, figsize=(9, 5.8), gridspec_kw={"height_ratios": [1.2, 1]})
     axes[1, 0].sharey(axes[1, 1])
     scale = max(_largest(energies[v]) for v in (conventional, resonance))
     for col, variant in enumerate((conventional, resonance)):
         _sankey(axes[0, col], variant, energies[variant], scale)
         _power(axes[1, col], variant, energies[variant])
     fig.suptitle(f"{scenario}: where the drive's energy goes", fontsize=10)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.08, top=0.92, wspace=0.2, hspace=0.3)
+    fig.subplots_adjust(left=0.08, right=0.99, bottom=0.09, top=0.92, wspace=0.22, hspace=0.3)
     name = f"{safe_file_name(scenario)}-energy-{safe_file_name(conventional)}.png"
-    return save(fig, out / name, dpi=FIGURE_DPI, tight=False)
+    return save(fig, out / name, dpi=FIGURE_DPI, tight=False, palette=True)
 
 
 def _rows_shown(rows: list[SavingRow], scale: float) -> list[list[str]]:

@@ -163,19 +163,27 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     }
 
 
-#: the most samples of a window `power_profile` keeps (every k-th recorded sample, the window's last kept): one per
-#: degree at constant speed
-PROFILE_SAMPLES = 361
+#: the most evenly spaced samples of a window `power_profile` keeps (every k-th recorded sample, the window's last
+#: kept; besides them each flow's largest and least): a reproduce's summaries carry one per variant
+PROFILE_SAMPLES = 181
+#: the significant digits of a power profile's values (a plot's; the books' figures are integrals of the full series)
+PROFILE_DIGITS = 5
 
 
 def power_profile(t: np.ndarray, flows: dict[str, np.ndarray], most: int = PROFILE_SAMPLES) -> dict:
     """The power through each of the books' flows over the window, for a plot [W]: `time` from the window's
     start [s] and `power` {flow: W} (drive in, the load, each friction joint and damping, each FMU bond: into
-    the FMU), at every k-th recorded sample (at most `most`, the last one always): the books' own series,
-    not integrated or recomputed (the figures of the books are integrals of the full series)."""
-    keep = np.unique(np.append(np.arange(0, len(t), max(1, -(-len(t) // (most - 1)))), len(t) - 1)) if len(t) else []
-    return {"time": [float(x) for x in t[keep] - t[0]],
-            "power": {k: [float(x) for x in np.asarray(v)[keep]] for k, v in flows.items()}}
+    the FMU), at every k-th recorded sample (at most `most`, the last one always) and where each flow is
+    largest and least (a spike between them kept): the books' own series at those samples, to PROFILE_DIGITS
+    significant digits, not integrated or recomputed (the books' figures are integrals of the full series)."""
+    if not len(t):
+        return {"time": [], "power": {k: [] for k in flows}}
+    extremes = [i for v in flows.values() if len(v) for i in (int(np.argmax(v)), int(np.argmin(v)))]
+    keep = np.unique(np.concatenate([np.arange(0, len(t), max(1, -(-len(t) // (most - 1)))), [len(t) - 1],
+                                     extremes]).astype(int))
+    digits = f"{{:.{PROFILE_DIGITS}g}}"
+    return {"time": [float(digits.format(x)) for x in t[keep] - t[0]],
+            "power": {k: [float(digits.format(x)) for x in np.asarray(v)[keep]] for k, v in flows.items()}}
 
 
 def balance_failure(energy: dict) -> str | None:
