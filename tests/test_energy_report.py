@@ -146,4 +146,7 @@ def test_a_saving_within_the_residuals_is_said_to_be_unresolved():
     small = saving_table(books(10.0, 0.01), books(9.995, -0.01))
     assert "these books do not resolve it" in _check_line("c", "r", small, 100.0)
     large = saving_table(books(10.0, 0.01), books(8.0, -0.01))
-    assert "resolve" not in _check_line("c", "r", large, 100.0)
+    assert "resolve" not in _check_line("c", "r", large, 100.0) and "the sinks explain it only" not in _check_line(
+        "c", "r", large, 100.0)
+    shared = saving_table(books(10.0, 0.05), books(9.9, -0.01))  # residuals 0.06 J of a 0.1 J saving
+    assert "The balance residuals are 60% of the saving" in _check_line("c", "r", shared, 100.0)

@@ -19,6 +19,8 @@ from .published import noise_floor, shown
 SMALL_FLOW = 0.01
 #: a diagram whose largest flow is below this share of the throughput has no net flow to draw
 NO_FLOW = 1e-9
+#: the share of a saving the residuals' difference may be before the check line says so
+RESIDUAL_SHARE = 0.1
 #: resolution of these figures (a report draws one per scenario pair)
 FIGURE_DPI = 80
 #: the colours of the flows other than the drive (drawn in its variant's colour): none of the variants' red and blue
@@ -110,8 +112,8 @@ def _power(ax, variant: str, energy: dict) -> None:
         if any(power):
             ax.plot(profile["time"], power, lw=1.4 if flow == "drive" else 0.9, label=flow, color=c)
     ax.axhline(0.0, color="black", lw=0.5)
-    ax.set(xlabel="time from the revolution's start [s]", ylabel="power [W] (drive in; sinks, bonds out)",
-           title=f"{variant}: power through each flow")
+    ax.set(xlabel="time from the revolution's start [s]", ylabel="power [W]",
+           title=f"{variant}: power through each flow (drive in; sinks, bonds out)")
     ax.title.set_fontsize(9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=6)
@@ -155,6 +157,9 @@ def _check_line(conventional: str, resonance: str, rows: list[SavingRow], scale:
     if abs(check["drive_saving"]) > noise_floor(scale) and abs(check["drive_saving"]) <= unresolved:
         line += (f" The saving is within the two runs' balance residuals together ({unresolved:.3g} J): these books do "
                  "not resolve it.")
+    elif abs(check["residual_saving"]) > RESIDUAL_SHARE * abs(check["drive_saving"]) > noise_floor(scale):
+        line += (f" The balance residuals are {abs(check['residual_saving'] / check['drive_saving']):.0%} of the saving: "
+                 "the sinks explain it only to that.")
     return line
 
 
