@@ -150,3 +150,19 @@ def test_a_saving_within_the_residuals_is_said_to_be_unresolved():
         "c", "r", large, 100.0)
     shared = saving_table(books(10.0, 0.05), books(9.9, -0.01))  # residuals 0.06 J of a 0.1 J saving
     assert "The balance residuals are 60% of the saving" in _check_line("c", "r", shared, 100.0)
+
+
+def test_a_motor_s_rows_add_up_to_its_electrical_saving():
+    """A prescribed motion's DC motor (motor:): its electrical work, shaft work, drag, copper and refused rows, whose
+    savings add up to the electrical work's (the Chapter 4 prototype: the same load, the supply refuses more of
+    the resonance setup's returned power)."""
+    s = cosim.load(ROOT / "scenarios" / "chapter4" / "prototype-slider-crank.yaml")
+    conventional, resonance = s.run("conventional"), s.run("resonance")
+    rows = saving_table(conventional, resonance)
+    motor = {r.term: r for r in rows if r.group == "motor"}
+    assert set(motor) == {f"motor {k}" for k in ("shaft_work", "drag_loss", "copper_loss", "refused", "residual",
+                                                 "electrical_work")}
+    assert motor["motor electrical_work"].conventional == conventional.energy["motor"]["electrical_work"]
+    check = saving_check(rows)
+    assert abs(check["electrical_miss"]) <= 1e-12 * abs(motor["motor electrical_work"].conventional)
+    assert check["electrical_saving"] == motor["motor electrical_work"].saving

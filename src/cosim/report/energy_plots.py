@@ -153,6 +153,9 @@ def _check_line(conventional: str, resonance: str, rows: list[SavingRow], scale:
     line = (f"{conventional} against {resonance}: the drive saves {c['drive_saving']} J per revolution; the sinks "
             f"and stores explain {c['explained']} J, the balance residuals {c['residual_saving']} J (the sum misses "
             f"by {c['miss']} J).")
+    if "electrical_saving" in check:
+        line += (f" The motor's electrical work saves {c['electrical_saving']} J (the sum of its shaft work, drag, "
+                 f"copper, refused and residual rows misses by {c['electrical_miss']} J).")
     unresolved = sum(abs(r.conventional) + abs(r.resonance) for r in rows if r.group == "residual")
     if abs(check["drive_saving"]) > noise_floor(scale) and abs(check["drive_saving"]) <= unresolved:
         line += (f" The saving is within the two runs' balance residuals together ({unresolved:.3g} J): these books do "

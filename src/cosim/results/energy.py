@@ -343,12 +343,20 @@ def saving_table(conventional, resonance) -> list[SavingRow]:
 def saving_check(rows: list[SavingRow]) -> dict[str, float]:
     """How well a saving table adds up [J]: `drive_saving` (the drive rows'), `explained` (the sum of
     the sink and store rows' savings), `residual_saving` (the residual row's) and `miss` (drive_saving less
-    explained less residual_saving: round-off, about 1e-16 of the terms)."""
+    explained less residual_saving: round-off, about 1e-16 of the terms); with a motor's rows also
+    `electrical_saving` and `electrical_miss` (it less the savings of shaft work, drag, copper, refused and
+    the motor's residual)."""
     drive = sum(r.saving for r in rows if r.group == "drive")
     explained = sum(r.saving for r in rows if r.group in ("sink", "store"))
     residual = sum(r.saving for r in rows if r.group == "residual")
-    return {"drive_saving": drive, "explained": explained, "residual_saving": residual,
-            "miss": drive - explained - residual}
+    out = {"drive_saving": drive, "explained": explained, "residual_saving": residual,
+           "miss": drive - explained - residual}
+    motor = {r.term: r.saving for r in rows if r.group == "motor"}
+    if motor:  # a motor's books: electrical work = shaft work + drag + copper + refused + its residual
+        out["electrical_saving"] = motor["motor electrical_work"]
+        out["electrical_miss"] = motor["motor electrical_work"] - sum(v for k, v in motor.items()
+                                                                      if k != "motor electrical_work")
+    return out
 
 
 def pairs(variants) -> list[tuple[str, str]]:
