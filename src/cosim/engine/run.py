@@ -236,7 +236,7 @@ def _integrated(system, progress: bool) -> Run:
     # the solver's share of the energy bound: rtol for a stepped mechanism or solver-integrated FMU states; the
     # fixed-step master's prescribed motion is exact at its samples (docs/energy.md)
     rtol = system.simulation.rtol if system.drive.torque_driven or system.simulation.master != "fixed-step" else None
-    status, message = _energy(info, run_books(system, run.time, dyn, forces, torque), window, too_few, rtol,
+    status, message = _energy(info, run_books(system, run.time, dyn, forces, torque, run.events), window, too_few, rtol,
                               status, message)
     if system.bonds and "energy" in info:
         from ..results.energy import fmu_bonds

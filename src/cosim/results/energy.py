@@ -76,10 +76,43 @@ def quadrature_error(t: np.ndarray, p: np.ndarray) -> float:
     """|S_h - S_2h| of int p dt: 15 times Richardson's estimate of Simpson's error on these samples [J]."""
     if len(t) < 5:
         return float("inf")
-    tc, pc = t[::2], p[::2]
-    if tc[-1] != t[-1]:  # keep the window's end: the last interval at the fine spacing
-        tc, pc = np.append(tc, t[-1]), np.append(pc, p[-1])
-    return abs(_simpson(t, p) - _simpson(tc, pc))
+    fine = _simpson(t, p)
+    if len(t) % 2:  # an even number of intervals: every other sample keeps both ends
+        return abs(fine - _simpson(t[::2], p[::2]))
+    # an odd number: one end interval stays at the fine spacing, where the comparison cannot see its error;
+    # once the last (every other sample from the start), once the first (from the end), the larger taken
+    ends = (np.r_[t[0:-1:2], t[-1]], np.r_[p[0:-1:2], p[-1]]), (np.r_[t[0], t[1::2]], np.r_[p[0], p[1::2]])
+    return max(abs(fine - _simpson(tc, pc)) for tc, pc in ends)
+
+
+def jump_intervals(t: np.ndarray, reversing: list[np.ndarray], events: np.ndarray) -> np.ndarray:
+    """The sample intervals [t_i, t_i+1] a jump of the power may fall in (bool per interval): where a joint
+    with Coulomb friction or a velocity-reversing load (a stroke profile) reverses (one of `reversing`, its
+    relative velocity, changes sign between the two samples), and where an FMU event falls strictly inside
+    the interval (an event on a sample is split there by the quadrature already)."""
+    flagged = np.zeros(max(len(t) - 1, 0), dtype=bool)
+    for v in reversing:
+        flagged |= np.signbit(v[1:]) != np.signbit(v[:-1])
+    if len(events) and len(t) > 1:
+        inside = np.searchsorted(t, events, side="right") - 1  # the interval each event time falls in
+        keep = (inside >= 0) & (inside < len(t) - 1)
+        inside, times = inside[keep], events[keep]
+        flagged[inside[(times > t[inside]) & (times < t[inside + 1])]] = True
+    return flagged
+
+
+def jump_error(t: np.ndarray, p: np.ndarray, flagged: np.ndarray) -> float:
+    """The quadrature's error bound from jumps of the power inside the `flagged` sample intervals [J]
+    (jump_intervals). Where a sliding joint with Coulomb friction reverses, its friction force changes sign
+    within the stiction velocity, far faster than the samples, and every joint force and friction power
+    jumps with it; at an FMU event between samples its output jumps. Simpson's rule over a jump J inside a
+    pair of intervals of size h errs by up to 2/3 h |J| (a unit step at x in [0, 2h]: h/3 (f0 + 4 f1 + f2)
+    - (2h - x) lies in [-h/3, 2h/3]), and Richardson's comparison does not bound it (the error depends on
+    where the jump falls, not on h^4). The jump is the power's change over the interval it falls in,
+    |p_i+1 - p_i| (to the smooth change over it, h p'), and each flagged interval adds h_i |p_i+1 - p_i|:
+    at least 2/3 h |J| while the smooth change is below half the jump; a kink (a load's |v|, the jump
+    smoothed) errs by less, h^2 |dp'| / 8 <= h |p_i+1 - p_i|."""
+    return float(np.sum(np.diff(t)[flagged] * np.abs(np.diff(p)[flagged])))
 
 
 @dataclass
@@ -106,6 +139,10 @@ class Books:
     dissipation: dict[str, np.ndarray]
     load: np.ndarray
     bonds: list[Bond] = field(default_factory=list)
+    #: sliding velocities [m/s] of the joints with Coulomb friction: where one changes sign, the powers jump
+    reversing: list[np.ndarray] = field(default_factory=list)
+    #: the times of the FMUs' events [s]: the power may jump there
+    events: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def _bond_figures(t: np.ndarray, p: np.ndarray, period: float) -> dict[str, float]:
@@ -142,17 +179,19 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     net = books.drive[sl] - books.load[sl] - sum((v[sl] for v in books.dissipation.values()), np.zeros(len(t)))
     net = net - sum((b.power[sl] for b in books.bonds), np.zeros(len(t)))
     quadrature = quadrature_error(t, net)
+    jumps = jump_error(t, net, jump_intervals(t, [v[sl] for v in books.reversing], np.asarray(books.events, float)))
     stored = sum((v[sl] for v in (*books.kinetic.values(), *books.potential.values())), np.zeros(len(t)))
     local = np.diff(stored) - 0.5 * np.diff(t) * (net[1:] + net[:-1])  # each sample interval's imbalance [J]
     worst = int(np.argmax(np.abs(local))) if len(local) else 0
     relative = abs(residual) / throughput if throughput > 0 else 0.0
     solver = SOLVER_FACTOR * rtol * (stop - start) if rtol is not None else 0.0
-    bound = max(ROUND_OFF, (quadrature / throughput if throughput > 0 else 0.0) + solver)
+    bound = max(ROUND_OFF, ((quadrature + jumps) / throughput if throughput > 0 else 0.0) + solver)
     return {
         "drive_work": drive, "kinetic_energy_change": kinetic, "potential_energy_change": potential,
         "dissipated": dissipated, "load_work": load, "bonds": bonds, "swing": swing,
         "residual": residual, "throughput": throughput, "balance_residual": relative, "balance_bound": bound,
-        "bound_terms": {"quadrature": quadrature / throughput if throughput > 0 else 0.0, "solver": solver,
+        "bound_terms": {"quadrature": quadrature / throughput if throughput > 0 else 0.0,
+                        "friction_reversals": jumps / throughput if throughput > 0 else 0.0, "solver": solver,
                         "round_off": ROUND_OFF},
         "window": {"start_time": float(t[0]), "end_time": float(t[-1]), "samples": len(t)},
         "largest_interval": {"start_time": float(t[worst]), "end_time": float(t[min(worst + 1, len(t) - 1)]),
@@ -194,12 +233,13 @@ def sink_metrics(energy: dict) -> dict[str, float]:
 
 
 def unit_books(time: np.ndarray, dyn, params, fmu_force: np.ndarray | float = 0.0, prefix: str = "",
-               bond_name: str = "slider_force") -> Books:
+               bond_name: str = "slider_force", reversing_load: bool = False) -> Books:
     """The books' terms of one mechanism (a multi-slider machine's unit, prefixed `NAME.`) from its inverse
     dynamics `dyn` (cosim.mechanism.Dynamics) and parameters (MechanismParameters), with no drive:
     kinetic energy per body, spring and gravity potential, friction per friction joint, damping c v^2,
     the slider load's power (the external force less the FMUs' `fmu_force` [N], into the load) and,
-    where an FMU pushes the slider, its bond (-F v, into the FMU)."""
+    where an FMU pushes the slider, its bond (-F v, into the FMU); the relative speeds whose reversal makes
+    a friction force jump, and the slider's velocity where `reversing_load` (a stroke profile load)."""
     v = dyn.kin.slider_velocity
     fmu = np.broadcast_to(np.asarray(fmu_force, dtype=float), v.shape)
     dissipation = {f"{prefix}friction_{j}": dyn.joint_losses[j] for j in dyn.joint_losses if j in params.friction}
@@ -207,17 +247,34 @@ def unit_books(time: np.ndarray, dyn, params, fmu_force: np.ndarray | float = 0.
         dissipation[f"{prefix}damping"] = params.slider_damping * v * v
     bonds = [Bond(f"{prefix}{bond_name}", -fmu * v, "FMU force on the slider times the slider velocity")] \
         if np.any(fmu != 0.0) else []
+    sliding = _relative_speeds(dyn.kin) if any(j in params.friction for j in dyn.joint_losses) else []
+    if reversing_load:  # a stroke profile turns with the slider's velocity
+        sliding.append(np.asarray(v, dtype=float))
     return Books(time, np.zeros_like(time), {f"{prefix}{k}": e for k, e in dyn.body_kinetic.items()},
                  {f"{prefix}spring": dyn.spring_energy, f"{prefix}gravity": dyn.gravity_energy},
-                 dissipation, -(dyn.external_force - fmu) * v, bonds)
+                 dissipation, -(dyn.external_force - fmu) * v, bonds, sliding)
 
 
-def merge(time: np.ndarray, drive: np.ndarray, parts: list[Books], bonds: list[Bond] = ()) -> Books:
+def _relative_speeds(kin) -> list[np.ndarray]:
+    """Every relative speed of the mechanism's joints whose sign change reverses a Coulomb friction
+    (cosim.mechanism's slider_crank and scotch_yoke friction functions): the crank's (joint A), the rod's
+    relative to the crank and to the slider (B, C), the slider's (its guide D; the yoke's C, E) and the
+    crank pin's along the Scotch yoke's slot (B) [rad/s or m/s]; the signs are all that is used."""
+    speeds = [kin.speed, kin.slider_velocity]
+    if getattr(kin, "rod_speed", None) is not None:
+        speeds += [kin.rod_speed, kin.rod_speed - kin.speed]
+    if getattr(kin, "pin_velocity", None) is not None:
+        speeds.append(kin.pin_velocity[:, 1])
+    return [np.asarray(v, dtype=float) for v in speeds]
+
+
+def merge(time: np.ndarray, drive: np.ndarray, parts: list[Books], bonds: list[Bond] = (), events=()) -> Books:
     """One machine's books from its units' and the drive's power into it [W]."""
     return Books(time, drive, {k: e for b in parts for k, e in b.kinetic.items()},
                  {k: e for b in parts for k, e in b.potential.items()},
                  {k: e for b in parts for k, e in b.dissipation.items()},
-                 sum((b.load for b in parts), np.zeros_like(time)), [x for b in parts for x in b.bonds] + list(bonds))
+                 sum((b.load for b in parts), np.zeros_like(time)), [x for b in parts for x in b.bonds] + list(bonds),
+                 [v for b in parts for v in b.reversing], np.asarray(events, dtype=float))
 
 
 def motor_books(time: np.ndarray, split: dict[str, np.ndarray], start: int, stop: int) -> dict:
