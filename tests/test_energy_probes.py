@@ -81,7 +81,7 @@ def test_a_step_inside_a_flagged_interval_is_bounded():
         p = (t > x).astype(float)
         error = abs(simpson(t, p) - (1.0 - x))
         flagged = (t[:-1] < x) & (t[1:] > x)
-        assert error <= jump_error(t, [p], flagged) + quadrature_error(t, p)
+        assert error <= jump_error(t, p, flagged) + quadrature_error(t, p)
         worst_ratio = max(worst_ratio, error / quadrature_error(t, p) if quadrature_error(t, p) else np.inf)
     assert worst_ratio > 1.0  # Richardson alone misses some positions
 

@@ -101,22 +101,28 @@ def jump_intervals(t: np.ndarray, reversing: list[np.ndarray], events: np.ndarra
     return flagged
 
 
-def jump_error(t: np.ndarray, flows: list[np.ndarray], flagged: np.ndarray) -> float:
-    """The quadrature's error bound from jumps of the power inside the `flagged` sample intervals [J]
+def jump_error(t: np.ndarray, p: np.ndarray, flagged: np.ndarray) -> float:
+    """The quadrature's error bound from jumps of the net power `p` inside the `flagged` sample intervals [J]
     (jump_intervals). Where a sliding joint with Coulomb friction reverses, its friction force changes sign
     within the stiction velocity, far faster than the samples, and every joint force and friction power
     jumps with it; at an FMU event between samples its output jumps. Simpson's rule over a jump J inside a
     pair of intervals of size h errs by up to 2/3 h |J| (a unit step at x in [0, 2h]: h/3 (f0 + 4 f1 + f2)
     - (2h - x) lies in [-h/3, 2h/3]), and Richardson's comparison does not bound it (the error depends on
-    where the jump falls, not on h^4). A flow's jump is its change over the interval it falls in,
-    |p_i+1 - p_i| (to the smooth change over it, h p'), and each flagged interval adds h_i times the sum over
-    the flows `flows` of their |p_i+1 - p_i|: at least 2/3 h |J| while the smooth change is below half the
-    jump. Summed per flow, not on the net power: two reversals in one interval (an in-line machine's
-    units at TDC and BDC at once) jump the net power there and back, a pulse its two ends do not show,
-    whose height no single flow's jump exceeds by more than the others'. A kink (a load's |v|, the jump
-    smoothed) errs by less, h^2 |dp'| / 8 <= h |p_i+1 - p_i|."""
-    dt = np.diff(t)[flagged]
-    return float(sum(np.sum(dt * np.abs(np.diff(p)[flagged])) for p in flows))
+    where the jump falls, not on h^4). The jump is the power's change over the interval it falls in less
+    the smooth change the neighbouring intervals' slopes give it: with dp_i = J + h_i p' + O(h^2 p''),
+    J_i = dp_i - h_i/2 (dp_i-1 / h_i-1 + dp_i+1 / h_i+1) = J + O(h^2 p''); each flagged interval adds
+    h_i |J_i| >= 2/3 h |J| (a margin of 3/2 for the O(h^2) rest). A kink (a load's |v|, the jump smoothed)
+    errs by less, h^2 |dp'| / 8. The net power, not each flow: under a prescribed motion the flows' jumps
+    cancel in it (it is the stores' smooth rate of change), and the term vanishes as it should."""
+    h, dp = np.diff(t), np.diff(p)
+    if not np.any(flagged):
+        return 0.0
+    slope = np.divide(dp, h, out=np.zeros_like(dp), where=h > 0)  # each interval's mean slope [W/s]
+    if len(slope) < 3:
+        return float(np.sum(h[flagged] * np.abs(dp[flagged])))
+    left, right = np.r_[slope[1], slope[:-1]], np.r_[slope[1:], slope[-2]]  # an end interval: its one neighbour
+    jump = dp - 0.5 * h * (left + right)
+    return float(np.sum(h[flagged] * np.abs(jump[flagged])))
 
 
 @dataclass
@@ -183,7 +189,7 @@ def energy_books(books: Books, start: int, stop: int, rtol: float | None = None)
     net = books.drive[sl] - books.load[sl] - sum((v[sl] for v in books.dissipation.values()), np.zeros(len(t)))
     net = net - sum((b.power[sl] for b in books.bonds), np.zeros(len(t)))
     quadrature = quadrature_error(t, net)
-    jumps = jump_error(t, flows, jump_intervals(t, [v[sl] for v in books.reversing], np.asarray(books.events, float)))
+    jumps = jump_error(t, net, jump_intervals(t, [v[sl] for v in books.reversing], np.asarray(books.events, float)))
     stored = sum((v[sl] for v in (*books.kinetic.values(), *books.potential.values())), np.zeros(len(t)))
     local = np.diff(stored) - 0.5 * np.diff(t) * (net[1:] + net[:-1])  # each sample interval's imbalance [J]
     worst = int(np.argmax(np.abs(local))) if len(local) else 0
