@@ -94,3 +94,26 @@ def test_richardson_sees_the_last_interval_of_an_odd_count():
     p = np.abs(t - kink)
     error = abs(simpson(t, p) - (kink ** 2 + (1 - kink) ** 2) / 2)
     assert error <= quadrature_error(t, p)
+
+
+def test_an_event_between_samples_is_in_the_bound(tmp_path, relay_fmu):
+    """A relay ME FMU's hysteresis force on the slider jumps at its events, which fall between the samples:
+    at 0.25 ms the run was reported incomplete (1.4e-4 > 1.6e-5); at 1 ms it is 1.1e-3, at 0.0625 ms 6.1e-5
+    (the jumps' quadrature, O(h))."""
+    extra = (f"fmus: {{relay: {{path: {relay_fmu}, parameters: {{upper: 160 mm, lower: 140 mm}}}}}}\n"
+             "connections:\n  - [mechanism.slider_position, relay.u]\n  - [relay.force, mechanism.slider_force]")
+    run = _run(tmp_path, "relay", "0.25 ms", 1e-8, extra=extra)
+    assert run.complete, run.message
+    assert run.info["events"]["relay"]["count"] > 10
+    assert run.energy["bonds"]["slider_force"]["power_peak_in"] > 0.0
+    assert run.energy["bound_terms"]["friction_reversals"] > 0.0
+    assert run.energy["balance_residual"] <= run.energy["balance_bound"]
+
+
+def test_a_prescribed_run_with_friction_keeps_a_tight_bound():
+    """Under a prescribed motion the net power is the stores' smooth rate of change: the jump term is
+    O(h^3) there, and the bound stays near the round-off (it was 1e-12 before the term)."""
+    run = cosim.load(Path(__file__).resolve().parents[1] / "scenarios" / "chapter3" / "table-3.4-slider-crank.yaml").run("d-resonance")
+    e = run.energy
+    assert run.complete and e["balance_residual"] <= 1e-12
+    assert e["bound_terms"]["friction_reversals"] < 1e-8
