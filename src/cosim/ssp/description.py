@@ -223,12 +223,34 @@ def _connectors(element) -> dict[str, SspConnector]:
     return out
 
 
+def _parameter_set_shape(node, where: str) -> None:
+    """An ssv:ParameterSet holds ssv:Parameters (of ssv:Parameter elements), ssv:Units and ssd/ssc
+    annotations only (SSP 1.0 SystemStructureParameterValues.xsd). An inline set sits in the SSD schema's
+    open ssd:ParameterValues, which the schema does not check, so an ssv:Parameter written straight into
+    the set (without ssv:Parameters) would be skipped without a word and the run would use the FMU's
+    default: refused in one line naming the element."""
+    ssv = "{" + NS["ssv"] + "}"
+    allowed = {ssv + "Parameters", ssv + "Units", "{" + NS["ssc"] + "}Annotations"}
+    for child in node:
+        if not isinstance(child.tag, str):  # a comment or processing instruction
+            continue
+        inner = child.tag == ssv + "Parameters"
+        if child.tag not in allowed:
+            raise SspError(f"{where}: {_where(child)} inside ssv:ParameterSet is not read; a set holds "
+                           "ssv:Parameters with its ssv:Parameter elements (and ssv:Units, ssc:Annotations)")
+        for grandchild in child if inner else ():
+            if isinstance(grandchild.tag, str) and grandchild.tag != ssv + "Parameter":
+                raise SspError(f"{where}: {_where(grandchild)} inside ssv:Parameters is not read; "
+                               "it holds ssv:Parameter elements")
+
+
 def _parameter_set(node, prefix: str, where: str) -> list[SspParameter]:
     """The parameters of an ssv:ParameterSet, `prefix` prepended to their names (SSP 1.0 5.2.3 prefix: "the
     specified prefix is prepended to all names in the parameter source prior to processing the normal name
     resolution or name mapping rules")."""
     out = []
     seen: set[str] = set()
+    _parameter_set_shape(node, where)
     for p in node.findall("ssv:Parameters/ssv:Parameter", NS):
         name = p.get("name", "")
         if name in seen:
