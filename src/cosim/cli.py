@@ -131,6 +131,9 @@ def cmd_export_ssp(args: argparse.Namespace) -> int:
         raise InputError(f"--out {out}: exists and is not a file")
     system = next(s for s in systems if s.name == variant)
     refuse_overwriting_inputs([out], scenario_inputs(scenario, systems))
+    if out.parent.is_dir():  # the temporary a killed export left (.NAME.cosim-PID-....tmp) goes, as a run's
+        from .results.files import _clean_stale
+        _clean_stale(out.parent)
     spec = next(v.spec for v in scenario.variants if v.name == variant)
     export_ssp(scenario.raw, variant, spec, system.plan, scenario.path.parent, out, system.gas_parameters)
     print(f"{scenario.name} [{variant}]: wrote {out} ({len(system.plan.fmus) if system.plan else 0} FMUs)")

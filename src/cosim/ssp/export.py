@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import escape, quoteattr
 
-from ..atomic import publish
+from ..atomic import publish, temporary_prefix
 from .archive import SspError
 from .description import COSIM_ANNOTATION, OSP_ANNOTATION
 
@@ -196,7 +196,7 @@ def export_ssp(raw: dict[str, Any], variant: str, spec, plan, base_dir: Path, ou
             fmu.close()
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    fd, tmp = tempfile.mkstemp(prefix=temporary_prefix(out), suffix=".tmp", dir=out.parent)
     os.close(fd)
     try:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
