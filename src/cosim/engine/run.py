@@ -241,7 +241,7 @@ def _integrated(system, progress: bool) -> Run:
     if system.bonds and "energy" in info:
         from ..results.energy import fmu_bonds
         info["energy"]["fmu_bonds"] = fmu_bonds(run.time, series, system.bonds, window.start, window.stop)
-    info["solver"] = {"method": system.simulation.method, "steps": run.steps, "rhs_calls": run.rhs_calls}
+    info["solver"] = {"method": _solver_method(system), "steps": run.steps, "rhs_calls": run.rhs_calls}
     if system.plan is not None:
         info["units"] = run.units
         info["fmu_parameters"] = run.parameters
@@ -254,3 +254,15 @@ def _integrated(system, progress: bool) -> Run:
         if system.plan.algebraic_loops:
             info["algebraic_loops"] = [" -> ".join(chain) for chain in system.plan.algebraic_loops]
     return Run(system.name, series, metrics, window, info, status, message)
+
+
+def _solver_method(system) -> str:
+    """What integrated the mechanism, for summary.json: simulation.method under the error-controlled
+    master; the fixed-step master integrates a torque drive by classical Runge-Kutta over each
+    communication step (engine.fixed_step._mechanism_step) and a prescribed motion not at all (it said
+    the unused simulation.method, LSODA)."""
+    if system.simulation.master != "fixed-step":
+        return system.simulation.method
+    if system.drive.torque_driven:
+        return "classical Runge-Kutta (order 4), fixed-step master"
+    return "none (prescribed motion), fixed-step master"
