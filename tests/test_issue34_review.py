@@ -1,0 +1,105 @@
+"""Gaps found by the end-to-end review of issue 34, one step off its paths, each with the class it must have:
+
+- an inline ssv:ParameterSet whose ssv:Parameter elements sit straight in the set (no ssv:Parameters) was
+  skipped without a word (the SSD schema leaves ssd:ParameterValues open): the run was complete with the
+  FMU's default, mt0_init 0 where 69 was bound (WRONG); now one line, exit 2, nothing written;
+- export-ssp's temporary was named .x.ssp.RANDOM.tmp, so one a killed export left (SIGKILL) stayed for
+  ever beside the package; it is now .x.ssp.cosim-PID-....tmp, removed by the next export there (loss of
+  tidiness, as run and sweep already do);
+- summary.json of a run under the fixed-step master said solver.method LSODA, which it never used.
+"""
+
+import os
+import zipfile
+
+import pytest
+
+from conftest import MECHANISM_YAML, build_c_fmu, run_cli
+
+SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="t">
+<ssd:System name="top"><ssd:Elements><ssd:Component name="R" source="resources/Reset.fmu">
+<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+<ssv:ParameterSet version="1.0" name="p">{body}</ssv:ParameterSet>
+</ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>
+</ssd:Component></ssd:Elements></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="0.01"/>
+</ssd:SystemStructureDescription>
+"""
+PARAMETER = '<ssv:Parameter name="mt0_init"><ssv:Real value="69"/></ssv:Parameter>'
+
+
+@pytest.fixture(scope="module")
+def reset_fmu(tmp_path_factory):
+    return build_c_fmu("reset_cs", "reset_cs", tmp_path_factory.mktemp("reset") / "Reset.fmu")
+
+
+def _package(path, fmu, body):
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr("SystemStructure.ssd", SSD.format(body=body))
+        z.write(fmu, "resources/Reset.fmu")
+    return path
+
+
+def test_a_parameter_written_straight_into_an_inline_set_is_refused(tmp_path, reset_fmu):
+    ssp, out = _package(tmp_path / "nw.ssp", reset_fmu, PARAMETER), tmp_path / "out"
+    r = run_cli("run", str(ssp), "--step", "0.001", "--out", str(out))
+    assert r.returncode == 2, r.stderr
+    [line] = r.stderr.strip().splitlines()
+    assert "nw.ssp" in line and "ssv:Parameter 'mt0_init'" in line and "inside ssv:ParameterSet is not read" in line
+    assert not out.exists()
+
+
+def test_the_same_parameter_inside_ssv_parameters_holds(tmp_path, reset_fmu):
+    """The control: the schema's form sets mt0_init before initialisation, and it holds (limit = 69)."""
+    ssp, out = _package(tmp_path / "ok.ssp", reset_fmu, f"<ssv:Parameters>{PARAMETER}</ssv:Parameters>"), tmp_path / "o"
+    r = run_cli("run", str(ssp), "--step", "0.001", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    header, first = (out / "timeseries.csv").read_text().splitlines()[:2]
+    assert float(first.split(",")[header.split(",").index("R.limit")]) == 69.0
+
+
+def test_an_element_inside_ssv_parameters_other_than_a_parameter_is_refused(tmp_path, reset_fmu):
+    body = f"<ssv:Parameters><ssv:Units/>{PARAMETER}</ssv:Parameters>"
+    r = run_cli("run", str(_package(tmp_path / "u.ssp", reset_fmu, body)), "--step", "0.001",
+                "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "inside ssv:Parameters is not read" in r.stderr, r.stderr
+
+
+def _scenario(tmp_path, extra=""):
+    path = tmp_path / "s.yaml"
+    path.write_text("name: s\n" + MECHANISM_YAML + "drive: {type: constant-speed, speed: 22 rad/s}\n" + extra)
+    return path
+
+
+def test_export_ssp_names_its_temporary_as_cosim_s_own_and_clears_a_killed_one(tmp_path, monkeypatch):
+    import cosim.ssp.export as export
+    dead = 2 ** 22 + 12345  # above the default pid_max (2^22): no process has it
+    stale = tmp_path / f".x.ssp.cosim-{dead}-abcd1234.tmp"
+    stale.write_bytes(b"half a package")
+    live = tmp_path / f".x.ssp.cosim-{os.getpid()}-efgh5678.tmp"  # a running export's: left alone
+    live.write_bytes(b"in progress")
+    seen = []
+    publish = export.publish
+    monkeypatch.setattr(export, "publish", lambda tmp, path: (seen.append(os.path.basename(tmp)), publish(tmp, path)))
+    r = run_cli("export-ssp", str(_scenario(tmp_path)), "--out", str(tmp_path / "x.ssp"))
+    assert r.returncode == 0, r.stderr
+    assert not stale.exists() and live.exists()
+    [name] = seen
+    assert name.startswith(f".x.ssp.cosim-{os.getpid()}-") and name.endswith(".tmp")
+    assert zipfile.ZipFile(tmp_path / "x.ssp").namelist()[0] == "SystemStructure.ssd"
+
+
+def test_a_fixed_step_run_names_the_integration_it_used(tmp_path, cs_motor_fmu):
+    """The CS DC motor driving the crank under the fixed-step master: the mechanism's state is stepped by
+    classical Runge-Kutta (summary.json said LSODA, the unused simulation.method)."""
+    from cosim.api import load
+    f = tmp_path / "s.yaml"
+    f.write_text("name: s\n" + MECHANISM_YAML + f"fmus: {{motor: {{path: {cs_motor_fmu}}}}}\n"
+                 "connections: [[mechanism.crank_speed, motor.w], [motor.tau, mechanism.crank_torque]]\n"
+                 "drive: {type: torque, initial_speed: 0 rad/s}\n"
+                 "simulation: {master: fixed-step, duration: 0.01 s, output_step: 0.1 ms}\n")
+    run = load(f).run()
+    assert run.info["solver"]["method"] == "classical Runge-Kutta (order 4), fixed-step master"
