@@ -103,3 +103,46 @@ def test_a_fixed_step_run_names_the_integration_it_used(tmp_path, cs_motor_fmu):
                  "simulation: {master: fixed-step, duration: 0.01 s, output_step: 0.1 ms}\n")
     run = load(f).run()
     assert run.info["solver"]["method"] == "classical Runge-Kutta (order 4), fixed-step master"
+
+
+TOP = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="t">
+<ssd:System name="top"><ssd:Connectors><ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>
+</ssd:Connectors><ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
+<ssv:ParameterSet version="1.0" name="p"><ssv:Parameters><ssv:Parameter name="x0"><ssv:Real value="7"/>
+</ssv:Parameter></ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>
+</ssd:ParameterBindings><ssd:Elements><ssd:Component name="I" source="resources/IntegratorCS.fmu"><ssd:Connectors>
+<ssd:Connector name="x0" kind="parameter"><ssc:Real/></ssd:Connector>
+<ssd:Connector name="x" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors></ssd:Component></ssd:Elements>
+{connections}</ssd:System><ssd:DefaultExperiment startTime="0" stopTime="1"/></ssd:SystemStructureDescription>
+"""
+
+
+@pytest.fixture(scope="module")
+def integrator_fmu(tmp_path_factory):
+    return build_c_fmu("integrator_cs", "integrator_cs", tmp_path_factory.mktemp("int") / "IntegratorCS.fmu")
+
+
+@pytest.mark.parametrize("connected", [True, False], ids=["passed-on", "orphan"])
+def test_a_value_bound_to_a_system_connector_that_reaches_nothing_is_refused(tmp_path, integrator_fmu, connected):
+    """OMSimulator's form (item 12) with its connection (x0 = 7 m reaches I.x0: x(0) = 7000 mm) and without
+    one: the value acted on nothing and the run was complete with the FMU's default x0 = 1 m (WRONG)."""
+    connections = ('<ssd:Connections><ssd:Connection startConnector="x0" endElement="I" endConnector="x0"/>'
+                   "</ssd:Connections>") if connected else ""
+    ssp, out = tmp_path / "s.ssp", tmp_path / "out"
+    with zipfile.ZipFile(ssp, "w") as z:
+        z.writestr("SystemStructure.ssd", TOP.format(connections=connections))
+        z.write(integrator_fmu, "resources/IntegratorCS.fmu")
+    r = run_cli("run", str(ssp), "--step", "0.5", "--out", str(out))
+    if connected:
+        assert r.returncode == 0, r.stderr
+        header, first = (out / "timeseries.csv").read_text().splitlines()[:2]
+        assert float(first.split(",")[header.split(",").index("I.x")]) == 7000.0
+        return
+    assert r.returncode == 2, r.stderr
+    [line] = r.stderr.strip().splitlines()
+    assert "s.ssp" in line and "parameter 'x0'" in line and "the top-level system" in line
+    assert "no connection passes on to a component" in line
+    assert not out.exists()

@@ -749,6 +749,7 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
         outgoing.setdefault(start, []).append((end, b, factor, offset, suppress, where))
     out = []
     passed: dict[str, list[SspParameter]] = {}
+    reached: set[tuple[str, str]] = set()
     for start in dict.fromkeys(e[0] for e in flat.edges):
         bound = flat.system_values.get(start)
         if start[0] not in components and bound is None:
@@ -787,12 +788,19 @@ def _resolve(flat: _Flat, units: dict[str, SspUnit], fmu_units: dict[str, dict[s
                 k_hop, o_hop = factor * scale, factor * shift + offset
                 k_all, o_all = k_hop * k, k_hop * o + o_hop
                 if end[0] in components and bound is not None:
+                    reached.add(start)
                     passed.setdefault(end[0], []).append(_passed(bound, end, (ub, db), k_all, o_all,
                                                                   where.removeprefix(f"{what}: ")))
                 elif end[0] in components:
                     out.append(SspConnection(start, end, k_all, o_all, where))
                 elif hops < 3:
                     stack.append((end, (ub, db), k_all, o_all, hops + 1))
+    for (path, name), p in flat.system_values.items():  # a key that cannot act: the run would keep the default
+        if (path, name) not in reached:
+            owner = f"system {path!r}" if path else "the top-level system"
+            raise SspError(f"{p.where}: binds the connector {name!r} of {owner}, which no "
+                           "connection passes on to a component, so the value would act on nothing; connect the "
+                           "connector or remove the binding")
     return out, passed
 
 
