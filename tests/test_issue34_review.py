@@ -146,3 +146,20 @@ def test_a_value_bound_to_a_system_connector_that_reaches_nothing_is_refused(tmp
     assert "s.ssp" in line and "parameter 'x0'" in line and "the top-level system" in line
     assert "no connection passes on to a component" in line
     assert not out.exists()
+
+
+def test_a_value_that_does_not_hold_is_named_alike_in_an_isolated_ssp_run(tmp_path, reset_fmu):
+    """Reset.fmu clamps gain to 10: one line, exit 1, nothing written, with and without --isolation process;
+    the isolated run's line lacked 'x.ssp: component 'R' (resources/Reset.fmu)'."""
+    body = '<ssv:Parameters><ssv:Parameter name="gain"><ssv:Real value="20"/></ssv:Parameter></ssv:Parameters>'
+    ssp = _package(tmp_path / "x.ssp", reset_fmu, body)
+    lines = []
+    for options in ((), ("--isolation", "process")):
+        out = tmp_path / f"out{len(options)}"
+        r = run_cli("run", str(ssp), "--step", "0.001", "--out", str(out), *options)
+        assert r.returncode == 1, r.stderr
+        [line] = r.stderr.strip().splitlines()
+        assert not out.exists()
+        lines.append(line)
+    assert lines[0] == lines[1]
+    assert "x.ssp: component 'R' (resources/Reset.fmu)" in lines[1] and "gain was set to 20 but holds 10" in lines[1]

@@ -482,6 +482,11 @@ def run_ssp(plan, stop: float | None = None, step: float | None = None, order: s
         raise ValueError(f"{system.path}: {exc}") from None
     except FMUError as exc:  # named by the package and the component, not the temporary extraction
         raise named_by_package(exc, system) from None
+    except CouplingError as exc:  # an isolated child's FMU error before any point ("FMU 'x': ..."), named so too
+        component = next((c.name for c in system.components if str(exc).startswith(f"FMU {c.name!r}: ")), None)
+        if component is None:
+            raise
+        raise named_by_package(FMUError(component, str(exc).removeprefix(f"FMU {component!r}: ")), system) from None
     time, series, texts = result.time, result.series, result.texts
     status, message = (0, "complete") if result.error is None else (-1, result.error)
     if result.terminated:
