@@ -163,3 +163,42 @@ def test_a_value_that_does_not_hold_is_named_alike_in_an_isolated_ssp_run(tmp_pa
         lines.append(line)
     assert lines[0] == lines[1]
     assert "x.ssp: component 'R' (resources/Reset.fmu)" in lines[1] and "gain was set to 20 but holds 10" in lines[1]
+
+
+@pytest.mark.parametrize("signame, code", [("SIGTERM", 143), ("SIGINT", 130)])
+def test_a_signal_ends_a_run_whose_fmu_hangs_without_isolation(tmp_path, signame, code):
+    """Faulty.fmu's doStep never returns from t = 0.3 s (mode 2) and the run is not isolated: the Python
+    handler of SIGTERM or Ctrl-C never ran (the main thread stays inside the FMU) and cosim ran until SIGKILL
+    (measured: `timeout 10 cosim run` still running 10 min later). Now one line and 128 + the signal after
+    the grace, nothing written."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from cosim.cli import UNWIND_GRACE_S
+    fmu = build_c_fmu("faulty_cs", "faulty_cs", tmp_path / "Faulty.fmu")
+    body = ('<ssv:Parameters><ssv:Parameter name="mode"><ssv:Real value="2"/></ssv:Parameter>'
+            '<ssv:Parameter name="fault_time"><ssv:Real value="0.3"/></ssv:Parameter></ssv:Parameters>')
+    ssp = tmp_path / "hang.ssp"
+    with zipfile.ZipFile(ssp, "w") as z:
+        z.writestr("SystemStructure.ssd", SSD.format(body=body).replace("Reset.fmu", "Faulty.fmu")
+                   .replace('name="R"', 'name="F"').replace('stopTime="0.01"', 'stopTime="1"'))
+        z.write(fmu, "resources/Faulty.fmu")
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=str(__import__("cosim").__path__[0].rsplit("/", 1)[0]))
+    p = subprocess.Popen([sys.executable, "-m", "cosim.cli", "run", str(ssp), "--step", "0.1", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        time.sleep(2.0)  # inside the hung doStep by now (start-up ~0.3 s)
+        assert p.poll() is None
+        p.send_signal(getattr(signal, signame))
+        _, err = p.communicate(timeout=UNWIND_GRACE_S + 10)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == code, err
+    [line] = err.strip().splitlines()
+    assert line.startswith(f"cosim: error: terminated ({signame}): the command did not stop within")
+    assert not out.exists()

@@ -995,6 +995,61 @@ def _terminate(signum, frame) -> None:
     raise Terminated(signum)
 
 
+#: seconds the main thread has to unwind after SIGTERM, SIGHUP or SIGINT before the process ends without it
+UNWIND_GRACE_S = 5.0
+
+
+def _watch_unwinding(signals: list[int]) -> None:
+    """A signal's Python handler runs only between the main thread's bytecodes, so an FMU call that never
+    returns (a hung doStep without simulation.isolation: process) kept SIGTERM and Ctrl-C from ever acting:
+    cosim ran until SIGKILL. The interpreter's C handler writes each signal's number to a wakeup pipe at
+    once; a daemon thread reads it and, when the process is still there UNWIND_GRACE_S after one of
+    `signals`, prints one line and ends it with 128 + the signal (nothing has been written: results appear
+    only when a command completes, and the temporaries of a dead process are removed by the next write)."""
+    import os
+    import signal
+    import threading
+    import time
+    if not signals:
+        return
+    read, write = os.pipe()
+    os.set_blocking(write, False)
+    try:
+        signal.set_wakeup_fd(write, warn_on_full_buffer=False)
+    except ValueError:  # not the main thread (an embedding program): nothing to watch
+        os.close(read), os.close(write)
+        return
+
+    def forked() -> None:  # a forked worker's signals (a pool stopping its workers) are not this process's
+        try:
+            signal.set_wakeup_fd(-1)
+        except ValueError:
+            pass
+        os.close(read), os.close(write)
+    os.register_at_fork(after_in_child=forked)
+
+    def watch() -> None:
+        while True:
+            try:
+                data = os.read(read, 64)
+            except OSError:
+                return
+            hit = [n for n in data if n in signals]
+            if hit:
+                time.sleep(UNWIND_GRACE_S)
+                name = signal.Signals(hit[0]).name
+                try:
+                    sys.stderr.write(f"cosim: error: terminated ({name}): the command did not stop within "
+                                     f"{UNWIND_GRACE_S:g} s of the signal (a call into an FMU that never returns cannot "
+                                     "be interrupted), so cosim ended without unwinding and wrote no results; "
+                                     "simulation.isolation: process (--isolation process) stops a hung FMU itself\n")
+                    sys.stderr.flush()
+                except (OSError, ValueError):
+                    pass
+                os._exit(128 + hit[0])
+    threading.Thread(target=watch, name="cosim-unwind-watch", daemon=True).start()
+
+
 def entry() -> None:
     """The `cosim` console script and `python -m cosim.cli`: `main` in a process that exits after it.
 
@@ -1010,6 +1065,8 @@ def entry() -> None:
     handled = [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) == signal.SIG_DFL]
     for signum in handled:  # one the parent ignores (nohup) stays ignored
         signal.signal(signum, _terminate)
+    _watch_unwinding(handled + ([signal.SIGINT] if signal.getsignal(signal.SIGINT) is signal.default_int_handler
+                                else []))
     gc.disable()
     code = None
 
