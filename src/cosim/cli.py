@@ -1040,8 +1040,8 @@ def _watch_unwinding(signals: list[int]) -> None:
                 name = signal.Signals(hit[0]).name
                 try:
                     sys.stderr.write(f"cosim: error: terminated ({name}): the command did not stop within "
-                                     f"{UNWIND_GRACE_S:g} s of the signal (a call into an FMU that never returns cannot "
-                                     "be interrupted), so cosim ended without unwinding and wrote no results; "
+                                     f"{UNWIND_GRACE_S:g} s of the signal (a call into an FMU that never returns "
+                                     "cannot be interrupted), so cosim ended without unwinding and wrote no results; "
                                      "simulation.isolation: process (--isolation process) stops a hung FMU itself\n")
                     sys.stderr.flush()
                 except (OSError, ValueError):
