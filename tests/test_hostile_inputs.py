@@ -376,7 +376,7 @@ def test_an_out_folder_under_proc_is_refused(tmp_path, command):
     ("drive.speed=inf", "'inf' is not a finite number"),
     ("drive=1,2", "--param drive: drive is a section, not a value"),
     ("variants.x=1,2", "--param variants.x: a sweep varies the scenario's values, not its variants"),
-    ("drive.speed=10,20 furlongs", "drive.speed: expected a angular velocity"),
+    ("drive.speed=10,20 furlongs", "drive.speed: expected an angular velocity"),
 ])
 def test_bad_sweep_grids(tmp_path, param, fragment):
     proc = run_cli("sweep", SWEEP, "--param", param, "--out", str(tmp_path / "o"), "-q")

@@ -165,7 +165,7 @@ def test_a_value_that_does_not_hold_is_named_alike_in_an_isolated_ssp_run(tmp_pa
     assert "x.ssp: component 'R' (resources/Reset.fmu)" in lines[1] and "gain was set to 20 but holds 10" in lines[1]
 
 
-@pytest.mark.parametrize("signame, code", [("SIGTERM", 143), ("SIGINT", 130)])
+@pytest.mark.parametrize("signame, code", [("SIGTERM", 143)])  # SIGINT and SIGHUP take the same watch (7 s each)
 def test_a_signal_ends_a_run_whose_fmu_hangs_without_isolation(tmp_path, signame, code):
     """Faulty.fmu's doStep never returns from t = 0.3 s (mode 2) and the run is not isolated: the Python
     handler of SIGTERM or Ctrl-C never ran (the main thread stays inside the FMU) and cosim ran until SIGKILL

@@ -49,7 +49,7 @@ def _calibrate(tmp_path: Path, lines: list[str]):
     ([x.replace(",", ";") for x in [HEAD, *ROWS]], "column 1 'variant;drive.speed [rad/s];torque_rms [N*m]': "
                                                    "expected NAME or NAME [UNIT]"),
     ([HEAD, 'conventional,"15,0",1.2', *ROWS[1:]], "row 1, column 'drive.speed [rad/s]': '15,0' is not a number"),
-    ([HEAD, *ROWS, "resonance,-20,1.0"], "row 5: drive.speed: expected a angular velocity greater than 0"),
+    ([HEAD, *ROWS, "resonance,-20,1.0"], "row 5: drive.speed: expected an angular velocity greater than 0"),
     (["variant,drive.speed [rad/s],mechanism.slider.mass [kg],torque_rms [N*m]", "conventional,15,1,1.2"],
      "row 1: column 'mechanism.slider.mass' is a calibrated parameter; a measured point cannot also set it"),
 ])

@@ -72,6 +72,11 @@ def _conversions() -> DiskCache:
     return DiskCache("units", library_version("pint"))
 
 
+def article(noun: str) -> str:
+    """'an' before a vowel sound ('an angular velocity', 'an energy'), else 'a'."""
+    return "an" if noun[:1].lower() in "aeiou" else "a"
+
+
 class UnitError(InputError):
     """A value does not have the expected physical dimension or cannot be parsed."""
 
@@ -135,7 +140,7 @@ def to_si(value: object, dimension: str) -> float:
     """
     dim_string, si_unit, example = DIMENSIONS[dimension]
     noun = "dimensionless number" if dimension == "dimensionless" else dimension.replace("_", " ")
-    expected = f"a {noun} such as '{example}'"
+    expected = f"{article(noun)} {noun} such as '{example}'"
     if isinstance(value, str) and len(value) <= 100:
         # a unit converted before: its affine map to SI, exactly as pint computed it (see _cached_si)
         match = QUANTITY.match(value)
@@ -158,7 +163,7 @@ def _pint_si(quantity, value: object, dimension: str, expected: str, noun: str) 
     dim_string, si_unit, _ = DIMENSIONS[dimension]
     wanted = ureg.get_dimensionality(dim_string) if dim_string else ureg.dimensionless.dimensionality
     if quantity.dimensionality != wanted:
-        raise UnitError(f"expected {expected}, got {value!r} ({quantity.units:~} is not a {noun})")
+        raise UnitError(f"expected {expected}, got {value!r} ({quantity.units:~} is not {article(noun)} {noun})")
     if dimension == "angular_velocity" and "hertz" in str(quantity.units):
         # pint treats the radian as dimensionless, so 1 Hz would silently become 1 rad/s.
         return float(quantity.to("Hz").magnitude) * 2.0 * math.pi

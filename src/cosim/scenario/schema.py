@@ -15,7 +15,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
 
 from ..mechanism.registry import KINDS
-from ..units import to_si
+from ..units import article, to_si
 
 
 @dataclass(frozen=True)
@@ -32,7 +32,8 @@ def _quantity(dimension: str, minimum: float | None = None, strict: bool = False
         si = to_si(value, dimension)
         if minimum is not None and (si <= minimum if strict else si < minimum):
             bound = "greater than" if strict else "at least"
-            raise ValueError(f"expected a {dimension.replace('_', ' ')} {bound} {minimum:g} (SI), got {value!r}")
+            noun = dimension.replace('_', ' ')
+            raise ValueError(f"expected {article(noun)} {noun} {bound} {minimum:g} (SI), got {value!r}")
         return si
 
     return Annotated[float, BeforeValidator(convert), Dimension(dimension)]
