@@ -15,7 +15,7 @@ from enum import Enum
 from pathlib import Path
 
 from ..errors import FMUError
-from ..units import parse_quantity, registry
+from ..units import article, parse_quantity, registry
 from .description import FMU, file_sha256
 from .types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
 
@@ -442,11 +442,11 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
                     problems.append(f"{key}.{group}.{var}: {fs.path} has no variable {var!r}")
                     continue
                 if info.causality not in wanted:
-                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                    problems.append(f"{key}.{group}.{var}: is {article(info.causality)} "
                                     f"{info.causality} of the FMU, expected {' or '.join(wanted)}")
                     continue
                 if info.kind is None:
-                    problems.append(f"{key}.{group}.{var}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                    problems.append(f"{key}.{group}.{var}: is {article(info.type)} {info.type}"
                                     f"{' array' if info.shape else ''} variable, which cosim cannot set")
                     continue
                 if (group == "start" and info.causality != "input" and interface is Interface.MODEL_EXCHANGE
@@ -517,12 +517,12 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
                 ends.append(None)
                 continue
             if info.causality != causality:
-                problems.append(f"{key}: {text!r}: causality mismatch, {var!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                problems.append(f"{key}: {text!r}: causality mismatch, {var!r} is {article(info.causality)} "
                                 f"{info.causality} of FMU {owner!r}, a {role} must be an {causality}")
                 ends.append(None)
                 continue
             if info.kind not in NUMERIC or info.shape:
-                problems.append(f"{key}: {text!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                problems.append(f"{key}: {text!r}: is {article(info.type)} {info.type}"
                                 f"{' array' if info.shape else ''} variable, which cosim cannot connect"
                                 f"{' (connections are scalar; record: takes arrays)' if info.shape else ''}")
                 ends.append(None)
@@ -537,8 +537,8 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
         d_kind = d_info[0].kind if d_info else FLOAT
         if d_kind != FLOAT and s_kind != d_kind:
             s_type = s_info[0].type if s_info else "Float64 (the mechanism's)"
-            problems.append(f"{key}: type mismatch, {s_end} is a{'n' if s_type[0] in 'AEIOU' else ''} {s_type} but "
-                            f"{d_end} is a{'n' if d_info[0].type[0] in 'AEIOU' else ''} {d_info[0].type} input; an "
+            problems.append(f"{key}: type mismatch, {s_end} is {article(s_type)} {s_type} but "
+                            f"{d_end} is {article(d_info[0].type)} {d_info[0].type} input; an "
                             f"{d_kind} input takes an {d_kind} output only")
             continue
         if not compatible(s_unit, d_unit, s_base, d_base):
@@ -606,7 +606,7 @@ def build_plan(spec, scenario_dir: Path, system=None) -> tuple[CouplingPlan | No
                 problems.append(f"record[{i}]: {item!r}: FMU {fmu_name!r} has no variable {var!r}")
                 continue
             if info.kind not in NUMERIC:
-                problems.append(f"record[{i}]: {item!r}: is a{'n' if info.type[0] in 'AEIOU' else ''} {info.type}"
+                problems.append(f"record[{i}]: {item!r}: is {article(info.type)} {info.type}"
                                 f"{' array' if info.shape else ''} variable; cosim records numbers (Float, Integer, "
                                 "Enumeration, Boolean) as floats")
                 continue

@@ -13,6 +13,7 @@ from ..errors import FMUError
 from ..fmi.description import FMU
 from ..fmi.plan import _platforms, compatible, conversion, unit_map
 from ..fmi.types import BOOLEAN, FLOAT, INTEGER, STRING, scenario_value
+from ..units import article
 from .archive import SspError, extract_ssp
 from .description import FLOAT_TYPES, INTEGER_TYPES, SspSystem, read_ssd
 
@@ -122,7 +123,7 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                 if info is None:
                     raise SspError(f"{p.where}: component {c.name!r}'s FMU has no variable {p.name!r}")
                 if info.causality in ("independent", "calculatedParameter") or info.variability == "constant":
-                    raise SspError(f"{p.where}: {p.name!r} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                    raise SspError(f"{p.where}: {p.name!r} is {article(info.causality)} "
                                    f"{info.causality} of {c.name!r}, which a parameter cannot set")
                 if info.causality in ("output", "local") and info.initial == "calculated":
                     raise SspError(f"{p.where}: {p.name!r} is a calculated {info.causality} of {c.name!r} (FMI: "
@@ -171,7 +172,7 @@ def plan_ssp(system: SspSystem) -> SspPlan:
                     raise SspError(f"{conn.where}: component {component!r}'s FMU has no variable {name!r} "
                                    "(a connector that does not exist)")
                 if info.causality not in causality:
-                    raise SspError(f"{conn.where}: {component}.{name} is a{'n' if info.causality[0] in 'aeiou' else ''} "
+                    raise SspError(f"{conn.where}: {component}.{name} is {article(info.causality)} "
                                    f"{info.causality}, expected one of {list(causality)}")
                 if info.kind not in (FLOAT, INTEGER, BOOLEAN, STRING) or info.shape:
                     raise SspError(f"{conn.where}: {component}.{name} is a {info.type} variable, which cosim "
